@@ -1,0 +1,110 @@
+"""Stage forces RF_1..RF_4 of one foot and of a foot pair with its intruder (paper Sec. 3.3.1, Eq. 2-5).
+
+Angle convention (written once, here): theta is the angle between a plate and the direction of travel.
+A plate moving at unit speed has tangential speed v_t = cos(theta) and normal speed v_n = sin(theta), so
+the x-component of the RFT plate force is F_1(v_t) cos(theta) + F_23(v_n) sin(theta).  The paper's
+Eq. 4-5 are written in Treers et al.'s psi = theta + pi/2 (its footnote 1): sin(psi) = cos(theta).
+Read literally with theta they would make a closed foot resist penetration more than an open foot
+anchors (REFERENCES.md, "Angle convention").
+
+* Anchoring (opening, RF_1 Eq. 2; RF_2 Eq. 3 at theta_max): the resistive plane is the vertical plane
+  through the plates' leading edges, F = alpha_x z h (2 l sin(theta) + w_c).
+* Penetrating (closing, RF_3 Eq. 4; RF_4 Eq. 5 at theta_min): traditional RFT on each plate with
+  F^_1 = z l h f_1 alpha_x |F~1|/|F~23| and F^_23 = z l h f_23 alpha_x, plus the intruder w_c h z alpha_x.
+
+Forces in N, resistive magnitudes (positive, opposing the motion).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .media import F1_OVER_F23, f_1, f_23
+
+
+class StageForces:
+    """The RFT forces of one design (per plate, and for the pair with its intruder)."""
+
+    def __init__(self, design):
+        a = design.medium.alpha_x_N_per_m3
+        self.design = design
+        #: alpha_x z h, N/m: anchoring force per unit width of resistive plane.
+        self.k_N_per_m = a * design.depth_m * design.h_m
+        #: z l h alpha_x, N: the RFT force scale of one plate.
+        self.plate_N = a * design.depth_m * design.l_m * design.h_m
+        self.intruder_N = self.k_N_per_m * design.w_c_m
+
+    # one plate ("one foot" of the paper's Fig. 10 B1/B2, intruder subtracted) --------------------
+    def plate_anchor(self, theta):
+        """Eq. 2 per plate: alpha_x z h l sin(theta)."""
+        return self.k_N_per_m * self.design.l_m * np.sin(theta)
+
+    def plate_penetrate(self, theta):
+        """Eq. 4 per plate, physical convention: F^_1(cos th) cos th + F^_23(sin th) sin th."""
+        c, s = np.cos(theta), np.sin(theta)
+        return self.plate_N * (F1_OVER_F23 * f_1(c) * c + f_23(s) * s)
+
+    # a pair with its intruder (Fig. 10 B3) ------------------------------------------------------
+    def pair_anchor(self, theta):
+        """RF_1 (Eq. 2); RF_2 (Eq. 3) is its value at theta_max."""
+        return 2.0 * self.plate_anchor(theta) + self.intruder_N
+
+    def pair_penetrate(self, theta):
+        """RF_3 (Eq. 4); RF_4 (Eq. 5) is its value at theta_min."""
+        return 2.0 * self.plate_penetrate(theta) + self.intruder_N
+
+    def pair_anchor_inverse(self, force_N: float) -> float:
+        """The angle at which the pair's anchoring force equals force_N (clamped to [0, pi/2])."""
+        sin_th = (force_N / self.k_N_per_m - self.design.w_c_m) / (2.0 * self.design.l_m)
+        return math.asin(min(1.0, max(0.0, sin_th)))
+
+    @property
+    def RF2_N(self) -> float:
+        return float(self.pair_anchor(self.design.theta_max_rad))
+
+    @property
+    def RF4_N(self) -> float:
+        return float(self.pair_penetrate(self.design.theta_min_rad))
+
+    @property
+    def F_c_N(self) -> float:
+        """Mean closed-foot force of one foot (a plate at theta_min penetrating), the paper's
+        normalisation of Fig. 10 B1/B2."""
+        return float(self.plate_penetrate(self.design.theta_min_rad))
+
+
+def stage_path(design, kind: str, distance_m: float, n: int = 201, reverse_at_m: float | None = None):
+    """theta(x) and the stage forces along a prescribed drag (Fig. 10).
+
+    kind: "opening" (from theta_min, anchoring: RF_1 then RF_2), "closing" (from theta_max, penetrating:
+    RF_3 then RF_4), or "reversal" (opening from theta_min for reverse_at_m, then closing from the
+    reached angle for the rest: the loading reversal).  Returns a dict of arrays: x_m, theta_rad,
+    force_plate_N (one foot), force_pair_N (pair + intruder), force_norm (force_plate_N / F_c).
+    """
+    if kind not in ("opening", "closing", "reversal"):
+        raise ValueError(f"kind must be opening, closing or reversal, got {kind!r}")
+    if not (math.isfinite(distance_m) and distance_m > 0):
+        raise ValueError(f"distance_m must be > 0, got {distance_m!r}")
+    kin = design.kinematics()
+    F = StageForces(design)
+    x = np.linspace(0.0, distance_m, n)
+    if kind == "opening":
+        th = kin.opened(design.theta_min_rad, x)
+        plate, pair = F.plate_anchor(th), F.pair_anchor(th)
+    elif kind == "closing":
+        th = kin.closed(design.theta_max_rad, x)
+        plate, pair = F.plate_penetrate(th), F.pair_penetrate(th)
+    else:
+        xr = distance_m / 2 if reverse_at_m is None else reverse_at_m
+        if not (0 < xr < distance_m):
+            raise ValueError(f"reverse_at_m must be in (0, {distance_m}), got {xr!r}")
+        opening = x <= xr
+        th = np.empty_like(x)
+        th[opening] = kin.opened(design.theta_min_rad, x[opening])
+        th_rev = float(kin.opened(design.theta_min_rad, xr))
+        th[~opening] = kin.closed(th_rev, x[~opening] - xr)
+        plate = np.where(opening, F.plate_anchor(th), F.plate_penetrate(th))
+        pair = np.where(opening, F.pair_anchor(th), F.pair_penetrate(th))
+    return {"x_m": x, "theta_rad": th, "force_plate_N": plate, "force_pair_N": pair,
+            "force_norm": plate / F.F_c_N}

@@ -1,0 +1,183 @@
+"""Foot angle theta(x) along the displacement, with hysteresis (paper Sec. 3.3.1).
+
+Opening (dragged in the anchoring direction): theta_open(x) = O1 x^2 + O2 x + O3, saturating at theta_max.
+Closing (dragged in the penetrating direction): theta_close(x) = C1 exp(C2 x) + C3 exp(C4 x), held at the
+closed limit theta_min.
+
+Hysteresis: the state of a foot is its angle.  A displacement in either direction continues along that
+direction's law from the point of the law at which the angle equals the current angle, so a reversal at
+any partial angle continues from the current angle without a jump.
+
+Angles in rad, displacements in m.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq, curve_fit
+
+from .designs import CLOSED_TOLERANCE_RAD
+
+
+@dataclass(frozen=True)
+class FootKinematics:
+    """The opening and closing laws of one foot and its stops (rad, m)."""
+
+    theta_min: float
+    theta_max: float
+    O: tuple  # (O1 rad/m^2, O2 rad/m, O3 rad)
+    C: tuple  # (C1 rad, C2 1/m, C3 rad, C4 1/m)
+
+    @classmethod
+    def from_design(cls, d) -> "FootKinematics":
+        """Coefficients from the design's fitted values, or calibrated from its distances.
+
+        Default opening: the quadratic with its vertex at (D_O, theta_max) starting at theta_min, i.e.
+        theta = theta_max - (theta_max - theta_min)(1 - x/D_O)^2.  Default closing: C1 = theta_max -
+        theta_min, C3 = theta_min, C4 = 0 and C2 such that the angle is within CLOSED_TOLERANCE_RAD of
+        theta_min at D_C.
+        """
+        span = d.theta_max_rad - d.theta_min_rad
+        if d.opening_coeffs is not None:
+            O = tuple(float(c) for c in d.opening_coeffs)
+        else:
+            D = d.opening_distance_m
+            O = (-span / D**2, 2.0 * span / D, d.theta_min_rad)
+        if d.closing_coeffs is not None:
+            C = tuple(float(c) for c in d.closing_coeffs)
+        else:
+            rate = math.log(max(span, CLOSED_TOLERANCE_RAD * math.e) / CLOSED_TOLERANCE_RAD) / d.closing_distance_m
+            C = (span, -rate, d.theta_min_rad, 0.0)
+        k = cls(d.theta_min_rad, d.theta_max_rad, O, C)
+        k._check()
+        return k
+
+    def _check(self):
+        O1, O2, _ = self.O
+        if not all(math.isfinite(c) for c in self.O + self.C):
+            raise ValueError("kinematics coefficients must be finite")
+        if self.theta_max > self.theta_min and O2 <= 0.0:
+            raise ValueError(f"opening law must rise at its start: O2 must be > 0, got {O2!r}")
+        C1, C2, C3, C4 = self.C
+        if C1 < 0 or C2 > 0 or C4 > 0:
+            raise ValueError("closing law must fall: need C1 >= 0, C2 <= 0, C4 <= 0")
+
+    # --- opening law -------------------------------------------------------------------------
+    @property
+    def theta_sat(self) -> float:
+        """Angle at which opening saturates: theta_max, or the quadratic's vertex if lower."""
+        O1, O2, O3 = self.O
+        if O1 < 0.0:
+            return min(self.theta_max, O3 - O2 * O2 / (4.0 * O1))
+        return self.theta_max
+
+    def theta_open(self, x):
+        O1, O2, O3 = self.O
+        x = np.asarray(x, dtype=float)
+        return np.minimum(self.theta_sat, O1 * x * x + O2 * x + O3)
+
+    def x_open(self, theta):
+        """Inverse of the rising branch of the opening quadratic (theta <= theta_sat)."""
+        O1, O2, O3 = self.O
+        dth = np.asarray(theta, dtype=float) - O3
+        disc = np.maximum(O2 * O2 + 4.0 * O1 * dth, 0.0)
+        return 2.0 * dth / (O2 + np.sqrt(disc))
+
+    def opened(self, theta0: float, s):
+        """Angle after an opening displacement s >= 0 from angle theta0 (hysteretic)."""
+        sat = self.theta_sat
+        if theta0 >= sat:
+            return np.full_like(np.asarray(s, dtype=float), theta0)
+        return self.theta_open(self.x_open(theta0) + np.asarray(s, dtype=float))
+
+    def opening_distance_to(self, theta0: float, theta: float) -> float:
+        """Opening displacement from theta0 to theta (theta0 <= theta <= theta_sat)."""
+        return float(self.x_open(theta) - self.x_open(theta0))
+
+    # --- closing law -------------------------------------------------------------------------
+    def _closing_raw(self, x):
+        C1, C2, C3, C4 = self.C
+        return C1 * np.exp(C2 * x) + C3 * np.exp(C4 * x)
+
+    def theta_close(self, x):
+        return np.maximum(self.theta_min, self._closing_raw(np.asarray(x, dtype=float)))
+
+    def x_close(self, theta: float) -> float:
+        """Inverse of the closing law for theta above theta_min (analytic when C4 = 0)."""
+        C1, C2, C3, C4 = self.C
+        if C4 == 0.0:
+            if C2 == 0.0 or theta - C3 <= 0.0 or C1 == 0.0:
+                return math.inf
+            return math.log((theta - C3) / C1) / C2
+        g = lambda x: float(self._closing_raw(x)) - theta
+        lo, hi = 0.0, 0.0
+        step = 0.01
+        while g(lo) < 0.0:
+            lo -= step
+            step *= 2.0
+            if step > 1e6:
+                return -math.inf
+        step = 0.01
+        while g(hi) > 0.0:
+            hi += step
+            step *= 2.0
+            if step > 1e6:
+                return math.inf
+        if lo == hi:
+            return lo
+        return brentq(g, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)
+
+    def closed(self, theta0: float, s):
+        """Angle after a closing displacement s >= 0 from angle theta0 (hysteretic)."""
+        s = np.asarray(s, dtype=float)
+        if theta0 <= self.theta_min:
+            return np.full_like(s, self.theta_min)
+        x0 = self.x_close(theta0)
+        if not math.isfinite(x0):
+            return np.full_like(s, max(theta0, self.theta_min))
+        return np.minimum(theta0, self.theta_close(x0 + s))
+
+
+def _opening_model(x, O1, O2, O3, theta_max):
+    return np.minimum(theta_max, O1 * x * x + O2 * x + O3)
+
+
+def _closing_model(x, C1, C2, C3, C4):
+    return C1 * np.exp(C2 * x) + C3 * np.exp(C4 * x)
+
+
+def fit_opening(x_m, theta_rad, theta_max_rad: float):
+    """Re-fit (O1, O2, O3) of the saturating opening quadratic to theta(x) data (experiment or DEM).
+
+    Returns (coeffs, rms_residual_rad).
+    """
+    x = np.asarray(x_m, dtype=float)
+    th = np.asarray(theta_rad, dtype=float)
+    if x.shape != th.shape or x.size < 3 or not (np.all(np.isfinite(x)) and np.all(np.isfinite(th))):
+        raise ValueError("fit_opening needs at least 3 finite (x, theta) points of equal length")
+    span = max(theta_max_rad - th.min(), 1e-6)
+    reach = max(np.ptp(x), 1e-6)
+    p0 = (-span / reach**2, 2 * span / reach, float(th[0]))
+    popt, _ = curve_fit(lambda xx, a, b, c: _opening_model(xx, a, b, c, theta_max_rad), x, th, p0=p0, maxfev=20000)
+    res = th - _opening_model(x, *popt, theta_max_rad)
+    return tuple(float(p) for p in popt), float(np.sqrt(np.mean(res**2)))
+
+
+def fit_closing(x_m, theta_rad):
+    """Re-fit (C1, C2, C3, C4) of the double-exponential closing law to theta(x) data.
+
+    Returns (coeffs, rms_residual_rad).
+    """
+    x = np.asarray(x_m, dtype=float)
+    th = np.asarray(theta_rad, dtype=float)
+    if x.shape != th.shape or x.size < 4 or not (np.all(np.isfinite(x)) and np.all(np.isfinite(th))):
+        raise ValueError("fit_closing needs at least 4 finite (x, theta) points of equal length")
+    reach = max(np.ptp(x), 1e-6)
+    lo = float(th.min())
+    p0 = (float(th[0]) - lo, -3.0 / reach, lo, -0.01 / reach)
+    bounds = ([0.0, -1e4, -np.pi, -1e4], [np.pi, 0.0, np.pi, 0.0])
+    popt, _ = curve_fit(_closing_model, x, th, p0=p0, bounds=bounds, maxfev=20000)
+    res = th - _closing_model(x, *popt)
+    return tuple(float(p) for p in popt), float(np.sqrt(np.mean(res**2)))

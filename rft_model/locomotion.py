@@ -1,0 +1,432 @@
+"""Quasi-static free locomotion of the two-pair burrower (the paper's future work, Sec. 5; Fig. 4).
+
+Two foot pairs (front, rear) are joined by a linear actuator whose length follows a prescribed stroke.
+No inertia: the actuator pushes both pairs with equal and opposite force, and a pair moves only when that
+force reaches its direction-dependent resistance (rigid-plastic).  During extension the front moves
+forward (+x) and the rear backward; during contraction the reverse.  A pair penetrates when it moves in
+the direction its feet point (its feet close), and anchors when it moves the other way (its feet open).
+
+The stroke split is solved exactly, without stepping.  Within one half-stroke each pair moves in one
+direction only, so its resistance is a function r_i(s_i) of its own displacement s_i in that half-stroke.
+Under a force F a pair sits at s_i(F) = sup{s : max over [0, s] of r_i <= F}, the running-maximum
+envelope; it runs away (takes all further stroke) at its cap c_i = sup r_i.  For an actuator travel u
+the force level solves s_f(F) + s_r(F) = u: below min(c_f, c_r) by one monotone bracketed root (in the
+front displacement, where it is well conditioned), above it analytically (the capped pair takes the
+remainder; equal caps, a tie, split it equally).  Sampling the trajectory never changes the answer.
+
+Optional force mobilisation after a reversal (off by default, ``mobilisation_m = 0``): an elastic-
+perfectly-plastic law in the spirit of elastic RFT.  When a pair starts moving in the direction opposite
+to its last motion, its resistance rises linearly with the displacement since that reversal, with the
+slope K = R(theta_rev)/d_m that brings the RFT value at the reversal angle in over d_m, and is capped by
+the current RFT value: r = min(K s_since_reversal, R(theta)).  The paper's Sec. 4.2 motivates it (after
+the loading reversal the closing force converges to RFT only after about 20 mm).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .designs import FootDesign
+from .forces import StageForces
+
+ANCHOR, PENETRATE = "anchor", "penetrate"
+#: Two caps closer than this (relative) are a tie, split equally.
+TIE_RTOL = 1e-12
+_XTOL = 1e-15
+_RTOL = 4 * np.finfo(float).eps
+#: Gauss-Legendre nodes for the work integrals (per smooth piece).
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
+
+
+@dataclass
+class PairState:
+    """What a pair carries from one half-stroke to the next."""
+
+    theta: float
+    last_dir: int = 0            # +1 / -1: direction of its last motion, 0: never moved
+    s_since_rev: float = 0.0     # displacement since its last reversal, m (mobilisation)
+    K: float = 0.0               # mobilisation slope set at that reversal, N/m
+
+
+class RftPairLaw:
+    """A foot pair's resistance along one half-stroke (RFT stage forces, hysteretic kinematics)."""
+
+    def __init__(self, design: FootDesign, mobilisation_m: float = 0.0):
+        self.design = design
+        self.kin = design.kinematics()
+        self.F = StageForces(design)
+        self.d_m = float(mobilisation_m)
+
+    def start(self, state: PairState, direction: int, orientation: int) -> "HalfStroke":
+        mode = PENETRATE if direction * orientation > 0 else ANCHOR
+        return RftHalfStroke(self, state, mode, direction)
+
+
+class RftHalfStroke:
+    """r(s), its envelope and cap, for one pair over one half-stroke."""
+
+    def __init__(self, law: RftPairLaw, st: PairState, mode: str, direction: int):
+        self.law, self.mode, self.direction = law, mode, direction
+        kin, F = law.kin, law.F
+        self.theta0 = st.theta
+        if mode == ANCHOR:
+            self.R_vec, self.theta_vec = F.pair_anchor, lambda s: kin.opened(self.theta0, s)
+        else:
+            self.R_vec, self.theta_vec = F.pair_penetrate, lambda s: kin.closed(self.theta0, s)
+        self.R = lambda th: float(self.R_vec(th))
+        self.theta_at = lambda s: float(self.theta_vec(s))
+        self.mob = law.d_m > 0.0
+        if self.mob:
+            if st.last_dir != direction:       # a reversal (or the first motion): mobilise afresh
+                self.s0, self.K = 0.0, self.R(self.theta0) / law.d_m
+            else:
+                self.s0, self.K = st.s_since_rev, st.K
+        if mode == ANCHOR:
+            self.theta_sat = kin.theta_sat
+            self.s_sat = max(0.0, kin.opening_distance_to(self.theta0, self.theta_sat)) if self.theta0 < self.theta_sat else 0.0
+            self.cap = self.R(max(self.theta0, self.theta_sat))
+            self.s_cap = self.s_of_force(self.cap, at_cap=True)
+        else:
+            R0 = self.R(self.theta0)
+            if self.mob and self.K * self.s0 < R0:
+                # peak where the mobilisation ramp meets the falling RFT value
+                g = lambda s: self.K * (self.s0 + s) - self.R(self.theta_at(s))
+                hi = R0 / self.K - self.s0
+                self.s_cap = brentq(g, 0.0, hi, xtol=_XTOL, rtol=_RTOL, maxiter=200) if g(hi) > 0 else hi
+                self.cap = self.K * (self.s0 + self.s_cap)
+            else:
+                self.s_cap, self.cap = 0.0, R0
+        self.kinks = self._kinks()
+
+    def _kinks(self) -> list:
+        """Displacements where r(s) has a kink (saturation, the mobilisation ramp meeting RFT, the
+        closed limit), so that the work integral splits there."""
+        kin = self.law.kin
+        ks = []
+        if self.mode == ANCHOR:
+            ks.append(self.s_sat)
+            if self.mob:
+                g = lambda s: self.K * (self.s0 + s) - self.R(self.theta_at(s))
+                hi = max(self.s_cap, 1e-12)
+                if g(0.0) < 0.0 < g(hi):
+                    ks.append(brentq(g, 0.0, hi, xtol=_XTOL, rtol=_RTOL, maxiter=200))
+        else:
+            if self.mob:
+                ks.append(self.s_cap)
+            x0 = kin.x_close(self.theta0) if self.theta0 > kin.theta_min else math.inf
+            x_min = kin.x_close(kin.theta_min + 0.0) if kin.C[3] != 0.0 else math.inf
+            if math.isfinite(x0) and math.isfinite(x_min):
+                ks.append(x_min - x0)
+        return sorted(k for k in ks if 0.0 < k < math.inf)
+
+    def work(self, s: float) -> float:
+        """Work (J) done against this pair's resistance over [0, s]: Gauss-Legendre on each smooth piece."""
+        if s <= 0.0:
+            return 0.0
+        edges = [0.0] + [k for k in self.kinks if k < s] + [s]
+        a = np.array(edges[:-1])[:, None]
+        h = 0.5 * (np.array(edges[1:])[:, None] - a)
+        nodes = a + h * (_GL_X + 1.0)
+        r = self.R_vec(self.theta_vec(nodes))
+        if self.mob:
+            r = np.minimum(r, self.K * (self.s0 + nodes))
+        return float(np.sum(h * _GL_W * r))
+
+    def force(self, s: float) -> float:
+        """Resistance (N) after a displacement s in this half-stroke."""
+        r = self.R(self.theta_at(s))
+        if self.mob:
+            r = min(r, self.K * (self.s0 + s))
+        return r
+
+    def envelope(self, s: float) -> float:
+        """Running maximum of the resistance over [0, s], for s <= s_cap."""
+        if self.mode == ANCHOR:
+            return self.force(s)                     # non-decreasing
+        return self.K * (self.s0 + s) if self.mob else self.cap
+
+    def s_of_force(self, F: float, at_cap: bool = False) -> float:
+        """Displacement at which the envelope first exceeds F (F <= cap; at the cap, the left limit)."""
+        if self.mode == PENETRATE:
+            return max(0.0, F / self.K - self.s0) if self.mob else 0.0
+        if at_cap or F >= self.cap:
+            s_R = self.s_sat
+        else:
+            th_F = self.law.F.pair_anchor_inverse(F)
+            s_R = min(self.s_sat, self.law.kin.opening_distance_to(self.theta0, th_F)) if th_F > self.theta0 else 0.0
+        if self.mob:
+            s_R = max(s_R, F / self.K - self.s0)
+        return max(0.0, s_R)
+
+    def end_state(self, st: PairState, s: float) -> PairState:
+        """The pair's state after a displacement s in this half-stroke (unchanged if it did not move)."""
+        if s <= 0.0:
+            return st
+        if self.mob:
+            return PairState(self.theta_at(s), self.direction, self.s0 + s, self.K)
+        return PairState(self.theta_at(s), self.direction)
+
+
+def split(hf, hr, u: float):
+    """Exact split of an actuator travel u >= 0 between the front and rear half-strokes.
+
+    Returns (s_front, s_rear, actuator_force_N).  ``hf``/``hr`` offer cap, s_cap, envelope(s),
+    s_of_force(F) and force(s) (see RftHalfStroke; tests may pass another force law).
+    """
+    if u <= 0.0:
+        return 0.0, 0.0, 0.0
+    c = min(hf.cap, hr.cap)
+    tie = abs(hf.cap - hr.cap) <= TIE_RTOL * max(abs(hf.cap), abs(hr.cap))
+    sf_c = hf.s_cap if (tie or hf.cap <= hr.cap) else hf.s_of_force(c)
+    sr_c = hr.s_cap if (tie or hr.cap <= hf.cap) else hr.s_of_force(c)
+    if u >= sf_c + sr_c:                                 # a pair runs away at the cap
+        rest = u - sf_c - sr_c
+        if tie:
+            sf, sr = sf_c + 0.5 * rest, sr_c + 0.5 * rest
+            return sf, sr, hf.force(sf)
+        if hf.cap < hr.cap:
+            sf = sf_c + rest
+            return sf, sr_c, hf.force(sf)
+        sr = sr_c + rest
+        return sf_c, sr, hr.force(sr)
+    # both below the cap: the front's share solves env_f(s) = env_r(u - s), monotone in s
+    g = lambda s: hf.envelope(s) - hr.envelope(u - s)
+    lo, hi = max(0.0, u - sr_c), min(u, sf_c)
+    if g(lo) >= 0.0:
+        sf = lo
+    elif g(hi) <= 0.0:
+        sf = hi
+    else:
+        sf = brentq(g, lo, hi, xtol=_XTOL, rtol=_RTOL, maxiter=200)
+    sr = u - sf
+    force = hf.envelope(sf) if sf > 0.0 else hr.envelope(sr)
+    return sf, sr, force
+
+
+class Burrower:
+    """The quasi-static burrower as a stepper: feed it actuator extensions, read its state.
+
+    A change of the actuator's direction starts a new half-stroke; within one, the split of the travel
+    since its start is solved exactly (``split``), so the state at an extension does not depend on the
+    steps taken to get there.  Cycles are counted from one start of extension to the next; the
+    translation ratio of a cycle is its body displacement over its stroke (max - min extension).
+    This is the reference the FMU's C core reproduces.
+    """
+
+    def __init__(self, design: FootDesign, mobilisation_m: float = 0.0, orientation: int = +1, law=None):
+        if not (isinstance(mobilisation_m, (int, float)) and math.isfinite(mobilisation_m) and 0 <= mobilisation_m <= 10):
+            raise ValueError(f"mobilisation_m must be in [0, 10] m, got {mobilisation_m!r}")
+        if orientation not in (1, -1):
+            raise ValueError(f"orientation must be +1 or -1, got {orientation!r}")
+        self.design, self.orientation = design, orientation
+        self.law = law or RftPairLaw(design, mobilisation_m)
+        self.front = PairState(design.theta_min_rad)
+        self.rear = PairState(design.theta_min_rad)
+        self.ext = 0.0                  # actuator extension, m
+        self.sign = 0                   # +1 extending, -1 contracting, 0 not yet moved
+        self.hf = self.hr = None
+        self.u = self.sf = self.sr = self.force = 0.0
+        self.xf0 = self.xr0 = 0.0       # pair positions at the start of the half-stroke, m
+        self.work0 = 0.0                # actuator work before this half-stroke, J
+        self.cycles: list[dict] = []    # completed cycles: displacement_m, stroke_m, work_J
+        self._cyc = None                # (body_x, work, ext_min, ext_max) at the cycle's start
+
+    # state --------------------------------------------------------------------------------------
+    @property
+    def x_front(self) -> float:
+        return self.xf0 + self.sign * self.sf
+
+    @property
+    def x_rear(self) -> float:
+        return self.xr0 - self.sign * self.sr
+
+    @property
+    def x_body(self) -> float:
+        return 0.5 * (self.x_front + self.x_rear)
+
+    @property
+    def theta_front(self) -> float:
+        return self.hf.theta_at(self.sf) if self.hf else self.front.theta
+
+    @property
+    def theta_rear(self) -> float:
+        return self.hr.theta_at(self.sr) if self.hr else self.rear.theta
+
+    @property
+    def force_front(self) -> float:
+        return self.hf.force(self.sf) if self.hf else 0.0
+
+    @property
+    def force_rear(self) -> float:
+        return self.hr.force(self.sr) if self.hr else 0.0
+
+    @property
+    def work(self) -> float:
+        """Actuator work since the start, J (= the work against both pairs' resistance)."""
+        if self.hf is None:
+            return self.work0
+        return self.work0 + self.hf.work(self.sf) + self.hr.work(self.sr)
+
+    # driving ------------------------------------------------------------------------------------
+    def begin_half(self, sign: int):
+        """Start a half-stroke in direction sign (+1 extension) at the current extension."""
+        if self.hf is not None:
+            self.work0 = self.work
+            self.front = self.hf.end_state(self.front, self.sf)
+            self.rear = self.hr.end_state(self.rear, self.sr)
+            self.xf0, self.xr0 = self.x_front, self.x_rear
+        body = 0.5 * (self.xf0 + self.xr0)
+        if sign > 0:
+            if self._cyc is not None and self.sign < 0:
+                x0, w0, lo, hi = self._cyc
+                self.cycles.append({"displacement_m": body - x0, "stroke_m": hi - lo,
+                                    "work_J": self.work0 - w0})
+            self._cyc = (body, self.work0, self.ext, self.ext)
+        self.sign = sign
+        self.hf = self.law.start(self.front, +sign, self.orientation)
+        self.hr = self.law.start(self.rear, -sign, self.orientation)
+        self.u = self.sf = self.sr = self.force = 0.0
+
+    def move_to(self, ext_m: float):
+        """Set the actuator extension (m); a change of direction begins a new half-stroke."""
+        if not math.isfinite(ext_m):
+            raise ValueError(f"actuator extension must be finite, got {ext_m!r}")
+        du = ext_m - self.ext
+        if du == 0.0:
+            return
+        sign = 1 if du > 0 else -1
+        if sign != self.sign:
+            self.begin_half(sign)
+        self.ext = ext_m
+        if self._cyc is not None:
+            x0, w0, lo, hi = self._cyc
+            self._cyc = (x0, w0, min(lo, ext_m), max(hi, ext_m))
+        self.u += abs(du)
+        self.sf, self.sr, self.force = split(self.hf, self.hr, self.u)
+
+    @property
+    def translation_ratio(self) -> float:
+        """R_T of the last complete cycle (Eq. 1), NaN before the first."""
+        if not self.cycles or self.cycles[-1]["stroke_m"] <= 0.0:
+            return math.nan
+        c = self.cycles[-1]
+        return c["displacement_m"] / c["stroke_m"]
+
+
+@dataclass
+class BurrowResult:
+    """Trajectories (arrays, SI) and the translation ratio of a free-locomotion run."""
+
+    design: str
+    stroke_m: float
+    period_s: float
+    mobilisation_m: float
+    t_s: np.ndarray
+    actuator_extension_m: np.ndarray
+    x_front_m: np.ndarray
+    x_rear_m: np.ndarray
+    theta_front_rad: np.ndarray
+    theta_rear_rad: np.ndarray
+    force_front_N: np.ndarray
+    force_rear_N: np.ndarray
+    actuator_force_N: np.ndarray
+    work_J: np.ndarray
+    cycles: list = field(default_factory=list)
+    cycles_to_periodic: int | None = None
+    translation_ratio: float = math.nan
+
+    @property
+    def x_body_m(self):
+        return 0.5 * (self.x_front_m + self.x_rear_m)
+
+    @property
+    def mean_power_W(self) -> float:
+        """Mean actuator power of the last cycle (mechanical, against the medium), W."""
+        return self.cycles[-1]["work_J"] / self.period_s if self.cycles else math.nan
+
+    def summary(self) -> dict:
+        last = self.cycles[-1]
+        return {
+            "design": self.design,
+            "stroke_mm": self.stroke_m * 1e3,
+            "period_s": self.period_s,
+            "mobilisation_mm": self.mobilisation_m * 1e3,
+            "translation_ratio": self.translation_ratio,
+            "cycles_to_periodic": self.cycles_to_periodic,
+            "cycles_run": len(self.cycles),
+            "net_displacement_per_cycle_mm": last["displacement_m"] * 1e3,
+            "actuator_work_per_cycle_J": last["work_J"],
+            "mean_power_W": self.mean_power_W,
+        }
+
+
+def _check_positive(name, value, hi, unit):
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and 0.0 < value <= hi):
+        raise ValueError(f"{name} must be in (0, {hi:g}] {unit}, got {value!r}")
+
+
+def burrow(design: FootDesign, stroke_m: float, period_s: float = 6.1, mobilisation_m: float = 0.0,
+           n_cycles: int | None = None, max_cycles: int = 500, periodic_tol: float = 1e-10,
+           samples_per_half: int = 50, orientation: int = +1, law=None) -> BurrowResult:
+    """Run the quasi-static burrower with the paper's triangle drive until its cycle repeats.
+
+    The actuator follows a triangle wave (the switched DC actuator of Sec. 2.2): extension by the
+    stroke over the first half period, contraction over the second.  Both pairs start closed
+    (theta_min).  orientation = -1 turns both pairs' feet around.  The cycle is periodic once the
+    per-cycle net displacement (relative) and both pairs' end angles (rad) change by less than
+    periodic_tol from one cycle to the next; R_T is then net forward displacement per cycle / stroke
+    (Eq. 1).  With n_cycles set, exactly that many cycles are run.
+    Samples are taken at samples_per_half equal fractions of each half period (t = k T / (2 n)).
+    """
+    _check_positive("stroke_m", stroke_m, 10.0, "m")
+    _check_positive("period_s", period_s, 1e6, "s")
+    if n_cycles is not None and not (isinstance(n_cycles, int) and 1 <= n_cycles <= 100_000):
+        raise ValueError(f"n_cycles must be an integer in [1, 100000], got {n_cycles!r}")
+    b = Burrower(design, mobilisation_m, orientation, law)
+    rows = [(0.0, 0.0, 0.0, 0.0, b.theta_front, b.theta_rear, 0.0, 0.0, 0.0, 0.0)]
+    limit = n_cycles if n_cycles is not None else max_cycles
+    periodic_at, prev = None, None
+    n = samples_per_half
+    for k in range(limit):
+        for half, sign in ((0, +1), (1, -1)):
+            b.begin_half(sign)
+            for j in range(1, n + 1):
+                ext = stroke_m * j / n if sign > 0 else stroke_m * (n - j) / n
+                b.move_to(ext)
+                rows.append((period_s * (2 * k + half + j / n) / 2, b.ext, b.x_front, b.x_rear, b.theta_front,
+                             b.theta_rear, b.force_front, b.force_rear, b.force, b.work))
+        b.begin_half(+1)                      # closes the cycle at the turning point t = (k+1) T
+        cyc = b.cycles[-1]
+        cur = (cyc["displacement_m"], b.front.theta, b.rear.theta)
+        if prev is not None and periodic_at is None:
+            scale = max(abs(cur[0]), 1e-12 * stroke_m)
+            if (abs(cur[0] - prev[0]) <= periodic_tol * scale and abs(cur[1] - prev[1]) <= periodic_tol
+                    and abs(cur[2] - prev[2]) <= periodic_tol):
+                periodic_at = k + 1
+                if n_cycles is None:
+                    break
+        prev = cur
+    a = np.array(rows)
+    res = BurrowResult(design.name, stroke_m, period_s, mobilisation_m, *a.T, cycles=b.cycles,
+                       cycles_to_periodic=periodic_at, translation_ratio=b.translation_ratio)
+    return res
+
+
+def drive(design: FootDesign, extension_m, mobilisation_m: float = 0.0, orientation: int = +1) -> dict:
+    """Follow an arbitrary actuator extension path (the FMU's external drive); returns arrays of the
+    state after each sample."""
+    b = Burrower(design, mobilisation_m, orientation)
+    keys = ("x_front_m", "x_rear_m", "theta_front_rad", "theta_rear_rad", "force_front_N", "force_rear_N",
+            "actuator_force_N", "work_J")
+    out = {k: [] for k in keys}
+    for e in np.asarray(extension_m, dtype=float):
+        b.move_to(float(e))
+        for k, v in zip(keys, (b.x_front, b.x_rear, b.theta_front, b.theta_rear, b.force_front,
+                               b.force_rear, b.force, b.work)):
+            out[k].append(v)
+    out = {k: np.array(v) for k, v in out.items()}
+    out["cycles"] = b.cycles
+    return out

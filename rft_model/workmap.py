@@ -1,0 +1,84 @@
+"""Net work per cycle of one foot over a theta_max x stroke grid (paper Fig. 11, Sec. 4.2).
+
+One cycle, as the paper assumes (D_O = D_C = stroke): a foot (one plate, the intruder cancels) starts
+closed at theta_min, is dragged the stroke in the anchoring direction (opening, Eq. 2-3), then the stroke
+in the penetrating direction (closing from the angle it reached, Eq. 4-5).  Net work = anchoring work -
+penetrating work.  The opening and closing distances of each theta_max follow the design table's scaling
+assumption (designs.SCALING_ASSUMPTION).  Vectorised over the grid with Gauss-Legendre quadrature.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .designs import design, scaled_closing_distance_m, scaled_opening_distance_m
+from .forces import StageForces
+from .media import F1_OVER_F23, f_1, f_23
+
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(48)
+
+#: Paper's reading of Fig. 11: optimum theta_max about 47 deg for a 60 mm stroke (Sec. 4.2).
+PAPER_OPTIMUM_60MM_DEG = 47.0
+
+
+def _gl(a, b):
+    """Nodes and weights of Gauss-Legendre on [a, b] (arrays broadcast; nodes on the last axis)."""
+    a = np.asarray(a)[..., None]
+    b = np.asarray(b)[..., None]
+    half = 0.5 * (b - a)
+    return a + half * (_GL_X + 1.0), half * _GL_W
+
+
+def work_map(theta_max_deg, stroke_mm, base: str = "45-FJ"):
+    """Net work per cycle (J) of one foot, array of shape (len(theta_max_deg), len(stroke_mm)).
+
+    base: the design whose geometry, depth, medium and theta_min are used (FJ by default, as Fig. 11).
+    """
+    th_deg = np.atleast_1d(np.asarray(theta_max_deg, dtype=float))
+    s_mm = np.atleast_1d(np.asarray(stroke_mm, dtype=float))
+    if np.any(~np.isfinite(th_deg)) or np.any(th_deg <= 0) or np.any(th_deg >= 90):
+        raise ValueError("theta_max_deg must lie in (0, 90) deg")
+    if np.any(~np.isfinite(s_mm)) or np.any(s_mm <= 0):
+        raise ValueError("stroke_mm must be > 0")
+    d = design(base)
+    F = StageForces(d)
+    th_min = d.theta_min_rad
+    if np.any(np.radians(th_deg) < th_min):
+        raise ValueError(f"theta_max_deg must be >= the base design's theta_min ({d.theta_min_deg:g} deg)")
+    th_max = np.radians(th_deg)[:, None]                       # (T, 1)
+    s = (s_mm * 1e-3)[None, :]                                # (1, S)
+    D_O = scaled_opening_distance_m(th_deg)[:, None] * np.ones_like(s)
+    D_C = np.vectorize(lambda a: scaled_closing_distance_m(a, d.flexible_joint))(th_deg)[:, None] * np.ones_like(s)
+    span = th_max - th_min
+    # opening: theta = th_max - span (1 - x/D_O)^2 up to D_O, then th_max (designs/kinematics default)
+    x_sat = np.minimum(s, D_O)
+    xq, wq = _gl(np.zeros_like(x_sat), x_sat)
+    th_open = th_max[..., None] - span[..., None] * (1.0 - xq / D_O[..., None]) ** 2
+    w_open = np.sum(wq * F.plate_anchor(th_open), axis=-1) + (s - x_sat) * F.plate_anchor(th_max)
+    th_reached = np.where(s >= D_O, th_max, th_max - span * (1.0 - s / D_O) ** 2)
+    # closing from th_reached: theta = th_min + span exp(-rate (x0 + y)), rate from the 1-deg tolerance
+    from .designs import CLOSED_TOLERANCE_RAD
+    rate = np.log(np.maximum(span, CLOSED_TOLERANCE_RAD * np.e) / CLOSED_TOLERANCE_RAD) / D_C
+    yq, vq = _gl(np.zeros_like(s), s)
+    th_close = th_min + (th_reached - th_min)[..., None] * np.exp(-rate[..., None] * yq)
+    c, sn = np.cos(th_close), np.sin(th_close)
+    pen = F.plate_N * (F1_OVER_F23 * f_1(c) * c + f_23(sn) * sn)
+    w_close = np.sum(vq * pen, axis=-1)
+    return w_open - w_close
+
+
+def optimum_theta_max(theta_max_deg, stroke_mm, base: str = "45-FJ"):
+    """theta_max (deg) of largest net work for each stroke, refined by a parabola through the best
+    grid point and its neighbours; also returns whether the optimum lies strictly inside the grid."""
+    th = np.asarray(theta_max_deg, dtype=float)
+    W = work_map(th, stroke_mm, base)
+    i = np.argmax(W, axis=0)
+    interior = (i > 0) & (i < len(th) - 1)
+    best = th[i].astype(float)
+    for j in np.nonzero(interior)[0]:
+        k = i[j]
+        y0, y1, y2 = W[k - 1, j], W[k, j], W[k + 1, j]
+        den = y0 - 2 * y1 + y2
+        if den < 0:
+            h = th[k + 1] - th[k]
+            best[j] = th[k] + 0.5 * h * (y0 - y2) / den
+    return best, interior, W
