@@ -73,9 +73,15 @@ class FootKinematics:
             return min(self.theta_max, O3 - O2 * O2 / (4.0 * O1))
         return self.theta_max
 
+    @property
+    def x_sat(self) -> float:
+        """Displacement along the opening law at which it saturates."""
+        return float(self.x_open(self.theta_sat))
+
     def theta_open(self, x):
+        """Opening law; held at theta_sat from x_sat on (the quadratic is not followed past it)."""
         O1, O2, O3 = self.O
-        x = np.asarray(x, dtype=float)
+        x = np.minimum(np.asarray(x, dtype=float), self.x_sat)
         return np.minimum(self.theta_sat, O1 * x * x + O2 * x + O3)
 
     def x_open(self, theta):
@@ -141,6 +147,8 @@ class FootKinematics:
 
 
 def _opening_model(x, O1, O2, O3, theta_max):
+    if O1 < 0.0:
+        x = np.minimum(x, -O2 / (2.0 * O1))      # held at the vertex, as FootKinematics.theta_open
     return np.minimum(theta_max, O1 * x * x + O2 * x + O3)
 
 

@@ -1,0 +1,122 @@
+"""Figures and the HTML page of the RFT predictions; plots what validation computed, computes nothing."""
+from __future__ import annotations
+
+import html
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def _fig_workmap(out: Path, grid, opt, wm):
+    th = np.sort(grid.theta_max_deg.unique())
+    st = np.sort(grid.stroke_mm.unique())
+    W = grid.pivot(index="theta_max_deg", columns="stroke_mm", values="net_work_mJ").loc[th, st].values
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2))
+    m = a.pcolormesh(st, th, W, shading="auto", cmap="viridis")
+    fig.colorbar(m, ax=a, label="net work per cycle, mJ (one foot)")
+    inside = opt.optimum_inside_grid.values
+    a.plot(opt.stroke_mm[inside], opt.optimal_theta_max_deg[inside], "w--", label="optimum theta_max")
+    a.plot([60], [wm["paper_optimal_theta_max_at_60mm_deg"]], "r*", ms=12, label="paper: ~47 deg at 60 mm (Fig. 11)")
+    a.set_xlabel("stroke, mm"); a.set_ylabel("theta_max, deg"); a.legend(loc="lower right", fontsize=8)
+    a.set_title("RFT net work of one foot (cf. paper Fig. 11)")
+    for s in (40, 60, 80, 100, 120):
+        j = int(np.argmin(abs(st - s)))
+        b.plot(th, W[:, j], label=f"{st[j]:.0f} mm")
+    b.axvline(47, color="r", lw=0.8, ls=":")
+    b.set_xlabel("theta_max, deg"); b.set_ylabel("net work, mJ"); b.legend(fontsize=8); b.grid(alpha=0.3)
+    fig.tight_layout(); fig.savefig(out / "workmap.png", dpi=110); plt.close(fig)
+
+
+def _fig_stage(out: Path, sf):
+    fig, axs = plt.subplots(1, 3, figsize=(13, 4))
+    for kind, style in (("opening", "-"), ("closing", "--"), ("reversal", ":")):
+        d = sf[sf.drag == kind]
+        axs[0].plot(d.displacement_mm, d.theta_deg, style, label=kind)
+        axs[1].plot(d.displacement_mm, d.force_over_Fc, style, label=kind)
+        axs[2].plot(d.displacement_mm, d.force_pair_N, style, label=kind)
+    axs[0].plot([47], [45], "ko", label="paper: open at 47 mm (exp., Sec. 4.2)")
+    axs[0].plot([90], [10], "ks", label="paper: closed ~10 deg at ~90 mm (exp.)")
+    axs[0].set_ylabel("theta, deg"); axs[1].set_ylabel("force / F_c (one foot)"); axs[2].set_ylabel("pair + intruder force, N")
+    for a in axs:
+        a.set_xlabel("displacement, mm"); a.grid(alpha=0.3); a.legend(fontsize=7)
+    axs[0].set_title("45-FJ kinematics (cf. Fig. 10 A)"); axs[1].set_title("one foot (cf. Fig. 10 B1/B2)")
+    axs[2].set_title("foot pair (cf. Fig. 10 B3)")
+    fig.tight_layout(); fig.savefig(out / "stage_forces.png", dpi=110); plt.close(fig)
+
+
+def _fig_rt(out: Path, rt):
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4), sharey=True)
+    names = list(dict.fromkeys(rt.design))
+    dms = sorted(rt.mobilisation_mm.unique())
+    x = np.arange(len(names))
+    wbar = 0.8 / len(dms)
+    for ax, s in zip(axs, sorted(rt.stroke_mm.unique())):
+        for i, dm in enumerate(dms):
+            v = [rt[(rt.design == n) & (rt.stroke_mm == s) & (rt.mobilisation_mm == dm)].translation_ratio.iloc[0] * 100
+                 for n in names]
+            ax.bar(x + (i - (len(dms) - 1) / 2) * wbar, v, wbar, label=f"d_m = {dm:g} mm")
+        paper = rt[(rt.stroke_mm == s) & rt.paper_translation_ratio.notna()]
+        for _, row in paper.drop_duplicates("design").iterrows():
+            ax.plot(names.index(row.design), row.paper_translation_ratio * 100, "k*", ms=14,
+                    label=f"paper (exp.), {row.paper_translation_ratio*100:.1f} %")
+        ax.set_xticks(x, names); ax.set_title(f"R_T, stroke {s:.0f} mm"); ax.grid(alpha=0.3, axis="y")
+        ax.axhline(0, color="k", lw=0.6)
+    axs[0].set_ylabel("translation ratio, %"); axs[1].legend(fontsize=7)
+    fig.tight_layout(); fig.savefig(out / "translation_ratio.png", dpi=110); plt.close(fig)
+
+
+def _fig_traj(out: Path, tr):
+    fig, (a, b) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    a.plot(tr.time_s, tr.x_front_mm, label="front pair"); a.plot(tr.time_s, tr.x_rear_mm, label="rear pair")
+    a.plot(tr.time_s, tr.x_body_mm, "k--", lw=0.8, label="body"); a.set_ylabel("position, mm"); a.legend(); a.grid(alpha=0.3)
+    b.plot(tr.time_s, tr.theta_front_deg, label="front"); b.plot(tr.time_s, tr.theta_rear_deg, label="rear")
+    b.set_ylabel("foot angle, deg"); b.set_xlabel("time, s"); b.legend(); b.grid(alpha=0.3)
+    a.set_title("45-FJ, 100 mm stroke, 8 cycles of 6.1 s (cf. Fig. 13 A), mobilisation off")
+    fig.tight_layout(); fig.savefig(out / "trajectory.png", dpi=110); plt.close(fig)
+
+
+def _table(df, cols=None, fmt="{:.4g}") -> str:
+    cols = cols or list(df.columns)
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
+    body = []
+    for _, r in df[cols].iterrows():
+        cells = []
+        for c in cols:
+            v = r[c]
+            cells.append(f"<td>{fmt.format(v) if isinstance(v, float) else html.escape(str(v))}</td>")
+        body.append("<tr>" + "".join(cells) + "</tr>")
+    return f"<table><tr>{head}</tr>{''.join(body)}</table>"
+
+
+def write_report(out: Path, results: dict, summary: dict):
+    _fig_workmap(out, results["workmap_grid"], results["workmap_optimum"], summary["work_map"])
+    _fig_stage(out, results["stage_forces"])
+    _fig_rt(out, results["translation_ratios"])
+    _fig_traj(out, results["trajectory_45FJ_100mm"])
+    import pandas as pd
+    wm = summary["work_map"]
+    pub = pd.DataFrame(summary["published"])
+    page = f"""<!doctype html><html><head><meta charset="utf-8"><title>Burrower validation: RFT predictions</title>
+<style>body{{font-family:sans-serif;max-width:1100px;margin:auto}} table{{border-collapse:collapse;font-size:13px}}
+td,th{{border:1px solid #bbb;padding:2px 6px}} img{{max-width:100%}}</style></head><body>
+<h1>RFT fidelity: predictions beside the published figures</h1>
+<p>Kim, Treers, Huh, Stuart, Front. Robot. AI 10:1214160 (2023). The authors' raw data are not published; the
+reference values below are the paper's stated points, each with its sentence.</p>
+<p><b>Assumption:</b> {html.escape(summary['kinematics']['assumption'])}</p>
+<h2>Work map (Fig. 11)</h2>
+<p>Optimum theta_max at 60 mm: {wm['optimal_theta_max_at_60mm_deg']:.1f} deg (paper: about {wm['paper_optimal_theta_max_at_60mm_deg']:.0f} deg).
+theta_max 60 beats 45 above {wm['stroke_where_60_beats_45_mm']:.1f} mm (paper: about 70 mm).</p>
+<img src="workmap.png">
+<h2>Stage forces and kinematics (Fig. 10)</h2><img src="stage_forces.png">
+{_table(results['designs'])}
+<h2>Free locomotion: translation ratio (Fig. 12, Sec. 4.3)</h2><img src="translation_ratio.png">
+{_table(results['translation_ratios'])}
+<h3>Which mobilisation length reproduces the published R_T</h3>{_table(results['mobilisation_calibration'])}
+<h2>The 8-cycle run</h2><img src="trajectory.png">
+<h2>Published points used</h2>{_table(pub)}
+</body></html>"""
+    (out / "index.html").write_text(page)

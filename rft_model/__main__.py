@@ -1,0 +1,104 @@
+"""Command line of the RFT model: ``python -m rft_model {work-map,burrow} ... [--json]``.
+
+Bad input gets one line on stderr and exit status 2.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+import numpy as np
+
+from .designs import DESIGNS, SCALING_ASSUMPTION, design
+from .locomotion import burrow
+from .workmap import PAPER_OPTIMUM_60MM_DEG, optimum_theta_max
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _finite(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
+    return v
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="python -m rft_model", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
+    w = sub.add_parser("work-map", help="net work per cycle of one foot; optimum theta_max (paper Fig. 11)")
+    w.add_argument("--stroke-mm", type=_finite, required=True, help="stroke, mm (> 0)")
+    w.add_argument("--theta-max-from-deg", type=_finite, default=20.0, help="grid start, deg (default 20)")
+    w.add_argument("--theta-max-to-deg", type=_finite, default=80.0, help="grid end, deg (default 80)")
+    w.add_argument("--n", type=int, default=121, help="grid points in theta_max (default 121)")
+    w.add_argument("--json", action="store_true", help="print JSON")
+    b = sub.add_parser("burrow", help="quasi-static free locomotion; translation ratio R_T")
+    b.add_argument("--design", default="45-FJ", help=f"one of {', '.join(DESIGNS)} (default 45-FJ)")
+    b.add_argument("--stroke-mm", type=_finite, required=True, help="actuator stroke, mm (> 0)")
+    b.add_argument("--period-s", type=_finite, default=6.1, help="drive period, s (default 6.1, Sec. 4.3)")
+    b.add_argument("--mobilisation-mm", type=_finite, default=0.0,
+                   help="force mobilisation length after a reversal, mm (default 0 = off)")
+    b.add_argument("--json", action="store_true", help="print JSON")
+    return p
+
+
+def _work_map(a) -> dict:
+    if a.n < 3 or a.n > 100_000:
+        raise ValueError(f"--n must be in [3, 100000], got {a.n}")
+    if not (0 < a.theta_max_from_deg < a.theta_max_to_deg < 90):
+        raise ValueError("theta_max grid must satisfy 0 < --theta-max-from-deg < --theta-max-to-deg < 90 deg")
+    if a.stroke_mm <= 0:
+        raise ValueError(f"--stroke-mm must be > 0 mm, got {a.stroke_mm:g}")
+    th = np.linspace(a.theta_max_from_deg, a.theta_max_to_deg, a.n)
+    best, interior, W = optimum_theta_max(th, [a.stroke_mm])
+    out = {
+        "stroke_mm": a.stroke_mm,
+        "optimal_theta_max_deg": float(best[0]),
+        "optimum_inside_grid": bool(interior[0]),
+        "net_work_at_optimum_J": float(W[:, 0].max()),
+        "assumption": SCALING_ASSUMPTION,
+    }
+    if a.stroke_mm == 60:
+        out["paper_optimal_theta_max_deg"] = PAPER_OPTIMUM_60MM_DEG
+        out["paper_source"] = "Kim et al. 2023, Sec. 4.2 / Fig. 11: about 47 deg for a 60 mm stroke"
+    return out
+
+
+def _burrow(a) -> dict:
+    if a.stroke_mm <= 0:
+        raise ValueError(f"--stroke-mm must be > 0 mm, got {a.stroke_mm:g}")
+    if a.mobilisation_mm < 0:
+        raise ValueError(f"--mobilisation-mm must be >= 0 mm (0 = off), got {a.mobilisation_mm:g}")
+    r = burrow(design(a.design), a.stroke_mm * 1e-3, a.period_s, mobilisation_m=a.mobilisation_mm * 1e-3)
+    out = r.summary()
+    out["periodic"] = r.cycles_to_periodic is not None
+    if a.design != "45-FJ" or a.stroke_mm not in (30, 100):
+        out["assumption"] = SCALING_ASSUMPTION
+    return out
+
+
+def main(argv=None) -> int:
+    a = _parser().parse_args(argv)
+    try:
+        out = _work_map(a) if a.cmd == "work-map" else _burrow(a)
+    except ValueError as e:
+        print(f"python -m rft_model {a.cmd}: error: {e}", file=sys.stderr)
+        return 2
+    if a.json:
+        print(json.dumps(out, indent=2))
+    else:
+        for k, v in out.items():
+            print(f"{k}: {v}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,122 @@
+"""The RFT fidelity's predictions for the published scenes (paper Sec. 4.2-4.3), as DataFrames with
+units in the column names.  Everything a report plots is computed here."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from rft_model.calibrate import PAPER_RT_45FJ, mobilisation_for_ratio
+from rft_model.designs import (CLOSE_DISTANCE_45FJ_M, DESIGNS, OPEN_DISTANCE_45FJ_M, SCALING_ASSUMPTION,
+                               design)
+from rft_model.forces import StageForces, stage_path
+from rft_model.locomotion import burrow
+from rft_model.workmap import PAPER_OPTIMUM_60MM_DEG, optimum_theta_max
+
+#: Published points this fidelity is held against, each with its sentence (the raw curves are not
+#: published).  Kim et al. 2023.
+PUBLISHED = [
+    {"quantity": "opening distance 45-FJ (experiment)", "value": 47.0, "unit": "mm",
+     "source": "Sec. 4.2: it takes 47 mm to reach a fully open state at 45 deg"},
+    {"quantity": "closing distance 45-FJ (experiment)", "value": 90.0, "unit": "mm",
+     "source": "Sec. 4.2: approximately 90 mm to reach the fully closed state at 10 deg"},
+    {"quantity": "optimum theta_max at 60 mm stroke (RFT)", "value": PAPER_OPTIMUM_60MM_DEG, "unit": "deg",
+     "source": "Sec. 4.2, Fig. 11: a stroke of 60 mm results in an optimum theta_max of about 47 deg"},
+    {"quantity": "stroke above which theta_max 60 beats 45 (RFT)", "value": 70.0, "unit": "mm",
+     "source": "Sec. 4.3: 60 deg feet give higher positive work than 45 deg for strokes larger than 70 mm"},
+    {"quantity": "R_T 45-FJ, 100 mm stroke (experiment)", "value": 46.8, "unit": "%",
+     "source": "Sec. 4.3, Table 1: 0.383 m in 8 cycles, 46.8 %"},
+    {"quantity": "R_T 45-FJ, 30 mm stroke (experiment)", "value": 26.8, "unit": "%",
+     "source": "Sec. 4.3: 0.083 m, 26.8 %"},
+]
+
+STROKES_MM = (30.0, 100.0)
+MOBILISATION_MM = (0.0, 5.0, 10.0, 20.0)
+#: Drive periods of the two published runs (Sec. 4.3): 6.1 s at 100 mm, 3.5 s at 30 mm.
+PERIOD_S = {30.0: 3.5, 100.0: 6.1}
+
+
+def work_map_table(n_theta: int = 61, n_stroke: int = 60):
+    """Fig. 11: net work of one foot on a theta_max (20-80 deg) x stroke (10-150 mm) grid."""
+    th = np.linspace(20.0, 80.0, n_theta)
+    st = np.linspace(10.0, 150.0, n_stroke)
+    best, interior, W = optimum_theta_max(th, st)
+    grid = pd.DataFrame({"theta_max_deg": np.repeat(th, len(st)), "stroke_mm": np.tile(st, len(th)),
+                         "net_work_mJ": W.ravel() * 1e3})
+    opt = pd.DataFrame({"stroke_mm": st, "optimal_theta_max_deg": best, "optimum_inside_grid": interior})
+    # crossover: smallest stroke at which 60 deg beats 45 deg
+    s_fine = np.linspace(10.0, 150.0, 1401)
+    from rft_model.workmap import work_map
+    w = work_map([45.0, 60.0], s_fine)
+    beats = s_fine[w[1] > w[0]]
+    crossover = float(beats.min()) if beats.size else math.nan
+    best60, _, _ = optimum_theta_max(np.linspace(20, 80, 601), [60.0])
+    return grid, opt, {"optimal_theta_max_at_60mm_deg": float(best60[0]),
+                       "paper_optimal_theta_max_at_60mm_deg": PAPER_OPTIMUM_60MM_DEG,
+                       "stroke_where_60_beats_45_mm": crossover, "paper_stroke_where_60_beats_45_mm": 70.0}
+
+
+def stage_force_table(name: str = "45-FJ", distance_mm: float = 100.0, n: int = 201):
+    """Fig. 10: theta(x) and forces along opening, closing and reversal drags (one foot and pair)."""
+    d = design(name)
+    rows = []
+    for kind in ("opening", "closing", "reversal"):
+        p = stage_path(d, kind, distance_mm * 1e-3, n)
+        rows.append(pd.DataFrame({"design": name, "drag": kind, "displacement_mm": p["x_m"] * 1e3,
+                                  "theta_deg": np.degrees(p["theta_rad"]), "force_foot_N": p["force_plate_N"],
+                                  "force_pair_N": p["force_pair_N"], "force_over_Fc": p["force_norm"]}))
+    return pd.concat(rows, ignore_index=True)
+
+
+def translation_ratio_table():
+    """R_T of all six designs at 30 and 100 mm, mobilisation off and on (5, 10, 20 mm)."""
+    rows = []
+    for name, d in DESIGNS.items():
+        for s in STROKES_MM:
+            for dm in MOBILISATION_MM:
+                r = burrow(d, s * 1e-3, PERIOD_S[s], mobilisation_m=dm * 1e-3)
+                paper = PAPER_RT_45FJ.get(s * 1e-3) if name == "45-FJ" else None
+                rows.append({"design": name, "stroke_mm": s, "mobilisation_mm": dm,
+                             "translation_ratio": r.translation_ratio, "cycles_to_periodic": r.cycles_to_periodic,
+                             "mean_power_W": r.mean_power_W,
+                             "paper_translation_ratio": paper if paper is not None else math.nan})
+    return pd.DataFrame(rows)
+
+
+def mobilisation_calibration():
+    """The d_m that reproduces each published R_T of 45-FJ (Sec. 4.3), by root finding."""
+    d = design("45-FJ")
+    out = []
+    for s_m, target in sorted(PAPER_RT_45FJ.items()):
+        dm = mobilisation_for_ratio(d, s_m, target, PERIOD_S[s_m * 1e3])
+        out.append({"stroke_mm": s_m * 1e3, "paper_translation_ratio": target,
+                    "mobilisation_mm_reproducing_it": dm * 1e3 if dm is not None else math.nan})
+    return pd.DataFrame(out)
+
+
+def trajectory_table(name: str = "45-FJ", stroke_mm: float = 100.0, mobilisation_mm: float = 0.0,
+                     n_cycles: int = 8):
+    """The paper's 8-cycle run (Sec. 4.3): positions, angles and forces in time."""
+    r = burrow(design(name), stroke_mm * 1e-3, PERIOD_S.get(stroke_mm, 6.1), mobilisation_m=mobilisation_mm * 1e-3,
+               n_cycles=n_cycles)
+    return pd.DataFrame({"time_s": r.t_s, "actuator_extension_mm": r.actuator_extension_m * 1e3,
+                         "x_front_mm": r.x_front_m * 1e3, "x_rear_mm": r.x_rear_m * 1e3,
+                         "x_body_mm": r.x_body_m * 1e3, "theta_front_deg": np.degrees(r.theta_front_rad),
+                         "theta_rear_deg": np.degrees(r.theta_rear_rad), "force_front_N": r.force_front_N,
+                         "force_rear_N": r.force_rear_N, "actuator_force_N": r.actuator_force_N})
+
+
+def kinematics_check():
+    """The 45-FJ calibration against the published distances, and F_c, RF_2, RF_4 of every design."""
+    rows = []
+    for name, d in DESIGNS.items():
+        F = StageForces(d)
+        rows.append({"design": name, "theta_min_deg": d.theta_min_deg, "theta_max_deg": d.theta_max_deg,
+                     "opening_distance_mm": d.opening_distance_m * 1e3,
+                     "closing_distance_mm": d.closing_distance_m * 1e3,
+                     "distances_published": name == "45-FJ",
+                     "RF2_open_pair_N": F.RF2_N, "RF4_closed_pair_N": F.RF4_N, "F_c_foot_N": F.F_c_N})
+    return pd.DataFrame(rows), {"published_open_mm": OPEN_DISTANCE_45FJ_M * 1e3,
+                                "published_close_mm": CLOSE_DISTANCE_45FJ_M * 1e3,
+                                "assumption": SCALING_ASSUMPTION}
