@@ -29,7 +29,7 @@ setup: venv apt
 # Further targets of each part (fmu, dem-*, bench-*) live in mk/*.mk.
 include $(wildcard mk/*.mk)
 
-validate: setup $(VALIDATE_DEPS)
+validate: setup fmu $(VALIDATE_DEPS)
 	$(VPY) -m validation run --out $(OUT)
 
 test: setup $(TEST_DEPS)

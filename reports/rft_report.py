@@ -92,7 +92,7 @@ def _table(df, cols=None, fmt="{:.4g}") -> str:
     return f"<table><tr>{head}</tr>{''.join(body)}</table>"
 
 
-def write_report(out: Path, results: dict, summary: dict):
+def write_report(out: Path, results: dict, summary: dict, extra_html: str = ""):
     _fig_workmap(out, results["workmap_grid"], results["workmap_optimum"], summary["work_map"])
     _fig_stage(out, results["stage_forces"])
     _fig_rt(out, results["translation_ratios"])
@@ -117,6 +117,7 @@ theta_max 60 beats 45 above {wm['stroke_where_60_beats_45_mm']:.1f} mm (paper: a
 {_table(results['translation_ratios'])}
 <h3>Which mobilisation length reproduces the published R_T</h3>{_table(results['mobilisation_calibration'])}
 <h2>The 8-cycle run</h2><img src="trajectory.png">
+{extra_html}
 <h2>Published points used</h2>{_table(pub)}
 </body></html>"""
     (out / "index.html").write_text(page)

@@ -74,37 +74,63 @@ class StageForces:
         return float(self.plate_penetrate(self.design.theta_min_rad))
 
 
-def stage_path(design, kind: str, distance_m: float, n: int = 201, reverse_at_m: float | None = None):
+def mobilised(force_N, s_m, theta_rev_force_N, mobilisation_m: float):
+    """The optional force-mobilisation law of rft_model (off for mobilisation_m = 0): after a reversal
+    (or the start of a drag) the resistance rises as K s with K = R(theta at the reversal) / d_m, capped by
+    the current RFT value (rft_model.locomotion explains the law)."""
+    if mobilisation_m <= 0.0:
+        return force_N
+    return np.minimum(force_N, theta_rev_force_N / mobilisation_m * np.asarray(s_m, dtype=float))
+
+
+def stage_path(design, kind: str, distance_m: float, n: int = 201, reverse_at_m: float | None = None,
+               mobilisation_m: float = 0.0, theta_start_rad: float | None = None):
     """theta(x) and the stage forces along a prescribed drag (Fig. 10).
 
     kind: "opening" (from theta_min, anchoring: RF_1 then RF_2), "closing" (from theta_max, penetrating:
     RF_3 then RF_4), or "reversal" (opening from theta_min for reverse_at_m, then closing from the
-    reached angle for the rest: the loading reversal).  Returns a dict of arrays: x_m, theta_rad,
-    force_plate_N (one foot), force_pair_N (pair + intruder), force_norm (force_plate_N / F_c).
+    reached angle for the rest: the loading reversal).  With mobilisation_m > 0 the forces follow the
+    mobilisation law from the start of the drag and again from the reversal.  Returns a dict of arrays:
+    x_m, theta_rad, force_plate_N (one foot), force_pair_N (pair + intruder), force_norm
+    (force_plate_N / F_c).  theta_start_rad overrides the starting angle (default theta_min for opening
+    and reversal, theta_max for closing), e.g. to start where a DEM run starts.
     """
     if kind not in ("opening", "closing", "reversal"):
         raise ValueError(f"kind must be opening, closing or reversal, got {kind!r}")
     if not (math.isfinite(distance_m) and distance_m > 0):
         raise ValueError(f"distance_m must be > 0, got {distance_m!r}")
+    if not (math.isfinite(mobilisation_m) and mobilisation_m >= 0):
+        raise ValueError(f"mobilisation_m must be >= 0 (0 = off), got {mobilisation_m!r}")
     kin = design.kinematics()
     F = StageForces(design)
     x = np.linspace(0.0, distance_m, n)
+    dm = mobilisation_m
+    th_start = (design.theta_max_rad if kind == "closing" else design.theta_min_rad) \
+        if theta_start_rad is None else float(theta_start_rad)
+    if not (math.isfinite(th_start) and 0.0 <= th_start <= design.theta_max_rad):
+        raise ValueError(f"theta_start_rad must be in [0, theta_max], got {theta_start_rad!r}")
     if kind == "opening":
-        th = kin.opened(design.theta_min_rad, x)
-        plate, pair = F.plate_anchor(th), F.pair_anchor(th)
+        th = kin.opened(th_start, x)
+        plate = mobilised(F.plate_anchor(th), x, F.plate_anchor(th[0]), dm)
+        pair = mobilised(F.pair_anchor(th), x, F.pair_anchor(th[0]), dm)
     elif kind == "closing":
-        th = kin.closed(design.theta_max_rad, x)
-        plate, pair = F.plate_penetrate(th), F.pair_penetrate(th)
+        th = kin.closed(th_start, x)
+        plate = mobilised(F.plate_penetrate(th), x, F.plate_penetrate(th[0]), dm)
+        pair = mobilised(F.pair_penetrate(th), x, F.pair_penetrate(th[0]), dm)
     else:
         xr = distance_m / 2 if reverse_at_m is None else reverse_at_m
         if not (0 < xr < distance_m):
             raise ValueError(f"reverse_at_m must be in (0, {distance_m}), got {xr!r}")
         opening = x <= xr
         th = np.empty_like(x)
-        th[opening] = kin.opened(design.theta_min_rad, x[opening])
-        th_rev = float(kin.opened(design.theta_min_rad, xr))
+        th[opening] = kin.opened(th_start, x[opening])
+        th_rev = float(kin.opened(th_start, xr))
         th[~opening] = kin.closed(th_rev, x[~opening] - xr)
-        plate = np.where(opening, F.plate_anchor(th), F.plate_penetrate(th))
-        pair = np.where(opening, F.pair_anchor(th), F.pair_penetrate(th))
+        s_leg = np.where(opening, x, x - xr)
+        th0 = th_start
+        plate = np.where(opening, mobilised(F.plate_anchor(th), s_leg, F.plate_anchor(th0), dm),
+                         mobilised(F.plate_penetrate(th), s_leg, F.plate_penetrate(th_rev), dm))
+        pair = np.where(opening, mobilised(F.pair_anchor(th), s_leg, F.pair_anchor(th0), dm),
+                        mobilised(F.pair_penetrate(th), s_leg, F.pair_penetrate(th_rev), dm))
     return {"x_m": x, "theta_rad": th, "force_plate_N": plate, "force_pair_N": pair,
             "force_norm": plate / F.F_c_N}

@@ -1,7 +1,10 @@
-"""``python -m validation run --out DIR``: the main job (``make validate``).
+"""``python -m validation run [--out DIR] [--scene FILE ...] [--heavy]``: the main job (``make validate``).
 
 Writes the RFT fidelity's predictions (work map, stage forces, translation ratios, the mobilisation
-calibration) as CSV and JSON, the figures as PNG and an index.html into DIR, and says where.
+calibration) and every scene across its fidelities (RFT, the FMU as a co-simulation, LIGGGHTS DEM) as
+CSV and JSON, the figures as PNG and an index.html into DIR, and says where.  The scenes are those of
+validation/scenes/ (paper-scale DEM ones only with --heavy), or the files given with --scene.
+Bad input is one line on stderr and exit status 2; a failed simulation run is one line and status 1.
 """
 from __future__ import annotations
 
@@ -20,11 +23,8 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def _run(out: Path) -> dict:
-    from reports.rft_report import write_report
+def _rft_predictions(out: Path) -> tuple[dict, dict]:
     from . import rft_predictions as rp
-
-    t0 = time.perf_counter()
     results = {}
     grid, opt, wm = rp.work_map_table()
     results["workmap_grid"], results["workmap_optimum"] = grid, opt
@@ -37,12 +37,28 @@ def _run(out: Path) -> dict:
     summary = {"work_map": wm, "kinematics": kin_meta, "published": rp.PUBLISHED}
     for name, df in results.items():
         df.to_csv(out / f"{name}.csv", index=False)
-    rt = results["translation_ratios"]
-    summary["translation_ratios"] = rt.to_dict(orient="records")
+    summary["translation_ratios"] = results["translation_ratios"].to_dict(orient="records")
     summary["mobilisation_calibration"] = results["mobilisation_calibration"].to_dict(orient="records")
+    return results, summary
+
+
+def _run(out: Path, scenes) -> dict:
+    from reports.rft_report import write_report
+    from reports.scene_report import scene_section
+    from . import pipeline
+
+    t0 = time.perf_counter()
+    results, summary = _rft_predictions(out)
+    scene_summaries = []
+    for sc in scenes:
+        print(f"validation: scene {sc.name} ({', '.join(sc.fidelities)})", file=sys.stderr, flush=True)
+        s = pipeline.run(sc, out / "scenes" / sc.name)
+        s["stroke_mm"] = sc.stroke_mm
+        scene_summaries.append(s)
+    summary["scenes"] = scene_summaries
     summary["wall_s"] = time.perf_counter() - t0
     (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float) + "\n")
-    write_report(out, results, summary)
+    write_report(out, results, summary, extra_html=scene_section(out, scene_summaries))
     return summary
 
 
@@ -51,22 +67,39 @@ def main(argv=None) -> int:
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
     r = sub.add_parser("run", help="run the validation job and write its report")
     r.add_argument("--out", default="build/validate", help="output folder (default build/validate)")
+    r.add_argument("--scene", action="append", default=[], metavar="FILE", help="a scene JSON file (repeatable)")
+    r.add_argument("--heavy", action="store_true", help="include the paper-scale DEM scenes (tens of minutes)")
+    r.add_argument("--no-scenes", action="store_true", help="only the RFT predictions")
     a = p.parse_args(argv)
+    from .dem.runner import LiggghtsError
+    from .scenes import SceneError, default_scenes, load_scene
+    prog = "python -m validation run"
+    try:
+        scenes = [] if a.no_scenes else ([load_scene(f) for f in a.scene] if a.scene else default_scenes(a.heavy))
+    except SceneError as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        return 2
     out = Path(a.out)
     if out.exists() and not out.is_dir():
-        print(f"python -m validation run: error: --out {a.out!r} exists and is not a folder", file=sys.stderr)
+        print(f"{prog}: error: --out {a.out!r} exists and is not a folder", file=sys.stderr)
         return 2
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=".validate-", dir=out.parent))
     except OSError as e:
-        print(f"python -m validation run: error: cannot write to --out {a.out!r}: {e.strerror}", file=sys.stderr)
+        print(f"{prog}: error: cannot write to --out {a.out!r}: {e.strerror}", file=sys.stderr)
         return 2
     try:
-        summary = _run(tmp)
+        summary = _run(tmp, scenes)
         if out.exists():
             shutil.rmtree(out)
         os.replace(tmp, out)          # the folder appears whole or not at all
+    except (ValueError, FileNotFoundError) as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        return 2
+    except LiggghtsError as e:
+        print(f"{prog}: DEM run failed: {e}", file=sys.stderr)
+        return 1
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)

@@ -1,0 +1,57 @@
+"""Scenes are data, checked whole before anything runs; the pipeline treats every fidelity alike."""
+import json
+import subprocess
+import sys
+from dataclasses import replace
+
+import pytest
+
+from validation import pipeline
+from validation.scenes import SceneError, default_scenes, load_scene, parse_scene
+
+
+def test_shipped_scenes_parse_and_heavy_ones_are_opt_in():
+    light, every = default_scenes(), default_scenes(heavy=True)
+    assert light and len(every) > len(light)
+    assert not any(s.heavy for s in light)
+
+
+@pytest.mark.parametrize("data, word", [
+    ({"kind": "walk"}, "kind must be one of"),
+    ({"kind": "burrow", "name": "a; rm -rf /"}, "name must be"),
+    ({"kind": "burrow", "name": "ok", "stroke_mm": -1}, "stroke_mm must be"),
+    ({"kind": "burrow", "name": "ok", "fidelities": ["dem"]}, "fidelities"),
+    ({"kind": "burrow", "name": "ok", "n_cycles": 2.5}, "n_cycles"),
+    ({"kind": "foot-drag", "name": "ok", "dem": {"bed": "x"}}, "dem.bed"),
+    ({"kind": "foot-drag", "name": "ok", "dem": {"grain": "$(reboot)"}}, "unknown key 'grain'"),
+    ({"kind": "foot-drag", "name": "ok", "effects": {"mobilisation_mm": float("nan")}}, "mobilisation_mm"),
+    ({"kind": "foot-drag", "name": "ok", "depth_mm": 1}, "depth_mm"),
+    ({"kind": "foot-drag", "name": "ok", "design": "45 -FJ"}, "design must be one of"),
+])
+def test_bad_scenes_name_the_field(data, word):
+    with pytest.raises(SceneError, match=word):
+        parse_scene(data)
+
+
+def test_validate_cli_refuses_a_bad_scene_in_one_line(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"kind": "burrow", "name": "x", "period_s": 0}))
+    out = tmp_path / "out"
+    p = subprocess.run([sys.executable, "-m", "validation", "run", "--scene", str(bad), "--out", str(out)],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "period_s" in p.stderr
+    assert not out.exists()     # nothing half-written
+    (tmp_path / "broken.json").write_text("{not json")
+    p = subprocess.run([sys.executable, "-m", "validation", "run", "--scene", str(tmp_path / "broken.json")],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and "not valid JSON" in p.stderr
+
+
+def test_only_the_effects_a_scene_calls_for(tmp_path):
+    base = load_scene(pipeline.Path(__file__).parents[1] / "validation" / "scenes" / "45FJ_burrow_100mm.json")
+    assert base.mobilisation_mm == 0.0            # mobilisation is off unless asked for
+    plain = pipeline.run(replace(base, fidelities=("rft",), n_cycles=3), tmp_path / "a", progress=False)
+    mob = pipeline.run(replace(base, fidelities=("rft",), n_cycles=3, mobilisation_mm=10.0), tmp_path / "b",
+                       progress=False)
+    assert mob["translation_ratio_rft"] < plain["translation_ratio_rft"]
+    assert (tmp_path / "a" / "rft.csv").exists() and (tmp_path / "a" / "comparison.json").exists()

@@ -1,0 +1,123 @@
+"""One runner per fidelity.  Each returns a pandas DataFrame with units in the column names and the same
+columns for the same kind of scene, so everything after this point treats every fidelity alike.
+
+foot-drag: displacement_mm (path travelled), leg (0, 1, ... between reversals), theta_deg (mean of the two
+plates), resistance_N (x-force of the medium on the foot pair with its intruder, positive against the
+motion).  burrow: time_s, x_front_mm, x_rear_mm, x_body_mm, theta_front_deg, theta_rear_deg,
+force_front_N, force_rear_N, actuator_force_N.  ``df.attrs`` carries wall_s and the run's own figures.
+"""
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from rft_model.designs import design
+from rft_model.forces import stage_path
+from rft_model.locomotion import burrow
+
+from .scenes import Scene
+
+REPO = Path(__file__).resolve().parents[1]
+FMU_PATHS = {2: REPO / "build" / "fmu" / "OrigamiBurrower.fmu", 3: REPO / "build" / "fmu" / "OrigamiBurrower_fmi3.fmu"}
+#: Samples per half period in burrow runs; rft and fmu are sampled at the same instants.
+SAMPLES_PER_HALF = 50
+
+
+def dem_theta_start_deg(scene: Scene) -> float | None:
+    return scene.dem.get("theta_start_deg")
+
+
+def drag_depth_m(scene: Scene) -> float:
+    """Centroid depth of the foot in a drag scene: the scene's, or top edges level with the surface
+    (the paper's DEM, Sec. 3.3.2), so that RFT and DEM see one depth."""
+    h = design(scene.design).h_m
+    return 0.5 * h if scene.depth_mm is None else scene.depth_mm * 1e-3
+
+
+def rft_drag(scene: Scene) -> pd.DataFrame:
+    """RFT stage forces along the scene's drag (Sec. 3.3.1) at the scene's depth, starting where the DEM
+    run starts."""
+    t0 = time.perf_counter()
+    d = design(scene.design).with_(depth_m=drag_depth_m(scene))
+    legs = 2 if scene.drag == "reversal" else 1
+    stroke = scene.stroke_mm * 1e-3
+    th0 = dem_theta_start_deg(scene)
+    p = stage_path(d, scene.drag, legs * stroke, n=400 * legs + 1, reverse_at_m=stroke if legs == 2 else None,
+                   mobilisation_m=scene.mobilisation_mm * 1e-3,
+                   theta_start_rad=math.radians(th0) if th0 is not None else None)
+    x_mm = p["x_m"] * 1e3
+    df = pd.DataFrame({"displacement_mm": x_mm, "leg": (x_mm > scene.stroke_mm + 1e-9).astype(int) if legs == 2 else 0,
+                       "theta_deg": np.degrees(p["theta_rad"]), "resistance_N": p["force_pair_N"]})
+    df.attrs["wall_s"] = time.perf_counter() - t0
+    return df
+
+
+def _dem_specs(scene: Scene):
+    from .dem.scene import TINY_BED, BedSpec, FootScene
+    bed = {"tiny": TINY_BED, "paper": BedSpec(), "paper-reading": BedSpec.paper_reading()}[scene.dem["bed"]]
+    kw = dict(design_name=scene.design, drive=scene.drag, stroke_m=scene.stroke_mm * 1e-3,
+              speed_m_s=scene.speed_mm_s * 1e-3, hinge=scene.dem["hinge"], vtk_every_m=scene.vtk_every_mm * 1e-3,
+              foot_top_depth_m=drag_depth_m(scene) - 0.5 * design(scene.design).h_m)
+    if "theta_start_deg" in scene.dem:
+        kw["theta_start_deg"] = scene.dem["theta_start_deg"]
+    return FootScene(**kw), bed
+
+
+def dem_drag(scene: Scene, out_dir: Path, progress: bool = True) -> pd.DataFrame:
+    """LIGGGHTS run of the scene (validation.dem), in a child process."""
+    from .dem.runner import run_scene
+    foot, bed = _dem_specs(scene)
+    raw = run_scene(foot, bed, out_dir, ranks=scene.dem["ranks"], timeout_s=scene.dem["timeout_s"], progress=progress)
+    direction = np.where(raw["leg"] % 2 == 0, foot.first_dir, -foot.first_dir)   # direction of motion per leg
+    df = pd.DataFrame({"displacement_mm": raw["displacement_mm"], "leg": raw["leg"],
+                       "theta_deg": 0.5 * (raw["theta_left_deg"] + raw["theta_right_deg"]),
+                       "resistance_N": -direction * raw["force_x_total_N"],
+                       "resistance_intruder_N": -direction * raw["force_x_intruder_N"]})
+    df.attrs.update({k: raw.attrs[k] for k in ("wall_s", "n_spheres", "steps", "particle_steps_per_s", "dt_s")})
+    df.attrs["bed"] = scene.dem["bed"]
+    return df
+
+
+def rft_burrow(scene: Scene) -> pd.DataFrame:
+    """The quasi-static burrower of rft_model (triangle drive)."""
+    if scene.waveform != "triangle":
+        raise ValueError("the rft burrow runner drives a triangle wave only; use fidelity fmu for sine")
+    t0 = time.perf_counter()
+    r = burrow(design(scene.design), scene.stroke_mm * 1e-3, scene.period_s, mobilisation_m=scene.mobilisation_mm * 1e-3,
+               n_cycles=scene.n_cycles, samples_per_half=SAMPLES_PER_HALF)
+    df = pd.DataFrame({"time_s": r.t_s, "x_front_mm": r.x_front_m * 1e3, "x_rear_mm": r.x_rear_m * 1e3,
+                       "x_body_mm": r.x_body_m * 1e3, "theta_front_deg": np.degrees(r.theta_front_rad),
+                       "theta_rear_deg": np.degrees(r.theta_rear_rad), "force_front_N": r.force_front_N,
+                       "force_rear_N": r.force_rear_N, "actuator_force_N": r.actuator_force_N})
+    df.attrs.update(wall_s=time.perf_counter() - t0, translation_ratio=r.translation_ratio,
+                    mean_power_W=r.mean_power_W)
+    return df
+
+
+def fmu_burrow(scene: Scene, fmi_version: int = 2) -> pd.DataFrame:
+    """The built FMU as a co-simulation through fmpy (the importer any user would use)."""
+    from fmpy import simulate_fmu
+    from rft_model.designs import DESIGNS
+    path = FMU_PATHS[fmi_version]
+    if not path.exists():
+        raise FileNotFoundError(f"{path} is missing: run `make fmu`")
+    t0 = time.perf_counter()
+    start = {"design": list(DESIGNS).index(scene.design) + 1, "stroke_m": scene.stroke_mm * 1e-3,
+             "period_s": scene.period_s, "mobilisation_length_m": scene.mobilisation_mm * 1e-3,
+             "waveform": 1 if scene.waveform == "triangle" else 2}
+    outputs = ["x_front_m", "x_rear_m", "x_body_m", "theta_front_rad", "theta_rear_rad", "force_front_N",
+               "force_rear_N", "actuator_force_N", "translation_ratio", "mean_power_W", "cycle_count"]
+    res = simulate_fmu(str(path), start_time=0.0, stop_time=scene.n_cycles * scene.period_s,
+                       output_interval=scene.period_s / (2 * SAMPLES_PER_HALF), start_values=start, output=outputs)
+    df = pd.DataFrame({"time_s": res["time"], "x_front_mm": res["x_front_m"] * 1e3, "x_rear_mm": res["x_rear_m"] * 1e3,
+                       "x_body_mm": res["x_body_m"] * 1e3, "theta_front_deg": np.degrees(res["theta_front_rad"]),
+                       "theta_rear_deg": np.degrees(res["theta_rear_rad"]), "force_front_N": res["force_front_N"],
+                       "force_rear_N": res["force_rear_N"], "actuator_force_N": res["actuator_force_N"]})
+    df.attrs.update(wall_s=time.perf_counter() - t0, translation_ratio=float(res["translation_ratio"][-1]),
+                    mean_power_W=float(res["mean_power_W"][-1]), cycle_count=int(res["cycle_count"][-1]),
+                    fmi_version=fmi_version)
+    return df
