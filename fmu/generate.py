@@ -1,0 +1,561 @@
+"""Generate the FMU's model descriptions (FMI 2.0 and 3.0), its C header and its documentation page.
+
+ONE variable table (VARIABLES below) feeds both model descriptions, the C header (value references,
+bounds, start values, the design presets) and the variable table of documentation/index.html, so the two
+FMI versions cannot drift.  Design defaults and presets are read from rft_model.designs (the one table
+of foot designs); the physical constants of the C core (Treers 2021, Li 2013, Gauss-Legendre nodes,
+split tolerances) are read from rft_model, so no number is copied by hand.
+
+    python fmu/generate.py OUTDIR     # writes OUTDIR/{fmi2,fmi3}/modelDescription.xml, OUTDIR/include/*.h, ...
+"""
+from __future__ import annotations
+
+import hashlib
+import html
+import math
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import numpy as np  # noqa: E402
+
+from rft_model import designs as D  # noqa: E402
+from rft_model import locomotion as L  # noqa: E402
+from rft_model import media as M  # noqa: E402
+
+MODEL_NAME = "OrigamiBurrower"
+DEFAULT_DESIGN = "45-FJ"
+#: The paper's burrower run (Sec. 4.3, Table 1): 45-FJ, 100 mm stroke, period 6.1 s, 8 cycles.
+PAPER_STROKE_M = 0.100
+PAPER_PERIOD_S = 6.1
+PAPER_CYCLES = 8
+SAMPLES_PER_PERIOD = 100
+SOURCES = ["burrower.c", "cosim.c"]
+HEADERS = ["burrower.h", "cosim.h", "model_vars.h", "rft_constants.h"]
+
+DESIGN_NAMES = list(D.DESIGNS)
+DRIVE_MODES = [("internal", "the FMU drives the actuator itself (stroke_m, period_s, waveform)"),
+               ("external", "the actuator extension is the input actuator_extension_m")]
+WAVEFORMS = [("triangle", "constant-speed extension and contraction: the paper's switched DC actuator, Sec. 2.2"),
+             ("sine", "extension(t) = stroke (1 - cos(2 pi t / period)) / 2")]
+ENUMS = {
+    "DesignPreset": [(n, f"the paper's design {n} (Sec. 3.1) from rft_model.designs") for n in DESIGN_NAMES],
+    "DriveMode": DRIVE_MODES,
+    "Waveform": WAVEFORMS,
+}
+
+
+@dataclass
+class Var:
+    name: str
+    type: str                # Real | Integer | Boolean | Enumeration
+    causality: str           # parameter | input | output
+    description: str
+    unit: str = ""
+    start: float | None = None
+    min: float | None = None
+    max: float | None = None
+    lo_open: bool = False    # min excluded (checked by the C code; FMI min/max are inclusive)
+    hi_open: bool = False
+    declared: str = ""       # enumeration type
+    display: str = ""        # display unit
+    design_field: bool = False   # taken from the design preset unless set explicitly
+    vr: int = 0
+
+    @property
+    def variability(self):
+        if self.causality == "parameter":
+            return "fixed"
+        if self.causality == "independent":
+            return "continuous"
+        if self.type == "Real":
+            return "continuous"
+        return "discrete"
+
+
+def _design_values(d: D.FootDesign) -> dict:
+    """The values a preset gives to the design parameters (fields of the design table, plus the
+    kinematics coefficients calibrated from them, informative unless use_fitted_coefficients)."""
+    k = d.kinematics()
+    O1, O2, O3 = k.O
+    C1, C2, C3, C4 = k.C
+    return {"theta_max_rad": d.theta_max_rad, "theta_min_rad": d.theta_min_rad, "l_m": d.l_m, "h_m": d.h_m,
+            "w_c_m": d.w_c_m, "depth_m": d.depth_m, "zeta": d.medium.zeta,
+            "opening_distance_m": d.opening_distance_m, "closing_distance_m": d.closing_distance_m,
+            "O1_rad_per_m2": O1, "O2_rad_per_m": O2, "O3_rad": O3,
+            "C1_rad": C1, "C2_per_m": C2, "C3_rad": C3, "C4_per_m": C4}
+
+
+def variables() -> list[Var]:
+    d0 = D.DESIGNS[DEFAULT_DESIGN]
+    dv = _design_values(d0)
+    src = D.SOURCES
+    half_pi = math.pi / 2
+    V = [
+        Var("time", "Real", "independent", "Simulation time", "s"),
+        Var("design", "Enumeration", "parameter", "Design preset (the paper's six, Sec. 3.1): sets every design "
+            "parameter that is not set explicitly", start=DESIGN_NAMES.index(DEFAULT_DESIGN) + 1,
+            declared="DesignPreset"),
+        Var("theta_max_rad", "Real", "parameter", f"Maximum (fully open) foot angle; {src['theta_max_rad']}",
+            "rad", min=0.0, max=half_pi, lo_open=True, hi_open=True, display="deg", design_field=True),
+        Var("theta_min_rad", "Real", "parameter", f"Minimum (closed) foot angle, <= theta_max_rad; "
+            f"{src['theta_min_rad']}", "rad", min=0.0, max=half_pi, hi_open=True, display="deg", design_field=True),
+        Var("l_m", "Real", "parameter", f"Foot plate length; {src['l_m']}", "m", min=0.0, max=10.0, lo_open=True,
+            design_field=True),
+        Var("h_m", "Real", "parameter", f"Foot plate height; {src['h_m']}", "m", min=0.0, max=10.0, lo_open=True,
+            design_field=True),
+        Var("w_c_m", "Real", "parameter", f"Central intruder width; {src['w_c_m']}", "m", min=0.0, max=10.0,
+            design_field=True),
+        Var("depth_m", "Real", "parameter", f"Depth of the feet below the surface; {src['depth_m']}; "
+            "0 gives no resistance and is refused", "m", min=0.0, max=100.0, lo_open=True, design_field=True),
+        Var("zeta", "Real", "parameter", f"RFT scaling factor of the medium (Li et al. 2013 generic coefficients "
+            f"times zeta); {src['medium']}", "1", min=0.0, max=10.0, lo_open=True, design_field=True),
+        Var("opening_distance_m", "Real", "parameter", f"Displacement to open fully (calibrates the opening "
+            f"quadratic); {src['opening_distance_m']}", "m", min=0.0, max=10.0, lo_open=True, design_field=True),
+        Var("closing_distance_m", "Real", "parameter", f"Displacement to close to within 1 deg of theta_min "
+            f"(calibrates the closing exponential); {src['closing_distance_m']}", "m", min=0.0, max=10.0,
+            lo_open=True, design_field=True),
+        Var("use_fitted_coefficients", "Boolean", "parameter", "Use O1..O3, C1..C4 below instead of the "
+            "calibration from the opening/closing distances (Sec. 3.3.1)", start=0),
+        Var("O1_rad_per_m2", "Real", "parameter", "Opening law theta = O1 x^2 + O2 x + O3 (Sec. 3.3.1), O1",
+            "rad/m2", design_field=True),
+        Var("O2_rad_per_m", "Real", "parameter", "Opening law O2 (> 0 unless theta_max = theta_min)", "rad/m",
+            design_field=True),
+        Var("O3_rad", "Real", "parameter", "Opening law O3", "rad", design_field=True),
+        Var("C1_rad", "Real", "parameter", "Closing law theta = C1 exp(C2 x) + C3 exp(C4 x) (Sec. 3.3.1), C1 >= 0",
+            "rad", min=0.0, design_field=True),
+        Var("C2_per_m", "Real", "parameter", "Closing law C2 <= 0", "1/m", max=0.0, design_field=True),
+        Var("C3_rad", "Real", "parameter", "Closing law C3", "rad", design_field=True),
+        Var("C4_per_m", "Real", "parameter", "Closing law C4 <= 0 (0: analytic inverse)", "1/m", max=0.0,
+            design_field=True),
+        Var("orientation", "Integer", "parameter", "+1: feet penetrate forward (+x); -1: both pairs turned round",
+            start=1, min=-1, max=1),
+        Var("mobilisation_length_m", "Real", "parameter", "Force-mobilisation length after a reversal "
+            "(rft_model's mobilisation_m; 0 = off)", "m", start=0.0, min=0.0, max=10.0),
+        Var("drive_mode", "Enumeration", "parameter", "internal: the FMU drives the actuator; external: the input "
+            "actuator_extension_m does", start=1, declared="DriveMode"),
+        Var("waveform", "Enumeration", "parameter", "Internal drive waveform: triangle (switched DC actuator, "
+            "Sec. 2.2) or sine", start=1, declared="Waveform"),
+        Var("stroke_m", "Real", "parameter", "Internal drive: stroke (max - min extension); Sec. 4.3 uses 30 and "
+            "100 mm", "m", start=PAPER_STROKE_M, min=0.0, max=10.0, lo_open=True),
+        Var("period_s", "Real", "parameter", "Internal drive: period of one extension + contraction cycle; "
+            "Sec. 4.3: 6.1 s at 100 mm", "s", start=PAPER_PERIOD_S, min=1e-3, max=1e6),
+        Var("front_force_external", "Boolean", "parameter", "Front pair resistance: false = internal RFT, "
+            "true = the input front_force_input_N", start=0),
+        Var("rear_force_external", "Boolean", "parameter", "Rear pair resistance: false = internal RFT, "
+            "true = the input rear_force_input_N", start=0),
+        Var("actuator_extension_m", "Real", "input", "External drive: actuator extension (0 at the start), "
+            "held over each communication step", "m", start=0.0, min=-10.0, max=10.0),
+        Var("front_force_input_N", "Real", "input", "External resistance magnitude of the front pair "
+            "(front_force_external), direction-independent, held over each step; |value| is used", "N", start=0.0),
+        Var("rear_force_input_N", "Real", "input", "External resistance magnitude of the rear pair "
+            "(rear_force_external), direction-independent, held over each step; |value| is used", "N", start=0.0),
+        Var("x_front_m", "Real", "output", "Front pair position (0 at the start, +x forward)", "m"),
+        Var("x_rear_m", "Real", "output", "Rear pair position", "m"),
+        Var("x_body_m", "Real", "output", "Body position, (x_front + x_rear) / 2", "m"),
+        Var("theta_front_rad", "Real", "output", "Front foot angle", "rad", display="deg"),
+        Var("theta_rear_rad", "Real", "output", "Rear foot angle", "rad", display="deg"),
+        Var("force_front_N", "Real", "output", "Front pair resistive force (magnitude)", "N"),
+        Var("force_rear_N", "Real", "output", "Rear pair resistive force (magnitude)", "N"),
+        Var("actuator_force_N", "Real", "output", "Actuator force (pushes both pairs, equal and opposite)", "N"),
+        Var("extension_m", "Real", "output", "Actuator extension", "m"),
+        Var("net_displacement_m", "Real", "output", "Cumulative net body displacement since the start", "m"),
+        Var("translation_ratio", "Real", "output", "R_T of the last complete cycle (Eq. 1), 0 before the first",
+            "1"),
+        Var("cycle_count", "Integer", "output", "Complete cycles (start of extension to the next)"),
+        Var("actuator_work_J", "Real", "output", "Cumulative actuator work against the medium", "J"),
+        Var("cycle_work_J", "Real", "output", "Actuator work of the last complete cycle", "J"),
+        Var("mean_power_W", "Real", "output", "Mean actuator power of the last complete cycle", "W"),
+    ]
+    for i, v in enumerate(V, start=1):
+        v.vr = i
+        if v.design_field:
+            v.start = dv[v.name]
+    return V
+
+
+UNITS = {  # name -> (SI base unit exponents, display units {name: factor})
+    "m": ({"m": 1}, {"mm": 1000.0}), "rad": ({"rad": 1}, {"deg": 180.0 / math.pi}), "N": ({"kg": 1, "m": 1, "s": -2}, {}),
+    "J": ({"kg": 1, "m": 2, "s": -2}, {}), "W": ({"kg": 1, "m": 2, "s": -3}, {}), "s": ({"s": 1}, {}),
+    "1": ({}, {}), "rad/m": ({"rad": 1, "m": -1}, {}), "rad/m2": ({"rad": 1, "m": -2}, {}), "1/m": ({"m": -1}, {}),
+}
+
+
+def _fmt_start(v: Var) -> str:
+    if v.type == "Boolean":
+        return "true" if v.start else "false"
+    if v.type in ("Integer", "Enumeration"):
+        return str(int(v.start))
+    return repr(float(v.start))
+
+
+def _guid(V) -> str:
+    """A hash of everything the binary depends on: the variable table and the design presets."""
+    presets = [_design_values(D.DESIGNS[n]) for n in DESIGN_NAMES]
+    h = hashlib.md5(repr(([vars(v) for v in V], presets, UNITS)).encode()).hexdigest()
+    return "{%s-%s-%s-%s-%s}" % (h[:8], h[8:12], h[12:16], h[16:20], h[20:])
+
+
+def _attrs(**kw) -> str:
+    return "".join(f" {k}={quoteattr(str(v))}" for k, v in kw.items() if v is not None and v != "")
+
+
+def _units_xml(ind) -> str:
+    out = [f"{ind}<UnitDefinitions>"]
+    for u, (base, disp) in UNITS.items():
+        out.append(f"{ind}  <Unit name={quoteattr(u)}>")
+        out.append(f"{ind}    <BaseUnit{_attrs(**{k: v for k, v in base.items()})}/>")
+        for dn, f in disp.items():
+            out.append(f"{ind}    <DisplayUnit name={quoteattr(dn)} factor={quoteattr(repr(f))}/>")
+        out.append(f"{ind}  </Unit>")
+    out.append(f"{ind}</UnitDefinitions>")
+    return "\n".join(out)
+
+
+def _bounds(v: Var):
+    return (repr(float(v.min)) if v.min is not None else None, repr(float(v.max)) if v.max is not None else None)
+
+
+def fmi2_xml(V, guid) -> str:
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>',
+             f'<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_NAME}" guid="{guid}"'
+             ' description="Quasi-static two-pair burrower with passive origami feet (Kim et al. 2023, RFT, exact'
+             ' stroke split)" generationTool="fmu/generate.py" variableNamingConvention="flat"'
+             ' numberOfEventIndicators="0">',
+             f'  <CoSimulation modelIdentifier="{MODEL_NAME}" canHandleVariableCommunicationStepSize="true"'
+             ' canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"'
+             ' canInterpolateInputs="false" maxOutputDerivativeOrder="0">',
+             '    <SourceFiles>'] + [f'      <File name="{s}"/>' for s in SOURCES + ["fmi2.c"]] + [
+             '    </SourceFiles>', '  </CoSimulation>', _units_xml("  "), '  <TypeDefinitions>']
+    for tname, items in ENUMS.items():
+        lines.append(f'    <SimpleType name="{tname}">')
+        lines.append('      <Enumeration>')
+        for i, (n, desc) in enumerate(items, start=1):
+            lines.append(f'        <Item{_attrs(name=n, value=i, description=desc)}/>')
+        lines += ['      </Enumeration>', '    </SimpleType>']
+    lines += ['  </TypeDefinitions>',
+              f'  <DefaultExperiment startTime="0" stopTime="{PAPER_CYCLES * PAPER_PERIOD_S!r}"'
+              f' stepSize="{PAPER_PERIOD_S / SAMPLES_PER_PERIOD!r}"/>', '  <ModelVariables>']
+    for v in V:
+        lines.append(f'    <!-- {v.vr} -->')
+        initial = "exact" if v.causality == "parameter" else None
+        lines.append(f'    <ScalarVariable{_attrs(name=v.name, valueReference=v.vr, description=v.description, causality=v.causality, variability=v.variability, initial=initial)}>')
+        start = _fmt_start(v) if v.causality not in ("output", "independent") else None
+        lo, hi = _bounds(v)
+        if v.type == "Real":
+            lines.append(f'      <Real{_attrs(unit=v.unit, displayUnit=v.display, min=lo, max=hi, start=start)}/>')
+        elif v.type == "Integer":
+            lines.append(f'      <Integer{_attrs(min=int(v.min) if v.min is not None else None, max=int(v.max) if v.max is not None else None, start=start)}/>')
+        elif v.type == "Boolean":
+            lines.append(f'      <Boolean{_attrs(start=start)}/>')
+        else:
+            lines.append(f'      <Enumeration{_attrs(declaredType=v.declared, start=start)}/>')
+        lines.append('    </ScalarVariable>')
+    lines += ['  </ModelVariables>', '  <ModelStructure>', '    <Outputs>']
+    outs = [v for v in V if v.causality == "output"]
+    lines += [f'      <Unknown index="{v.vr}" dependencies=""/>' for v in outs]
+    lines += ['    </Outputs>', '    <InitialUnknowns>']
+    lines += [f'      <Unknown index="{v.vr}"/>' for v in outs]
+    lines += ['    </InitialUnknowns>', '  </ModelStructure>', '</fmiModelDescription>', '']
+    return "\n".join(lines)
+
+
+def fmi3_xml(V, guid) -> str:
+    T3 = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean", "Enumeration": "Enumeration"}
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>',
+             f'<fmiModelDescription fmiVersion="3.0" modelName="{MODEL_NAME}" instantiationToken="{guid}"'
+             ' description="Quasi-static two-pair burrower with passive origami feet (Kim et al. 2023, RFT, exact'
+             ' stroke split)" generationTool="fmu/generate.py" variableNamingConvention="flat">',
+             f'  <CoSimulation modelIdentifier="{MODEL_NAME}" canHandleVariableCommunicationStepSize="true"'
+             ' canGetAndSetFMUState="true" canSerializeFMUState="true" providesIntermediateUpdate="false"'
+             ' canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false"/>',
+             _units_xml("  "), '  <TypeDefinitions>']
+    for tname, items in ENUMS.items():
+        lines.append(f'    <EnumerationType name="{tname}">')
+        for i, (n, desc) in enumerate(items, start=1):
+            lines.append(f'      <Item{_attrs(name=n, value=i, description=desc)}/>')
+        lines.append('    </EnumerationType>')
+    lines += ['  </TypeDefinitions>',
+              f'  <DefaultExperiment startTime="0" stopTime="{PAPER_CYCLES * PAPER_PERIOD_S!r}"'
+              f' stepSize="{PAPER_PERIOD_S / SAMPLES_PER_PERIOD!r}"/>', '  <ModelVariables>']
+    for v in V:
+        initial = "exact" if v.causality == "parameter" else None
+        start = _fmt_start(v) if v.causality not in ("output", "independent") else None
+        lo, hi = _bounds(v)
+        extra = {}
+        if v.type == "Real":
+            extra = dict(unit=v.unit, displayUnit=v.display, min=lo, max=hi)
+        elif v.type == "Integer":
+            extra = dict(min=int(v.min) if v.min is not None else None, max=int(v.max) if v.max is not None else None)
+        elif v.type == "Enumeration":
+            extra = dict(declaredType=v.declared)
+        lines.append(f'    <{T3[v.type]}{_attrs(name=v.name, valueReference=v.vr, description=v.description, causality=v.causality, variability=v.variability, initial=initial, **extra, start=start)}/>')
+    lines += ['  </ModelVariables>', '  <ModelStructure>']
+    outs = [v for v in V if v.causality == "output"]
+    lines += [f'    <Output valueReference="{v.vr}" dependencies=""/>' for v in outs]
+    lines += [f'    <InitialUnknown valueReference="{v.vr}"/>' for v in outs]
+    lines += ['  </ModelStructure>', '</fmiModelDescription>', '']
+    return "\n".join(lines)
+
+
+def build_description_xml() -> str:
+    files = "\n".join(f'      <SourceFile name="{s}"/>' for s in SOURCES + ["fmi3.c"])
+    return ('<?xml version="1.0" encoding="UTF-8"?>\n<fmiBuildDescription fmiVersion="3.0">\n'
+            f'  <BuildConfiguration modelIdentifier="{MODEL_NAME}">\n    <SourceFileSet language="C99">\n{files}\n'
+            '      <IncludeDirectory name="."/>\n    </SourceFileSet>\n'
+            '    <Library name="m" external="true" description="C math library (libm)"/>\n'
+            '  </BuildConfiguration>\n</fmiBuildDescription>\n')
+
+
+def _c(x: float) -> str:
+    r = repr(float(x))
+    if r in ("inf", "-inf"):
+        return "INFINITY" if r == "inf" else "(-INFINITY)"
+    return r
+
+
+def model_vars_h(V, guid) -> str:
+    T = {"Real": "VT_REAL", "Integer": "VT_INT", "Boolean": "VT_BOOL", "Enumeration": "VT_ENUM"}
+    C = {"parameter": "VC_PARAMETER", "input": "VC_INPUT", "output": "VC_OUTPUT", "independent": "VC_INDEPENDENT"}
+    n_items = {v.vr: len(ENUMS[v.declared]) for v in V if v.type == "Enumeration"}
+    out = ["/* GENERATED by fmu/generate.py from its variable table and rft_model.designs: do not edit. */",
+           "#ifndef MODEL_VARS_H", "#define MODEL_VARS_H", "", "#include <math.h>", "",
+           f'#define MODEL_IDENTIFIER_STR "{MODEL_NAME}"', f'#define MODEL_GUID "{guid}"',
+           f"#define N_VARS {len(V)}", "", "enum {"]
+    out += [f"    VR_{v.name} = {v.vr}," for v in V]
+    out += ["};", "",
+            "typedef enum { VT_REAL, VT_INT, VT_BOOL, VT_ENUM } VarType;",
+            "typedef enum { VC_PARAMETER, VC_INPUT, VC_OUTPUT, VC_INDEPENDENT } VarCausality;",
+            "typedef struct {",
+            "    const char *name; const char *unit; VarType type; VarCausality causality;",
+            "    double start, min, max;  /* bounds: -INFINITY/INFINITY when none */",
+            "    int lo_open, hi_open;     /* min / max excluded */",
+            "    int design_field;         /* -1, or the column in PRESET_VALUES */",
+            "} VarInfo;", "", "/* indexed by value reference; entry 0 unused */",
+            "static const VarInfo VARS[N_VARS + 1] = {", '    {0},']
+    dcol = {}
+    for v in V:
+        if v.design_field:
+            dcol[v.name] = len(dcol)
+        lo = v.min if v.min is not None else (1 if v.type == "Enumeration" else -math.inf)
+        hi = v.max if v.max is not None else (n_items[v.vr] if v.type == "Enumeration" else math.inf)
+        if v.type == "Boolean":
+            lo, hi = 0, 1
+        start = 0.0 if v.start is None else v.start
+        out.append(f'    {{"{v.name}", "{v.unit}", {T[v.type]}, {C[v.causality]}, {_c(start)}, {_c(lo)}, {_c(hi)}, '
+                   f'{int(v.lo_open)}, {int(v.hi_open)}, {dcol.get(v.name, -1)}}},')
+    out += ["};", "", f"#define N_PRESETS {len(DESIGN_NAMES)}", f"#define N_DESIGN_FIELDS {len(dcol)}",
+            "static const char *const PRESET_NAMES[N_PRESETS] = {" + ", ".join(f'"{n}"' for n in DESIGN_NAMES) + "};",
+            "static const unsigned DESIGN_FIELD_VR[N_DESIGN_FIELDS] = {" + ", ".join(f"VR_{n}" for n in dcol) + "};",
+            "/* rows: presets in the order of the DesignPreset enumeration (1-based there) */",
+            "static const double PRESET_VALUES[N_PRESETS][N_DESIGN_FIELDS] = {"]
+    for n in DESIGN_NAMES:
+        dv = _design_values(D.DESIGNS[n])
+        out.append("    {" + ", ".join(_c(dv[k]) for k in dcol) + f"}},  /* {n} */")
+    out += ["};", "", "#endif", ""]
+    return "\n".join(out)
+
+
+def rft_constants_h() -> str:
+    A, B = M.TREERS2021_A, M.TREERS2021_B
+    a_unit = float(M.alpha_x(np.pi / 2, 0.0, 1.0)) / M._N_PER_CM3_TO_N_PER_M3
+    assert a_unit * M._N_PER_CM3_TO_N_PER_M3 == float(M.alpha_x(np.pi / 2, 0.0, 1.0))
+    x, w = L._GL_X, L._GL_W
+    out = ["/* GENERATED by fmu/generate.py from rft_model (media.py, designs.py, locomotion.py): do not edit. */",
+           "#ifndef RFT_CONSTANTS_H", "#define RFT_CONSTANTS_H", "",
+           "/* Treers, Cao, Stuart 2021 (rft_3D_body.m): f_1 and f_23 coefficients */",
+           "static const double TREERS_A[4] = {" + ", ".join(_c(a) for a in A) + "};",
+           "static const double TREERS_B[4] = {" + ", ".join(_c(b) for b in B) + "};",
+           "/* Li et al. 2013: alpha_x(pi/2, 0) per unit zeta, N/cm^3, and the conversion to N/m^3 */",
+           f"#define LI2013_ALPHA_X_UNIT {_c(a_unit)}", f"#define N_PER_CM3_TO_N_PER_M3 {_c(M._N_PER_CM3_TO_N_PER_M3)}",
+           f"#define CLOSED_TOLERANCE_RAD {_c(D.CLOSED_TOLERANCE_RAD)}",
+           "/* rft_model.locomotion: tie rule and root-finding tolerances */",
+           f"#define TIE_RTOL {_c(L.TIE_RTOL)}", f"#define ROOT_XTOL {_c(L._XTOL)}", f"#define ROOT_RTOL {_c(L._RTOL)}",
+           "#define ROOT_MAXITER 200", f"#define GL_N {len(x)}",
+           "static const double GL_X[GL_N] = {" + ", ".join(_c(v) for v in x) + "};",
+           "static const double GL_W[GL_N] = {" + ", ".join(_c(v) for v in w) + "};", "", "#endif", ""]
+    return "\n".join(out)
+
+
+def _range_text(v: Var) -> str:
+    if v.type == "Boolean":
+        return "false / true"
+    if v.type == "Enumeration":
+        return ", ".join(f"{i}={n}" for i, (n, _) in enumerate(ENUMS[v.declared], start=1))
+    if v.min is None and v.max is None:
+        return ""
+    lo = "-inf" if v.min is None else f"{v.min:g}"
+    hi = "inf" if v.max is None else f"{v.max:g}"
+    return f"{'(' if v.lo_open else '['}{lo}, {hi}{')' if v.hi_open else ']'}"
+
+
+def index_html(V, readme: str) -> str:
+    rows = []
+    for v in V:
+        start = "" if v.start is None else (_fmt_start(v) if v.type != "Real" else f"{v.start:.10g}")
+        if v.type == "Enumeration" and v.start is not None:
+            start = ENUMS[v.declared][int(v.start) - 1][0]
+        rows.append(f"<tr><td>{v.vr}</td><td><code>{v.name}</code></td><td>{v.causality}</td><td>{v.type}</td>"
+                    f"<td>{html.escape(v.unit)}{' (' + v.display + ')' if v.display else ''}</td><td>{html.escape(start)}</td>"
+                    f"<td>{html.escape(_range_text(v))}</td><td>{html.escape(v.description)}</td></tr>")
+    presets = []
+    cols = [v.name for v in V if v.design_field][:9]
+    for n in DESIGN_NAMES:
+        dv = _design_values(D.DESIGNS[n])
+        presets.append("<tr><td>" + n + "</td>" + "".join(
+            f"<td>{math.degrees(dv[c]):.4g} deg</td>" if c.endswith("_rad") else f"<td>{dv[c]:.4g}</td>" for c in cols) + "</tr>")
+    import make_golden
+    golden = "\n".join(
+        f"<tr><td><code>{n}</code></td><td>{html.escape(desc)}</td><td><code>{html.escape(repr(sv) if sv else 'defaults')}"
+        f"</code></td><td>{nc}</td></tr>" for n, (desc, sv, nc) in make_golden.SCENARIOS.items())
+    body = DOC_TEMPLATE.format(golden=golden,
+        model=MODEL_NAME, rows="\n".join(rows), preset_head="".join(f"<th>{c}</th>" for c in cols),
+        presets="\n".join(presets), scaling=html.escape(D.SCALING_ASSUMPTION), readme=html.escape(readme),
+        stop=PAPER_CYCLES * PAPER_PERIOD_S, step=PAPER_PERIOD_S / SAMPLES_PER_PERIOD)
+    return body
+
+
+DOC_TEMPLATE = """<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{model}: quasi-static origami-foot burrower</title>
+<style>body{{font-family:sans-serif;max-width:75em;margin:auto;padding:1em}} td,th{{border:1px solid #ccc;padding:2px 5px;font-size:90%}}
+table{{border-collapse:collapse}} code{{background:#f4f4f4}} pre{{background:#f8f8f8;padding:.5em;white-space:pre-wrap}}</style></head><body>
+<h1>{model}</h1>
+<p>The quasi-static two-pair burrower of Kim, Treers, Huh, Stuart, <i>Efficient reciprocating burrowing with
+anisotropic origami feet</i>, Front. Robot. AI 10:1214160 (2023): two pairs of passive origami feet joined by
+a linear actuator, granular Resistive Force Theory stage forces (Sec. 3.3.1, Eq. 2-5), hysteretic foot
+kinematics, and the exact split of the actuator travel between the pairs. It is a C port of the project's
+Python reference <code>rft_model.locomotion</code> (Burrower, RftHalfStroke, split) and reproduces it to 1e-9
+relative. Two FMUs from one C core: <code>OrigamiBurrower.fmu</code> (FMI 2.0 Co-Simulation) and
+<code>OrigamiBurrower_fmi3.fmu</code> (FMI 3.0 Co-Simulation). SI units throughout (angles in rad, display unit deg).</p>
+
+<h2>Quick start</h2>
+<pre>fmpy simulate OrigamiBurrower.fmu            # the paper's run: 45-FJ, 100 mm stroke, 6.1 s, 8 cycles
+fmpy simulate OrigamiBurrower_fmi3.fmu --start-values design 6 stroke_m 0.03</pre>
+<p>Default experiment: 0 to {stop:g} s (8 periods), step {step:g} s (period / 100).</p>
+
+<h2>Drive modes</h2>
+<ul>
+<li><b>internal</b> (<code>drive_mode = internal</code>, default): the FMU maps time to extension itself.
+<code>waveform = triangle</code>: constant-speed extension by <code>stroke_m</code> over the first half period,
+contraction over the second (the switched DC actuator of Sec. 2.2); <code>sine</code>:
+extension = stroke (1 - cos(2 pi t / period)) / 2. The turning points t = k period / 2 (from the start time)
+start a new half-stroke exactly as <code>rft_model.burrow</code> does, also when one communication step spans
+several of them: doStep steps through every turning point inside the step. A communication point that
+lies within 1e-9 half-periods of a turning point is taken to be on it.</li>
+<li><b>external</b> (<code>drive_mode = external</code>): the input <code>actuator_extension_m</code> is the actuator
+extension (0 at the start). The value set before <code>doStep(t, h)</code> is held over the step (zero-order
+hold): the actuator moves to it and the outputs at t + h are the state at that extension. A change of the
+direction of motion starts a new half-stroke, as <code>rft_model.locomotion.drive</code> does. Use this to put a
+motor / controller model in front of the burrower.</li>
+</ul>
+
+<h2>Coupling inputs (a pair's resistance from outside, e.g. DEM)</h2>
+<p>With <code>front_force_external = true</code> (or <code>rear_force_external</code>), that pair's resistance is
+|<code>front_force_input_N</code>| (or rear): direction-independent and constant over each communication step.
+It behaves as a half-stroke law with cap = force, s_cap = 0, envelope = cap, s_of_force = 0: the pair does not
+move while the actuator force is below it, and takes all the travel beyond the other pair's resistance once
+reached. Its foot angle is not modelled (it keeps its last value). When the input changes between two
+steps, the current half-stroke is closed and a new one opened at the current state (positions, angles and
+mobilisation carry over), so the new force applies from that step on. The outputs have no direct dependency
+on the inputs (the inputs act through doStep), so there is no algebraic loop in a coupled co-simulation.</p>
+
+<h2>Design presets and the override rule</h2>
+<p><code>design</code> selects one of the paper's six designs (Sec. 3.1), read from the project's one design
+table (rft_model.designs). <b>Rule: a design parameter that the importer sets explicitly (fmi2SetReal /
+fmi3SetFloat64, before the end of initialisation) wins over the preset, whatever the order of the calls;
+every design parameter not set explicitly takes the preset's value.</b> Reading a design parameter returns the
+value in effect. Note that tools which write every start value explicitly thereby override the preset with
+the 45-FJ defaults of the model description; leave the design parameters unset to use a preset. The
+opening/closing distances are not rescaled when theta_max_rad is overridden (set them too). The kinematics
+coefficients O1..C4 are used only with <code>use_fitted_coefficients = true</code>; otherwise they are calibrated
+from the distances (rft_model.kinematics.FootKinematics.from_design) and the values shown are the preset's.
+Scaling assumption of the design table: {scaling}.</p>
+<table><tr><th>design</th>{preset_head}</tr>
+{presets}
+</table>
+
+<h2>Variables</h2>
+<table><tr><th>vr</th><th>name</th><th>causality</th><th>type</th><th>unit</th><th>start</th><th>range</th><th>description</th></tr>
+{rows}
+</table>
+<p>Ranges in parentheses exclude the bound (checked by the FMU; FMI min/max attributes are inclusive).
+A value outside its range, NaN or Inf is refused: the set call returns fmi2Error / fmi3Error and the logger
+receives a sentence naming the variable and its allowed range.</p>
+
+<h2>Step size advice</h2>
+<p>Any communication step from 1e-6 s to 100 s is accepted (variable steps too). Because the split of the
+actuator travel is solved exactly within each half-stroke (no time integration), the state at a given time
+does not depend on the steps taken to reach it: different step sizes give the same values at common
+communication points to roundoff (stated tolerance 1e-9 relative; the tests measure below 1e-15 for steps
+from 1e-6 s to 100 s). Choose the step for the output resolution you want, e.g. period / 100. A step that
+would cross more than 10^6 turning points is refused (before anything changes). A step of size 0 leaves
+the internal drive unchanged; with the external drive it moves the actuator to the input at once. The FMU
+has no inertia: it is quasi-static, so there is no stability limit on the step.</p>
+
+<h2>Numerically hard cases (each has a test through fmpy)</h2>
+<ul>
+<li><b>Reversal at any partial angle</b> (strokes 1-150 mm): a reversal continues along the other law from the
+current angle without a jump (hysteresis, Sec. 3.3.1); results equal rft_model at every stroke.</li>
+<li><b>theta_max = theta_min</b> (a foot that cannot fold): allowed; the angle stays fixed, the pair resists with
+the constant anchoring and penetrating forces at that angle.</li>
+<li><b>stroke -> 0</b>: any stroke in (0, 10] m; 0 is refused with an error. Tiny strokes (1e-6 m) stay finite.</li>
+<li><b>depth -> 0</b>: no resistance. depth_m = 0 (or a depth so small that the force scale underflows) is refused
+at the set call / at the end of initialisation with an error naming depth_m; never NaN.</li>
+<li><b>theta up to 89.9 deg</b> and the edge of atanh's domain: theta_max_rad must be below pi/2; the normal speed in
+f_23 is clamped to [0, 1], so atanh's argument stays in [-0.974, 0.638].</li>
+<li><b>Equal resistances at both pairs (a tie)</b>: caps within 1e-12 relative are a tie, and the travel beyond
+them is split equally: deterministic, no chatter.</li>
+<li><b>Communication steps across 8 orders of magnitude</b> (1e-6 s to 100 s): same values at common points.</li>
+<li><b>10,000 cycles</b>: R_T of the last cycle does not drift (cycle bookkeeping is O(1) memory).</li>
+<li><b>get/set FMU state</b> and serialisation: continuing from a restored state gives bitwise the same outputs
+as no interruption; a serialised state can be restored into another instance.</li>
+<li><b>NaN / Inf inputs and out-of-range parameters</b>: error status and a logged sentence naming the variable.
+If a computed output would not be finite, doStep returns an error instead.</li>
+<li><b>Calls out of order</b> (doStep before initialisation or after terminate, setting a fixed parameter
+after initialisation, ...): error status and a logged sentence, never a crash.</li>
+</ul>
+
+<h2>Reference scenarios (golden CSVs)</h2>
+<p>Each scenario's output (output interval period / 100) is shipped with the project as
+<code>fmu/golden/&lt;name&gt;.csv</code>, written from the Python reference rft_model, and the FMUs are
+tested against it to 1e-9 relative. At a turning point the row holds the left limits (the end of the
+half-stroke that ends there) and the cycle that closes there is already counted.</p>
+<table><tr><th>name</th><th>scenario</th><th>start values</th><th>cycles</th></tr>
+{golden}
+</table>
+
+<h2>Instances and state</h2>
+<p>Any number of instances in one process; there is no global state. canGetAndSetFMUstate and
+canSerializeFMUstate are supported (a serialized state can be restored into any instance of the same
+FMU); a restored state brings back the mode it was taken in (a state taken before initialisation gives an
+instance that must be initialised again). Reset returns an instance to its just-instantiated state, with
+all start values.</p>
+
+<h2>Equations (fmu/readme.md)</h2>
+<pre>{readme}</pre>
+</body></html>
+"""
+
+
+def main(out_dir: str):
+    out = Path(out_dir)
+    V = variables()
+    guid = _guid(V)
+    for sub in ("fmi2", "fmi3", "include", "documentation"):
+        (out / sub).mkdir(parents=True, exist_ok=True)
+    (out / "fmi2" / "modelDescription.xml").write_text(fmi2_xml(V, guid))
+    (out / "fmi3" / "modelDescription.xml").write_text(fmi3_xml(V, guid))
+    (out / "fmi3" / "buildDescription.xml").write_text(build_description_xml())
+    (out / "include" / "model_vars.h").write_text(model_vars_h(V, guid))
+    (out / "include" / "rft_constants.h").write_text(rft_constants_h())
+    readme = (Path(__file__).parent / "readme.md").read_text()
+    (out / "documentation" / "index.html").write_text(index_html(V, readme))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else str(ROOT / "build" / "fmu" / "gen"))

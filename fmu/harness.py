@@ -1,0 +1,261 @@
+"""Drive the built FMUs through fmpy (FMU2Slave / FMU3Slave), and the matching rft_model references.
+
+Used by tests/test_fmu_*.py, fmu/bench.py and fmu/make_golden.py.  Variables are set and read by name;
+log messages are collected in ``Slave.messages``.
+"""
+from __future__ import annotations
+
+import atexit
+import math
+import shutil
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+BUILD = ROOT / "build" / "fmu"
+FMU_PATHS = {2: BUILD / "OrigamiBurrower.fmu", 3: BUILD / "OrigamiBurrower_fmi3.fmu"}
+OUTPUTS = ("x_front_m", "x_rear_m", "x_body_m", "theta_front_rad", "theta_rear_rad", "force_front_N",
+           "force_rear_N", "actuator_force_N", "extension_m", "net_displacement_m", "translation_ratio",
+           "actuator_work_J", "cycle_work_J", "mean_power_W")
+ENUM_VALUES = {"drive_mode": {"internal": 1, "external": 2}, "waveform": {"triangle": 1, "sine": 2}}
+
+_unzipped: dict = {}
+
+
+def unzipped(version: int) -> tuple[str, object]:
+    """(unzip directory, model description) of a built FMU, extracted once per process."""
+    from fmpy import extract, read_model_description
+    if version not in _unzipped:
+        path = FMU_PATHS[version]
+        if not path.exists():
+            raise FileNotFoundError(f"{path} is missing: run `make fmu`")
+        d = tempfile.mkdtemp(prefix=f"burrower_fmi{version}_")
+        extract(str(path), d)
+        _unzipped[version] = (d, read_model_description(str(path)))
+    return _unzipped[version]
+
+
+def design_index(name: str) -> int:
+    from rft_model.designs import DESIGNS
+    return list(DESIGNS).index(name) + 1
+
+
+class FmiCallError(RuntimeError):
+    pass
+
+
+class Slave:
+    """One FMU instance, driven call by call."""
+
+    def __init__(self, version: int = 2, name: str = "burrower", logging: bool = False):
+        from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, \
+            fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free
+        from fmpy.fmi3 import FMU3Slave
+        self.version = version
+        self.messages: list[str] = []
+        d, md = unzipped(version)
+        self.md = md
+        self.vars = {v.name: v for v in md.modelVariables}
+        if version == 2:
+            self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
+                                 instanceName=name)
+
+            def log2(env, inst, status, cat, msg):
+                self.messages.append(msg.decode())
+            cb = fmi2CallbackFunctions()
+            cb.logger = fmi2CallbackLoggerTYPE(log2)
+            cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+            cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+            self._cb = cb
+            self.fmu.instantiate(callbacks=cb, loggingOn=logging)
+        else:
+            self.fmu = FMU3Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
+                                 instanceName=name)
+
+            def log3(env, status, cat, msg):
+                self.messages.append(msg.decode())
+            self.fmu.instantiate(loggingOn=logging, logMessage=log3)
+        self.t = 0.0
+
+    # calls that raise FmiCallError (with the logged message) on a non-OK status -------------------
+    def _call(self, f, *args):
+        n = len(self.messages)
+        try:
+            return f(*args)
+        except Exception as e:   # fmpy raises FMICallException on fmiError
+            raise FmiCallError(" | ".join(self.messages[n:]) or str(e)) from e
+
+    def set(self, **values):
+        for name, value in values.items():
+            v = self.vars[name]
+            if isinstance(value, str):
+                value = ENUM_VALUES[name][value] if name in ENUM_VALUES else design_index(value)
+            vr = [v.valueReference]
+            if v.type in ("Real", "Float64"):
+                self._call(self.fmu.setReal if self.version == 2 else self.fmu.setFloat64, vr, [float(value)])
+            elif v.type == "Boolean":
+                self._call(self.fmu.setBoolean, vr, [bool(value)])
+            elif v.type == "Enumeration":
+                self._call(self.fmu.setInteger if self.version == 2 else self.fmu.setInt64, vr, [int(value)])
+            else:
+                self._call(self.fmu.setInteger if self.version == 2 else self.fmu.setInt32, vr, [int(value)])
+
+    def get(self, name):
+        v = self.vars[name]
+        vr = [v.valueReference]
+        if v.type in ("Real", "Float64"):
+            return self._call(self.fmu.getReal if self.version == 2 else self.fmu.getFloat64, vr)[0]
+        if v.type == "Boolean":
+            return self._call(self.fmu.getBoolean, vr)[0]
+        if v.type == "Enumeration":
+            return self._call(self.fmu.getInteger if self.version == 2 else self.fmu.getInt64, vr)[0]
+        return self._call(self.fmu.getInteger if self.version == 2 else self.fmu.getInt32, vr)[0]
+
+    def outputs(self) -> dict:
+        vrs = [self.vars[n].valueReference for n in OUTPUTS]
+        vals = self._call(self.fmu.getReal if self.version == 2 else self.fmu.getFloat64, vrs)
+        out = dict(zip(OUTPUTS, vals))
+        out["cycle_count"] = self.get("cycle_count")
+        return out
+
+    def init(self, start_time: float = 0.0, **params):
+        if self.version == 2:
+            self._call(self.fmu.setupExperiment, None, start_time)
+        self.set(**params)
+        if self.version == 2:
+            self._call(self.fmu.enterInitializationMode)
+        else:
+            self._call(self.fmu.enterInitializationMode, None, start_time)
+        self._call(self.fmu.exitInitializationMode)
+        self.t = start_time
+        return self
+
+    def step(self, h: float, t: float | None = None):
+        t = self.t if t is None else t
+        self._call(self.fmu.doStep, t, h)
+        self.t = t + h
+
+    def step_to(self, t_end: float):
+        self.step(t_end - self.t)
+
+    # FMU state (FMI 2.0 and 3.0 spell the functions differently)
+    def _fn(self, v2: str, v3: str):
+        return getattr(self.fmu, v2 if self.version == 2 else v3)
+
+    def get_state(self):
+        return self._call(self._fn("getFMUstate", "getFMUState"))
+
+    def set_state(self, state):
+        self._call(self._fn("setFMUstate", "setFMUState"), state)
+
+    def free_state(self, state):
+        self._call(self._fn("freeFMUstate", "freeFMUState"), state)
+
+    def serialize(self, state) -> bytes:
+        return self._call(self._fn("serializeFMUstate", "serializeFMUState"), state)
+
+    def deserialize(self, data: bytes):
+        return self._call(self._fn("deSerializeFMUstate", "deserializeFMUState"), data)
+
+    def terminate(self):
+        self._call(self.fmu.terminate)
+
+    def reset(self):
+        self._call(self.fmu.reset)
+        self.t = 0.0
+
+    def free(self):
+        try:
+            self.fmu.terminate()
+        except Exception:
+            pass
+        self.fmu.freeInstance()
+
+
+def simulate(version: int = 2, output_interval: float | None = None, stop_time: float | None = None,
+             start_values: dict | None = None, **kw):
+    """fmpy.simulate_fmu on the (once-extracted) FMU."""
+    import fmpy
+    d, md = unzipped(version)
+    sv = {}
+    for k, v in (start_values or {}).items():
+        if isinstance(v, str):
+            v = ENUM_VALUES[k][v] if k in ENUM_VALUES else design_index(v)
+        sv[k] = v
+    return fmpy.simulate_fmu(d, model_description=md, output_interval=output_interval, stop_time=stop_time,
+                             start_values=sv, **kw)
+
+
+# ---- rft_model references ------------------------------------------------------------------------------
+class ExternalHalfStroke:
+    """The external-force half-stroke law (the FMU's coupling input): cap = force, s_cap = 0,
+    envelope = cap, s_of_force = 0 -- the tie law of the rft_model tests."""
+
+    def __init__(self, force_N: float, state, direction: int):
+        self.cap = abs(force_N)
+        self.s_cap = 0.0
+        self.theta0 = state.theta
+        self.direction = direction
+        self.kinks = []
+
+    def envelope(self, s):
+        return self.cap
+
+    def s_of_force(self, F, at_cap=False):
+        return 0.0
+
+    def force(self, s):
+        return self.cap
+
+    def theta_at(self, s):
+        return self.theta0
+
+    def work(self, s):
+        return self.cap * s if s > 0 else 0.0
+
+    def end_state(self, st, s):
+        from rft_model.locomotion import PairState
+        return st if s <= 0.0 else PairState(st.theta, self.direction)
+
+
+class PerPairLaw:
+    """A Burrower law that gives the front and the rear pair different laws (RFT or an external
+    force); Burrower.begin_half starts the front's half-stroke first, then the rear's."""
+
+    def __init__(self, design, mobilisation_m=0.0, front_force_N=None, rear_force_N=None):
+        from rft_model.locomotion import RftPairLaw
+        self.rft = RftPairLaw(design, mobilisation_m)
+        self.forces = (front_force_N, rear_force_N)
+        self._next = 0
+
+    def start(self, state, direction, orientation):
+        F = self.forces[self._next]
+        self._next = 1 - self._next
+        if F is None:
+            return self.rft.start(state, direction, orientation)
+        return ExternalHalfStroke(F, state, direction)
+
+
+def fmu_design_params(d) -> dict:
+    """FMU parameters that describe an rft_model FootDesign completely."""
+    return {"theta_max_rad": d.theta_max_rad, "theta_min_rad": d.theta_min_rad, "l_m": d.l_m, "h_m": d.h_m,
+            "w_c_m": d.w_c_m, "depth_m": d.depth_m, "zeta": d.medium.zeta,
+            "opening_distance_m": d.opening_distance_m, "closing_distance_m": d.closing_distance_m}
+
+
+def rel_err(a, b, floor_frac: float = 1e-6) -> float:
+    """max |a - b| / max(|b|, floor) with the floor a fraction of the signal's scale (values that pass
+    through zero, e.g. forces and positions at the start, are compared against the signal scale)."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    scale = max(float(np.max(np.abs(b))), 1e-300)
+    return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), floor_frac * scale)))
+
+
+@atexit.register
+def cleanup():
+    """Remove the extracted FMUs (also at interpreter exit)."""
+    for d, _ in _unzipped.values():
+        shutil.rmtree(d, ignore_errors=True)
+    _unzipped.clear()

@@ -1,0 +1,101 @@
+/* The quasi-static two-pair burrower: physics only, no FMI types.
+ *
+ * A C port of rft_model (the project's Python reference): kinematics.py (hysteretic foot angle),
+ * forces.py (RFT stage forces, Eq. 2-5), locomotion.py (RftHalfStroke, split, Burrower).
+ * Kim, Treers, Huh, Stuart, Front. Robot. AI 10:1214160 (2023), Sec. 3.3.1.  SI units: m, rad, N, J.
+ *
+ * Every struct here is plain data without pointers, so a whole Burrower can be copied with memcpy
+ * (the FMU state and its serialisation rely on it).
+ */
+#ifndef BURROWER_H
+#define BURROWER_H
+
+/* One foot design, as rft_model.designs.FootDesign (the fields the physics uses). */
+typedef struct {
+    double theta_max_rad, theta_min_rad;
+    double l_m, h_m, w_c_m, depth_m, zeta;
+    double opening_distance_m, closing_distance_m;
+    int use_fitted;         /* 1: O and C below are used; 0: calibrated from the distances */
+    double O[3];            /* opening law O1 rad/m^2, O2 rad/m, O3 rad */
+    double C[4];            /* closing law C1 rad, C2 1/m, C3 rad, C4 1/m */
+} BurDesign;
+
+/* Foot kinematics (FootKinematics). */
+typedef struct {
+    double theta_min, theta_max, O[3], C[4], theta_sat;
+} BurKin;
+
+/* RFT stage forces of a pair with its intruder (StageForces). */
+typedef struct {
+    double k_N_per_m;       /* alpha_x z h */
+    double plate_N;         /* alpha_x z l h */
+    double intruder_N;      /* alpha_x z h w_c */
+    double l_m, w_c_m;
+} BurForces;
+
+typedef struct {
+    double theta;
+    int last_dir;           /* +1 / -1: direction of its last motion, 0: never moved */
+    double s_since_rev;     /* displacement since its last reversal, m (mobilisation) */
+    double K;               /* mobilisation slope set at that reversal, N/m */
+} BurPair;
+
+enum { BUR_ANCHOR = 0, BUR_PENETRATE = 1 };
+enum { BUR_LAW_RFT = 0, BUR_LAW_EXTERNAL = 1 };
+
+/* One pair's resistance law along one half-stroke (RftHalfStroke, or the external-force law). */
+typedef struct {
+    int kind, mode, direction, mob;
+    double theta0, x0;      /* start angle; its abscissa on the active law (cached) */
+    double s0, K;           /* mobilisation: displacement since reversal at the start, slope */
+    double s_sat, cap, s_cap;
+    int n_kinks;
+    double kinks[3];
+} BurHalf;
+
+typedef struct {
+    /* fixed by bur_init */
+    BurKin kin;
+    BurForces F;
+    double d_m;             /* mobilisation length, m (0 = off) */
+    int orientation;        /* +1 / -1 */
+    int external[2];        /* per pair (0 front, 1 rear): 1 = resistance is the external force */
+    double F_ext[2];        /* the external force magnitudes now in use, N */
+    /* state */
+    BurPair front, rear;
+    double ext;             /* actuator extension, m */
+    int sign;               /* +1 extending, -1 contracting, 0 not yet moved */
+    int started;            /* a half-stroke has begun (rft_model: hf is not None) */
+    BurHalf hf, hr;
+    double u, sf, sr, force;
+    double xf0, xr0, work0;
+    /* cycles: the last complete one, and the running one */
+    long n_cycles;
+    double last_disp_m, last_stroke_m, last_work_J;
+    int has_cyc;
+    double cyc_x0, cyc_w0, cyc_lo, cyc_hi;
+    int error;              /* a root finder failed (should not happen); outputs are then invalid */
+} Burrower;
+
+typedef struct {
+    double x_front, x_rear, x_body, theta_front, theta_rear, force_front, force_rear, actuator_force;
+    double ext, work, translation_ratio, cycle_work;
+    long cycles;
+} BurOutputs;
+
+/* Checks a design; returns NULL if usable, else a sentence naming the offending quantity (into buf). */
+const char *bur_check_design(const BurDesign *d, double mobilisation_m, char *buf, int len);
+/* Sets up a burrower at rest (both pairs closed at theta_min, extension 0). Call bur_check_design first. */
+void bur_init(Burrower *b, const BurDesign *d, double mobilisation_m, int orientation,
+              int front_external, double front_force_N, int rear_external, double rear_force_N);
+void bur_begin_half(Burrower *b, int sign);
+void bur_move_to(Burrower *b, double ext_m);
+/* Changes an external force (pair 0 front, 1 rear); a running half-stroke is closed and reopened. */
+void bur_set_external_force(Burrower *b, int pair, double force_N);
+void bur_outputs(const Burrower *b, BurOutputs *o);
+
+/* pieces exposed for tests of the stage forces */
+double bur_pair_anchor(const BurForces *F, double theta);
+double bur_pair_penetrate(const BurForces *F, double theta);
+
+#endif

@@ -1,0 +1,404 @@
+/* Co-simulation layer shared by fmi2.c and fmi3.c (see cosim.h). */
+#include "cosim.h"
+
+#include <float.h>
+#include <math.h>
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+#ifndef M_E
+#define M_E 2.7182818284590452354
+#endif
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const MODE_NAMES[] = {"instantiated", "initialization mode", "step mode", "terminated",
+                                         "error"};
+/* A step may cross at most this many turning points of the internal drive. */
+#define MAX_TURNS_PER_STEP 1000000L
+/* A communication point this close to a turning point (in half-periods) is on it. */
+#define TURN_SNAP 1e-9
+#define SERIAL_MAGIC "OBUR0001"
+
+void cs_log(Cosim *c, CsStatus status, const char *fmt, ...)
+{
+    if (!c->logger || (status == CS_OK && !c->logging_on)) return;
+    char msg[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    const char *cat = status == CS_ERROR ? "logStatusError" : status == CS_WARNING ? "logStatusWarning" : "logEvents";
+    c->logger(c->env, c->name, status, cat, msg);
+}
+
+CsStatus cs_allowed(Cosim *c, const char *fn, unsigned mask)
+{
+    if (mask & IN(c->mode)) return CS_OK;
+    cs_log(c, CS_ERROR, "%s must not be called in %s.", fn, MODE_NAMES[c->mode]);
+    return CS_ERROR;
+}
+
+static void apply_preset(CsData *d)
+{
+    int p = (int)d->v[VR_design] - 1;
+    for (int j = 0; j < N_DESIGN_FIELDS; j++) {
+        unsigned vr = DESIGN_FIELD_VR[j];
+        if (!d->user_set[vr]) d->v[vr] = PRESET_VALUES[p][j];
+    }
+}
+
+static void set_defaults(CsData *d)
+{
+    memset(d, 0, sizeof *d);
+    for (unsigned vr = 1; vr <= N_VARS; vr++) d->v[vr] = VARS[vr].start;
+    apply_preset(d);
+}
+
+Cosim *cs_new(const char *name, CsLogger logger, void *env, int logging_on)
+{
+    Cosim *c = calloc(1, sizeof *c);
+    if (!c) return NULL;
+    c->name = malloc(strlen(name ? name : "") + 1);
+    if (!c->name) { free(c); return NULL; }
+    strcpy(c->name, name ? name : "");
+    c->logger = logger;
+    c->env = env;
+    c->logging_on = logging_on;
+    c->mode = MODE_INSTANTIATED;
+    set_defaults(&c->d);
+    return c;
+}
+
+void cs_free(Cosim *c)
+{
+    if (!c) return;
+    free(c->name);
+    free(c);
+}
+
+CsStatus cs_reset(Cosim *c)
+{
+    set_defaults(&c->d);
+    c->mode = MODE_INSTANTIATED;
+    return CS_OK;
+}
+
+CsStatus cs_enter_init(Cosim *c, const char *fn, double start_time)
+{
+    if (cs_allowed(c, fn, IN(MODE_INSTANTIATED))) return CS_ERROR;
+    if (!isfinite(start_time)) {
+        cs_log(c, CS_ERROR, "%s: startTime must be finite, got %g.", fn, start_time);
+        return CS_ERROR;
+    }
+    c->d.t0 = c->d.t = start_time;
+    c->mode = MODE_INIT;
+    return CS_OK;
+}
+
+/* ---- variables ---------------------------------------------------------------------------------- */
+static const char *type_name(VarType t)
+{
+    return t == VT_REAL ? "Real/Float64" : t == VT_INT ? "Integer" : t == VT_BOOL ? "Boolean" : "Enumeration";
+}
+
+static CsStatus check_vr(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as_int)
+{
+    if (vr < 1 || vr > N_VARS) {
+        cs_log(c, CS_ERROR, "%s: there is no variable with value reference %u.", fn, vr);
+        return CS_ERROR;
+    }
+    VarType t = VARS[vr].type;
+    if (t == type || (enum_as_int && type == VT_INT && t == VT_ENUM)) return CS_OK;
+    cs_log(c, CS_ERROR, "%s: variable %s (value reference %u) is of type %s, not %s.", fn, VARS[vr].name, vr,
+           type_name(t), type_name(type));
+    return CS_ERROR;
+}
+
+CsStatus cs_get(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as_int, double *value)
+{
+    if (check_vr(c, fn, vr, type, enum_as_int)) return CS_ERROR;
+    *value = vr == VR_time ? c->d.t : c->d.v[vr];
+    return CS_OK;
+}
+
+static void range_text(const VarInfo *v, char *buf, size_t n)
+{
+    if (v->type == VT_BOOL) { snprintf(buf, n, "false or true"); return; }
+    snprintf(buf, n, "%s%.10g, %.10g%s%s%s", v->lo_open ? "(" : "[", v->min, v->max, v->hi_open ? ")" : "]",
+             v->unit[0] ? " " : "", v->unit);
+}
+
+CsStatus cs_set(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as_int, double value)
+{
+    if (check_vr(c, fn, vr, type, enum_as_int)) return CS_ERROR;
+    const VarInfo *v = &VARS[vr];
+    if (v->causality == VC_OUTPUT || v->causality == VC_INDEPENDENT) {
+        cs_log(c, CS_ERROR, "%s: %s is %s and cannot be set.", fn, v->name,
+               v->causality == VC_OUTPUT ? "an output" : "the independent variable");
+        return CS_ERROR;
+    }
+    if (v->causality == VC_PARAMETER && !(IN(c->mode) & (IN(MODE_INSTANTIATED) | IN(MODE_INIT)))) {
+        cs_log(c, CS_ERROR, "%s: %s is a fixed parameter; it can be set only before the end of initialisation "
+               "(the FMU is in %s).", fn, v->name, MODE_NAMES[c->mode]);
+        return CS_ERROR;
+    }
+    if (!(IN(c->mode) & (IN(MODE_INSTANTIATED) | IN(MODE_INIT) | IN(MODE_STEP)))) {
+        cs_log(c, CS_ERROR, "%s: %s cannot be set in %s.", fn, v->name, MODE_NAMES[c->mode]);
+        return CS_ERROR;
+    }
+    char range[128];
+    range_text(v, range, sizeof range);
+    if (!isfinite(value)) {
+        cs_log(c, CS_ERROR, "%s: %s must be finite (allowed %s), got %g.", fn, v->name, range, value);
+        return CS_ERROR;
+    }
+    int bad = value < v->min || value > v->max || (v->lo_open && value == v->min) || (v->hi_open && value == v->max);
+    if (v->type != VT_REAL && value != floor(value)) bad = 1;
+    if (vr == VR_orientation && value == 0.0) bad = 1;
+    if (bad) {
+        if (vr == VR_orientation)
+            cs_log(c, CS_ERROR, "%s: orientation must be +1 or -1, got %g.", fn, value);
+        else
+            cs_log(c, CS_ERROR, "%s: %s must be in %s, got %.17g.", fn, v->name, range, value);
+        return CS_ERROR;
+    }
+    c->d.v[vr] = value;
+    c->d.user_set[vr] = 1;
+    if (vr == VR_design) apply_preset(&c->d);
+    return CS_OK;
+}
+
+/* ---- outputs ------------------------------------------------------------------------------------ */
+static void write_outputs(CsData *d, const BurOutputs *o)
+{
+    d->v[VR_x_front_m] = o->x_front;
+    d->v[VR_x_rear_m] = o->x_rear;
+    d->v[VR_x_body_m] = o->x_body;
+    d->v[VR_theta_front_rad] = o->theta_front;
+    d->v[VR_theta_rear_rad] = o->theta_rear;
+    d->v[VR_force_front_N] = o->force_front;
+    d->v[VR_force_rear_N] = o->force_rear;
+    d->v[VR_actuator_force_N] = o->actuator_force;
+    d->v[VR_extension_m] = o->ext;
+    d->v[VR_net_displacement_m] = o->x_body;
+    d->v[VR_actuator_work_J] = o->work;
+}
+
+static void write_cycle_outputs(CsData *d, const BurOutputs *o)
+{
+    d->v[VR_translation_ratio] = o->translation_ratio;
+    d->v[VR_cycle_count] = (double)o->cycles;
+    d->v[VR_cycle_work_J] = o->cycle_work;
+    double T = (int)d->v[VR_drive_mode] == 1 ? d->v[VR_period_s] : d->last_cycle_s;
+    d->v[VR_mean_power_W] = (o->cycles > 0 && T > 0.0) ? o->cycle_work / T : 0.0;
+}
+
+static void refresh(CsData *d)
+{
+    BurOutputs o;
+    bur_outputs(&d->bur, &o);
+    write_outputs(d, &o);
+    write_cycle_outputs(d, &o);
+}
+
+CsStatus cs_exit_init(Cosim *c, const char *fn)
+{
+    if (cs_allowed(c, fn, IN(MODE_INIT))) return CS_ERROR;
+    CsData *d = &c->d;
+    double *v = d->v;
+    BurDesign des = {
+        .theta_max_rad = v[VR_theta_max_rad], .theta_min_rad = v[VR_theta_min_rad], .l_m = v[VR_l_m],
+        .h_m = v[VR_h_m], .w_c_m = v[VR_w_c_m], .depth_m = v[VR_depth_m], .zeta = v[VR_zeta],
+        .opening_distance_m = v[VR_opening_distance_m], .closing_distance_m = v[VR_closing_distance_m],
+        .use_fitted = v[VR_use_fitted_coefficients] != 0.0,
+        .O = {v[VR_O1_rad_per_m2], v[VR_O2_rad_per_m], v[VR_O3_rad]},
+        .C = {v[VR_C1_rad], v[VR_C2_per_m], v[VR_C3_rad], v[VR_C4_per_m]},
+    };
+    char buf[512];
+    const char *err = bur_check_design(&des, v[VR_mobilisation_length_m], buf, sizeof buf);
+    if (err) {
+        cs_log(c, CS_ERROR, "%s: %s.", fn, err);
+        return CS_ERROR;
+    }
+    bur_init(&d->bur, &des, v[VR_mobilisation_length_m], (int)v[VR_orientation],
+             v[VR_front_force_external] != 0.0, v[VR_front_force_input_N],
+             v[VR_rear_force_external] != 0.0, v[VR_rear_force_input_N]);
+    d->half = 0;
+    d->cycles_seen = 0;
+    d->had_cyc = 0;
+    d->last_cycle_s = 0.0;
+    refresh(d);                          /* t0: at rest, no force yet (rft_model.burrow's first row) */
+    if ((int)v[VR_drive_mode] == 1) {    /* internal drive: the first half-stroke starts at t0, as burrow() */
+        bur_begin_half(&d->bur, +1);
+        d->had_cyc = 1;
+    }
+    c->mode = MODE_STEP;
+    return CS_OK;
+}
+
+CsStatus cs_terminate(Cosim *c, const char *fn)
+{
+    if (cs_allowed(c, fn, IN(MODE_STEP) | IN(MODE_INIT))) return CS_ERROR;
+    c->mode = MODE_TERMINATED;
+    return CS_OK;
+}
+
+/* ---- the drive ---------------------------------------------------------------------------------- */
+/* internal drive: extension at fraction x in [0, 1] of half-stroke k (k even: extension) */
+static double drive_extension(const CsData *d, long k, double x)
+{
+    double stroke = d->v[VR_stroke_m];
+    x = x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x);
+    if ((int)d->v[VR_waveform] == 2) {
+        double c = cos(M_PI * x);
+        return k % 2 == 0 ? stroke * (1.0 - c) / 2.0 : stroke * (1.0 + c) / 2.0;
+    }
+    return k % 2 == 0 ? stroke * x : stroke * (1.0 - x);
+}
+
+/* Advance the internal drive to t_end; every turning point t0 + k T/2 in the step begins a new
+ * half-stroke exactly as rft_model.burrow does (move to the end extension, then begin_half). */
+static CsStatus advance_internal(Cosim *c, const char *fn, double t_end)
+{
+    CsData *d = &c->d;
+    Burrower *b = &d->bur;
+    double half_T = 0.5 * d->v[VR_period_s];
+    double tau = t_end - d->t0;
+    double tol = TURN_SNAP * half_T + 4.0 * DBL_EPSILON * fabs(tau);
+    if (tau / half_T - (double)d->half > (double)MAX_TURNS_PER_STEP) {   /* refused before any change */
+        cs_log(c, CS_ERROR, "%s: the communication step crosses more than %ld turning points of the drive "
+               "(period_s = %g s); use a shorter step.", fn, MAX_TURNS_PER_STEP, d->v[VR_period_s]);
+        return CS_ERROR;
+    }
+    for (;;) {
+        long k = d->half;
+        double tp = (double)(k + 1) * half_T;
+        if (tau < tp - tol) {
+            bur_move_to(b, drive_extension(d, k, (tau - (double)k * half_T) / half_T));
+            refresh(d);
+            return CS_OK;
+        }
+        bur_move_to(b, k % 2 == 0 ? d->v[VR_stroke_m] : 0.0);
+        int at_end = tau <= tp + tol;
+        BurOutputs before;
+        if (at_end) bur_outputs(b, &before);
+        bur_begin_half(b, k % 2 == 0 ? -1 : +1);
+        d->half = k + 1;
+        if (at_end) {
+            /* at a turning point the outputs are the left limits (the end of the half-stroke that ends
+             * here, as burrow() samples them); the cycle that closes here is already counted */
+            BurOutputs after;
+            bur_outputs(b, &after);
+            write_outputs(d, &before);
+            write_cycle_outputs(d, &after);
+            return CS_OK;
+        }
+    }
+}
+
+static CsStatus advance_external(Cosim *c, double t_cp)
+{
+    CsData *d = &c->d;
+    Burrower *b = &d->bur;
+    bur_move_to(b, d->v[VR_actuator_extension_m]);  /* zero-order hold: the input set before the step */
+    if (b->has_cyc && !d->had_cyc) {
+        d->had_cyc = 1;
+        d->cyc_t_start = t_cp;
+    }
+    if (b->n_cycles != d->cycles_seen) {
+        d->cycles_seen = b->n_cycles;
+        d->last_cycle_s = t_cp - d->cyc_t_start;
+        d->cyc_t_start = t_cp;
+    }
+    refresh(d);
+    return CS_OK;
+}
+
+CsStatus cs_do_step(Cosim *c, const char *fn, double t, double h)
+{
+    if (cs_allowed(c, fn, IN(MODE_STEP))) return CS_ERROR;
+    CsData *d = &c->d;
+    if (!isfinite(t) || !isfinite(h) || h < 0.0) {
+        cs_log(c, CS_ERROR, "%s: the communication point and step size must be finite and the step >= 0, got "
+               "t = %g s, h = %g s.", fn, t, h);
+        return CS_ERROR;
+    }
+    if (fabs(t - d->t) > 1e-9 * (fabs(d->t) + 1.0)) {
+        cs_log(c, CS_ERROR, "%s: currentCommunicationPoint = %.17g s differs from the FMU's time %.17g s.", fn, t,
+               d->t);
+        return CS_ERROR;
+    }
+    Burrower *b = &d->bur;
+    if (b->external[0]) bur_set_external_force(b, 0, d->v[VR_front_force_input_N]);
+    if (b->external[1]) bur_set_external_force(b, 1, d->v[VR_rear_force_input_N]);
+    int internal = (int)d->v[VR_drive_mode] == 1;
+    if (internal && h == 0.0) return CS_OK;      /* the drive is a function of time: nothing moves */
+    CsStatus s = internal ? advance_internal(c, fn, t + h) : advance_external(c, t);
+    if (s != CS_OK) {
+        c->mode = MODE_ERROR;
+        return s;
+    }
+    d->t = t + h;
+    for (unsigned vr = 1; vr <= N_VARS; vr++) {
+        if (VARS[vr].causality == VC_OUTPUT && !isfinite(d->v[vr])) {
+            cs_log(c, CS_ERROR, "%s: output %s is not finite at t = %g s; the parameters leave the model without "
+                   "a valid solution.", fn, VARS[vr].name, d->t);
+            c->mode = MODE_ERROR;
+            return CS_ERROR;
+        }
+    }
+    if (b->error) {
+        cs_log(c, CS_ERROR, "%s: a root finder of the stroke split did not converge at t = %g s.", fn, d->t);
+        c->mode = MODE_ERROR;
+        return CS_ERROR;
+    }
+    return CS_OK;
+}
+
+/* ---- FMU state ---------------------------------------------------------------------------------- */
+void cs_state_store(const Cosim *c, CsData *s)
+{
+    *s = c->d;
+    s->mode = c->mode == MODE_TERMINATED ? MODE_STEP : (int)c->mode;
+}
+
+CsData *cs_state_new(const Cosim *c)
+{
+    CsData *s = malloc(sizeof *s);
+    if (s) cs_state_store(c, s);
+    return s;
+}
+
+void cs_state_restore(Cosim *c, const CsData *s)
+{
+    c->d = *s;
+    c->mode = (CsMode)s->mode;
+}
+
+size_t cs_serialized_size(void) { return 8 + sizeof(MODEL_GUID) + sizeof(CsData); }
+
+void cs_serialize(const CsData *s, unsigned char *buf)
+{
+    memcpy(buf, SERIAL_MAGIC, 8);
+    memcpy(buf + 8, MODEL_GUID, sizeof(MODEL_GUID));
+    memcpy(buf + 8 + sizeof(MODEL_GUID), s, sizeof *s);
+}
+
+CsStatus cs_deserialize(Cosim *c, const char *fn, const unsigned char *buf, size_t size, CsData *s)
+{
+    if (!buf || size != cs_serialized_size() || memcmp(buf, SERIAL_MAGIC, 8) != 0 ||
+        memcmp(buf + 8, MODEL_GUID, sizeof(MODEL_GUID)) != 0) {
+        cs_log(c, CS_ERROR, "%s: the serialized state (%zu bytes) was not written by this FMU (expected %zu bytes).",
+               fn, size, cs_serialized_size());
+        return CS_ERROR;
+    }
+    memcpy(s, buf + 8 + sizeof(MODEL_GUID), sizeof *s);
+    if (s->mode < MODE_INSTANTIATED || s->mode > MODE_ERROR) {
+        cs_log(c, CS_ERROR, "%s: the serialized state is corrupt (mode %d).", fn, s->mode);
+        return CS_ERROR;
+    }
+    return CS_OK;
+}

@@ -1,0 +1,21 @@
+# The FMUs (fmu/): FMI 2.0 and FMI 3.0 Co-Simulation from one C core, built offline with gcc.
+#   make fmu        build/fmu/OrigamiBurrower.fmu (FMI 2.0), build/fmu/OrigamiBurrower_fmi3.fmu (FMI 3.0)
+#   make bench-fmu  C-core steps/s, the paper's 8-cycle run through fmpy, FMU / rft_model time ratio
+FMU_OUT    := build/fmu
+FMU_FILES  := $(FMU_OUT)/OrigamiBurrower.fmu $(FMU_OUT)/OrigamiBurrower_fmi3.fmu
+# rft_model is an input: the design table and the constants of the C core are generated from it
+FMU_INPUTS := $(wildcard fmu/src/*.c fmu/src/*.h fmu/*.py) fmu/readme.md \
+              rft_model/designs.py rft_model/media.py rft_model/locomotion.py rft_model/kinematics.py
+
+.PHONY: fmu bench-fmu
+
+fmu: $(FMU_FILES)
+
+$(FMU_FILES) &: $(FMU_INPUTS) | $(STAMP)
+	$(VPY) fmu/build.py --out $(FMU_OUT)
+
+bench-fmu: fmu
+	$(VPY) fmu/bench.py --out $(FMU_OUT)
+
+TEST_DEPS  += fmu
+BENCH_DEPS += bench-fmu

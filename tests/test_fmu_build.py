@@ -1,0 +1,106 @@
+"""The built FMUs: fmpy validate finds no problem, fmpy simulate runs the default experiment, the two
+model descriptions come from one table and the design table, and the shipped sources rebuild."""
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "fmu"))
+import harness as H  # noqa: E402
+
+from rft_model import designs as D  # noqa: E402
+from rft_model import locomotion as L  # noqa: E402
+
+pytestmark = pytest.mark.fmu
+VERSIONS = [2, 3]
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_fmpy_validate_finds_no_problem(version):
+    from fmpy.validation import validate_fmu
+    assert validate_fmu(str(H.FMU_PATHS[version])) == []
+    cli = subprocess.run([sys.executable, "-m", "fmpy", "validate", str(H.FMU_PATHS[version])],
+                         capture_output=True, text=True)
+    assert cli.returncode == 0 and "No problems found" in cli.stdout, cli.stdout + cli.stderr
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_fmpy_simulate_default_experiment(version):
+    """`fmpy simulate` with the default experiment: the paper's run (45-FJ, 100 mm, 6.1 s, 8 cycles)."""
+    import fmpy
+    r = fmpy.simulate_fmu(str(H.FMU_PATHS[version]))
+    assert r["time"][-1] == pytest.approx(8 * 6.1)
+    assert r["cycle_count"][-1] == 8
+    py = L.burrow(D.DESIGNS["45-FJ"], 0.1, 6.1, n_cycles=8)
+    assert r["translation_ratio"][-1] == pytest.approx(py.translation_ratio, rel=1e-9)
+    cli = subprocess.run([sys.executable, "-m", "fmpy", "simulate", str(H.FMU_PATHS[version])],
+                         capture_output=True, text=True)
+    assert cli.returncode == 0, cli.stderr
+
+
+def test_one_variable_table_for_both_versions():
+    from fmpy import read_model_description
+    m2, m3 = (read_model_description(str(H.FMU_PATHS[v])) for v in VERSIONS)
+    v2 = {v.name: v for v in m2.modelVariables}
+    v3 = {v.name: v for v in m3.modelVariables}
+    assert list(v2) == list(v3)
+    for n in v2:
+        a, b = v2[n], v3[n]
+        assert (a.valueReference, a.causality, a.variability, a.start, a.min, a.max, a.description) == \
+               (b.valueReference, b.causality, b.variability, b.start, b.min, b.max, b.description), n
+        if a.causality != "independent" and a.type in ("Real", "Float64"):
+            assert a.unit and a.description, n
+    assert m2.guid == m3.instantiationToken
+    assert m2.coSimulation.canGetAndSetFMUstate and m2.coSimulation.canSerializeFMUstate
+    assert m3.coSimulation.canGetAndSetFMUstate and m3.coSimulation.canSerializeFMUstate
+
+
+def test_defaults_and_presets_come_from_the_design_table():
+    from fmpy import read_model_description
+    md = read_model_description(str(H.FMU_PATHS[2]))
+    v = {x.name: x for x in md.modelVariables}
+    d = D.DESIGNS["45-FJ"]
+    for name, value in H.fmu_design_params(d).items():
+        assert float(v[name].start) == value, name
+    items = [i.name for i in md.typeDefinitions[0].items] if md.typeDefinitions[0].name == "DesignPreset" else None
+    assert items == list(D.DESIGNS)
+    s = H.Slave(2)
+    for name, des in D.DESIGNS.items():
+        s.set(design=name)
+        for p, value in H.fmu_design_params(des).items():
+            assert s.get(p) == value, (name, p)
+        k = des.kinematics()
+        assert (s.get("O1_rad_per_m2"), s.get("O2_rad_per_m"), s.get("O3_rad")) == k.O
+    s.free()
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_archive_layout_and_sources_rebuild(version, tmp_path):
+    plat = "linux64" if version == 2 else "x86_64-linux"
+    with zipfile.ZipFile(H.FMU_PATHS[version]) as z:
+        names = set(z.namelist())
+        z.extractall(tmp_path)
+    assert {"modelDescription.xml", f"binaries/{plat}/OrigamiBurrower.so", "documentation/index.html",
+            "sources/burrower.c", "sources/cosim.c", f"sources/fmi{version}.c"} <= names
+    if version == 3:
+        assert "sources/buildDescription.xml" in names
+    src = tmp_path / "sources"
+    out = tmp_path / "rebuilt.so"
+    files = [str(src / f) for f in ("burrower.c", "cosim.c", f"fmi{version}.c")]
+    subprocess.run(["gcc", "-std=c99", "-shared", "-fPIC", "-O2", "-I", str(src), *files, "-o", str(out), "-lm"],
+                   check=True)
+    syms = subprocess.run(["nm", "-D", "--defined-only", str(out)], capture_output=True, text=True).stdout
+    assert f"fmi{version}DoStep" in syms and f"fmi{version}GetFMU{'s' if version == 2 else 'S'}tate" in syms
+
+
+def test_documentation_page_covers_the_user_questions():
+    with zipfile.ZipFile(H.FMU_PATHS[2]) as z:
+        page = z.read("documentation/index.html").decode()
+    for phrase in ("Drive modes", "Coupling inputs", "Step size advice", "Numerically hard cases", "theta_max = theta_min",
+                   "depth -> 0", "89.9 deg", "tie", "10,000 cycles", "get/set FMU state", "NaN / Inf",
+                   "Calls out of order", "override rule", "front_force_input_N", "actuator_extension_m", "mobilisation"):
+        assert phrase in page, phrase

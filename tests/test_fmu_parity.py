@@ -1,0 +1,176 @@
+"""The FMUs reproduce rft_model to 1e-9 relative: six designs x strokes 10-150 mm x mobilisation off/on
+(through fmpy.simulate_fmu, a co-simulation with communication points on burrow()'s samples), the
+external drive against locomotion.drive(), the external-force law, and the preset override rule."""
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "fmu"))
+import harness as H  # noqa: E402
+
+from rft_model import designs as D  # noqa: E402
+from rft_model import locomotion as L  # noqa: E402
+
+pytestmark = pytest.mark.fmu
+RTOL = 1e-9
+PERIOD = 6.1
+N_CYCLES = 8
+STROKES_M = (0.010, 0.030, 0.060, 0.100, 0.150)
+PAIRS = [("x_front_m", "x_front_m"), ("x_rear_m", "x_rear_m"), ("theta_front_rad", "theta_front_rad"),
+         ("theta_rear_rad", "theta_rear_rad"), ("force_front_N", "force_front_N"), ("force_rear_N", "force_rear_N"),
+         ("actuator_force_N", "actuator_force_N"), ("actuator_work_J", "work_J"),
+         ("extension_m", "actuator_extension_m")]
+WORST = {}
+
+
+def compare_run(version, design, stroke, mob):
+    py = L.burrow(D.DESIGNS[design], stroke, PERIOD, mob, n_cycles=N_CYCLES)
+    r = H.simulate(version, output_interval=PERIOD / 100, stop_time=N_CYCLES * PERIOD,
+                   start_values={"design": design, "stroke_m": stroke, "period_s": PERIOD,
+                                 "mobilisation_length_m": mob})
+    assert len(r) == len(py.t_s)
+    np.testing.assert_allclose(r["time"], py.t_s, rtol=1e-12, atol=1e-12)
+    errs = {fk: H.rel_err(r[fk], getattr(py, pk)) for fk, pk in PAIRS}
+    errs["translation_ratio"] = abs(r["translation_ratio"][-1] - py.translation_ratio) / abs(py.translation_ratio)
+    errs["mean_power_W"] = abs(r["mean_power_W"][-1] - py.mean_power_W) / abs(py.mean_power_W)
+    assert r["cycle_count"][-1] == N_CYCLES == len(py.cycles)
+    key = max(errs, key=errs.get)
+    WORST[(version, design, stroke, mob)] = (key, errs[key])
+    return errs
+
+
+@pytest.mark.parametrize("mob", [0.0, 0.010])
+@pytest.mark.parametrize("design", list(D.DESIGNS))
+def test_triangle_drive_matches_rft_model(design, mob):
+    """Positions, angles, forces, work and R_T, every communication point of 8 cycles, 5 strokes."""
+    for stroke in STROKES_M:
+        errs = compare_run(2, design, stroke, mob)
+        bad = {k: v for k, v in errs.items() if not v <= RTOL}
+        assert not bad, f"{design} stroke {stroke} mob {mob}: {bad}"
+
+
+@pytest.mark.parametrize("design,stroke,mob", [("45-FJ", 0.100, 0.0), ("60-noFJ", 0.030, 0.010),
+                                               ("30-FJ", 0.150, 0.010)])
+def test_fmi3_matches_rft_model(design, stroke, mob):
+    errs = compare_run(3, design, stroke, mob)
+    assert max(errs.values()) <= RTOL, errs
+
+
+def test_fmi2_and_fmi3_are_bitwise_equal():
+    sv = {"design": "45-noFJ", "stroke_m": 0.06, "mobilisation_length_m": 0.01}
+    r2 = H.simulate(2, output_interval=0.061, start_values=sv)
+    r3 = H.simulate(3, output_interval=0.061, start_values=sv)
+    for k in H.OUTPUTS:
+        assert np.array_equal(r2[k], r3[k]), k
+
+
+@pytest.mark.parametrize("mob", [0.0, 0.010])
+def test_external_drive_matches_drive(mob):
+    """An arbitrary extension path (reversals at partial strokes, pauses) against locomotion.drive()."""
+    d = D.DESIGNS["45-FJ"]
+    t = np.linspace(0.0, 30.0, 1501)
+    ext = 0.05 * np.sin(2 * np.pi * t / 7.0) ** 2 + 0.02 * np.sin(2 * np.pi * t / 2.3) + 0.01 * t / 30
+    ext[200:260] = ext[200]                                  # a pause
+    ext[0] = 0.0
+    py = L.drive(d, ext, mobilisation_m=mob)
+    s = H.Slave(2).init(drive_mode="external", mobilisation_length_m=mob)
+    rows = []
+    for e in ext:
+        s.set(actuator_extension_m=float(e))
+        s.step(0.02)
+        rows.append(s.outputs())
+    s.free()
+    for fk, pk in [("x_front_m", "x_front_m"), ("x_rear_m", "x_rear_m"), ("theta_front_rad", "theta_front_rad"),
+                   ("theta_rear_rad", "theta_rear_rad"), ("force_front_N", "force_front_N"),
+                   ("force_rear_N", "force_rear_N"), ("actuator_force_N", "actuator_force_N"),
+                   ("actuator_work_J", "work_J")]:
+        assert H.rel_err([r[fk] for r in rows], py[pk]) <= RTOL, fk
+    assert rows[-1]["cycle_count"] == len(py["cycles"]) > 1
+    c = py["cycles"][-1]
+    assert rows[-1]["translation_ratio"] == pytest.approx(c["displacement_m"] / c["stroke_m"], rel=RTOL)
+    assert rows[-1]["cycle_work_J"] == pytest.approx(c["work_J"], rel=RTOL)
+    # mean power of the last cycle: its work over its duration (between the steps that started cycles)
+    t_inc = [0.02 * (i + 1) for i in range(1, len(rows)) if rows[i]["cycle_count"] != rows[i - 1]["cycle_count"]]
+    assert rows[-1]["mean_power_W"] == pytest.approx(c["work_J"] / (t_inc[-1] - t_inc[-2]), rel=1e-9)
+
+
+def test_reversed_orientation_matches_rft_model():
+    """orientation = -1: both pairs turned round (the burrower walks the other way)."""
+    d = D.DESIGNS["45-FJ"]
+    py = L.burrow(d, 0.08, PERIOD, 0.01, n_cycles=4, orientation=-1)
+    r = H.simulate(2, output_interval=PERIOD / 100, stop_time=4 * PERIOD,
+                   start_values={"orientation": -1, "stroke_m": 0.08, "mobilisation_length_m": 0.01})
+    for fk, pk in PAIRS:
+        assert H.rel_err(r[fk], getattr(py, pk)) <= RTOL, fk
+    assert r["translation_ratio"][-1] == pytest.approx(py.translation_ratio, rel=RTOL) and py.translation_ratio < 0
+
+
+@pytest.mark.parametrize("front,rear", [(None, 3.0), (2.5, None), (4.0, 4.0)])
+def test_external_force_law_matches_rft_model(front, rear):
+    """A pair coupled to an external force (e.g. DEM) against Burrower with the same half-stroke law."""
+    d = D.DESIGNS["45-FJ"]
+    b = L.Burrower(d, law=H.PerPairLaw(d, 0.0, front, rear))
+    T, stroke, n = 6.1, 0.1, 50
+    s = H.Slave(2).init(front_force_external=front is not None, rear_force_external=rear is not None,
+                        front_force_input_N=front or 0.0, rear_force_input_N=rear or 0.0)
+    for k in range(3):
+        for half, sign in ((0, +1), (1, -1)):
+            b.begin_half(sign)
+            for j in range(1, n + 1):
+                b.move_to(stroke * j / n if sign > 0 else stroke * (n - j) / n)
+                s.step_to(T * (2 * k + half + j / n) / 2)
+                o = s.outputs()
+                for fk, pv in (("x_front_m", b.x_front), ("x_rear_m", b.x_rear), ("force_front_N", b.force_front),
+                               ("force_rear_N", b.force_rear), ("actuator_force_N", b.force),
+                               ("theta_front_rad", b.theta_front), ("actuator_work_J", b.work)):
+                    assert o[fk] == pytest.approx(pv, rel=RTOL, abs=1e-12), (fk, k, half, j)
+    b.begin_half(+1)
+    assert s.outputs()["translation_ratio"] == pytest.approx(b.translation_ratio, rel=RTOL, abs=1e-15)
+    s.free()
+
+
+def test_preset_and_override_rule():
+    """design sets every design parameter not set explicitly; one set explicitly wins, in either order."""
+    d60 = D.DESIGNS["60-noFJ"]
+    for order in ("preset first", "override first"):
+        s = H.Slave(2)
+        if order == "preset first":
+            s.set(design="60-noFJ", depth_m=0.03)
+        else:
+            s.set(depth_m=0.03, design="60-noFJ")
+        assert s.get("theta_max_rad") == d60.theta_max_rad
+        assert s.get("closing_distance_m") == d60.closing_distance_m
+        assert s.get("depth_m") == 0.03
+        s.init(stroke_m=0.06)
+        s.step_to(4 * 6.1)
+        got = s.get("translation_ratio")
+        s.free()
+        want = L.burrow(d60.with_(depth_m=0.03), 0.06, 6.1, n_cycles=4).translation_ratio
+        assert got == pytest.approx(want, rel=RTOL)
+
+
+def test_design_parameters_reproduce_a_custom_design():
+    """Every design quantity is a parameter: a design that is no preset (theta_max 50 deg, l 25 mm)."""
+    d = D.DESIGNS["45-FJ"].with_deg(theta_max_deg=50.0, l_m=0.025, w_c_m=0.004, depth_m=0.06)
+    py = L.burrow(d, 0.08, 5.0, n_cycles=3)
+    r = H.simulate(3, output_interval=0.05, stop_time=15.0,
+                   start_values={**H.fmu_design_params(d), "stroke_m": 0.08, "period_s": 5.0})
+    assert H.rel_err(r["x_body_m"], py.x_body_m) <= RTOL
+    assert r["translation_ratio"][-1] == pytest.approx(py.translation_ratio, rel=RTOL)
+
+
+def test_fitted_coefficients_with_double_exponential():
+    """use_fitted_coefficients with C4 != 0 (the bracketed generic inverse of the closing law)."""
+    d = D.DESIGNS["45-FJ"].with_(opening_coeffs=(-300.0, 26.0, math.radians(10)),
+                                 closing_coeffs=(0.5, -40.0, 0.2, -0.5))
+    py = L.burrow(d, 0.1, 6.1, 0.005, n_cycles=3)
+    k = d.kinematics()
+    sv = {"use_fitted_coefficients": True, "mobilisation_length_m": 0.005,
+          **dict(zip(["O1_rad_per_m2", "O2_rad_per_m", "O3_rad"], k.O)),
+          **dict(zip(["C1_rad", "C2_per_m", "C3_rad", "C4_per_m"], k.C))}
+    r = H.simulate(2, output_interval=0.061, stop_time=3 * 6.1, start_values=sv)
+    for fk, pk in PAIRS:
+        assert H.rel_err(r[fk], getattr(py, pk)) <= RTOL, fk
