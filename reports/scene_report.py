@@ -56,3 +56,13 @@ def scene_section(root: Path, summaries: list[dict]) -> str:
                      f"<p>wall time: {walls}</p><img src=\"scenes/{html.escape(s['scene'])}/figure.png\">"
                      f"<pre>{html.escape(json.dumps(s.get('comparison', {}), indent=1, default=float))}</pre>")
     return "\n".join(parts)
+
+
+def drift_section(rows: list[dict]) -> str:
+    """The newest run's figures beside the run before (validation.history)."""
+    if not rows:
+        return "<h2>History</h2><p>First recorded run: no earlier run to compare with.</p>"
+    body = "".join(f"<tr><td>{html.escape(r['scene'])}</td><td>{html.escape(r['figure'])}</td><td>{r['now']:.6g}</td>"
+                   f"<td>{r['before']:.6g}</td><td>{r['change']:+.3g}</td></tr>" for r in rows)
+    return ("<h2>History: this run against the one before</h2><table><tr><th>scene</th><th>figure</th><th>now</th>"
+            f"<th>before</th><th>change</th></tr>{body}</table>")

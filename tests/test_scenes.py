@@ -55,3 +55,16 @@ def test_only_the_effects_a_scene_calls_for(tmp_path):
                        progress=False)
     assert mob["translation_ratio_rft"] < plain["translation_ratio_rft"]
     assert (tmp_path / "a" / "rft.csv").exists() and (tmp_path / "a" / "comparison.json").exists()
+
+
+def test_history_keeps_runs_and_shows_drift(tmp_path):
+    from validation.history import drift, record
+    db = tmp_path / "h.sqlite"
+    summary = {"work_map": {"optimal_theta_max_at_60mm_deg": 46.0}, "wall_s": 1.0,
+               "translation_ratios": [{"design": "45-FJ", "stroke_mm": 100.0, "mobilisation_mm": 0.0,
+                                       "translation_ratio": 0.88}]}
+    record(summary, db)
+    summary["translation_ratios"][0]["translation_ratio"] = 0.80
+    record(summary, db)
+    d = {r["figure"]: r for r in drift(db)}
+    assert d["RT_45-FJ_100mm"]["change"] == pytest.approx(-0.08)

@@ -44,8 +44,8 @@ def _rft_predictions(out: Path) -> tuple[dict, dict]:
 
 def _run(out: Path, scenes) -> dict:
     from reports.rft_report import write_report
-    from reports.scene_report import scene_section
-    from . import pipeline
+    from reports.scene_report import drift_section, scene_section
+    from . import history, pipeline
 
     t0 = time.perf_counter()
     results, summary = _rft_predictions(out)
@@ -57,8 +57,10 @@ def _run(out: Path, scenes) -> dict:
         scene_summaries.append(s)
     summary["scenes"] = scene_summaries
     summary["wall_s"] = time.perf_counter() - t0
+    summary["history_run"] = history.record(summary)
+    summary["drift"] = history.drift()
     (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float) + "\n")
-    write_report(out, results, summary, extra_html=scene_section(out, scene_summaries))
+    write_report(out, results, summary, extra_html=scene_section(out, scene_summaries) + drift_section(summary["drift"]))
     return summary
 
 
@@ -103,7 +105,8 @@ def main(argv=None) -> int:
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
-    print(f"validation: report written to {out.resolve()}/index.html ({summary['wall_s']:.1f} s)")
+    print(f"validation: report written to {out.resolve()}/index.html ({summary['wall_s']:.1f} s); "
+          f"history run {summary['history_run']} in build/history.sqlite")
     return 0
 
 
