@@ -1,5 +1,6 @@
 """The FMUs reproduce the golden CSVs fmu/golden/*.csv (written from rft_model by fmu/make_golden.py)."""
 import sys
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -21,7 +22,8 @@ def read_csv(path):
 
 def test_every_golden_csv_belongs_to_a_documented_scenario():
     assert sorted(p.stem for p in G.GOLDEN.glob("*.csv")) == sorted(G.SCENARIOS)
-    page = (ROOT / "build" / "fmu" / "gen" / "documentation" / "index.html").read_text()
+    with zipfile.ZipFile(H.FMU_PATHS[2]) as z:
+        page = z.read("documentation/index.html").decode()
     for name in G.SCENARIOS:
         assert name in page, name
 
@@ -41,3 +43,13 @@ def test_fmu_matches_golden(name, version):
             np.testing.assert_allclose(r[c], gold[c], rtol=1e-12, atol=1e-12)
         else:
             assert H.rel_err(r[c], gold[c]) <= RTOL, (name, c)
+
+
+@pytest.mark.parametrize("name", list(G.SCENARIOS))
+def test_golden_is_still_the_rft_model_reference(name):
+    """The CSVs are rft_model's output (regenerate with `python fmu/make_golden.py` if rft_model changes)."""
+    desc, sv, n_cycles = G.SCENARIOS[name]
+    gold = read_csv(G.GOLDEN / f"{name}.csv")
+    ref = G.reference(sv, n_cycles)
+    for c in G.COLUMNS:
+        np.testing.assert_array_equal(ref[c], gold[c], err_msg=c)

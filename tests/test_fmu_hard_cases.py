@@ -296,6 +296,12 @@ def test_nan_inf_and_out_of_range_values_are_refused_with_a_sentence(version):
     with pytest.raises(H.FmiCallError, match=r"theta_min_rad must be in \[0, theta_max_rad"):
         s.init()
     s.free()
+    # rft_model divides by a zero mobilisation slope here (ZeroDivisionError); the FMU refuses it
+    s = H.Slave(version)
+    s.set(w_c_m=0.0, theta_min_rad=0.0, mobilisation_length_m=0.01)
+    with pytest.raises(H.FmiCallError, match="mobilisation_length_m > 0 needs a resistance at theta_min"):
+        s.init()
+    s.free()
     s = H.Slave(version).init(drive_mode="external", front_force_external=True)
     for name, value in (("actuator_extension_m", float("inf")), ("actuator_extension_m", float("nan")),
                         ("front_force_input_N", float("nan"))):

@@ -174,3 +174,19 @@ def test_fitted_coefficients_with_double_exponential():
     r = H.simulate(2, output_interval=0.061, stop_time=3 * 6.1, start_values=sv)
     for fk, pk in PAIRS:
         assert H.rel_err(r[fk], getattr(py, pk)) <= RTOL, fk
+
+
+def test_external_drive_through_simulate_fmu_input_signal():
+    """A standard importer's way: fmpy.simulate_fmu with an input signal (applied at t before doStep(t, h),
+    zero-order hold), so the outputs at t + h are rft_model.drive()'s state after the extension at t."""
+    t = np.arange(0.0, 12.0 + 1e-9, 0.05)
+    ext = 0.04 * (1 - np.cos(2 * np.pi * t / 4.0)) + 0.01 * np.sin(2 * np.pi * t / 1.3) ** 2
+    z = np.zeros_like(t)
+    sig = np.array(list(zip(t, ext, z, z)), dtype=[("time", np.float64), ("actuator_extension_m", np.float64),
+                                                  ("front_force_input_N", np.float64), ("rear_force_input_N", np.float64)])
+    r = H.simulate(3, output_interval=0.05, stop_time=12.0, start_values={"drive_mode": "external"}, input=sig)
+    py = L.drive(D.DESIGNS["45-FJ"], ext[:-1])
+    assert len(r) == len(t)
+    for fk, pk in [("x_front_m", "x_front_m"), ("x_rear_m", "x_rear_m"), ("force_front_N", "force_front_N"),
+                   ("actuator_work_J", "work_J")]:
+        assert H.rel_err(r[fk][1:], py[pk]) <= RTOL, fk
