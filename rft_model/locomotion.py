@@ -59,6 +59,10 @@ class RftPairLaw:
         self.kin = design.kinematics()
         self.F = StageForces(design)
         self.d_m = float(mobilisation_m)
+        if self.d_m > 0.0 and design.w_c_m == 0.0 and design.theta_min_rad == 0.0:
+            # a pair closed flat with no intruder has no RFT force to mobilise towards: K would be 0
+            raise ValueError("mobilisation_m > 0 needs a resistance at the closed angle: w_c_m = 0 with "
+                             "theta_min = 0 gives none (set w_c_m > 0, theta_min > 0 or mobilisation 0)")
 
     def start(self, state: PairState, direction: int, orientation: int) -> "HalfStroke":
         mode = PENETRATE if direction * orientation > 0 else ANCHOR

@@ -251,3 +251,10 @@ def test_cli_prints_the_documented_json():
 def test_stage_path_reversal_is_continuous_in_angle():
     p = stage_path(D.design("45-FJ"), "reversal", 0.1, n=401, reverse_at_m=0.03)
     assert np.max(np.abs(np.diff(p["theta_rad"]))) < 1 * DEG
+
+
+def test_mobilisation_without_any_closed_resistance_is_refused():
+    d = D.design("45-FJ").with_(w_c_m=0.0, theta_min_rad=0.0)
+    with pytest.raises(ValueError, match="mobilisation_m > 0 needs a resistance"):
+        burrow(d, 0.1, mobilisation_m=0.01)
+    assert math.isfinite(burrow(d, 0.1, n_cycles=3).translation_ratio)   # without mobilisation it runs
