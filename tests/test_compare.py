@@ -42,3 +42,11 @@ def test_reversal_discrepancy_separates_the_window():
     sim = synthetic_ref + np.where((x >= 50) & (x <= 70), 2.0, 0.0)
     r = reversal_discrepancy(align(x, sim, x, synthetic_ref, n=1001), 50.0)
     assert r["E_at_reversal"] == pytest.approx(2.0) and r["mean_abs_E_after_window"] < 0.05
+
+
+def test_ramp_fit_recovers_the_mobilisation_length_of_synthetic_data():
+    from validation.compare import fit_ramp_mobilisation
+    x = np.linspace(0, 100, 801)
+    synthetic_force = np.where(x < 30, 4.0, -2.0 * np.minimum(1.0, (x - 30) / 12.0))
+    fit = fit_ramp_mobilisation(x, synthetic_force + 0.01 * np.sin(7 * x), 30.0)
+    assert fit["d_m"] == pytest.approx(12.0, rel=0.03) and fit["F_ss"] == pytest.approx(2.0, rel=0.01)

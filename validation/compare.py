@@ -64,20 +64,59 @@ def first_crossing(x, y, level: float, rising: bool = True) -> float:
     return float(x[i - 1] + (x[i] - x[i - 1]) * (level - y0) / (y1 - y0)) if y1 != y0 else float(x[i])
 
 
-def mobilisation_length(x, force, x_reversal: float, fraction: float = 0.95, steady_tail: float = 0.25) -> float:
-    """Displacement after the reversal for |force| to reach fraction of its steady value.
+def running_mean(x, y, window: float):
+    """Centred running mean of y over a window of x (rows about evenly spaced in x)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    if window <= 0 or x.size < 3:
+        return y
+    n = max(1, int(round(window / float(np.median(np.diff(x))))))
+    return pd.Series(y).rolling(n, center=True, min_periods=1).mean().to_numpy()
 
-    The steady value is the mean |force| over the last steady_tail of the leg after the reversal.
-    NaN if the force never gets there.
+
+def mobilisation_length(x, force, x_reversal: float, fraction: float = 0.95, steady_tail: float = 0.3,
+                        smooth_window: float = 2.0) -> float:
+    """Displacement after the reversal for the force to reach fraction of its steady value.
+
+    The steady value is the mean force over the last steady_tail of the leg after the reversal; the force
+    is taken with the sign of that steady value, so a force that still points the old way just after the
+    reversal counts as not yet mobilised.  The force is smoothed over smooth_window (units of x) first,
+    so that one noisy sample does not count as a crossing.  NaN if it never gets there.
     """
-    x, f = _clean(x, force)
-    after = x >= x_reversal
-    xa, fa = x[after] - x_reversal, np.abs(f[after])
+    xa, fa = _after_reversal(x, force, x_reversal, steady_tail)
     if xa.size < 4:
         return math.nan
-    tail = xa >= (1.0 - steady_tail) * xa[-1]
-    steady = float(np.mean(fa[tail]))
-    return first_crossing(xa, fa, fraction * steady, rising=True)
+    steady = float(np.mean(fa[xa >= (1.0 - steady_tail) * xa[-1]]))
+    return first_crossing(xa, running_mean(xa, fa, smooth_window), fraction * steady, rising=True)
+
+
+def _after_reversal(x, force, x_reversal: float, steady_tail: float = 0.25):
+    """Displacement since the reversal and the force signed so that its steady value is positive."""
+    x, f = _clean(x, force)
+    after = x >= x_reversal
+    xa, fa = x[after] - x_reversal, f[after]
+    if xa.size and np.mean(fa[xa >= (1.0 - steady_tail) * xa[-1]]) < 0:
+        fa = -fa
+    return xa, fa
+
+
+def fit_ramp_mobilisation(x, force, x_reversal: float) -> dict:
+    """Least-squares fit of rft_model's mobilisation law, F = F_ss min(1, s / d_m), to the force after the
+    reversal (s = x - x_reversal, force signed as in mobilisation_length).  Returns d_m and F_ss (units of
+    x and force) and the RMS residual.
+
+    The fit uses the whole leg, so a slow drift of the steady force weighs less than in a 95 % length."""
+    from scipy.optimize import curve_fit
+    s, fa = _after_reversal(x, force, x_reversal)
+    if s.size < 4 or s[-1] <= 0:
+        return {"d_m": math.nan, "F_ss": math.nan, "rms_residual": math.nan}
+    law = lambda ss, F_ss, d_m: F_ss * np.minimum(1.0, ss / d_m)
+    p0 = (float(np.mean(fa[s >= 0.5 * s[-1]])), 0.2 * s[-1])
+    try:
+        (F_ss, d_m), _ = curve_fit(law, s, fa, p0=p0, bounds=([0.0, 1e-6 * s[-1]], [np.inf, 10 * s[-1]]))
+    except RuntimeError:
+        return {"d_m": math.nan, "F_ss": math.nan, "rms_residual": math.nan}
+    res = fa - law(s, F_ss, d_m)
+    return {"d_m": float(d_m), "F_ss": float(F_ss), "rms_residual": float(np.sqrt(np.mean(res**2)))}
 
 
 def reversal_discrepancy(aligned: pd.DataFrame, x_reversal: float, window: float = REVERSAL_WINDOW_MM) -> dict:

@@ -43,7 +43,8 @@ def key_figures(summary: dict) -> dict[tuple[str, str], float]:
         rev = c.get("reversal")
         if rev:
             out[(name, "E_at_reversal_N")] = rev["E_at_reversal"]
-            out[(name, "mobilisation_length_dem_mm")] = rev["mobilisation_length_mm"].get("dem")
+            out[(name, "mobilisation_length_dem_95pct_mm")] = rev["mobilisation_length_mm"]["dem"].get("95pct")
+            out[(name, "mobilisation_fit_dem_d_m_mm")] = rev["dem_mobilisation_fit"].get("d_m_mm")
     return {k: float(v) for k, v in out.items() if isinstance(v, (int, float)) and math.isfinite(v)}
 
 

@@ -21,7 +21,8 @@ from rft_model.kinematics import fit_closing, fit_opening
 from rft_model.locomotion import burrow
 
 from . import runners
-from .compare import REVERSAL_WINDOW_MM, align, error_metrics, first_crossing, mobilisation_length, reversal_discrepancy
+from .compare import (REVERSAL_WINDOW_MM, align, error_metrics, first_crossing, fit_ramp_mobilisation,
+                      mobilisation_length, reversal_discrepancy)
 from .scenes import Scene
 
 #: Published DEM/experiment distances (Sec. 4.2) shown beside the fidelities' own.
@@ -83,9 +84,15 @@ def compare_drag(scene: Scene, rft: pd.DataFrame, dem: pd.DataFrame) -> dict:
         lengths = {}
         for name, df in (("dem", dem), ("rft", rft)):
             leg1 = _legs(df, 1)
-            lengths[name] = _finite(mobilisation_length(leg1.displacement_mm, leg1.resistance_N, x_rev))
+            lengths[name] = {f"{int(q * 100)}pct": _finite(mobilisation_length(leg1.displacement_mm, leg1.resistance_N,
+                                                                                 x_rev, fraction=q))
+                             for q in (0.5, 0.8, 0.95)}
         rev["mobilisation_length_mm"] = lengths
-        dm = lengths["dem"]
+        fit = fit_ramp_mobilisation(m1.displacement_mm, m1.resistance_N, x_rev)
+        rev["dem_mobilisation_fit"] = {"d_m_mm": _finite(fit["d_m"]), "F_ss_N": _finite(fit["F_ss"]),
+                                       "rms_residual_N": _finite(fit["rms_residual"]),
+                                       "law": "F = F_ss min(1, s/d_m), rft_model's mobilisation law"}
+        dm = rev["dem_mobilisation_fit"]["d_m_mm"]
         if dm is not None and dm > 0:
             rt = {}
             for s_m, paper in sorted(PAPER_RT_45FJ.items()):
