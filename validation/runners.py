@@ -8,7 +8,12 @@ force_front_N, force_rear_N, actuator_force_N.  ``df.attrs`` carries wall_s and 
 """
 from __future__ import annotations
 
+import hashlib
+import json
 import math
+import os
+import shutil
+import tempfile
 import time
 from pathlib import Path
 
@@ -67,11 +72,46 @@ def _dem_specs(scene: Scene):
     return FootScene(**kw), bed
 
 
+#: Finished DEM foot runs, by a hash of everything that shapes them (an unchanged run is never repeated).
+DEM_RUN_CACHE = REPO / "build" / "dem-cache" / "runs"
+_DEM_SOURCES = ("liggghts_inputs/in.bed", "liggghts_inputs/in.foot", "liggghts_inputs/in.finish",
+                "validation/dem/meshes.py", "validation/dem/hinge.py", "validation/dem/scene.py")
+
+
+def dem_run_key(foot, bed, ranks: int) -> str:
+    h = hashlib.sha256(json.dumps({"foot": foot.as_dict(), "bed": bed.as_dict(), "ranks": ranks},
+                                  sort_keys=True, default=str).encode())
+    for rel in _DEM_SOURCES:
+        h.update((REPO / rel).read_bytes())
+    return h.hexdigest()[:20]
+
+
 def dem_drag(scene: Scene, out_dir: Path, progress: bool = True) -> pd.DataFrame:
-    """LIGGGHTS run of the scene (validation.dem), in a child process."""
+    """LIGGGHTS run of the scene (validation.dem), in a child process; a finished run is cached
+    under build/dem-cache/runs/<hash>/ and reused while nothing that shapes it changes."""
     from .dem.runner import run_scene
     foot, bed = _dem_specs(scene)
-    raw = run_scene(foot, bed, out_dir, ranks=scene.dem["ranks"], timeout_s=scene.dem["timeout_s"], progress=progress)
+    foot.validate(bed)
+    key = dem_run_key(foot, bed, scene.dem["ranks"])
+    cached = DEM_RUN_CACHE / key
+    if (cached / "attrs.json").exists() and (cached / "table.csv").exists():
+        raw = pd.read_csv(cached / "table.csv")
+        raw.attrs.update(json.loads((cached / "attrs.json").read_text()))
+        raw.attrs["cached_run"] = key
+    else:
+        DEM_RUN_CACHE.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{key}-", dir=DEM_RUN_CACHE))
+        try:
+            raw = run_scene(foot, bed, tmp, ranks=scene.dem["ranks"], timeout_s=scene.dem["timeout_s"],
+                            progress=progress)
+            (tmp / "attrs.json").write_text(json.dumps({k: v for k, v in raw.attrs.items()
+                                                        if isinstance(v, (int, float, str))}))
+            os.replace(tmp, cached)          # the entry appears whole or not at all
+        finally:
+            if tmp.exists():
+                shutil.rmtree(tmp, ignore_errors=True)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    raw.to_csv(out_dir / "table.csv", index=False)
     direction = np.where(raw["leg"] % 2 == 0, foot.first_dir, -foot.first_dir)   # direction of motion per leg
     df = pd.DataFrame({"displacement_mm": raw["displacement_mm"], "leg": raw["leg"],
                        "theta_deg": 0.5 * (raw["theta_left_deg"] + raw["theta_right_deg"]),
@@ -79,6 +119,8 @@ def dem_drag(scene: Scene, out_dir: Path, progress: bool = True) -> pd.DataFrame
                        "resistance_intruder_N": -direction * raw["force_x_intruder_N"]})
     df.attrs.update({k: raw.attrs[k] for k in ("wall_s", "n_spheres", "steps", "particle_steps_per_s", "dt_s")})
     df.attrs["bed"] = scene.dem["bed"]
+    df.attrs["dem_run"] = key
+    df.attrs["from_cache"] = int("cached_run" in raw.attrs)
     return df
 
 
