@@ -12,7 +12,7 @@ import pytest
 
 from validation.dem import TINY_BED, BedSpec, CorruptBedError, FootScene, LiggghtsError, ensure_bed
 from validation.dem.meshes import write_foot_meshes
-from validation.dem.runner import DECK_DIR, REPO, check_bed, liggghts_command, run_child
+from validation.dem.runner import DECK_DIR, REPO, bed_key, check_bed, liggghts_command, run_child
 
 
 @pytest.mark.parametrize("change, name", [
@@ -123,3 +123,11 @@ def test_only_numbers_reach_var_values():
     with pytest.raises(ValueError):
         liggghts_command(DECK_DIR / "in.bed", {"bad name": 1.0}, REPO / "x.log")
     assert json.dumps(TINY_BED.deck_vars())
+
+
+@pytest.mark.dem
+def test_unchanged_bed_is_not_rebuilt():
+    first = ensure_bed(TINY_BED, timeout_s=300)
+    again = ensure_bed(TINY_BED, timeout_s=300)
+    assert again.folder == first.folder and again.manifest == first.manifest
+    assert bed_key(replace(TINY_BED, friction=0.5)) != bed_key(TINY_BED)   # what shapes the bed is hashed

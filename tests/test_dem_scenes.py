@@ -118,3 +118,14 @@ def test_inertial_library_hinge_opens_and_respects_the_stop(tiny_runs):
     assert lib[["theta_left_deg", "theta_right_deg"]].to_numpy().max() <= TINY_SCENE.foot.theta_max_deg + 0.5
     n = len(lib)
     assert np.abs(theta - analysis.mean_theta_deg(deck).to_numpy()[:n]).mean() < 3.0
+
+
+def test_smoke_summary_has_the_documented_figures(tiny_runs):
+    from validation.dem.__main__ import smoke_summary
+    s = smoke_summary(tiny_runs["reversal"], TINY_SCENE)
+    for key in ("theta_start_deg", "theta_end_of_opening_deg", "theta_overshoot_deg", "opening_distance_mm",
+                "force_sign_change_at_reversal", "n_spheres", "wall_s", "particle_steps_per_s"):
+        assert key in s
+    assert 0 <= s["theta_overshoot_deg"] <= 0.5
+    assert s["force_sign_change_at_reversal"] is True
+    assert s["particle_steps_per_s"] > 1e5

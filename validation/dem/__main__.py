@@ -2,6 +2,7 @@
 
   python -m validation.dem smoke  [--out build/dem-smoke]    tiny opening-then-reversal scene, summary.json
   python -m validation.dem paper  [--out build/dem-paper] [--jobs 2]   paper-scale 45-FJ / 45-noFJ runs
+                                  [--summarise]  rebuild summary.json / summary.csv from finished runs
   python -m validation.dem bench  [--out build/bench-dem]    particle-steps/s on 1 and 2 ranks, hinge cost
   python -m validation.dem run    --design 45-FJ --drive opening [--stroke-mm ...] ...   one scene
   python -m validation.dem meshes DIR                        the foot's STL files, for running decks by hand
@@ -23,7 +24,7 @@ from rft_model.designs import DEM_BED, design
 
 from . import analysis
 from .meshes import write_foot_meshes
-from .runner import REPO, CorruptBedError, LiggghtsError, ensure_bed, run_scene
+from .runner import REPO, CorruptBedError, LiggghtsError, ensure_bed, load_run, run_scene
 from .scene import TINY_BED, BedSpec, FootScene
 
 #: Published figures to compare with (Sec. 4.2; REFERENCES.md).
@@ -73,6 +74,7 @@ def smoke_summary(df, scene: FootScene) -> dict:
         "opening_distance_mm": analysis.opening_distance_mm(leg0, theta_max),
         "n_spheres": int(df.attrs["n_spheres"]), "wall_s": df.attrs["wall_s"],
         "particle_steps_per_s": df.attrs["particle_steps_per_s"], "steps": df.attrs["steps"],
+        "drive_particle_steps_per_s": df.attrs["drive_particle_steps_per_s"],
         "dt_s": df.attrs["dt_s"], "stroke_mm": scene.stroke_m * 1e3, "speed_mm_s": scene.speed_m_s * 1e3,
     }
     out.update(analysis.reversal_figures(df))
@@ -108,6 +110,7 @@ def paper_row(name: str, scene: FootScene, df) -> dict:
     row = {"scene": name, "design": scene.design_name, "drive": scene.drive, "n_spheres": df.attrs["n_spheres"],
            "wall_s": df.attrs["wall_s"], "particle_steps_per_s": df.attrs["particle_steps_per_s"],
            "steps": df.attrs["steps"], "dt_s": df.attrs["dt_s"],
+           "drive_particle_steps_per_s": df.attrs["drive_particle_steps_per_s"],
            "theta_start_deg": float(analysis.mean_theta_deg(df).iloc[0]),
            "theta_end_deg": float(analysis.mean_theta_deg(df).iloc[-1]),
            "theta_max_reached_deg": float(df[["theta_left_deg", "theta_right_deg"]].to_numpy().max()),
@@ -142,9 +145,12 @@ def cmd_paper(args) -> int:
     def one(item):
         name, scene = item
         try:
-            df = run_scene(scene, bed, out / name, ranks=args.ranks, timeout_s=args.timeout)
+            if args.summarise:
+                df = load_run(out / name)
+            else:
+                df = run_scene(scene, bed, out / name, ranks=args.ranks, timeout_s=args.timeout)
             rows[name] = paper_row(name, scene, df)
-        except LiggghtsError as exc:
+        except (LiggghtsError, OSError) as exc:
             errors[name] = str(exc)
         write_json(summary_path, summarise_paper(bed, cached, rows, errors, time.monotonic() - t0))
 
@@ -173,6 +179,10 @@ def summarise_paper(bed, cached, rows, errors, wall_s) -> dict:
     }
 
 
+BENCH_KEYS = ("wall_s", "particle_steps_per_s", "n_spheres", "steps", "drive_s", "drive_steps",
+              "drive_particle_steps_per_s")
+
+
 def cmd_bench(args) -> int:
     """Particle-steps/s on 1 and 2 ranks (paper-reading bed, a short opening), and the library-loop hinge's
     cost against the in-deck hinge, both measured in this one invocation."""
@@ -184,12 +194,15 @@ def cmd_bench(args) -> int:
     result = {"bed": bed.as_dict(), "stroke_mm": args.stroke_mm}
     for ranks in (1, 2):
         df = run_scene(scene, bed, out / f"deck_np{ranks}", ranks=ranks, timeout_s=args.timeout)
-        result[f"deck_np{ranks}"] = {k: df.attrs[k] for k in ("wall_s", "particle_steps_per_s", "n_spheres", "steps")}
+        result[f"deck_np{ranks}"] = {k: df.attrs[k] for k in BENCH_KEYS}
     df = run_scene(replace(scene, hinge="library-overdamped"), bed, out / "library_np1", timeout_s=args.timeout)
-    result["library_np1"] = {k: df.attrs[k] for k in ("wall_s", "particle_steps_per_s", "n_spheres", "steps")}
+    result["library_np1"] = {k: df.attrs[k] for k in BENCH_KEYS}
     result["library_np1"]["hinge_timing"] = df.attrs.get("hinge_timing")
-    result["speedup_2_ranks"] = result["deck_np1"]["wall_s"] / result["deck_np2"]["wall_s"]
-    result["library_over_deck_cost_ratio"] = result["library_np1"]["wall_s"] / result["deck_np1"]["wall_s"]
+    result["speedup_2_ranks_drive"] = result["deck_np1"]["drive_s"] / result["deck_np2"]["drive_s"]
+    result["speedup_2_ranks_wall"] = result["deck_np1"]["wall_s"] / result["deck_np2"]["wall_s"]
+    # cost of the drive (same steps, same spheres): library loop (Python law, one `run 1` per step) / in-deck law
+    result["library_over_deck_cost_ratio"] = result["library_np1"]["drive_s"] / result["deck_np1"]["drive_s"]
+    result["library_over_deck_wall_ratio"] = result["library_np1"]["wall_s"] / result["deck_np1"]["wall_s"]
     write_json(out / "bench.json", result)
     print(json.dumps(_clean(result), indent=1))
     return 0
@@ -202,6 +215,8 @@ def cmd_run(args) -> int:
                       n_spheres=(args.n_spheres if args.n_spheres is not None else bed.n_spheres))
     if args.dt_fraction is not None:
         bed = replace(bed, dt_fraction=args.dt_fraction)
+    if args.seed is not None:
+        bed = replace(bed, seed=args.seed)
     scene = FootScene(design_name=args.design, drive=args.drive, stroke_m=args.stroke_mm * 1e-3,
                       speed_m_s=args.speed_mm_s * 1e-3, n_reversals=args.reversals,
                       theta_start_deg=args.theta_start_deg, plates=not args.bare, hinge=args.hinge,
@@ -229,6 +244,7 @@ def main(argv=None) -> int:
     s.add_argument("--jobs", type=int, default=2)
     s.add_argument("--ranks", type=int, default=1)
     s.add_argument("--only", default="", help="comma-separated scene names")
+    s.add_argument("--summarise", action="store_true", help="rebuild the summary from finished runs, run nothing")
     s.add_argument("--timeout", type=float, default=6 * 3600.0)
     s = sub.add_parser("bench")
     s.add_argument("--out", default=str(REPO / "build" / "bench-dem"))
@@ -248,6 +264,7 @@ def main(argv=None) -> int:
     s.add_argument("--grain-d-mm", type=float, default=None)
     s.add_argument("--n-spheres", type=int, default=None)
     s.add_argument("--dt-fraction", type=float, default=None)
+    s.add_argument("--seed", type=int, default=None, help="pour seed (a prime > 10000): another bed")
     s.add_argument("--vtk-every-mm", type=float, default=0.0)
     s.add_argument("--ranks", type=int, default=1)
     s.add_argument("--timeout", type=float, default=None)

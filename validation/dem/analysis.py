@@ -13,10 +13,9 @@ def mean_theta_deg(df: pd.DataFrame) -> pd.Series:
 
 
 def smooth(series: pd.Series, df: pd.DataFrame, window_mm: float) -> pd.Series:
-    """Centred running mean over ``window_mm`` of displacement (rows are evenly spaced in displacement)."""
-    step = float(np.median(np.diff(df["displacement_mm"]))) if len(df) > 1 else 1.0
-    n = max(1, int(round(window_mm / step)))
-    return series.rolling(n, center=True, min_periods=1).mean()
+    """Centred running mean over ``window_mm`` of displacement (validation.compare.running_mean)."""
+    from validation.compare import running_mean
+    return pd.Series(running_mean(df["displacement_mm"], series, window_mm), index=series.index)
 
 
 def first_crossing_mm(df: pd.DataFrame, mask: pd.Series) -> float:
@@ -45,17 +44,18 @@ def closing_distance_mm(df: pd.DataFrame, tol_deg: float = 1.0) -> float:
 
 def reversal_figures(df: pd.DataFrame, window_mm: float = 2.0, steady_fraction: float = 0.3) -> dict:
     """Around the first reversal: force sign change and mobilisation length (displacement after the reversal
-    for the smoothed total force to reach 95 % of its steady value on the second leg)."""
+    for the smoothed total force to reach 95 % of its steady value on the second leg; the harness's own
+    definition, validation.compare.mobilisation_length)."""
+    from validation.compare import mobilisation_length
     leg0, leg1 = df[df["leg"] == 0], df[df["leg"] == 1]
     if leg0.empty or leg1.empty:
         return {"force_sign_change_at_reversal": False, "mobilisation_length_mm": float("nan")}
     f0 = float(leg0["force_x_total_N"].iloc[-max(1, len(leg0) // 5):].mean())
-    f1 = smooth(leg1["force_x_total_N"], leg1, window_mm)
     n_tail = max(1, int(len(leg1) * steady_fraction))
     f_steady = float(leg1["force_x_total_N"].iloc[-n_tail:].mean())
     s_rev = float(leg0["displacement_mm"].iloc[-1])
-    reached = (np.sign(f_steady) * f1 >= 0.95 * abs(f_steady)) if f_steady != 0 else f1 * 0 > 1
-    mob = first_crossing_mm(leg1, reached) - s_rev
+    mob = mobilisation_length(leg1["displacement_mm"], leg1["force_x_total_N"], s_rev, fraction=0.95,
+                              steady_tail=steady_fraction, smooth_window=window_mm)
     return {
         "force_before_reversal_N": f0, "force_steady_after_reversal_N": f_steady,
         "force_sign_change_at_reversal": bool(np.sign(f0) != np.sign(f_steady) and f0 != 0 and f_steady != 0),

@@ -31,6 +31,7 @@ DECK_DIR = REPO / "liggghts_inputs"
 CACHE_DIR = REPO / "build" / "dem-cache"
 LIGGGHTS = "liggghts"
 CACHE_FORMAT = 1
+BED_SETTLE_KE = 1e-6     # in.bed's settle_ke: a bed still moving above this is refused
 
 TABLE_COLUMNS = {
     # deck column -> (DataFrame column, factor to the unit in the name)
@@ -183,6 +184,17 @@ def run_child(cmd: list[str], workdir: Path, log: Path, timeout_s: float | None 
     return wall
 
 
+def last_loop(log: Path) -> tuple[float, int, int] | None:
+    """(seconds, steps, atoms) of the last "Loop time" line of a log: the drive of a deck-hinge run."""
+    found = None
+    with open(log, errors="replace") as f:
+        for line in f:
+            if line.startswith("Loop time of "):
+                w = line.split()
+                found = (float(w[3]), int(w[8]), int(w[11]))
+    return found
+
+
 def _read_status(path: Path) -> dict:
     out = {}
     if path.exists():
@@ -288,6 +300,9 @@ def ensure_bed(spec: BedSpec, cache_dir: Path | None = None, ranks: int = 1, tim
         if int(status["n_inserted"]) != spec.n_spheres:
             raise LiggghtsError(f"in.bed inserted {int(status['n_inserted'])} of {spec.n_spheres} spheres "
                                 "(the box is too small for the pour)", log)
+        if status["ke_ratio"] >= BED_SETTLE_KE:
+            raise LiggghtsError(f"the bed did not settle: kinetic energy per grain {status['ke_ratio']:.3g} m g d "
+                                f"after the deck's longest settling (limit {BED_SETTLE_KE:g})", log)
         if int(status["n_final"]) != int(status["n_inserted"]):
             raise LiggghtsError(f"{int(status['n_inserted'] - status['n_final'])} spheres left the box while the "
                                 "bed settled", log)
@@ -335,7 +350,8 @@ def run_scene(scene: FootScene, bed: BedSpec, out_dir: Path, ranks: int = 1, tim
     cached = ensure_bed(bed, cache_dir, ranks=ranks, timeout_s=timeout_s, progress=progress)
     out_dir = Path(out_dir).resolve()
     if out_dir.exists():
-        for stale in ("foot_table.txt", "foot_status.txt", "log.foot", "screen.txt"):
+        for stale in ("foot_table.txt", "foot_status.txt", "log.foot", "screen.txt", "run.json", "table.csv",
+                      "hinge_timing.json"):
             (out_dir / stale).unlink(missing_ok=True)
     out_dir.mkdir(parents=True, exist_ok=True)
     foot = scene.foot
@@ -357,7 +373,7 @@ def run_scene(scene: FootScene, bed: BedSpec, out_dir: Path, ranks: int = 1, tim
             cmd += ["-var", name, str(path)]
     else:
         job = {"deck": str(DECK_DIR / "in.foot"), "finish": str(DECK_DIR / "in.finish"), "log": str(log),
-"variables": {k: _fmt(v) for k, v in variables.items()},
+               "variables": {k: _fmt(v) for k, v in variables.items()},
                "paths": {k: str(v) for k, v in paths.items()},
                "law": scene.hinge.split("-", 1)[1], "steps_per_call": scene.steps_per_call,
                "status_file": str(out_dir / "foot_status.txt"), "timing_file": str(out_dir / "hinge_timing.json")}
@@ -366,19 +382,46 @@ def run_scene(scene: FootScene, bed: BedSpec, out_dir: Path, ranks: int = 1, tim
     label = f"{scene.design_name} {scene.drive}" + ("" if scene.plates else " bare") + f" [{scene.hinge}]"
     wall = run_child(cmd, out_dir, log, timeout_s, label=label, table=out_dir / "foot_table.txt",
                      total_mm=scene.path_m * 1e3, progress=progress)
+    (out_dir / "run.json").write_text(json.dumps({"wall_s": wall, "ranks": ranks}))
+    df = load_run(out_dir)
+    df.to_csv(out_dir / "table.csv", index=False)
+    return df
+
+
+def load_run(out_dir: Path) -> pd.DataFrame:
+    """A finished foot run read back from its folder: the table, with the run's figures in ``df.attrs``
+    (LiggghtsError if the run did not finish or lost spheres)."""
+    from dataclasses import fields
+    out_dir = Path(out_dir)
+    log = out_dir / "log.foot"
+    info = json.loads((out_dir / "scene.json").read_text())
+    names = {f.name for f in fields(FootScene)}
+    scene = FootScene(**{k: v for k, v in info["scene"].items() if k in names})
     status = _read_status(out_dir / "foot_status.txt")
     if "FOOT DONE" not in status:
         raise LiggghtsError("in.foot did not finish (no FOOT DONE in foot_status.txt)", log)
     if status.get("n_lost", 0) > 0:
         raise LiggghtsError(f"{int(status['n_lost'])} spheres left the box during the foot run", log)
+    run_info = out_dir / "run.json"
+    if run_info.exists():
+        wall, ranks = json.loads(run_info.read_text())["wall_s"], json.loads(run_info.read_text())["ranks"]
+    else:   # a run of an older runner: from the files' times
+        wall = (out_dir / "foot_status.txt").stat().st_mtime - (out_dir / "scene.json").stat().st_mtime
+        ranks = 1
     df = read_table(out_dir / "foot_table.txt")
     n = int(status["n_start"])
     steps = int(status["n_drive"]) + math.ceil(scene.settle_time_s / status["dt_s"])
     df.attrs.update(wall_s=wall, n_spheres=n, steps=steps, particle_steps_per_s=n * steps / wall,
-                    dt_s=status["dt_s"], t_rayleigh_s=status["t_rayleigh_s"], bed_key=cached.folder.name,
-                    bed_surface_z_m=cached.surface_z_m, scene=scene.as_dict(), out_dir=str(out_dir), ranks=ranks)
+                    dt_s=status["dt_s"], t_rayleigh_s=status["t_rayleigh_s"], bed_key=info.get("bed_key"),
+                    bed_surface_z_m=info.get("foot_top_z_m", float("nan")) + scene.foot_top_depth_m,
+                    scene=scene.as_dict(), out_dir=str(out_dir), ranks=ranks)
     timing = out_dir / "hinge_timing.json"
     if scene.hinge != "deck" and timing.exists():
         df.attrs["hinge_timing"] = json.loads(timing.read_text())
-    df.to_csv(out_dir / "table.csv", index=False)
+        drive_s, drive_steps = df.attrs["hinge_timing"]["drive_wall_s"], df.attrs["hinge_timing"]["n_steps"]
+    else:
+        drive_s, drive_steps, _ = last_loop(log)
+    # the drive alone (without start-up, bed reading and settling)
+    df.attrs.update(drive_s=drive_s, drive_steps=drive_steps,
+                    drive_particle_steps_per_s=n * drive_steps / drive_s if drive_s > 0 else float("nan"))
     return df
