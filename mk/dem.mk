@@ -13,3 +13,4 @@ dem-paper: setup
 
 bench-dem: setup
 	$(VPY) -m validation.dem bench --out build/bench-dem
+BENCH_DEPS += bench-dem
