@@ -10,6 +10,15 @@
 #ifndef BURROWER_H
 #define BURROWER_H
 
+#include <math.h>
+/* math.h constants that strict C modes leave out, for every source of the FMU */
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+#ifndef M_E
+#define M_E 2.7182818284590452354
+#endif
+
 /* One foot design, as rft_model.designs.FootDesign (the fields the physics uses). */
 typedef struct {
     double theta_max_rad, theta_min_rad;

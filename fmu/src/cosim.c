@@ -3,12 +3,6 @@
 
 #include <float.h>
 #include <math.h>
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
-#ifndef M_E
-#define M_E 2.7182818284590452354
-#endif
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
