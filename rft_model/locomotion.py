@@ -64,7 +64,7 @@ class RftPairLaw:
             raise ValueError("mobilisation_m > 0 needs a resistance at the closed angle: w_c_m = 0 with "
                              "theta_min = 0 gives none (set w_c_m > 0, theta_min > 0 or mobilisation 0)")
 
-    def start(self, state: PairState, direction: int, orientation: int) -> "HalfStroke":
+    def start(self, state: PairState, direction: int, orientation: int) -> "RftHalfStroke":
         mode = PENETRATE if direction * orientation > 0 else ANCHOR
         return RftHalfStroke(self, state, mode, direction)
 
@@ -97,13 +97,17 @@ class RftHalfStroke:
             R0 = self.R(self.theta0)
             if self.mob and self.K * self.s0 < R0:
                 # peak where the mobilisation ramp meets the falling RFT value
-                g = lambda s: self.K * (self.s0 + s) - self.R(self.theta_at(s))
+                g = self._ramp_minus_rft
                 hi = R0 / self.K - self.s0
                 self.s_cap = brentq(g, 0.0, hi, xtol=_XTOL, rtol=_RTOL, maxiter=200) if g(hi) > 0 else hi
                 self.cap = self.K * (self.s0 + self.s_cap)
             else:
                 self.s_cap, self.cap = 0.0, R0
         self.kinks = self._kinks()
+
+    def _ramp_minus_rft(self, s: float) -> float:
+        """Mobilisation ramp minus the RFT value at s: its root is where the two meet."""
+        return self.K * (self.s0 + s) - self.R(self.theta_at(s))
 
     def _kinks(self) -> list:
         """Displacements where r(s) has a kink (saturation, the mobilisation ramp meeting RFT, the
@@ -113,7 +117,7 @@ class RftHalfStroke:
         if self.mode == ANCHOR:
             ks.append(self.s_sat)
             if self.mob:
-                g = lambda s: self.K * (self.s0 + s) - self.R(self.theta_at(s))
+                g = self._ramp_minus_rft
                 hi = max(self.s_cap, 1e-12)
                 if g(0.0) < 0.0 < g(hi):
                     ks.append(brentq(g, 0.0, hi, xtol=_XTOL, rtol=_RTOL, maxiter=200))
@@ -121,7 +125,7 @@ class RftHalfStroke:
             if self.mob:
                 ks.append(self.s_cap)
             x0 = kin.x_close(self.theta0) if self.theta0 > kin.theta_min else math.inf
-            x_min = kin.x_close(kin.theta_min + 0.0) if kin.C[3] != 0.0 else math.inf
+            x_min = kin.x_close(kin.theta_min) if kin.C[3] != 0.0 else math.inf
             if math.isfinite(x0) and math.isfinite(x_min):
                 ks.append(x_min - x0)
         return sorted(k for k in ks if 0.0 < k < math.inf)
