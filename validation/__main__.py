@@ -64,6 +64,27 @@ def _run(out: Path, scenes) -> dict:
     return summary
 
 
+def _headlines(summary: dict) -> list[str]:
+    """One line per result worth reading in a nightly log."""
+    wm = summary["work_map"]
+    lines = [f"work map: optimum theta_max at 60 mm {wm['optimal_theta_max_at_60mm_deg']:.1f} deg "
+             f"(paper about {wm['paper_optimal_theta_max_at_60mm_deg']:.0f})"]
+    for s in summary.get("scenes", []):
+        c = s.get("comparison", {})
+        walls = " ".join(f"{f} {v['wall_s']:.3g} s" for f, v in s["fidelities"].items() if "wall_s" in v)
+        if s["kind"] == "burrow":
+            extra = f"R_T rft {s.get('translation_ratio_rft', float('nan')):.4f}"
+            if "worst" in c:
+                extra += f", fmu - rft worst rel. error {c['worst']:.1e}"
+        else:
+            rev = c.get("reversal", {})
+            d_m = rev.get("dem_mobilisation_fit", {}).get("d_m_mm") if rev else None
+            extra = (f"E at the reversal {rev['E_at_reversal']:+.3f} N, DEM mobilisation fit d_m "
+                     + (f"{d_m:.1f} mm" if d_m is not None else "not found") if rev else "no reversal compared")
+        lines.append(f"{s['scene']}: {extra} ({walls})")
+    return lines
+
+
 def main(argv=None) -> int:
     p = _Parser(prog="python -m validation", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
@@ -105,6 +126,8 @@ def main(argv=None) -> int:
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
+    for line in _headlines(summary):
+        print(f"validation: {line}")
     print(f"validation: report written to {out.resolve()}/index.html ({summary['wall_s']:.1f} s); "
           f"history run {summary['history_run']} in build/history.sqlite")
     return 0
