@@ -61,12 +61,15 @@ def _fig_rt(out: Path, rt):
             ax.bar(x + (i - (len(dms) - 1) / 2) * wbar, v, wbar, label=f"d_m = {dm:g} mm")
         paper = rt[(rt.stroke_mm == s) & rt.paper_translation_ratio.notna()]
         for _, row in paper.drop_duplicates("design").iterrows():
-            ax.plot(names.index(row.design), row.paper_translation_ratio * 100, "k*", ms=14,
-                    label=f"paper (exp.), {row.paper_translation_ratio*100:.1f} %")
+            xi, yv = names.index(row.design), row.paper_translation_ratio * 100
+            ax.plot(xi, yv, "k*", ms=14, label="paper (experiment, Sec. 4.3)")
+            ax.annotate(f"{yv:.1f} %", (xi, yv), xytext=(8, 4), textcoords="offset points", fontsize=8)
         ax.set_xticks(x, names); ax.set_title(f"R_T, stroke {s:.0f} mm"); ax.grid(alpha=0.3, axis="y")
         ax.axhline(0, color="k", lw=0.6)
-    axs[0].set_ylabel("translation ratio, %"); axs[1].legend(fontsize=7)
-    fig.tight_layout(); fig.savefig(out / "translation_ratio.png", dpi=110); plt.close(fig)
+    axs[0].set_ylabel("translation ratio, %")
+    handles, labels = axs[1].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1)); fig.savefig(out / "translation_ratio.png", dpi=110); plt.close(fig)
 
 
 def _fig_traj(out: Path, tr):
