@@ -33,7 +33,10 @@ SAMPLES_PER_HALF = 50
 
 
 def dem_theta_start_deg(scene: Scene) -> float | None:
-    return scene.dem.get("theta_start_deg")
+    """The angle the DEM foot starts at, so that RFT starts there too (None for an RFT-only scene)."""
+    if "dem" not in scene.fidelities:
+        return scene.dem.get("theta_start_deg")
+    return _dem_specs(scene)[0].theta_start
 
 
 def drag_depth_m(scene: Scene) -> float:
