@@ -21,6 +21,19 @@ from scipy.optimize import brentq, curve_fit
 from .designs import CLOSED_TOLERANCE_RAD
 
 
+def default_coefficients(theta_min, theta_max, opening_distance_m, closing_distance_m):
+    """The default (O1, O2, O3) and (C1, C2, C3, C4) calibrated from the distances (scalars or arrays).
+
+    Opening: the quadratic from theta_min with its vertex at (D_O, theta_max).  Closing: C1 = theta_max -
+    theta_min, C3 = theta_min, C4 = 0 and C2 such that the angle is within CLOSED_TOLERANCE_RAD of
+    theta_min at D_C.
+    """
+    span = np.asarray(theta_max) - np.asarray(theta_min)
+    D = np.asarray(opening_distance_m)
+    rate = np.log(np.maximum(span, CLOSED_TOLERANCE_RAD * math.e) / CLOSED_TOLERANCE_RAD) / np.asarray(closing_distance_m)
+    return (-span / D**2, 2.0 * span / D, theta_min), (span, -rate, theta_min, 0.0)
+
+
 @dataclass(frozen=True)
 class FootKinematics:
     """The opening and closing laws of one foot and its stops (rad, m)."""
@@ -32,24 +45,12 @@ class FootKinematics:
 
     @classmethod
     def from_design(cls, d) -> "FootKinematics":
-        """Coefficients from the design's fitted values, or calibrated from its distances.
-
-        Default opening: the quadratic with its vertex at (D_O, theta_max) starting at theta_min, i.e.
-        theta = theta_max - (theta_max - theta_min)(1 - x/D_O)^2.  Default closing: C1 = theta_max -
-        theta_min, C3 = theta_min, C4 = 0 and C2 such that the angle is within CLOSED_TOLERANCE_RAD of
-        theta_min at D_C.
-        """
-        span = d.theta_max_rad - d.theta_min_rad
-        if d.opening_coeffs is not None:
-            O = tuple(float(c) for c in d.opening_coeffs)
-        else:
-            D = d.opening_distance_m
-            O = (-span / D**2, 2.0 * span / D, d.theta_min_rad)
-        if d.closing_coeffs is not None:
-            C = tuple(float(c) for c in d.closing_coeffs)
-        else:
-            rate = math.log(max(span, CLOSED_TOLERANCE_RAD * math.e) / CLOSED_TOLERANCE_RAD) / d.closing_distance_m
-            C = (span, -rate, d.theta_min_rad, 0.0)
+        """Coefficients from the design's fitted values, or calibrated from its distances
+        (default_coefficients)."""
+        O_def, C_def = default_coefficients(d.theta_min_rad, d.theta_max_rad, d.opening_distance_m,
+                                            d.closing_distance_m)
+        O = tuple(float(c) for c in (d.opening_coeffs if d.opening_coeffs is not None else O_def))
+        C = tuple(float(c) for c in (d.closing_coeffs if d.closing_coeffs is not None else C_def))
         k = cls(d.theta_min_rad, d.theta_max_rad, O, C)
         k._check()
         return k

@@ -12,7 +12,7 @@ import numpy as np
 
 from .designs import design, scaled_closing_distance_m, scaled_opening_distance_m
 from .forces import StageForces
-from .media import F1_OVER_F23, f_1, f_23
+from .kinematics import default_coefficients
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(48)
 
@@ -48,21 +48,17 @@ def work_map(theta_max_deg, stroke_mm, base: str = "45-FJ"):
     s = (s_mm * 1e-3)[None, :]                                # (1, S)
     D_O = scaled_opening_distance_m(th_deg)[:, None] * np.ones_like(s)
     D_C = np.vectorize(lambda a: scaled_closing_distance_m(a, d.flexible_joint))(th_deg)[:, None] * np.ones_like(s)
-    span = th_max - th_min
-    # opening: theta = th_max - span (1 - x/D_O)^2 up to D_O, then th_max (designs/kinematics default)
+    (O1, O2, O3), (C1, C2, C3, _) = default_coefficients(th_min, th_max, D_O, D_C)   # kinematics' defaults
+    # opening along O1 x^2 + O2 x + O3 up to its vertex at D_O, then held at th_max
     x_sat = np.minimum(s, D_O)
     xq, wq = _gl(np.zeros_like(x_sat), x_sat)
-    th_open = th_max[..., None] - span[..., None] * (1.0 - xq / D_O[..., None]) ** 2
+    th_open = O1[..., None] * xq**2 + O2[..., None] * xq + O3
     w_open = np.sum(wq * F.plate_anchor(th_open), axis=-1) + (s - x_sat) * F.plate_anchor(th_max)
-    th_reached = np.where(s >= D_O, th_max, th_max - span * (1.0 - s / D_O) ** 2)
-    # closing from th_reached: theta = th_min + span exp(-rate (x0 + y)), rate from the 1-deg tolerance
-    from .designs import CLOSED_TOLERANCE_RAD
-    rate = np.log(np.maximum(span, CLOSED_TOLERANCE_RAD * np.e) / CLOSED_TOLERANCE_RAD) / D_C
+    th_reached = O1 * x_sat**2 + O2 * x_sat + O3
+    # closing from th_reached along C1 exp(C2 x) + C3, continued from that angle (the hysteresis rule)
     yq, vq = _gl(np.zeros_like(s), s)
-    th_close = th_min + (th_reached - th_min)[..., None] * np.exp(-rate[..., None] * yq)
-    c, sn = np.cos(th_close), np.sin(th_close)
-    pen = F.plate_N * (F1_OVER_F23 * f_1(c) * c + f_23(sn) * sn)
-    w_close = np.sum(vq * pen, axis=-1)
+    th_close = C3 + (th_reached - C3)[..., None] * np.exp(C2[..., None] * yq)
+    w_close = np.sum(vq * F.plate_penetrate(th_close), axis=-1)
     return w_open - w_close
 
 
