@@ -41,6 +41,9 @@ SOURCES = {
     "w_c_m": "central intruder width 5 mm, Sec. 3.3.2 (DEM)",
     "g_m": "flexible joint width 5 mm, regular joint 1 mm, Sec. 2.1",
     "dem_gap_m": "DEM emulates the flexible joint with a 2 mm gap (0 without), Sec. 3.3.2",
+    "hinge_offset_m": "distance from the intruder's side face to each plate's hinge axis: 0 in the paper's "
+                      "Eq. 2 (hinges on the intruder edges); a DEM comparison sets the DEM's gap, so that both "
+                      "describe one resistive plane (choice of this project)",
     "theta_max_rad": "30, 45, 60 deg designs, Sec. 3.1",
     "theta_min_rad": "FJ about 10 deg; no-FJ 20 deg (theta_max 30), 30 deg (45, 60), Sec. 4.1",
     "depth_m": "burrower feet at 5 cm depth, Sec. 3.2",
@@ -79,6 +82,7 @@ class FootDesign:
     w_c_m: float = 0.005
     g_m: float = 0.005
     dem_gap_m: float = 0.002
+    hinge_offset_m: float = 0.0
     depth_m: float = 0.050
     body_density_kg_m3: float = 470.0
     opening_distance_m: float = OPEN_DISTANCE_45FJ_M
@@ -94,6 +98,7 @@ class FootDesign:
         _check_range("w_c_m", self.w_c_m, 0.0, 10.0, lo_open=False, unit=" m")
         _check_range("g_m", self.g_m, 0.0, 10.0, lo_open=False, unit=" m")
         _check_range("dem_gap_m", self.dem_gap_m, 0.0, 10.0, lo_open=False, unit=" m")
+        _check_range("hinge_offset_m", self.hinge_offset_m, 0.0, 10.0, lo_open=False, unit=" m")
         _check_range("depth_m", self.depth_m, 0.0, 100.0, unit=" m")
         _check_range("body_density_kg_m3", self.body_density_kg_m3, 0.0, 1e5, unit=" kg/m3")
         _check_range("theta_max_deg", math.degrees(self.theta_max_rad), 0.0, 90.0, hi_open=True, unit=" deg")

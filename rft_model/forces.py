@@ -34,6 +34,9 @@ class StageForces:
         #: z l h alpha_x, N: the RFT force scale of one plate.
         self.plate_N = a * design.depth_m * design.l_m * design.h_m
         self.intruder_N = self.k_N_per_m * design.w_c_m
+        #: the two strips between the intruder's faces and the hinges: part of the anchoring plane (Eq. 2 spans
+        #: tip to tip), open to the grains when penetrating.  0 for the paper's geometry.
+        self.hinge_strips_N = self.k_N_per_m * 2.0 * design.hinge_offset_m
 
     # one plate ("one foot" of the paper's Fig. 10 B1/B2, intruder subtracted) --------------------
     def plate_anchor(self, theta):
@@ -47,8 +50,9 @@ class StageForces:
 
     # a pair with its intruder (Fig. 10 B3) ------------------------------------------------------
     def pair_anchor(self, theta):
-        """RF_1 (Eq. 2); RF_2 (Eq. 3) is its value at theta_max."""
-        return 2.0 * self.plate_anchor(theta) + self.intruder_N
+        """RF_1 (Eq. 2): alpha_x z h (2 l sin(theta) + w_c + 2 hinge_offset); RF_2 (Eq. 3) is its value at
+        theta_max."""
+        return 2.0 * self.plate_anchor(theta) + self.intruder_N + self.hinge_strips_N
 
     def pair_penetrate(self, theta):
         """RF_3 (Eq. 4); RF_4 (Eq. 5) is its value at theta_min."""
@@ -56,7 +60,8 @@ class StageForces:
 
     def pair_anchor_inverse(self, force_N: float) -> float:
         """The angle at which the pair's anchoring force equals force_N (clamped to [0, pi/2])."""
-        sin_th = (force_N / self.k_N_per_m - self.design.w_c_m) / (2.0 * self.design.l_m)
+        sin_th = (force_N / self.k_N_per_m - self.design.w_c_m - 2.0 * self.design.hinge_offset_m) / (
+            2.0 * self.design.l_m)
         return math.asin(min(1.0, max(0.0, sin_th)))
 
     @property

@@ -39,6 +39,12 @@ def dem_theta_start_deg(scene: Scene) -> float | None:
     return _dem_specs(scene)[0].theta_start
 
 
+def dem_hinge_offset_m(scene: Scene) -> float:
+    """The DEM foot's gap between intruder and hinge when DEM is in the scene, so that the RFT drag describes
+    the same resistive plane (0, the paper's Eq. 2 geometry, for an RFT-only scene)."""
+    return _dem_specs(scene)[0].gap if "dem" in scene.fidelities else 0.0
+
+
 def drag_depth_m(scene: Scene) -> float:
     """Centroid depth of the foot in a drag scene: the scene's, or top edges level with the surface
     (the paper's DEM, Sec. 3.3.2), so that RFT and DEM see one depth."""
@@ -50,7 +56,7 @@ def rft_drag(scene: Scene) -> pd.DataFrame:
     """RFT stage forces along the scene's drag (Sec. 3.3.1) at the scene's depth, starting where the DEM
     run starts."""
     t0 = time.perf_counter()
-    d = design(scene.design).with_(depth_m=drag_depth_m(scene))
+    d = design(scene.design).with_(depth_m=drag_depth_m(scene), hinge_offset_m=dem_hinge_offset_m(scene))
     legs = 2 if scene.drag == "reversal" else 1
     stroke = scene.stroke_mm * 1e-3
     th0 = dem_theta_start_deg(scene)

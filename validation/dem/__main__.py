@@ -6,6 +6,9 @@
   python -m validation.dem bench  [--out build/bench-dem]    particle-steps/s on 1 and 2 ranks, hinge cost
   python -m validation.dem run    --design 45-FJ --drive opening [--stroke-mm ...] ...   one scene
   python -m validation.dem meshes DIR                        the foot's STL files, for running decks by hand
+  python -m validation.dem reference [--plan all|reference|studies|tiny] [--jobs 2] [--max-runs N]
+                                  [--rerun-stale] [--status] [--archive DIR]
+                                  build or resume the archived DEM reference set (make dem-reference)
 
 Bad input is one line on stderr and exit status 2; a failed LIGGGHTS run is one line and exit status 1.
 """
@@ -233,6 +236,31 @@ def cmd_meshes(args) -> int:
     return 0
 
 
+def cmd_reference(args) -> int:
+    from . import reference
+    archive = Path(args.archive) if args.archive else reference.ARCHIVE_DIR
+    if args.max_runs is not None and args.max_runs < 0:
+        raise ValueError(f"--max-runs must be a whole number >= 0, got {args.max_runs}")
+    if not 1 <= args.jobs <= 64:
+        raise ValueError(f"--jobs must be in [1, 64], got {args.jobs}")
+    cases = reference.plan(args.plan)
+    if args.status:
+        for case, seed in reference.plan_runs(cases):
+            st = reference.archived_status(reference.run_dir(archive, case, seed), case, seed)
+            print(f"{st:8s} {case.name} seed {seed}")
+        return 0
+    summary = reference.build(args.plan, archive, jobs=args.jobs, max_runs=args.max_runs,
+                              rerun_stale=args.rerun_stale, timeout_s=args.timeout)
+    for c in summary["cases"]:
+        f = c["facts"]
+        txt = ", ".join(f"{k} {v['mean']:.3g}" + (f" +- {v['sd']:.2g}" if v.get("sd") is not None else "")
+                        for k, v in f.items() if v.get("mean") is not None and k in reference.FACT_KEYS[:6])
+        print(f"{c['name']}: {c['n_seeds']}/{c['n_seeds_planned']} seeds"
+              + (f" ({c['stale_runs']} stale)" if c["stale_runs"] else "") + f": {txt}")
+    print(f"summary: {archive / 'summary.json'}")
+    return 1 if summary.get("errors") else 0
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m validation.dem", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -269,11 +297,19 @@ def main(argv=None) -> int:
     s.add_argument("--ranks", type=int, default=1)
     s.add_argument("--timeout", type=float, default=None)
     s.add_argument("--out", default=str(REPO / "build" / "dem-run"))
+    s = sub.add_parser("reference")
+    s.add_argument("--plan", default="all", choices=("all", "reference", "studies", "tiny"))
+    s.add_argument("--archive", default=None)
+    s.add_argument("--jobs", type=int, default=2)
+    s.add_argument("--max-runs", type=int, default=None)
+    s.add_argument("--rerun-stale", action="store_true")
+    s.add_argument("--status", action="store_true", help="list each planned run as missing / fresh / stale")
+    s.add_argument("--timeout", type=float, default=3 * 3600.0)
     s = sub.add_parser("meshes")
     s.add_argument("dir")
     s.add_argument("--design", default="45-FJ")
     args = p.parse_args(argv)
-    commands = {"smoke": cmd_smoke, "paper": cmd_paper, "bench": cmd_bench, "run": cmd_run, "meshes": cmd_meshes}
+    commands = {"reference": cmd_reference, "smoke": cmd_smoke, "paper": cmd_paper, "bench": cmd_bench, "run": cmd_run, "meshes": cmd_meshes}
     try:
         return commands[args.cmd](args)
     except ValueError as exc:

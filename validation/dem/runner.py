@@ -411,7 +411,7 @@ def load_run(out_dir: Path) -> pd.DataFrame:
     df = read_table(out_dir / "foot_table.txt")
     n = int(status["n_start"])
     steps = int(status["n_drive"]) + math.ceil(scene.settle_time_s / status["dt_s"])
-    df.attrs.update(wall_s=wall, n_spheres=n, steps=steps, particle_steps_per_s=n * steps / wall,
+    df.attrs.update(wall_s=wall, n_spheres=n, n_active=int(status.get("n_active", n)), steps=steps, particle_steps_per_s=n * steps / wall,
                     dt_s=status["dt_s"], t_rayleigh_s=status["t_rayleigh_s"], bed_key=info.get("bed_key"),
                     bed_surface_z_m=info.get("foot_top_z_m", float("nan")) + scene.foot_top_depth_m,
                     scene=scene.as_dict(), out_dir=str(out_dir), ranks=ranks)

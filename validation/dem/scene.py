@@ -16,6 +16,8 @@ PACKING_ESTIMATE = 0.58
 WALL_CLEARANCE_GRAINS = 3.0
 DRIVES = ("opening", "closing", "reversal")
 HINGES = ("deck", "library-overdamped", "library-inertial")
+#: The seeds in.bed gives its particle templates and distribution (a pour seed must differ from each).
+DECK_TEMPLATE_SEEDS = (15485867, 32452843, 32452867)
 
 
 def _check(name: str, value, lo, hi, lo_open=False, hi_open=False, unit=""):
@@ -77,6 +79,8 @@ class BedSpec:
     rolling_friction: float = DEM_BED.rolling_friction
     dt_fraction: float = DEM_BED.time_step_fraction_of_rayleigh
     seed: int = 15485863
+    pour_friction: float = -1.0                # < 0: the bed settles with `friction` only; >= 0: it first
+                                               # settles with this friction (denser), then with `friction`
 
     @classmethod
     def paper_reading(cls, **changes) -> "BedSpec":
@@ -130,11 +134,17 @@ class BedSpec:
         _check("friction", self.friction, 0.0, 2.0)
         _check("friction_foot", self.friction_foot, 0.0, 2.0)
         _check("rolling_friction", self.rolling_friction, 0.0, 1.0)
+        if self.pour_friction != -1.0:
+            _check("pour_friction", self.pour_friction, 0.0, self.friction,
+                   unit=" (-1 = no dense pour; else at most the grain friction)")
         _check("dt_fraction", self.dt_fraction, 0.0, DEM_BED.max_time_step_fraction_of_rayleigh, lo_open=True,
                unit=" of the Rayleigh time (time step refused above 20 %)")
         seed = _check_int("seed", self.seed, 10_001, 2 ** 31 - 1)
         if not _is_prime(seed):
             raise ValueError(f"seed must be a prime in [10001, 2147483647] (LIGGGHTS insertion), got {seed}")
+        if seed in DECK_TEMPLATE_SEEDS:
+            raise ValueError(f"seed must differ from in.bed's own template seeds {DECK_TEMPLATE_SEEDS} (LIGGGHTS "
+                             f"requires all seeds of one insertion to differ), got {seed}")
         fill = self.n_spheres * math.pi / 6 * self.grain_d_m ** 3 / (self.box_x_m * self.box_y_m * self.box_z_m)
         if fill > 0.30:
             raise ValueError(f"n_spheres must fill at most 30 % of the box volume for the pour, "
@@ -150,6 +160,7 @@ class BedSpec:
             "friction_foot": self.friction_foot, "rolling": self.rolling_friction, "dt_fraction": self.dt_fraction,
             "dt_fraction_max": DEM_BED.max_time_step_fraction_of_rayleigh, "seed": int(self.seed),
             "box_x": self.box_x_m, "box_y": self.box_y_m, "box_z": self.box_z_m,
+            "pour_friction": self.pour_friction,
         }
 
     def as_dict(self) -> dict:
@@ -185,6 +196,8 @@ class FootScene:
     settle_time_s: float = 0.05
     x_offset_m: float = 0.0
     steps_per_call: int = 1                    # library loop: steps between hinge updates
+    active_margin_m: float = 0.0               # > 0: only grains within this of the swept volume move (an
+                                               # effect a scene may call for: "active-zone"); 0 = all move
 
     @property
     def foot(self) -> FootDesign:
@@ -236,6 +249,9 @@ class FootScene:
             _check("vtk_every_m", self.vtk_every_m, self.out_every_m, self.path_m, unit=" m (0 = no VTK)")
         _check("settle_time_s", self.settle_time_s, 0.0, 2.0, unit=" s")
         _check_int("steps_per_call", self.steps_per_call, 1, 1000)
+        if self.active_margin_m != 0:
+            _check("active_margin_m", self.active_margin_m, 2 * d, 0.2, unit=" m (0 = every grain moves; else at "
+                   "least two grain diameters)")
         depth = bed.estimated_depth_m()
         _check("foot_top_depth_m", self.foot_top_depth_m, 0.0, max(0.0, depth - foot.h_m - d),
                unit=" m below the surface (the foot must stay a grain above the floor)")
@@ -269,6 +285,7 @@ class FootScene:
             "omega_cap": self.omega_cap_rad_s, "speed": self.speed_m_s, "stroke": self.stroke_m,
             "first_dir": self.first_dir, "n_reversals": self.reversals, "x_offset": self.x_offset_m,
             "settle_time": self.settle_time_s, "out_every": self.out_every_m, "vtk_every": self.vtk_every_m,
+            "active_margin": self.active_margin_m,
         }
 
     def as_dict(self) -> dict:

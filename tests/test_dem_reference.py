@@ -1,0 +1,117 @@
+"""The archived DEM reference set: resumable build, schema and provenance, staleness (real LIGGGHTS, tiny bed)."""
+import json
+import math
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from validation.dem import reference
+
+REPO = Path(__file__).resolve().parents[1]
+CONTRACT_FACTS = ("opening_distance_mm", "closing_distance_mm", "theta_min_deg", "packing_fraction")
+
+
+@pytest.fixture(scope="module")
+def tiny_archive(tmp_path_factory):
+    """A tiny build interrupted after one run (--max-runs 1), then resumed by a second command."""
+    archive = tmp_path_factory.mktemp("archive")
+    cmd = [sys.executable, "-m", "validation.dem", "reference", "--plan", "tiny", "--archive", str(archive),
+           "--jobs", "1"]
+    first = subprocess.run(cmd + ["--max-runs", "1"], cwd=REPO, capture_output=True, text=True, timeout=600)
+    assert first.returncode == 0, first.stderr[-2000:]
+    status_1 = subprocess.run(cmd + ["--status"], cwd=REPO, capture_output=True, text=True).stdout.split("\n")
+    second = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=600)
+    assert second.returncode == 0, second.stderr[-2000:]
+    return archive, status_1, first.stderr, second.stderr
+
+
+def test_build_resumes_where_it_stopped(tiny_archive):
+    archive, status_1, err_1, err_2 = tiny_archive
+    assert [line.split()[0] for line in status_1 if line] == ["fresh", "missing"]
+    assert "1 run(s) to do" in err_1 and "1 run(s) to do" in err_2      # the resumed build did only the second
+    case = reference.plan("tiny")[0]
+    assert all(reference.archived_status(reference.run_dir(archive, case, s), case, s) == "fresh"
+               for s in case.seeds)
+
+
+def test_summary_schema_and_provenance(tiny_archive):
+    archive = tiny_archive[0]
+    summary = json.loads((archive / "summary.json").read_text())
+    assert summary["schema_version"] == 1
+    (case,) = summary["cases"]
+    for key, kind in (("design", str), ("drag", str), ("depth", str), ("grain_d_mm", float), ("reference", bool),
+                      ("n_seeds", int), ("facts", dict)):
+        assert isinstance(case[key], kind), key
+    assert case["drag"] in ("opening", "closing", "reversal") and case["depth"] in ("surface", "buried")
+    assert case["n_seeds"] == 2
+    for fact in CONTRACT_FACTS:
+        assert set(case["facts"][fact]) >= {"mean", "sd"}, fact
+    seeds = set()
+    for run in case["runs"]:
+        prov = run["provenance"]
+        assert prov["liggghts_version"].startswith("LIGGGHTS")
+        assert prov["wall_s"] > 0 and len(prov["run_code_hash"]) == 16 and len(prov["deck_hash"]) == 16
+        seeds.add(prov["seed"])
+    assert len(seeds) == 2                                   # two independent pours
+    # physics of the tiny reversal: the force changes sign, the angles stay within their stops
+    assert case["facts"]["force_sign_change_at_reversal"]["mean"] == 1.0
+    pf = case["facts"]["packing_fraction"]["mean"]
+    assert 0.45 < pf < 0.70                                  # random packings of spheres lie between loose and close
+    assert case["facts"]["theta_min_deg"]["mean"] <= 45.0 + 1.0
+
+
+def test_changed_deck_marks_the_archive_stale(tiny_archive, tmp_path):
+    archive = tiny_archive[0]
+    case = reference.plan("tiny")[0]
+    seed = case.seeds[0]
+    decks = tmp_path / "decks"
+    shutil.copytree(REPO / "liggghts_inputs", decks)
+    folder = reference.run_dir(archive, case, seed)
+    assert reference.archived_status(folder, case, seed, deck_dir=decks) == "fresh"
+    with open(decks / "in.foot", "a") as f:
+        f.write("# a changed deck\n")
+    assert reference.archived_status(folder, case, seed, deck_dir=decks) == "stale"
+    summary = reference.summarise(archive, [case], deck_dir=decks)
+    assert summary["cases"][0]["stale_runs"] == 2
+
+
+def test_committed_archive_has_schema_and_provenance():
+    """The versioned reference set in the repository (make dem-reference): every run carries its provenance,
+    every case its facts with mean and spread; stale runs are counted, not hidden."""
+    path = REPO / "validation" / "reference-data" / "dem" / "summary.json"
+    if not path.exists():
+        pytest.skip("no archived reference set yet")
+    summary = json.loads(path.read_text())
+    assert summary["schema_version"] == 1
+    planned = {c.name: c for c in reference.plan("all")}
+    for case in summary["cases"]:
+        assert case["name"] in planned
+        assert case["n_seeds"] == len(case["runs"]) >= 1
+        for run in case["runs"]:
+            assert {"run_code_hash", "deck_hash", "seed", "liggghts_version", "wall_s"} <= set(run["provenance"])
+            folder = reference.run_dir(path.parent, planned[case["name"]], run["seed"])
+            assert (folder / "table.csv.gz").exists() and (folder / "run.json").exists()
+        for name, stats in case["facts"].items():
+            if stats["mean"] is not None:
+                assert math.isfinite(stats["mean"]), name
+
+
+def test_a_pour_seed_equal_to_a_deck_template_seed_is_refused():
+    """LIGGGHTS refuses an insertion whose seeds are not all different (found building the reference set)."""
+    from validation.dem.scene import DECK_TEMPLATE_SEEDS, BedSpec
+    for seed in DECK_TEMPLATE_SEEDS:
+        with pytest.raises(ValueError, match="template seeds"):
+            BedSpec(seed=seed).validate()
+    assert not set(reference.SEEDS) & set(DECK_TEMPLATE_SEEDS)
+
+
+def test_template_seeds_are_the_decks():
+    """DECK_TEMPLATE_SEEDS is read back from in.bed's particletemplate / particledistribution lines."""
+    import re
+    from validation.dem.scene import DECK_TEMPLATE_SEEDS
+    text = (REPO / "liggghts_inputs" / "in.bed").read_text()
+    found = {int(m) for m in re.findall(r"particle(?:template/sphere|distribution/discrete)\s+(\d+)", text)}
+    assert found == set(DECK_TEMPLATE_SEEDS)

@@ -1,0 +1,476 @@
+"""The DEM reference set: its plan (cases x seeds), the archive of finished runs with their provenance, the
+per-case facts with mean and spread, and staleness (Kim et al. 2023, Sec. 3.1, 3.3.2, 4.1, 4.2).
+
+Every finished run is written whole into ``validation/reference-data/dem/runs/<case>/<seed>/`` as soon as it
+completes (table, facts, provenance), so that ``make dem-reference`` resumes an interrupted build.  A run's
+provenance hash covers every file that shapes its table (the decks and the DEM runner code); an archived run
+whose hash no longer matches is *stale*: reported as such, reused only when asked, rerun on request.  The
+facts are recomputed from the archived tables each time the summary is built, so the analysis code can
+change without rerunning LIGGGHTS (the summary records its hash).
+
+Reference configuration (choice of this project, argued in liggghts_inputs/README.md from the gap study):
+  * the joints' real widths as the DEM gap: the flexible joint's g = 5 mm, the regular joint's 1 mm
+    (Sec. 2.1), instead of the paper-DEM's 2 mm / 0 emulation (Sec. 3.3.2);
+  * 4 mm grains (the coarse resolution this machine affords; the grain-size study shows the trend);
+  * buried at the single-foot experiments' depth, 40 mm to the foot's vertical centre (Sec. 3.1);
+  * opening then closing over the paper's 10 cm at 20 mm/s (Sec. 3.3.2), from 10 deg;
+  * grains more than three diameters outside the volume the foot sweeps frozen (the active zone);
+  * four or more independent pours (seeds) per case; the seed scatter is the DEM's u_num (ASME V&V 20).
+"""
+from __future__ import annotations
+
+import gzip
+import hashlib
+import io
+import json
+import math
+import os
+import platform
+import shutil
+import sys
+import tempfile
+import time
+from dataclasses import asdict, dataclass, field, fields, replace
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from rft_model.designs import design
+
+from . import analysis
+from .runner import DECK_DIR, REPO, LiggghtsError, ensure_bed, run_scene
+from .scene import BedSpec, FootScene
+
+ARCHIVE_DIR = REPO / "validation" / "reference-data" / "dem"
+SCHEMA_VERSION = 1
+#: Primes for the pours (in.bed's insertion seed: a prime > 10000, none of the deck's own template seeds).
+SEEDS = (15485863, 49979687, 67867979, 86028121, 104395301, 122949829)
+#: What shapes a run's table: the decks' text, the mesh writer, the -var values of the bed and the foot, and
+#: the table's unit conversion.  A change to any of them makes an archived run stale (refactoring the Python
+#: around them does not).
+DECK_FILES = ("in.bed", "in.foot", "in.finish")
+MESH_CODE = "validation/dem/meshes.py"
+#: The files that turn an archived table into facts (recorded in the summary; no rerun needed when they change).
+ANALYSIS_FILES = ("validation/dem/analysis.py", "validation/dem/reference.py", "validation/compare.py")
+
+#: Foot centroid depth of the single-foot experiments, Sec. 3.1: "submerged to 40 mm depth (depth of the
+#: vertical center of the foot)".
+EXPERIMENT_CENTROID_DEPTH_M = 0.040
+DEPTHS = ("surface", "buried")
+#: Grains more than this many diameters outside the swept volume are frozen in the reference set.
+ACTIVE_MARGIN_GRAINS = 3.0
+#: Bed depth under a buried foot's bottom edge, in grain diameters (choice of this project).
+FLOOR_CLEARANCE_GRAINS = 3.0
+
+
+def _sha256_files(paths) -> str:
+    h = hashlib.sha256()
+    for p in paths:
+        p = Path(p)
+        h.update(p.name.encode())
+        h.update(p.read_bytes())
+    return h.hexdigest()
+
+
+def run_code_hash(case: "Case", seed: int, deck_dir: Path | None = None) -> str:
+    """Provenance hash of one (case, seed): decks, mesh code, every -var value of bed and foot, table units."""
+    from .runner import TABLE_COLUMNS
+    deck_dir = Path(deck_dir or DECK_DIR)
+    bed = case.bed_for(seed)
+    blob = json.dumps({"decks": _sha256_files([deck_dir / f for f in DECK_FILES] + [REPO / MESH_CODE]),
+                       "bed": {k: repr(v) for k, v in bed.deck_vars().items()},
+                       "foot": {k: repr(v) for k, v in case.scene.deck_vars(bed, 0.0).items()},
+                       "foot_top_depth_m": repr(case.scene.foot_top_depth_m), "ranks": case.ranks,
+                       "table": repr(sorted(TABLE_COLUMNS.items()))}, sort_keys=True)
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+def deck_hash(deck_dir: Path | None = None) -> str:
+    deck_dir = Path(deck_dir or DECK_DIR)
+    return _sha256_files([deck_dir / f for f in DECK_FILES])[:16]
+
+
+def analysis_hash() -> str:
+    return _sha256_files([REPO / f for f in ANALYSIS_FILES])[:16]
+
+
+def liggghts_version(log: Path) -> str:
+    try:
+        with open(log, errors="replace") as f:
+            first = f.readline().strip()
+    except OSError:
+        return "unknown"
+    return first or "unknown"
+
+
+# ---------------------------------------------------------------------------------------------------------
+# the plan
+
+@dataclass(frozen=True)
+class Case:
+    """One DEM case of the reference set or of a study: a foot scene on a bed recipe, run for several seeds.
+
+    ``study``: "reference", "gap" (theta_min against the gap-to-grain ratio), "grain" (resolution), "cost"
+    (each cost-cutting effect against the full bed) or "tiny" (the test configuration)."""
+
+    name: str
+    scene: FootScene
+    bed: BedSpec
+    depth: str
+    study: str
+    reference: bool = False
+    seeds: tuple = SEEDS[:1]
+    ranks: int = 1
+    note: str = ""
+
+    def bed_for(self, seed: int) -> BedSpec:
+        return replace(self.bed, seed=seed)
+
+    def as_dict(self) -> dict:
+        return {"name": self.name, "design": self.scene.design_name, "drive": self.scene.drive,
+                "depth": self.depth, "study": self.study, "reference": self.reference, "ranks": self.ranks,
+                "grain_d_mm": self.bed.grain_d_m * 1e3, "gap_mm": self.scene.gap * 1e3,
+                "gap_to_grain": self.scene.gap / self.bed.grain_d_m, "note": self.note,
+                "scene": self.scene.as_dict(), "bed": {k: v for k, v in self.bed.as_dict().items() if k != "seed"}}
+
+
+def buried_bed(grain_d_m: float, foot_h_m: float = 0.020, **changes) -> BedSpec:
+    """The 20 x 10 cm box (Sec. 3.3.2) filled deep enough to bury the foot at the experiments' 40 mm centroid
+    depth with FLOOR_CLEARANCE_GRAINS below it."""
+    from .scene import PACKING_ESTIMATE
+    base = BedSpec.paper_reading(grain_d_m=grain_d_m)
+    depth = EXPERIMENT_CENTROID_DEPTH_M + 0.5 * foot_h_m + FLOOR_CLEARANCE_GRAINS * grain_d_m
+    n = math.ceil(depth * base.box_x_m * base.box_y_m * PACKING_ESTIMATE / (math.pi / 6 * grain_d_m ** 3) / 100) * 100
+    box_z = max(base.box_z_m, n * math.pi / 6 * grain_d_m ** 3 / (0.20 * base.box_x_m * base.box_y_m))  # insert/pack fails near 28 %
+    return replace(base, n_spheres=n, box_z_m=round(box_z, 3), **changes)
+
+
+def _top_depth(depth: str, foot_h_m: float) -> float:
+    return 0.0 if depth == "surface" else EXPERIMENT_CENTROID_DEPTH_M - 0.5 * foot_h_m
+
+
+def reference_scene(name: str, grain_d_m: float, depth: str = "buried", drive: str = "reversal",
+                    active: bool = True, **changes) -> FootScene:
+    """The reference drag of a design: the joint's real width as the gap (Sec. 2.1), 10 cm legs at 20 mm/s."""
+    foot = design(name)
+    return FootScene(design_name=name, drive=drive, gap_m=foot.g_m, foot_top_depth_m=_top_depth(depth, foot.h_m),
+                     active_margin_m=ACTIVE_MARGIN_GRAINS * grain_d_m if active else 0.0, **changes)
+
+
+def plan(which: str = "all") -> list[Case]:
+    """The cases of ``which`` ("reference", "studies", "all" or "tiny"), in the order they should be built."""
+    if which == "tiny":
+        from .scene import TINY_BED
+        sc = FootScene(design_name="45-FJ", drive="reversal", stroke_m=0.030, speed_m_s=0.040,
+                       theta_start_deg=25.0)
+        return [Case("tiny-45-FJ-reversal", sc, TINY_BED, "surface", "tiny", seeds=SEEDS[:2])]
+    d4 = 0.004
+    ref_bed = buried_bed(d4)
+    surface_bed = BedSpec.paper_reading()
+    ref = [Case(f"ref-{n}-reversal-buried-d4", reference_scene(n, d4), ref_bed, "buried", "reference",
+                reference=True, seeds=SEEDS[:4]) for n in ("45-FJ", "45-noFJ")]
+    gap = [Case(f"gap-{g_mm:g}mm-45-closing-surface-d4",
+                FootScene(design_name="45-FJ", drive="closing", stroke_m=0.080, gap_m=g_mm * 1e-3),
+                surface_bed, "surface", "gap", note="gap-to-grain study: closing from 45 deg at the surface")
+           for g_mm in (0.0, 1.0, 2.0, 5.0, 8.0)]
+    cost_scene = reference_scene("45-FJ", d4, drive="closing", active=False, stroke_m=0.080)
+    cost = [
+        Case("cost-full-45-FJ-closing-buried-d4", cost_scene, ref_bed, "buried", "cost", note="full bed"),
+        Case("cost-active-45-FJ-closing-buried-d4", replace(cost_scene, active_margin_m=ACTIVE_MARGIN_GRAINS * d4),
+             ref_bed, "buried", "cost", note="active zone: grains 3 d outside the swept volume frozen"),
+        Case("cost-cut-45-FJ-closing-buried-d4", cost_scene,
+             replace(ref_bed, box_x_m=0.16, box_y_m=0.086, n_spheres=int(round(ref_bed.n_spheres * 0.16 * 0.086 / 0.02, -2))),
+             "buried", "cost", note="domain cut to 16 x 8.6 cm (walls 3 d from the swept volume)"),
+        Case("cost-mpi2-45-FJ-closing-buried-d4", cost_scene, ref_bed, "buried", "cost", ranks=2,
+             note="full bed on 2 MPI ranks"),
+    ]
+    grain = [Case(f"grain-45-FJ-reversal-buried-d{d * 1e3:g}", reference_scene("45-FJ", d), buried_bed(d),
+                  "buried", "grain", note="grain-size study, reference drag") for d in (0.006, 0.005)]
+    groups = {"reference": ref, "studies": gap + cost + grain}
+    if which == "all":
+        # the gap study first (it argues the reference configuration), then the reference seeds
+        return gap + ref + cost + grain
+    if which not in groups:
+        raise ValueError(f"plan must be one of all, reference, studies, tiny; got {which!r}")
+    return groups[which]
+
+
+def plan_runs(cases: list[Case]) -> list[tuple[Case, int]]:
+    """(case, seed) pairs, seed-major within each study so that partial builds cover every case early."""
+    out = []
+    by_study: dict[str, list[Case]] = {}
+    for c in cases:
+        by_study.setdefault(c.study, []).append(c)
+    for study_cases in by_study.values():
+        n = max(len(c.seeds) for c in study_cases)
+        for i in range(n):
+            out += [(c, c.seeds[i]) for c in study_cases if i < len(c.seeds)]
+    return out
+
+
+# ---------------------------------------------------------------------------------------------------------
+# facts of one run
+
+def _fit_o1(x_mm: np.ndarray, theta_deg: np.ndarray) -> float:
+    """O1 of the paper's quadratic opening fit theta = O1 x^2 + O2 x + O3 (Sec. 3.3.1), per mm^2."""
+    if len(x_mm) < 5:
+        return float("nan")
+    return float(np.polyfit(x_mm, theta_deg, 2)[0])
+
+
+def run_facts(df: pd.DataFrame, scene: FootScene) -> dict:
+    """The single-foot facts of one run (Sec. 4.1, 4.2): opening distance (both plates within 1 deg of
+    theta_max), closing distance (the mean plate angle within 1 deg of its steady closed angle), theta_min (the
+    steady closed angle), the sign of the opening fit's O1, the force change of sign at the reversal."""
+    theta_max = scene.foot.theta_max_deg
+    out: dict = {}
+    legs = sorted(df["leg"].unique())
+    open_leg = close_leg = None
+    if scene.drive == "closing":
+        close_leg = df[df["leg"] == legs[0]]
+    else:
+        open_leg = df[df["leg"] == legs[0]]
+        if len(legs) > 1:
+            close_leg = df[df["leg"] == legs[1]]
+    if open_leg is not None:
+        x0 = float(open_leg["displacement_mm"].iloc[0])
+        leg = open_leg.assign(displacement_mm=open_leg["displacement_mm"] - x0)
+        d_open = analysis.opening_distance_mm(leg, theta_max)
+        out["opening_distance_mm"] = d_open
+        out["theta_end_of_opening_deg"] = float(analysis.mean_theta_deg(leg).iloc[-max(1, len(leg) // 10):].mean())
+        upto = leg[leg["displacement_mm"] <= (d_open if math.isfinite(d_open) else leg["displacement_mm"].max())]
+        o1 = _fit_o1(upto["displacement_mm"].to_numpy(), analysis.mean_theta_deg(upto).to_numpy())
+        out["opening_O1_deg_per_mm2"] = o1
+        out["opening_O1_sign"] = float(np.sign(o1)) if math.isfinite(o1) else float("nan")
+    if close_leg is not None:
+        x0 = float(close_leg["displacement_mm"].iloc[0])
+        leg = close_leg.assign(displacement_mm=close_leg["displacement_mm"] - x0)
+        out["theta_min_deg"] = analysis.closed_angle_deg(leg)
+        out["closing_distance_mm"] = analysis.closing_distance_mm(leg)
+        out["theta_start_of_closing_deg"] = float(analysis.mean_theta_deg(leg).iloc[0])
+    if open_leg is not None and close_leg is not None:
+        rev = analysis.reversal_figures(df)
+        out["force_sign_change_at_reversal"] = float(rev["force_sign_change_at_reversal"])
+        out["force_before_reversal_N"] = rev["force_before_reversal_N"]
+        out["force_steady_after_reversal_N"] = rev["force_steady_after_reversal_N"]
+    steady = df[df["leg"] == legs[-1]]
+    out["force_x_total_end_N"] = float(steady["force_x_total_N"].iloc[-max(1, len(steady) // 5):].mean())
+    return out
+
+
+def packing_fraction(atoms_file: Path, spec: BedSpec, surface_z_m: float) -> float:
+    """Bulk solid fraction of the settled bed: the grains' volume over the box floor times the surface height
+    (the runner's surface: median of the column tops), walls and surface roughness included."""
+    data = np.loadtxt(atoms_file, skiprows=9, ndmin=2)   # id type x y z radius
+    solid = float(np.sum(4.0 / 3.0 * math.pi * data[:, 5] ** 3))
+    return solid / (spec.box_x_m * spec.box_y_m * surface_z_m)
+
+
+# ---------------------------------------------------------------------------------------------------------
+# the archive
+
+def run_dir(archive: Path, case: Case, seed: int) -> Path:
+    return Path(archive) / "runs" / case.name / str(seed)
+
+
+def read_archived_table(folder: Path) -> pd.DataFrame:
+    with gzip.open(folder / "table.csv.gz", "rt") as f:
+        return pd.read_csv(f)
+
+
+def archived_status(folder: Path, case: "Case", seed: int, deck_dir: Path | None = None) -> str:
+    """"missing", "fresh" or "stale" (its provenance hash differs from the current decks and code)."""
+    meta = folder / "run.json"
+    if not (meta.exists() and (folder / "table.csv.gz").exists()):
+        return "missing"
+    try:
+        prov = json.loads(meta.read_text())["provenance"]
+    except (OSError, ValueError, KeyError):
+        return "missing"
+    return "fresh" if prov.get("run_code_hash") == run_code_hash(case, seed, deck_dir) else "stale"
+
+
+def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float | None = None,
+              progress: bool = True) -> dict:
+    """Run one (case, seed) and write it whole into the archive (temporary folder, then rename)."""
+    bed = case.bed_for(seed)
+    t_start = time.time()
+    load0 = os.getloadavg()[0]
+    cached = ensure_bed(bed, ranks=case.ranks, timeout_s=timeout_s, progress=progress)
+    out = work / f"{case.name}-{seed}"
+    if out.exists():
+        shutil.rmtree(out)
+    t0 = time.monotonic()
+    df = run_scene(case.scene, bed, out, ranks=case.ranks, timeout_s=timeout_s, progress=progress)
+    wall = time.monotonic() - t0
+    load1 = os.getloadavg()[0]
+    packing = packing_fraction(cached.folder / "bed_atoms.txt", bed, cached.surface_z_m)
+    facts = run_facts(df, case.scene)
+    facts["packing_fraction"] = packing
+    record = {
+        "case": case.name, "seed": seed, "facts": facts,
+        "provenance": {
+            "run_code_hash": run_code_hash(case, seed), "deck_hash": deck_hash(), "seed": seed,
+            "liggghts_version": liggghts_version(out / "log.foot"), "wall_s": wall,
+            "bed_build_wall_s": cached.manifest.get("build_wall_s"), "bed_key": cached.folder.name,
+            "ranks": case.ranks, "n_spheres": int(df.attrs["n_spheres"]), "n_active": int(df.attrs["n_active"]),
+            "steps": int(df.attrs["steps"]), "dt_s": df.attrs["dt_s"],
+            "drive_particle_steps_per_s": df.attrs["drive_particle_steps_per_s"],
+            "load_average_1min_start_end": [load0, load1], "started_utc": time.strftime(
+                "%Y-%m-%dT%H:%M:%SZ", time.gmtime(t_start)), "host_cpus": os.cpu_count(),
+            "python": platform.python_version(), "machine": platform.machine(),
+        },
+        "case_spec": case.as_dict(),
+    }
+    dest = run_dir(archive, case, seed)
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{seed}-", dir=dest.parent))
+    try:
+        cols = [c for c in df.columns]
+        buf = io.StringIO()
+        df[cols].to_csv(buf, index=False, float_format="%.6g")
+        with gzip.open(tmp / "table.csv.gz", "wt", compresslevel=9) as f:
+            f.write(buf.getvalue())
+        (tmp / "run.json").write_text(json.dumps(_clean(record), indent=1))
+        if dest.exists():
+            old = Path(tempfile.mkdtemp(prefix=".old-", dir=dest.parent))
+            os.replace(dest, old / "entry")
+            shutil.rmtree(old, ignore_errors=True)
+        os.replace(tmp, dest)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    shutil.rmtree(out, ignore_errors=True)
+    return record
+
+
+def _clean(obj):
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, (np.floating, np.integer)):
+        return _clean(obj.item())
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    return obj
+
+
+def _stats(values: list[float]) -> dict:
+    v = np.array([x for x in values if x is not None and math.isfinite(x)], dtype=float)
+    n = int(len(v))
+    if n == 0:
+        return {"mean": None, "sd": None, "se": None, "n": 0, "values": [None if x is None else x for x in values]}
+    sd = float(np.std(v, ddof=1)) if n > 1 else None
+    return {"mean": float(v.mean()), "sd": sd, "se": sd / math.sqrt(n) if sd is not None else None, "n": n,
+            "values": [None if (x is None or not math.isfinite(x)) else float(x) for x in values]}
+
+
+FACT_KEYS = ("opening_distance_mm", "closing_distance_mm", "theta_min_deg", "opening_O1_deg_per_mm2",
+             "opening_O1_sign", "packing_fraction", "force_sign_change_at_reversal", "theta_end_of_opening_deg",
+             "force_before_reversal_N", "force_steady_after_reversal_N", "force_x_total_end_N")
+
+
+def summarise(archive: Path, cases: list[Case] | None = None, deck_dir: Path | None = None) -> dict:
+    """The contract summary of the archive: per case the facts (mean, sd, se over seeds) recomputed from the
+    archived tables, with each run's provenance and freshness."""
+    archive = Path(archive)
+    cases = cases if cases is not None else plan("all")
+    out_cases = []
+    for case in cases:
+        runs = []
+        for seed in case.seeds:
+            folder = run_dir(archive, case, seed)
+            status = archived_status(folder, case, seed, deck_dir)
+            if status == "missing":
+                continue
+            rec = json.loads((folder / "run.json").read_text())
+            df = read_archived_table(folder)
+            facts = run_facts(df, case.scene)
+            facts["packing_fraction"] = rec["facts"].get("packing_fraction")
+            runs.append({"seed": seed, "status": status, "facts": _clean(facts), "provenance": rec["provenance"]})
+        if not runs:
+            continue
+        facts = {k: _stats([r["facts"].get(k) for r in runs]) for k in FACT_KEYS
+                 if any(r["facts"].get(k) is not None for r in runs)}
+        walls = [r["provenance"]["wall_s"] for r in runs]
+        out_cases.append({
+            "name": case.name, "design": case.scene.design_name, "drag": case.scene.drive, "depth": case.depth,
+            "grain_d_mm": case.bed.grain_d_m * 1e3, "gap_mm": case.scene.gap * 1e3,
+            "gap_to_grain": case.scene.gap / case.bed.grain_d_m, "study": case.study,
+            "reference": case.reference, "n_seeds": len(runs), "n_seeds_planned": len(case.seeds),
+            "stale_runs": sum(r["status"] == "stale" for r in runs), "note": case.note,
+            "facts": facts, "wall_s": _stats(walls), "runs": runs, "ranks": case.ranks,
+            "n_spheres": runs[0]["provenance"]["n_spheres"], "n_active": runs[0]["provenance"]["n_active"],
+        })
+    return _clean({"schema_version": SCHEMA_VERSION, "deck_hash": deck_hash(deck_dir),
+                   "analysis_hash": analysis_hash(), "cases": out_cases})
+
+
+def write_summary(archive: Path, cases: list[Case] | None = None) -> dict:
+    summary = summarise(archive, cases)
+    path = Path(archive) / "summary.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(summary, indent=1))
+    tmp.replace(path)
+    return summary
+
+
+def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_runs: int | None = None,
+          rerun_stale: bool = False, timeout_s: float | None = None, progress: bool = True,
+          log=sys.stderr) -> dict:
+    """Build (or resume) the set ``which``: run every planned (case, seed) that the archive lacks (or holds
+    stale, with ``rerun_stale``), at most ``max_runs`` of them, ``jobs`` runs at a time (a run on 2 MPI ranks
+    counts twice); the summary is rewritten after every finished run."""
+    from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+    archive = Path(archive or ARCHIVE_DIR)
+    cases = plan(which)
+    todo, stale = [], []
+    for case, seed in plan_runs(cases):
+        st = archived_status(run_dir(archive, case, seed), case, seed)
+        if st == "missing" or (st == "stale" and rerun_stale):
+            todo.append((case, seed))
+        elif st == "stale":
+            stale.append((case, seed))
+    for case, seed in stale:
+        print(f"dem-reference: {case.name} seed {seed} is STALE (decks or runner changed); kept, not rerun "
+              f"(--rerun-stale reruns it)", file=log)
+    if max_runs is not None:
+        todo = todo[:max_runs]
+    print(f"dem-reference: {len(todo)} run(s) to do, archive {archive}", file=log, flush=True)
+    work = REPO / "build" / "dem-reference-work"
+    work.mkdir(parents=True, exist_ok=True)
+    done, errors = 0, []
+    t0 = time.monotonic()
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        running = {}
+        queue = list(todo)
+        busy = 0
+        while queue or running:
+            while queue and (busy == 0 or busy + queue[0][0].ranks <= jobs):
+                case, seed = queue.pop(0)
+                fut = pool.submit(build_one, case, seed, archive, work, timeout_s, progress)
+                running[fut] = (case, seed)
+                busy += case.ranks
+            finished, _ = wait(list(running), return_when=FIRST_COMPLETED)
+            for fut in finished:
+                case, seed = running.pop(fut)
+                busy -= case.ranks
+                try:
+                    rec = fut.result()
+                    done += 1
+                    f = rec["facts"]
+                    print(f"dem-reference: done {case.name} seed {seed} in {rec['provenance']['wall_s']:.0f} s "
+                          f"({done}/{len(todo)}, {time.monotonic() - t0:.0f} s so far): "
+                          + ", ".join(f"{k} {v:.3g}" for k, v in f.items()
+                                      if isinstance(v, float) and math.isfinite(v) and k in FACT_KEYS[:6]),
+                          file=log, flush=True)
+                except LiggghtsError as exc:
+                    errors.append(f"{case.name} seed {seed}: {exc}")
+                    print(f"dem-reference: FAILED {case.name} seed {seed}: {exc}", file=log, flush=True)
+                write_summary(archive, plan("all") if which != "tiny" else cases)
+    summary = write_summary(archive, plan("all") if which != "tiny" else cases)
+    summary["errors"] = errors
+    return summary
