@@ -1,7 +1,7 @@
 """Benchmark of the FMU (make bench-fmu; not a test).
 
 * internal steps per second of the C core alone (fmu/bench_core.c: one exact stroke split per step);
-* wall time of the paper's 8-cycle run (45-FJ, 100 mm, period 6.1 s, output every period/100) through
+* wall time of the paper's run (45-FJ, 100 mm, its period and cycles from rft_model.references, output every period/100) through
   fmpy.simulate_fmu, from the .fmu file (with extraction) and from an extracted directory;
 * the same run in rft_model.locomotion.burrow, and the ratio FMU time / rft_model time (same process).
 Writes OUT/bench.json.
@@ -35,6 +35,8 @@ def best_of(f, n):
 def main(out: Path, repeats: int = 5):
     import fmpy
     from rft_model import designs, locomotion
+    from rft_model.references import value
+    T, n = value("period_45FJ_100mm_s"), int(value("cycles_45FJ_100mm"))
     exe = out / "bench_core"
     subprocess.run(["gcc", "-std=c99", "-O2", "-ffp-contract=off", "-I", str(HERE / "src"), "-I",
                     str(out / "gen" / "include"), str(HERE / "bench_core.c"), str(HERE / "src" / "burrower.c"),
@@ -42,11 +44,11 @@ def main(out: Path, repeats: int = 5):
     steps, steps_per_s, rt_core = subprocess.run([str(exe), "2"], capture_output=True, text=True,
                                                  check=True).stdout.split()
     d, md = H.unzipped(2)
-    kw = dict(output_interval=6.1 / 100, stop_time=8 * 6.1)
+    kw = dict(output_interval=T / 100, stop_time=n * T)
     t_fmu_file = {v: best_of(lambda: fmpy.simulate_fmu(str(H.FMU_PATHS[v]), **kw), repeats) for v in (2, 3)}
     t_fmu_dir = best_of(lambda: fmpy.simulate_fmu(d, model_description=md, **kw), repeats)
     des = designs.DESIGNS["45-FJ"]
-    t_py = best_of(lambda: locomotion.burrow(des, 0.1, 6.1, n_cycles=8), repeats)
+    t_py = best_of(lambda: locomotion.burrow(des, 0.1, T, n_cycles=n), repeats)
     res = {
         "core_steps": int(steps), "core_steps_per_s": float(steps_per_s), "core_translation_ratio": float(rt_core),
         "paper_run_fmpy_fmi2_from_fmu_file_s": t_fmu_file[2], "paper_run_fmpy_fmi3_from_fmu_file_s": t_fmu_file[3],

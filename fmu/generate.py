@@ -27,13 +27,14 @@ import numpy as np  # noqa: E402
 from rft_model import designs as D  # noqa: E402
 from rft_model import locomotion as L  # noqa: E402
 from rft_model import media as M  # noqa: E402
+from rft_model.references import value  # noqa: E402
 
 MODEL_NAME = "OrigamiBurrower"
 DEFAULT_DESIGN = "45-FJ"
-#: The paper's burrower run (Sec. 4.3, Table 1): 45-FJ, 100 mm stroke, period 6.1 s, 8 cycles.
+#: The paper's burrower run (Sec. 4.3, Table 1): 45-FJ, 100 mm stroke, its period and cycles (rft_model.references).
 PAPER_STROKE_M = 0.100
-PAPER_PERIOD_S = 6.1
-PAPER_CYCLES = 8
+PAPER_PERIOD_S = value("period_45FJ_100mm_s")
+PAPER_CYCLES = int(value("cycles_45FJ_100mm"))
 SAMPLES_PER_PERIOD = 100
 SOURCES = ["burrower.c", "cosim.c"]
 HEADERS = ["burrower.h", "cosim.h", "model_vars.h", "rft_constants.h"]
@@ -144,7 +145,7 @@ def variables() -> list[Var]:
         Var("stroke_m", "Real", "parameter", "Internal drive: stroke (max - min extension); Sec. 4.3 uses 30 and "
             "100 mm", "m", start=PAPER_STROKE_M, min=0.0, max=10.0, lo_open=True),
         Var("period_s", "Real", "parameter", "Internal drive: period of one extension + contraction cycle; "
-            "Sec. 4.3: 6.1 s at 100 mm", "s", start=PAPER_PERIOD_S, min=1e-3, max=1e6),
+            f"Sec. 4.3: {PAPER_PERIOD_S:g} s at 100 mm", "s", start=PAPER_PERIOD_S, min=1e-3, max=1e6),
         Var("front_force_external", "Boolean", "parameter", "Front pair resistance: false = internal RFT, "
             "true = the input front_force_input_N", start=0),
         Var("rear_force_external", "Boolean", "parameter", "Rear pair resistance: false = internal RFT, "
@@ -416,7 +417,8 @@ def index_html(V, readme: str) -> str:
     body = DOC_TEMPLATE.format(golden=golden,
         model=MODEL_NAME, rows="\n".join(rows), preset_head="".join(f"<th>{c}</th>" for c in cols),
         presets="\n".join(presets), scaling=html.escape(D.SCALING_ASSUMPTION), readme=html.escape(readme),
-        stop=PAPER_CYCLES * PAPER_PERIOD_S, step=PAPER_PERIOD_S / SAMPLES_PER_PERIOD)
+        stop=PAPER_CYCLES * PAPER_PERIOD_S, step=PAPER_PERIOD_S / SAMPLES_PER_PERIOD,
+        period=PAPER_PERIOD_S, cycles=PAPER_CYCLES)
     return body
 
 
@@ -434,9 +436,9 @@ relative. Two FMUs from one C core: <code>OrigamiBurrower.fmu</code> (FMI 2.0 Co
 <code>OrigamiBurrower_fmi3.fmu</code> (FMI 3.0 Co-Simulation). SI units throughout (angles in rad, display unit deg).</p>
 
 <h2>Quick start</h2>
-<pre>fmpy simulate OrigamiBurrower.fmu            # the paper's run: 45-FJ, 100 mm stroke, 6.1 s, 8 cycles
+<pre>fmpy simulate OrigamiBurrower.fmu            # the paper's run: 45-FJ, 100 mm stroke, {period:g} s, {cycles} cycles
 fmpy simulate OrigamiBurrower_fmi3.fmu --start-values design 6 stroke_m 0.03</pre>
-<p>Default experiment: 0 to {stop:g} s (8 periods), step {step:g} s (period / 100).</p>
+<p>Default experiment: 0 to {stop:g} s ({cycles} periods), step {step:g} s (period / 100).</p>
 
 <h2>Drive modes</h2>
 <ul>

@@ -21,22 +21,26 @@ sys.path.insert(0, str(HERE))
 
 from rft_model import designs as D  # noqa: E402
 from rft_model import locomotion as L  # noqa: E402
+from rft_model.references import value  # noqa: E402
 import harness as H  # noqa: E402
 
 GOLDEN = HERE / "golden"
 COLUMNS = ("time", "extension_m", "x_front_m", "x_rear_m", "x_body_m", "theta_front_rad", "theta_rear_rad",
            "force_front_N", "force_rear_N", "actuator_force_N", "actuator_work_J", "translation_ratio",
            "cycle_count")
+#: The paper's runs (Sec. 4.3; rft_model.references): periods at 100 and 30 mm, cycles of the reported run.
+_T100, _T30 = value("period_45FJ_100mm_s"), value("period_45FJ_30mm_s")
+_N = int(value("cycles_45FJ_100mm"))
 #: name -> (description, FMU start values, number of cycles)
 SCENARIOS = {
-    "paper_45FJ_100mm": ("The paper's burrower run (Sec. 4.3, Table 1): 45-FJ, 100 mm stroke, period 6.1 s, "
-                         "triangle drive, 8 cycles (the FMU's default experiment)",
-                         {}, 8),
-    "paper_45FJ_30mm": ("45-FJ, 30 mm stroke, period 3.5 s (Sec. 4.3), 8 cycles",
-                        {"stroke_m": 0.030, "period_s": 3.5}, 8),
+    "paper_45FJ_100mm": ("The paper's burrower run (Sec. 4.3, Table 1): 45-FJ, 100 mm stroke, "
+                         f"period {_T100:g} s, triangle drive, {_N:g} cycles (the FMU's default experiment)",
+                         {}, _N),
+    "paper_45FJ_30mm": (f"45-FJ, 30 mm stroke, period {_T30:g} s (Sec. 4.3), {_N:g} cycles",
+                        {"stroke_m": 0.030, "period_s": _T30}, _N),
     "mobilisation_60noFJ_60mm": ("60-noFJ, 60 mm stroke, force mobilisation over 10 mm after each reversal, 6 cycles",
                                  {"design": "60-noFJ", "stroke_m": 0.060, "mobilisation_length_m": 0.010}, 6),
-    "sine_30FJ_100mm": ("30-FJ, 100 mm stroke, sine drive, period 6.1 s, 6 cycles",
+    "sine_30FJ_100mm": (f"30-FJ, 100 mm stroke, sine drive, period {_T100:g} s, 6 cycles",
                         {"design": "30-FJ", "waveform": "sine"}, 6),
     "coupled_rear_3N": ("45-FJ, 100 mm: the rear pair coupled to an external resistance of 3 N (as from DEM), 6 cycles",
                         {"rear_force_external": True, "rear_force_input_N": 3.0}, 6),
@@ -48,7 +52,7 @@ def reference(start_values: dict, n_cycles: int, n: int = 50) -> dict:
     with the scenario's waveform and pair laws; arrays per column."""
     sv = dict(start_values)
     d = D.DESIGNS[sv.get("design", "45-FJ")]
-    stroke, period = sv.get("stroke_m", 0.1), sv.get("period_s", 6.1)
+    stroke, period = sv.get("stroke_m", 0.1), sv.get("period_s", _T100)
     mob = sv.get("mobilisation_length_m", 0.0)
     front = sv.get("front_force_input_N", 0.0) if sv.get("front_force_external") else None
     rear = sv.get("rear_force_input_N", 0.0) if sv.get("rear_force_external") else None

@@ -10,6 +10,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from rft_model.references import published  # noqa: E402
+
 
 def _fig_workmap(out: Path, grid, opt, wm):
     th = np.sort(grid.theta_max_deg.unique())
@@ -20,13 +22,13 @@ def _fig_workmap(out: Path, grid, opt, wm):
     fig.colorbar(m, ax=a, label="net work per cycle, mJ (one foot)")
     inside = opt.optimum_inside_grid.values
     a.plot(opt.stroke_mm[inside], opt.optimal_theta_max_deg[inside], "w--", label="optimum theta_max")
-    a.plot([60], [wm["paper_optimal_theta_max_at_60mm_deg"]], "r*", ms=12, label="paper: ~47 deg at 60 mm (Fig. 11)")
+    a.plot([60], [wm["paper_optimal_theta_max_at_60mm_deg"]], "r*", ms=12, label=f"paper: ~{wm['paper_optimal_theta_max_at_60mm_deg']:g} deg at 60 mm (Fig. 11)")
     a.set_xlabel("stroke, mm"); a.set_ylabel("theta_max, deg"); a.legend(loc="lower right", fontsize=8)
     a.set_title("RFT net work of one foot (cf. paper Fig. 11)")
     for s in (40, 60, 80, 100, 120):
         j = int(np.argmin(abs(st - s)))
         b.plot(th, W[:, j], label=f"{st[j]:.0f} mm")
-    b.axvline(47, color="r", lw=0.8, ls=":")
+    b.axvline(wm["paper_optimal_theta_max_at_60mm_deg"], color="r", lw=0.8, ls=":")
     b.set_xlabel("theta_max, deg"); b.set_ylabel("net work, mJ"); b.legend(fontsize=8); b.grid(alpha=0.3)
     fig.tight_layout(); fig.savefig(out / "workmap.png", dpi=110); plt.close(fig)
 
@@ -38,8 +40,10 @@ def _fig_stage(out: Path, sf):
         axs[0].plot(d.displacement_mm, d.theta_deg, style, label=kind)
         axs[1].plot(d.displacement_mm, d.force_over_Fc, style, label=kind)
         axs[2].plot(d.displacement_mm, d.force_pair_N, style, label=kind)
-    axs[0].plot([47], [45], "ko", label="paper: open at 47 mm (exp., Sec. 4.2)")
-    axs[0].plot([90], [10], "ks", label="paper: closed ~10 deg at ~90 mm (exp.)")
+    op, cl, th_c = (published(i) for i in ("open_distance_45FJ_mm", "close_distance_45FJ_mm", "theta_min_FJ_deg"))
+    axs[0].errorbar([op.value], [45], xerr=[op.tolerance], fmt="ko", label=f"paper: open at {op.label()}")
+    axs[0].errorbar([cl.value], [th_c.value], xerr=[cl.tolerance], yerr=[th_c.tolerance], fmt="ks",
+                    label=f"paper: closed ~{th_c.value:g} deg at ~{cl.label()}")
     axs[0].set_ylabel("theta, deg"); axs[1].set_ylabel("force / F_c (one foot)"); axs[2].set_ylabel("pair + intruder force, N")
     for a in axs:
         a.set_xlabel("displacement, mm"); a.grid(alpha=0.3); a.legend(fontsize=7)
@@ -78,7 +82,8 @@ def _fig_traj(out: Path, tr):
     a.plot(tr.time_s, tr.x_body_mm, "k--", lw=0.8, label="body"); a.set_ylabel("position, mm"); a.legend(); a.grid(alpha=0.3)
     b.plot(tr.time_s, tr.theta_front_deg, label="front"); b.plot(tr.time_s, tr.theta_rear_deg, label="rear")
     b.set_ylabel("foot angle, deg"); b.set_xlabel("time, s"); b.legend(); b.grid(alpha=0.3)
-    a.set_title("45-FJ, 100 mm stroke, 8 cycles of 6.1 s (cf. Fig. 13 A), mobilisation off")
+    n, T = published("cycles_45FJ_100mm").value, published("period_45FJ_100mm_s").value
+    a.set_title(f"45-FJ, 100 mm stroke, {n:g} cycles of {T:g} s (cf. Fig. 13 A), mobilisation off")
     fig.tight_layout(); fig.savefig(out / "trajectory.png", dpi=110); plt.close(fig)
 
 
@@ -112,7 +117,7 @@ reference values below are the paper's stated points, each with its sentence.</p
 <p><b>Assumption:</b> {html.escape(summary['kinematics']['assumption'])}</p>
 <h2>Work map (Fig. 11)</h2>
 <p>Optimum theta_max at 60 mm: {wm['optimal_theta_max_at_60mm_deg']:.1f} deg (paper: about {wm['paper_optimal_theta_max_at_60mm_deg']:.0f} deg).
-theta_max 60 beats 45 above {wm['stroke_where_60_beats_45_mm']:.1f} mm (paper: about 70 mm).</p>
+theta_max 60 beats 45 above {wm['stroke_where_60_beats_45_mm']:.1f} mm (paper: about {wm['paper_stroke_where_60_beats_45_mm']:g} mm).</p>
 <img src="workmap.png">
 <h2>Stage forces and kinematics (Fig. 10)</h2><img src="stage_forces.png">
 {_table(results['designs'])}

@@ -14,6 +14,9 @@ import numpy as np
 from .designs import DESIGNS, SCALING_ASSUMPTION, design
 from .locomotion import burrow
 from .workmap import PAPER_OPTIMUM_60MM_DEG, optimum_theta_max
+from .references import published, value
+
+_PERIOD_S = value("period_45FJ_100mm_s")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -43,7 +46,8 @@ def _parser() -> argparse.ArgumentParser:
     b = sub.add_parser("burrow", help="quasi-static free locomotion; translation ratio R_T")
     b.add_argument("--design", default="45-FJ", help=f"one of {', '.join(DESIGNS)} (default 45-FJ)")
     b.add_argument("--stroke-mm", type=_finite, required=True, help="actuator stroke, mm (> 0)")
-    b.add_argument("--period-s", type=_finite, default=6.1, help="drive period, s (default 6.1, Sec. 4.3)")
+    b.add_argument("--period-s", type=_finite, default=_PERIOD_S,
+                   help=f"drive period, s (default {_PERIOD_S:g}, the paper's run, Sec. 4.3)")
     b.add_argument("--mobilisation-mm", type=_finite, default=0.0,
                    help="force mobilisation length after a reversal, mm (default 0 = off)")
     b.add_argument("--json", action="store_true", help="print JSON")
@@ -68,7 +72,7 @@ def _work_map(a) -> dict:
     }
     if a.stroke_mm == 60:
         out["paper_optimal_theta_max_deg"] = PAPER_OPTIMUM_60MM_DEG
-        out["paper_source"] = "Kim et al. 2023, Sec. 4.2 / Fig. 11: about 47 deg for a 60 mm stroke"
+        out["paper_source"] = "Kim et al. 2023, Sec. 4.2 / Fig. 11: " + published("workmap_optimum_60mm_deg").sentence
     return out
 
 

@@ -6,12 +6,13 @@ import math
 from scipy.optimize import brentq
 
 from .locomotion import burrow
+from .references import paper_rt_45FJ, value
 
-#: Published R_T of the burrower with 45-FJ feet (Sec. 4.3, Table 1): stroke m -> R_T.
-PAPER_RT_45FJ = {0.100: 0.468, 0.030: 0.268}
+#: Published R_T of the burrower with 45-FJ feet (Sec. 4.3, Table 1): stroke m -> R_T (rft_model.references).
+PAPER_RT_45FJ = paper_rt_45FJ()
 
 
-def mobilisation_for_ratio(design, stroke_m: float, target_ratio: float, period_s: float = 6.1,
+def mobilisation_for_ratio(design, stroke_m: float, target_ratio: float, period_s: float = value("period_45FJ_100mm_s"),
                            lo_m: float = 0.005, hi_m: float = 0.050) -> float | None:
     """d_m (m) in [lo_m, hi_m] at which the model's R_T equals target_ratio, or None if not bracketed.
 

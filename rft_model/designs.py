@@ -11,17 +11,19 @@ import math
 from dataclasses import dataclass, field, fields, replace
 
 from .media import GLASS_BEADS, Medium
+from .references import theta_min_deg, value
 
 #: A foot counts as "fully closed" once the closing law is within this of theta_min (this project's
 #: reading of "fully closed at about 10 deg", Sec. 4.2), and the exponential closing law is
 #: calibrated so that it is reached at the design's closing distance.
 CLOSED_TOLERANCE_RAD = math.radians(1.0)
 
-#: Published kinematics calibration point, 45 deg with flexible joint (Sec. 4.2, experiment).
-OPEN_DISTANCE_45FJ_M = 0.047   # fully open (45 deg) after 47 mm
-CLOSE_DISTANCE_45FJ_M = 0.090  # fully closed (about 10 deg) after about 90 mm
+#: Published kinematics calibration point, 45 deg with flexible joint (Sec. 4.2, experiment): the
+#: distances to open fully and to close fully (rft_model.references).
+OPEN_DISTANCE_45FJ_M = value("open_distance_45FJ_mm")
+CLOSE_DISTANCE_45FJ_M = value("close_distance_45FJ_mm")
 #: DEM, Sec. 4.2: without the joint gap the foot needs about 10 mm more translation to close.
-NO_FJ_EXTRA_CLOSE_M = 0.010
+NO_FJ_EXTRA_CLOSE_M = value("no_gap_extra_close_dem_mm")
 
 #: ASSUMPTION (the paper gives no displacement for the other designs): the opening and closing
 #: distances scale in proportion to theta_max from the 45-FJ calibration.  This makes both of the
@@ -30,7 +32,8 @@ NO_FJ_EXTRA_CLOSE_M = 0.010
 #: the closing distance is 10 mm longer (Sec. 4.2, DEM gap effect).
 SCALING_ASSUMPTION = (
     "opening/closing distances of designs other than 45-FJ are scaled in proportion to theta_max from "
-    "45-FJ's 47 mm / 90 mm (Sec. 4.2); no-FJ designs close over 10 mm more (Sec. 4.2, DEM); "
+    f"45-FJ's {OPEN_DISTANCE_45FJ_M * 1e3:g} mm / {CLOSE_DISTANCE_45FJ_M * 1e3:g} mm (Sec. 4.2); no-FJ designs "
+    f"close over {NO_FJ_EXTRA_CLOSE_M * 1e3:g} mm more (Sec. 4.2, DEM); "
     "this is an assumption of this project, not a published measurement"
 )
 
@@ -42,11 +45,12 @@ SOURCES = {
     "g_m": "flexible joint width 5 mm, regular joint 1 mm, Sec. 2.1",
     "dem_gap_m": "DEM emulates the flexible joint with a 2 mm gap (0 without), Sec. 3.3.2",
     "theta_max_rad": "30, 45, 60 deg designs, Sec. 3.1",
-    "theta_min_rad": "FJ about 10 deg; no-FJ 20 deg (theta_max 30), 30 deg (45, 60), Sec. 4.1",
+    "theta_min_rad": "published closed angles, Sec. 4.1 (references theta_min_FJ_deg, theta_min_<30|45|60>noFJ_deg)",
     "depth_m": "burrower feet at 5 cm depth, Sec. 3.2",
     "body_density_kg_m3": "DEM foot body density 470 kg/m3, Sec. 3.3.2",
-    "opening_distance_m": "45-FJ: 47 mm to open, Sec. 4.2; others scaled (assumption, SCALING_ASSUMPTION)",
-    "closing_distance_m": "45-FJ: about 90 mm to close, Sec. 4.2; others scaled (assumption)",
+    "opening_distance_m": "45-FJ: published open_distance_45FJ_mm, Sec. 4.2; others scaled (assumption, "
+                          "SCALING_ASSUMPTION)",
+    "closing_distance_m": "45-FJ: published close_distance_45FJ_mm, Sec. 4.2; others scaled (assumption)",
     "medium": "glass beads, zeta 0.33, Treers et al. 2021",
 }
 
@@ -143,17 +147,12 @@ def scaled_closing_distance_m(theta_max_deg: float, flexible_joint: bool) -> flo
     return CLOSE_DISTANCE_45FJ_M * theta_max_deg / 45.0 + (0.0 if flexible_joint else NO_FJ_EXTRA_CLOSE_M)
 
 
-#: theta_min without the flexible joint, Sec. 4.1; with it, about 10 deg for every theta_max.
-_THETA_MIN_NO_FJ_DEG = {30: 20.0, 45: 30.0, 60: 30.0}
-_THETA_MIN_FJ_DEG = 10.0
-
-
 def _paper_design(theta_max_deg: int, fj: bool) -> FootDesign:
     return FootDesign(
         name=f"{theta_max_deg}-{'FJ' if fj else 'noFJ'}",
         flexible_joint=fj,
         theta_max_rad=math.radians(theta_max_deg),
-        theta_min_rad=math.radians(_THETA_MIN_FJ_DEG if fj else _THETA_MIN_NO_FJ_DEG[theta_max_deg]),
+        theta_min_rad=math.radians(theta_min_deg(theta_max_deg, fj)),   # published, Sec. 4.1
         g_m=0.005 if fj else 0.001,
         dem_gap_m=0.002 if fj else 0.0,
         opening_distance_m=scaled_opening_distance_m(theta_max_deg),
@@ -195,13 +194,13 @@ class DemBed:
     mixture_bulk_density_kg_m3: float = 1430.0    # Sec. 3.1
     # --- DEM contact model (LIGGGHTS decks, liggghts_inputs/); fields added for the DEM runner ---
     young_modulus_Pa: float = 5.0e6        # SOFTENED (glass is about 63 GPa): choice of this project, usual
-                                           # practice for quasi-static drag (LIGGGHTS-NOTES); sets the time step
+                                           # practice for quasi-static drag (docs/references.md); sets the time step
     poisson_ratio: float = 0.25            # glass, about 0.2-0.25: choice of this project
     restitution: float = 0.5               # choice of this project (the paper's Chrono NSC run gives none)
     rolling_friction: float = 0.0          # paper gives none (Sec. 3.3.2); CDT rolling friction coefficient
     foot_friction: float = 0.73            # grain-foot friction: choice of this project (= grain friction,
                                            # the paper gives one coefficient only, Sec. 3.3.2)
-    time_step_fraction_of_rayleigh: float = 0.15   # choice of this project (10-20 % is usual, LIGGGHTS-NOTES)
+    time_step_fraction_of_rayleigh: float = 0.15   # choice of this project (10-20 % is usual, docs/references.md)
     max_time_step_fraction_of_rayleigh: float = 0.20   # refused above this (requirement of this project)
     #: 10,000 spheres of 2 mm diameter fill a 20 x 10 cm floor only about 3.5 MM deep, not 3.5 cm (Sec. 3.3.2
     #: is inconsistent by a factor 10 in depth); 10,000 spheres of 4 mm (i.e. "2 mm" read as the radius) give

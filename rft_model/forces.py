@@ -5,7 +5,7 @@ A plate moving at unit speed has tangential speed v_t = cos(theta) and normal sp
 the x-component of the RFT plate force is F_1(v_t) cos(theta) + F_23(v_n) sin(theta).  The paper's
 Eq. 4-5 are written in Treers et al.'s psi = theta + pi/2 (its footnote 1): sin(psi) = cos(theta).
 Read literally with theta they would make a closed foot resist penetration more than an open foot
-anchors (REFERENCES.md, "Angle convention").
+anchors (docs/references.md, "Angle convention").
 
 * Anchoring (opening, RF_1 Eq. 2; RF_2 Eq. 3 at theta_max): the resistive plane is the vertical plane
   through the plates' leading edges, F = alpha_x z h (2 l sin(theta) + w_c).

@@ -31,6 +31,7 @@ from scipy.optimize import brentq
 
 from .designs import FootDesign
 from .forces import StageForces
+from .references import value
 
 ANCHOR, PENETRATE = "anchor", "penetrate"
 #: Two caps closer than this (relative) are a tie, split equally.
@@ -376,7 +377,7 @@ def _check_positive(name, value, hi, unit):
         raise ValueError(f"{name} must be in (0, {hi:g}] {unit}, got {value!r}")
 
 
-def burrow(design: FootDesign, stroke_m: float, period_s: float = 6.1, mobilisation_m: float = 0.0,
+def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_45FJ_100mm_s"), mobilisation_m: float = 0.0,
            n_cycles: int | None = None, max_cycles: int = 500, periodic_tol: float = 1e-10,
            samples_per_half: int = 50, orientation: int = +1, law=None) -> BurrowResult:
     """Run the quasi-static burrower with the paper's triangle drive until its cycle repeats.

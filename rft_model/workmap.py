@@ -13,11 +13,12 @@ import numpy as np
 from .designs import design, scaled_closing_distance_m, scaled_opening_distance_m
 from .forces import StageForces
 from .kinematics import default_coefficients
+from .references import published
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(48)
 
-#: Paper's reading of Fig. 11: optimum theta_max about 47 deg for a 60 mm stroke (Sec. 4.2).
-PAPER_OPTIMUM_60MM_DEG = 47.0
+#: Paper's reading of Fig. 11: the optimum theta_max for a 60 mm stroke (Sec. 4.2; rft_model.references).
+PAPER_OPTIMUM_60MM_DEG = published("workmap_optimum_60mm_deg").value
 
 
 def _gl(a, b):

@@ -14,6 +14,9 @@ import harness as H  # noqa: E402
 
 from rft_model import designs as D  # noqa: E402
 from rft_model import locomotion as L  # noqa: E402
+from rft_model.references import value  # noqa: E402
+
+T_PAPER, N_PAPER = value("period_45FJ_100mm_s"), int(value("cycles_45FJ_100mm"))
 
 pytestmark = pytest.mark.fmu
 VERSIONS = [2, 3]
@@ -30,12 +33,12 @@ def test_fmpy_validate_finds_no_problem(version):
 
 @pytest.mark.parametrize("version", VERSIONS)
 def test_fmpy_simulate_default_experiment(version):
-    """`fmpy simulate` with the default experiment: the paper's run (45-FJ, 100 mm, 6.1 s, 8 cycles)."""
+    """`fmpy simulate` with the default experiment: the paper's run (45-FJ, 100 mm, its period and cycles, Sec. 4.3)."""
     import fmpy
     r = fmpy.simulate_fmu(str(H.FMU_PATHS[version]))
-    assert r["time"][-1] == pytest.approx(8 * 6.1)
+    assert r["time"][-1] == pytest.approx(N_PAPER * T_PAPER)
     assert r["cycle_count"][-1] == 8
-    py = L.burrow(D.DESIGNS["45-FJ"], 0.1, 6.1, n_cycles=8)
+    py = L.burrow(D.DESIGNS["45-FJ"], 0.1, T_PAPER, n_cycles=N_PAPER)
     assert r["translation_ratio"][-1] == pytest.approx(py.translation_ratio, rel=1e-9)
     cli = subprocess.run([sys.executable, "-m", "fmpy", "simulate", str(H.FMU_PATHS[version])],
                          capture_output=True, text=True)

@@ -10,6 +10,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "fmu"))
 import harness as H  # noqa: E402
 import make_golden as G  # noqa: E402
+from rft_model.references import value  # noqa: E402
 
 pytestmark = pytest.mark.fmu
 RTOL = 1e-9
@@ -33,7 +34,7 @@ def test_every_golden_csv_belongs_to_a_documented_scenario():
 def test_fmu_matches_golden(name, version):
     desc, sv, n_cycles = G.SCENARIOS[name]
     gold = read_csv(G.GOLDEN / f"{name}.csv")
-    period = sv.get("period_s", 6.1)
+    period = sv.get("period_s", value("period_45FJ_100mm_s"))
     r = H.simulate(version, output_interval=period / 100, stop_time=n_cycles * period, start_values=sv)
     assert len(r) == len(gold["time"])
     for c in G.COLUMNS:

@@ -11,10 +11,11 @@ import harness as H  # noqa: E402
 
 from rft_model import designs as D  # noqa: E402
 from rft_model import locomotion as L  # noqa: E402
+from rft_model.references import value  # noqa: E402
 
 pytestmark = pytest.mark.fmu
 RTOL = 1e-9
-T = 6.1
+T = value("period_45FJ_100mm_s")
 COMPARED = [("x_front_m", "x_front_m"), ("x_rear_m", "x_rear_m"), ("theta_front_rad", "theta_front_rad"),
             ("theta_rear_rad", "theta_rear_rad"), ("force_front_N", "force_front_N"),
             ("force_rear_N", "force_rear_N"), ("actuator_force_N", "actuator_force_N"), ("actuator_work_J", "work_J")]

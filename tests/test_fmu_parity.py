@@ -13,10 +13,11 @@ import harness as H  # noqa: E402
 
 from rft_model import designs as D  # noqa: E402
 from rft_model import locomotion as L  # noqa: E402
+from rft_model.references import value  # noqa: E402
 
 pytestmark = pytest.mark.fmu
 RTOL = 1e-9
-PERIOD = 6.1
+PERIOD = value("period_45FJ_100mm_s")
 N_CYCLES = 8
 STROKES_M = (0.010, 0.030, 0.060, 0.100, 0.150)
 PAIRS = [("x_front_m", "x_front_m"), ("x_rear_m", "x_rear_m"), ("theta_front_rad", "theta_front_rad"),
@@ -113,7 +114,7 @@ def test_external_force_law_matches_rft_model(front, rear):
     """A pair coupled to an external force (e.g. DEM) against Burrower with the same half-stroke law."""
     d = D.DESIGNS["45-FJ"]
     b = L.Burrower(d, law=H.PerPairLaw(d, 0.0, front, rear))
-    T, stroke, n = 6.1, 0.1, 50
+    T, stroke, n = PERIOD, 0.1, 50
     s = H.Slave(2).init(front_force_external=front is not None, rear_force_external=rear is not None,
                         front_force_input_N=front or 0.0, rear_force_input_N=rear or 0.0)
     for k in range(3):
@@ -145,10 +146,10 @@ def test_preset_and_override_rule():
         assert s.get("closing_distance_m") == d60.closing_distance_m
         assert s.get("depth_m") == 0.03
         s.init(stroke_m=0.06)
-        s.step_to(4 * 6.1)
+        s.step_to(4 * PERIOD)
         got = s.get("translation_ratio")
         s.free()
-        want = L.burrow(d60.with_(depth_m=0.03), 0.06, 6.1, n_cycles=4).translation_ratio
+        want = L.burrow(d60.with_(depth_m=0.03), 0.06, PERIOD, n_cycles=4).translation_ratio
         assert got == pytest.approx(want, rel=RTOL)
 
 
@@ -166,12 +167,12 @@ def test_fitted_coefficients_with_double_exponential():
     """use_fitted_coefficients with C4 != 0 (the bracketed generic inverse of the closing law)."""
     d = D.DESIGNS["45-FJ"].with_(opening_coeffs=(-300.0, 26.0, math.radians(10)),
                                  closing_coeffs=(0.5, -40.0, 0.2, -0.5))
-    py = L.burrow(d, 0.1, 6.1, 0.005, n_cycles=3)
+    py = L.burrow(d, 0.1, PERIOD, 0.005, n_cycles=3)
     k = d.kinematics()
     sv = {"use_fitted_coefficients": True, "mobilisation_length_m": 0.005,
           **dict(zip(["O1_rad_per_m2", "O2_rad_per_m", "O3_rad"], k.O)),
           **dict(zip(["C1_rad", "C2_per_m", "C3_rad", "C4_per_m"], k.C))}
-    r = H.simulate(2, output_interval=0.061, stop_time=3 * 6.1, start_values=sv)
+    r = H.simulate(2, output_interval=PERIOD / 100, stop_time=3 * PERIOD, start_values=sv)
     for fk, pk in PAIRS:
         assert H.rel_err(r[fk], getattr(py, pk)) <= RTOL, fk
 

@@ -13,6 +13,7 @@ from rft_model.kinematics import FootKinematics, fit_closing, fit_opening
 from rft_model.locomotion import Burrower, burrow, drive, split
 from rft_model.media import F1_OVER_F23, GLASS_BEADS, alpha_x, f_1, f_23
 from rft_model.workmap import PAPER_OPTIMUM_60MM_DEG, optimum_theta_max, work_map
+from rft_model.references import published, value
 
 DEG = math.pi / 180
 
@@ -51,7 +52,7 @@ def test_closing_force_tends_to_intruder_plus_tangential_drag():
 
 
 def test_force_scale_of_the_reference_convention():
-    # REFERENCES.md, "Angle convention": zeta 0.33, depth 5 cm -> closed (10 deg) about 2.2 N,
+    # docs/references.md, "Angle convention": zeta 0.33, depth 5 cm -> closed (10 deg) about 2.2 N,
     # open (45 deg) about 5.8 N.
     F = StageForces(D.design("45-FJ"))
     assert F.pair_penetrate(10 * DEG) == pytest.approx(2.2, abs=0.05)
@@ -67,9 +68,10 @@ def test_penetrating_and_anchoring_forces_meet_at_90_deg():
 def test_45FJ_kinematics_hits_the_published_points():
     d = D.design("45-FJ")
     k = d.kinematics()
-    assert k.theta_open(0.047) == pytest.approx(45 * DEG, abs=1e-12)     # open after 47 mm (Sec. 4.2)
-    assert k.theta_open(0.046) < 45 * DEG
-    assert k.theta_close(0.090) == pytest.approx(11 * DEG, abs=1e-9)     # within 1 deg of 10 at 90 mm
+    d_open, d_close = value("open_distance_45FJ_mm"), value("close_distance_45FJ_mm")      # Sec. 4.2
+    assert k.theta_open(d_open) == pytest.approx(45 * DEG, abs=1e-12)             # open after d_open
+    assert k.theta_open(d_open - 0.001) < 45 * DEG
+    assert k.theta_close(d_close) == pytest.approx(value("theta_min_FJ_deg") + 1 * DEG, abs=1e-9)   # within 1 deg
     assert np.all(np.diff(k.theta_open(np.linspace(0, 0.2, 400))) >= 0)  # saturates, never falls back
 
 
@@ -241,7 +243,7 @@ def test_cli_bad_input_is_one_line_and_status_2(args):
 
 def test_cli_prints_the_documented_json():
     wm = json.loads(_cli("work-map", "--stroke-mm", "60", "--json").stdout)
-    assert 20 < wm["optimal_theta_max_deg"] < 80 and wm["paper_optimal_theta_max_deg"] == 47.0
+    assert 20 < wm["optimal_theta_max_deg"] < 80 and wm["paper_optimal_theta_max_deg"] == published("workmap_optimum_60mm_deg").value
     b = json.loads(_cli("burrow", "--design", "45-FJ", "--stroke-mm", "100", "--json").stdout)
     assert 0 < b["translation_ratio"] <= 1 and b["cycles_to_periodic"] >= 1
     m = json.loads(_cli("burrow", "--stroke-mm", "100", "--mobilisation-mm", "10", "--json").stdout)

@@ -12,9 +12,11 @@ import math
 import numpy as np
 import pandas as pd
 
+from rft_model.references import published
+
 #: Window after the loading reversal over which the discrepancy is reported (paper Sec. 4.2: RFT and
 #: measurements converge at about 20 mm).
-REVERSAL_WINDOW_MM = 20.0
+REVERSAL_WINDOW_MM = published("reversal_convergence_mm").value
 
 
 def _clean(x, y):

@@ -1,5 +1,5 @@
 """Run history in SQLite: every ``make validate`` appends its key figures, so that a nightly run shows
-drift against the runs before it (ARCHITECTURE.md: validation -> history).  Standard library only."""
+drift against the runs before it (docs/references.md, "How the data flows").  Standard library only."""
 from __future__ import annotations
 
 import math

@@ -19,14 +19,17 @@ from rft_model.calibrate import PAPER_RT_45FJ
 from rft_model.designs import design
 from rft_model.kinematics import fit_closing, fit_opening
 from rft_model.locomotion import burrow
+from rft_model.references import published
 
 from . import runners
 from .compare import (REVERSAL_WINDOW_MM, align, error_metrics, first_crossing, fit_ramp_mobilisation,
                       mobilisation_length, reversal_discrepancy)
 from .scenes import Scene
 
-#: Published DEM/experiment distances (Sec. 4.2) shown beside the fidelities' own.
-PAPER_DISTANCES_MM = {"dem_open_or_close": 40.0, "exp_open_45FJ": 47.0, "exp_close_45FJ": 90.0}
+#: Published DEM/experiment distances (Sec. 4.2) shown beside the fidelities' own (rft_model.references).
+PAPER_DISTANCES_MM = {"dem_open_or_close": published("open_close_distance_dem_mm").value,
+                      "exp_open_45FJ": published("open_distance_45FJ_mm").value,
+                      "exp_close_45FJ": published("close_distance_45FJ_mm").value}
 RUNNERS = {("foot-drag", "rft"): runners.rft_drag, ("foot-drag", "dem"): runners.dem_drag,
            ("burrow", "rft"): runners.rft_burrow, ("burrow", "fmu"): runners.fmu_burrow}
 

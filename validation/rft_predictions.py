@@ -12,29 +12,19 @@ from rft_model.designs import (CLOSE_DISTANCE_45FJ_M, DESIGNS, OPEN_DISTANCE_45F
                                design)
 from rft_model.forces import StageForces, stage_path
 from rft_model.locomotion import burrow
+from rft_model.references import as_records, paper_period_s, published
 from rft_model.workmap import PAPER_OPTIMUM_60MM_DEG, optimum_theta_max
 
-#: Published points this fidelity is held against, each with its sentence (the raw curves are not
-#: published).  Kim et al. 2023.
-PUBLISHED = [
-    {"quantity": "opening distance 45-FJ (experiment)", "value": 47.0, "unit": "mm",
-     "source": "Sec. 4.2: it takes 47 mm to reach a fully open state at 45 deg"},
-    {"quantity": "closing distance 45-FJ (experiment)", "value": 90.0, "unit": "mm",
-     "source": "Sec. 4.2: approximately 90 mm to reach the fully closed state at 10 deg"},
-    {"quantity": "optimum theta_max at 60 mm stroke (RFT)", "value": PAPER_OPTIMUM_60MM_DEG, "unit": "deg",
-     "source": "Sec. 4.2, Fig. 11: a stroke of 60 mm results in an optimum theta_max of about 47 deg"},
-    {"quantity": "stroke above which theta_max 60 beats 45 (RFT)", "value": 70.0, "unit": "mm",
-     "source": "Sec. 4.3: 60 deg feet give higher positive work than 45 deg for strokes larger than 70 mm"},
-    {"quantity": "R_T 45-FJ, 100 mm stroke (experiment)", "value": 46.8, "unit": "%",
-     "source": "Sec. 4.3, Table 1: 0.383 m in 8 cycles, 46.8 %"},
-    {"quantity": "R_T 45-FJ, 30 mm stroke (experiment)", "value": 26.8, "unit": "%",
-     "source": "Sec. 4.3: 0.083 m, 26.8 %"},
-]
+#: Published points this fidelity is held against, each with its sentence (rft_model.references; the raw
+#: curves are not published).  Kim et al. 2023.
+PUBLISHED = [r for r in as_records() if r["id"] in ("open_distance_45FJ_mm", "close_distance_45FJ_mm",
+                                                     "workmap_optimum_60mm_deg", "workmap_60_beats_45_mm",
+                                                     "RT_45FJ_100mm_pct", "RT_45FJ_30mm_pct")]
 
 STROKES_MM = (30.0, 100.0)
 MOBILISATION_MM = (0.0, 5.0, 10.0, 20.0)
-#: Drive periods of the two published runs (Sec. 4.3): 6.1 s at 100 mm, 3.5 s at 30 mm.
-PERIOD_S = {30.0: 3.5, 100.0: 6.1}
+#: Drive periods of the two published runs (Sec. 4.3), stroke mm -> s.
+PERIOD_S = {s: paper_period_s(s) for s in STROKES_MM}
 
 
 def work_map_table(n_theta: int = 61, n_stroke: int = 60):
@@ -54,7 +44,8 @@ def work_map_table(n_theta: int = 61, n_stroke: int = 60):
     best60, _, _ = optimum_theta_max(np.linspace(20, 80, 601), [60.0])
     return grid, opt, {"optimal_theta_max_at_60mm_deg": float(best60[0]),
                        "paper_optimal_theta_max_at_60mm_deg": PAPER_OPTIMUM_60MM_DEG,
-                       "stroke_where_60_beats_45_mm": crossover, "paper_stroke_where_60_beats_45_mm": 70.0}
+                       "stroke_where_60_beats_45_mm": crossover,
+                       "paper_stroke_where_60_beats_45_mm": published("workmap_60_beats_45_mm").value}
 
 
 def stage_force_table(name: str = "45-FJ", distance_mm: float = 100.0, n: int = 201):
@@ -98,7 +89,7 @@ def mobilisation_calibration():
 def trajectory_table(name: str = "45-FJ", stroke_mm: float = 100.0, mobilisation_mm: float = 0.0,
                      n_cycles: int = 8):
     """The paper's 8-cycle run (Sec. 4.3): positions, angles and forces in time."""
-    r = burrow(design(name), stroke_mm * 1e-3, PERIOD_S.get(stroke_mm, 6.1), mobilisation_m=mobilisation_mm * 1e-3,
+    r = burrow(design(name), stroke_mm * 1e-3, PERIOD_S.get(stroke_mm, PERIOD_S[100.0]), mobilisation_m=mobilisation_mm * 1e-3,
                n_cycles=n_cycles)
     return pd.DataFrame({"time_s": r.t_s, "actuator_extension_mm": r.actuator_extension_m * 1e3,
                          "x_front_mm": r.x_front_m * 1e3, "x_rear_mm": r.x_rear_m * 1e3,

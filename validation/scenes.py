@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from rft_model.designs import DESIGNS
+from rft_model.references import BURROWER_RUNS, paper_period_s, value
 
 SCENE_DIR = Path(__file__).resolve().parent / "scenes"
 KINDS = ("foot-drag", "burrow")
@@ -68,7 +69,7 @@ class Scene:
     stroke_mm: float = 100.0
     speed_mm_s: float = 20.0
     depth_mm: float | None = None      # foot-drag: centroid depth; None = top edges level with the surface
-    period_s: float = 6.1
+    period_s: float = value("period_45FJ_100mm_s")
     n_cycles: int = 8
     waveform: str = "triangle"
     mobilisation_mm: float = 0.0
@@ -119,7 +120,9 @@ def parse_scene(data) -> Scene:
         kw["dem"] = checked
     else:
         kw["stroke_mm"] = _num("stroke_mm", data.get("stroke_mm", 100.0), 0.0, 1000.0, " mm", lo_open=True)
-        kw["period_s"] = _num("period_s", data.get("period_s", 6.1), 1e-3, 1e5, " s")
+        # default period: the paper's at that stroke (Sec. 4.3), else the 100 mm run's
+        paper_T = paper_period_s(kw["stroke_mm"]) if kw["stroke_mm"] in BURROWER_RUNS else value("period_45FJ_100mm_s")
+        kw["period_s"] = _num("period_s", data.get("period_s", paper_T), 1e-3, 1e5, " s")
         n = data.get("n_cycles", 8)
         if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 10_000:
             raise SceneError(f"n_cycles must be an integer in [1, 10000], got {n!r}")

@@ -80,7 +80,7 @@ static double f_23(double v_n)
     return TREERS_B[0] * (atanh(TREERS_B[1] * v - TREERS_B[2]) + atanh(TREERS_B[2])) / TREERS_B[3];
 }
 
-/* ---- stage forces (forces.py; physical angle convention, see REFERENCES.md) -------------------- */
+/* ---- stage forces (forces.py; angle convention: docs/references.md) ----------------------- */
 double bur_pair_anchor(const BurForces *F, double theta)
 {
     /* RF_1, Eq. 2 (RF_2, Eq. 3, at theta_max): 2 alpha_x z h l sin(theta) + alpha_x z h w_c */

@@ -21,16 +21,17 @@ from dataclasses import replace
 from pathlib import Path
 
 from rft_model.designs import DEM_BED, design
+from rft_model.references import published
 
 from . import analysis
 from .meshes import write_foot_meshes
 from .runner import REPO, CorruptBedError, LiggghtsError, ensure_bed, load_run, run_scene
 from .scene import TINY_BED, BedSpec, FootScene
 
-#: Published figures to compare with (Sec. 4.2; REFERENCES.md).
-PAPER_DEM_OPEN_CLOSE_MM = 40.0     # "approximately 40 mm to reach fully closed or fully open" (DEM)
-PAPER_EXP_OPEN_MM = 47.0           # experiment, 45-FJ, fully open
-PAPER_EXP_CLOSE_MM = 90.0          # experiment, 45-FJ, fully closed (about 10 deg)
+#: Published figures to compare with (Sec. 4.2; rft_model.references).
+PAPER_DEM_OPEN_CLOSE_MM = published("open_close_distance_dem_mm").value   # the paper's DEM
+PAPER_EXP_OPEN_MM = published("open_distance_45FJ_mm").value              # experiment, 45-FJ, fully open
+PAPER_EXP_CLOSE_MM = published("close_distance_45FJ_mm").value            # experiment, 45-FJ, fully closed
 
 #: The tiny scene: 5 mm grains open slowly from a nearly closed foot, so it starts at 25 deg and is dragged at
 #: 40 mm/s over 35 mm per leg (choice of this project, to keep the test suite short).

@@ -2,7 +2,7 @@
 
 Run as a child process (``python -m validation.dem.hinge job.json``, started by runner.run_scene): a
 LIGGGHTS ERROR calls exit() and may only kill this child.  The child opens LIGGGHTS through its C library
-interface (ctypes; LIGGGHTS-NOTES lists the exported functions and traps: the log and screen go to files,
+interface (ctypes; docs/references.md lists the exported functions and traps: the log and screen go to files,
 values from lammps_extract_variable are malloc'd and handed back to lammps_free), runs in.foot with
 external_hinge = 1 (scene set-up and settling only), then steps the drive itself: every ``steps_per_call``
 steps it reads the hinge torques and angles, advances the law and redefines omega_z_left / omega_z_right.

@@ -12,7 +12,7 @@ from rft_model.designs import DEM_BED, FootDesign, design
 #: Random loose packing used to estimate a bed's depth before it is built (choice of this project).
 PACKING_ESTIMATE = 0.58
 #: Clearance between the foot's swept path and the box walls, in grain diameters (choice of this project;
-#: LIGGGHTS-NOTES: grains compressed against a near wall pushed the plate shut).
+#: docs/references.md, LIGGGHTS: grains compressed against a near wall pushed the plate shut).
 WALL_CLEARANCE_GRAINS = 3.0
 DRIVES = ("opening", "closing", "reversal")
 HINGES = ("deck", "library-overdamped", "library-inertial")
