@@ -79,3 +79,19 @@ def optimum_theta_max(theta_max_deg, stroke_mm, base: str = "45-FJ"):
             h = th[k + 1] - th[k]
             best[j] = th[k] + 0.5 * h * (y0 - y2) / den
     return best, interior, W
+
+
+def optimum_at(stroke_mm: float, theta_max_deg=np.linspace(20.0, 80.0, 601), base: str = "45-FJ") -> float:
+    """The optimum theta_max (deg) at one stroke on a 0.1 deg grid, NaN if it is at the grid's edge."""
+    best, interior, _ = optimum_theta_max(theta_max_deg, [stroke_mm], base)
+    return float(best[0]) if interior[0] else float("nan")
+
+
+def crossover_stroke_mm(theta_a_deg: float, theta_b_deg: float, stroke_mm=np.linspace(10.0, 150.0, 1401),
+                        base: str = "45-FJ") -> float:
+    """The smallest stroke (mm, on a 0.1 mm grid) at which theta_max b gives more net work than a (Fig. 11;
+    Sec. 4.3 for 60 against 45 deg), NaN if none on the grid."""
+    s = np.asarray(stroke_mm, dtype=float)
+    w = work_map([theta_a_deg, theta_b_deg], s, base)
+    beats = s[w[1] > w[0]]
+    return float(beats.min()) if beats.size else float("nan")

@@ -13,6 +13,7 @@ from rft_model.kinematics import FootKinematics, fit_closing, fit_opening
 from rft_model.locomotion import Burrower, burrow, drive, split
 from rft_model.media import F1_OVER_F23, GLASS_BEADS, alpha_x, f_1, f_23
 from rft_model.workmap import PAPER_OPTIMUM_60MM_DEG, optimum_theta_max, work_map
+from rft_model.headlines import TOLERANCES, read_golden
 from rft_model.references import published, value
 
 DEG = math.pi / 180
@@ -107,7 +108,10 @@ def test_work_map_has_an_interior_optimum_that_grows_with_stroke():
     assert np.all(np.diff(best) > 0)
     best60 = best[strokes.index(60)]
     print(f"optimum theta_max at 60 mm: model {best60:.1f} deg, paper about {PAPER_OPTIMUM_60MM_DEG:.0f} deg")
-    assert 20 < best60 < 80
+    # the value itself is pinned by the golden file (tests/test_rft_headlines.py); here: the coarse grid
+    # (0.5 deg) and the golden's fine grid (0.1 deg) agree after the parabola refinement
+    golden60 = read_golden()["work_map"]["optimum_theta_max_at_60mm"]["value"]
+    assert best60 == pytest.approx(golden60, abs=TOLERANCES["deg"])
 
 
 def test_theta_max_60_beats_45_at_a_120mm_stroke():
@@ -243,7 +247,9 @@ def test_cli_bad_input_is_one_line_and_status_2(args):
 
 def test_cli_prints_the_documented_json():
     wm = json.loads(_cli("work-map", "--stroke-mm", "60", "--json").stdout)
-    assert 20 < wm["optimal_theta_max_deg"] < 80 and wm["paper_optimal_theta_max_deg"] == published("workmap_optimum_60mm_deg").value
+    golden60 = read_golden()["work_map"]["optimum_theta_max_at_60mm"]["value"]
+    assert wm["optimal_theta_max_deg"] == pytest.approx(golden60, abs=TOLERANCES["deg"]) and wm["optimum_inside_grid"]
+    assert wm["paper_optimal_theta_max_deg"] == published("workmap_optimum_60mm_deg").value
     b = json.loads(_cli("burrow", "--design", "45-FJ", "--stroke-mm", "100", "--json").stdout)
     assert 0 < b["translation_ratio"] <= 1 and b["cycles_to_periodic"] >= 1
     m = json.loads(_cli("burrow", "--stroke-mm", "100", "--mobilisation-mm", "10", "--json").stdout)

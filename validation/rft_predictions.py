@@ -13,7 +13,7 @@ from rft_model.designs import (CLOSE_DISTANCE_45FJ_M, DESIGNS, OPEN_DISTANCE_45F
 from rft_model.forces import StageForces, stage_path
 from rft_model.locomotion import burrow
 from rft_model.references import as_records, paper_period_s, published
-from rft_model.workmap import PAPER_OPTIMUM_60MM_DEG, optimum_theta_max
+from rft_model.workmap import PAPER_OPTIMUM_60MM_DEG, crossover_stroke_mm, optimum_at, optimum_theta_max
 
 #: Published points this fidelity is held against, each with its sentence (rft_model.references; the raw
 #: curves are not published).  Kim et al. 2023.
@@ -35,14 +35,8 @@ def work_map_table(n_theta: int = 61, n_stroke: int = 60):
     grid = pd.DataFrame({"theta_max_deg": np.repeat(th, len(st)), "stroke_mm": np.tile(st, len(th)),
                          "net_work_mJ": W.ravel() * 1e3})
     opt = pd.DataFrame({"stroke_mm": st, "optimal_theta_max_deg": best, "optimum_inside_grid": interior})
-    # crossover: smallest stroke at which 60 deg beats 45 deg
-    s_fine = np.linspace(10.0, 150.0, 1401)
-    from rft_model.workmap import work_map
-    w = work_map([45.0, 60.0], s_fine)
-    beats = s_fine[w[1] > w[0]]
-    crossover = float(beats.min()) if beats.size else math.nan
-    best60, _, _ = optimum_theta_max(np.linspace(20, 80, 601), [60.0])
-    return grid, opt, {"optimal_theta_max_at_60mm_deg": float(best60[0]),
+    crossover = crossover_stroke_mm(45.0, 60.0)
+    return grid, opt, {"optimal_theta_max_at_60mm_deg": optimum_at(60.0),
                        "paper_optimal_theta_max_at_60mm_deg": PAPER_OPTIMUM_60MM_DEG,
                        "stroke_where_60_beats_45_mm": crossover,
                        "paper_stroke_where_60_beats_45_mm": published("workmap_60_beats_45_mm").value}

@@ -1,0 +1,49 @@
+"""The RFT model's headline figures against their golden file (rft_model/golden/headlines.json).
+
+Tolerances (rft_model.headlines.TOLERANCES): 0.05 deg for an optimum theta_max, 0.15 mm for a stroke or a
+mobilisation length, 5e-4 (0.05 points) for a translation ratio.  A failure here means a headline
+prediction moved: if the move is intended, regenerate deliberately (make golden-rft) and review the diff.
+"""
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from rft_model import forces
+from rft_model import headlines as H
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def now():
+    return H.headline_figures()
+
+
+def test_headline_figures_match_the_golden_file(now):
+    bad = H.compare(now, H.read_golden())
+    assert not bad, "headline figures moved:\n" + "\n".join(bad)
+
+
+def test_the_golden_file_holds_every_readme_figure():
+    g = H.read_golden()
+    assert len(g["work_map"]) == len(H.WORKMAP_STROKES_MM) + 1
+    assert len(g["translation_ratio"]) == len(H.RT_CASES) * len(H.MOBILISATION_MM)
+    assert all(v["value"] is not None for v in g["mobilisation_calibration"].values())
+
+
+def test_a_30_percent_stronger_penetration_moves_the_work_map_out_of_tolerance(monkeypatch):
+    """The golden comparison is not vacuous: penetrating work x 1.3 moves the 60 mm optimum by several
+    degrees and the 60-beats-45 stroke by over 10 mm, and compare() names both."""
+    plain = forces.StageForces.plate_penetrate
+    monkeypatch.setattr(forces.StageForces, "plate_penetrate", lambda self, th: 1.3 * plain(self, th))
+    bad = H.compare(H.headline_figures(("work_map",)), {"work_map": H.read_golden()["work_map"]})
+    names = " ".join(bad)
+    assert "optimum_theta_max_at_60mm" in names and "stroke_where_60_beats_45" in names
+
+
+def test_only_the_deliberate_command_writes_the_golden_file():
+    p = subprocess.run(["git", "-C", str(ROOT), "grep", "-l", "write_golden("], capture_output=True, text=True)
+    assert set(p.stdout.split()) == {"rft_model/headlines.py", "tests/test_rft_headlines.py"}
