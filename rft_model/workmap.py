@@ -13,11 +13,12 @@ import numpy as np
 from .designs import design, scaled_closing_distance_m, scaled_opening_distance_m
 from .forces import StageForces
 from .kinematics import default_coefficients
+from .references import published
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(48)
 
-#: Paper's reading of Fig. 11: optimum theta_max about 47 deg for a 60 mm stroke (Sec. 4.2).
-PAPER_OPTIMUM_60MM_DEG = 47.0
+#: Paper's reading of Fig. 11: the optimum theta_max for a 60 mm stroke (Sec. 4.2; rft_model.references).
+PAPER_OPTIMUM_60MM_DEG = published("workmap_optimum_60mm_deg").value
 
 
 def _gl(a, b):
@@ -78,3 +79,19 @@ def optimum_theta_max(theta_max_deg, stroke_mm, base: str = "45-FJ"):
             h = th[k + 1] - th[k]
             best[j] = th[k] + 0.5 * h * (y0 - y2) / den
     return best, interior, W
+
+
+def optimum_at(stroke_mm: float, theta_max_deg=np.linspace(20.0, 80.0, 601), base: str = "45-FJ") -> float:
+    """The optimum theta_max (deg) at one stroke on a 0.1 deg grid, NaN if it is at the grid's edge."""
+    best, interior, _ = optimum_theta_max(theta_max_deg, [stroke_mm], base)
+    return float(best[0]) if interior[0] else float("nan")
+
+
+def crossover_stroke_mm(theta_a_deg: float, theta_b_deg: float, stroke_mm=np.linspace(10.0, 150.0, 1401),
+                        base: str = "45-FJ") -> float:
+    """The smallest stroke (mm, on a 0.1 mm grid) at which theta_max b gives more net work than a (Fig. 11;
+    Sec. 4.3 for 60 against 45 deg), NaN if none on the grid."""
+    s = np.asarray(stroke_mm, dtype=float)
+    w = work_map([theta_a_deg, theta_b_deg], s, base)
+    beats = s[w[1] > w[0]]
+    return float(beats.min()) if beats.size else float("nan")
