@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from validation.dem import reference
@@ -115,3 +116,26 @@ def test_template_seeds_are_the_decks():
     text = (REPO / "liggghts_inputs" / "in.bed").read_text()
     found = {int(m) for m in re.findall(r"particle(?:template/sphere|distribution/discrete)\s+(\d+)", text)}
     assert found == set(DECK_TEMPLATE_SEEDS)
+
+
+def test_rft_side_of_a_dem_comparison_spans_the_dem_hinges():
+    """The RFT anchoring plane of a scene with DEM runs tip to tip across the DEM's hinge gap (Eq. 2 with the
+    hinges at +-(w_c/2 + gap)); an RFT-only scene keeps the paper's geometry (hinges on the intruder edges)."""
+    import math
+    from dataclasses import replace as dc_replace
+    from rft_model.designs import design
+    from validation.runners import _dem_specs, rft_drag
+    from validation.scenes import load_scene
+    scene = load_scene(REPO / "validation" / "scenes" / "45FJ_reversal_tiny.json")
+    foot, _ = _dem_specs(scene)
+    d = design(scene.design)
+    df = rft_drag(scene)
+    k = d.medium.alpha_x_N_per_m3 * (0.5 * d.h_m) * d.h_m                  # top edges at the surface
+    def plane_m(frame, gap_m):
+        return d.w_c_m + 2 * gap_m + 2 * d.l_m * np.sin(np.radians(frame["theta_deg"]))
+    leg0 = df[df["leg"] == 0]
+    assert foot.gap > 0 and len(leg0) > 10
+    np.testing.assert_allclose(leg0["resistance_N"], k * plane_m(leg0, foot.gap), rtol=1e-12)
+    rft_only = rft_drag(dc_replace(scene, fidelities=("rft",)))
+    leg0 = rft_only[rft_only["leg"] == 0]
+    np.testing.assert_allclose(leg0["resistance_N"], k * plane_m(leg0, 0.0), rtol=1e-12)

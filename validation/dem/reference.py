@@ -12,7 +12,8 @@ Reference configuration (choice of this project, argued in liggghts_inputs/READM
   * the joints' real widths as the DEM gap: the flexible joint's g = 5 mm, the regular joint's 1 mm
     (Sec. 2.1), instead of the paper-DEM's 2 mm / 0 emulation (Sec. 3.3.2);
   * 4 mm grains (the coarse resolution this machine affords; the grain-size study shows the trend);
-  * buried at the single-foot experiments' depth, 40 mm to the foot's vertical centre (Sec. 3.1);
+  * buried at the single-foot experiments' depth to the foot's vertical centre (Sec. 3.1,
+    rft_model.references "single_foot_depth_mm");
   * opening then closing over the paper's 10 cm at 20 mm/s (Sec. 3.3.2), from 10 deg;
   * grains more than three diameters outside the volume the foot sweeps frozen (the active zone);
   * four or more independent pours (seeds) per case; the seed scatter is the DEM's u_num (ASME V&V 20).
@@ -36,7 +37,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from rft_model.designs import design
+from rft_model.designs import DEM_BED, design
+from rft_model.references import value as ref_value
 
 from . import analysis
 from .runner import DECK_DIR, REPO, LiggghtsError, ensure_bed, run_scene
@@ -54,12 +56,15 @@ MESH_CODE = "validation/dem/meshes.py"
 #: The files that turn an archived table into facts (recorded in the summary; no rerun needed when they change).
 ANALYSIS_FILES = ("validation/dem/analysis.py", "validation/dem/reference.py", "validation/compare.py")
 
-#: Foot centroid depth of the single-foot experiments, Sec. 3.1: "submerged to 40 mm depth (depth of the
-#: vertical center of the foot)".
-EXPERIMENT_CENTROID_DEPTH_M = 0.040
+#: Foot centroid depth of the single-foot experiments (Sec. 3.1).
+EXPERIMENT_CENTROID_DEPTH_M = ref_value("single_foot_depth_mm")
 DEPTHS = ("surface", "buried")
 #: Grains more than this many diameters outside the swept volume are frozen in the reference set.
 ACTIVE_MARGIN_GRAINS = 3.0
+#: Time step of the buried beds, as a fraction of the Rayleigh time: the decks' upper limit (choice of this
+#: project, to keep a paper-scale buried run near a quarter of an hour on one core; the surface gap study
+#: keeps the default fraction).
+REFERENCE_DT_FRACTION = DEM_BED.max_time_step_fraction_of_rayleigh
 #: Bed depth under a buried foot's bottom edge, in grain diameters (choice of this project).
 FLOOR_CLEARANCE_GRAINS = 3.0
 
@@ -136,13 +141,14 @@ class Case:
 
 
 def buried_bed(grain_d_m: float, foot_h_m: float = 0.020, **changes) -> BedSpec:
-    """The 20 x 10 cm box (Sec. 3.3.2) filled deep enough to bury the foot at the experiments' 40 mm centroid
-    depth with FLOOR_CLEARANCE_GRAINS below it."""
+    """The paper's DEM box (Sec. 3.3.2) filled deep enough to bury the foot at the experiments' centroid depth
+    with FLOOR_CLEARANCE_GRAINS below it."""
     from .scene import PACKING_ESTIMATE
     base = BedSpec.paper_reading(grain_d_m=grain_d_m)
     depth = EXPERIMENT_CENTROID_DEPTH_M + 0.5 * foot_h_m + FLOOR_CLEARANCE_GRAINS * grain_d_m
     n = math.ceil(depth * base.box_x_m * base.box_y_m * PACKING_ESTIMATE / (math.pi / 6 * grain_d_m ** 3) / 100) * 100
     box_z = max(base.box_z_m, n * math.pi / 6 * grain_d_m ** 3 / (0.20 * base.box_x_m * base.box_y_m))  # insert/pack fails near 28 %
+    changes.setdefault("dt_fraction", REFERENCE_DT_FRACTION)
     return replace(base, n_spheres=n, box_z_m=round(box_z, 3), **changes)
 
 
@@ -404,8 +410,13 @@ def summarise(archive: Path, cases: list[Case] | None = None, deck_dir: Path | N
             "facts": facts, "wall_s": _stats(walls), "runs": runs, "ranks": case.ranks,
             "n_spheres": runs[0]["provenance"]["n_spheres"], "n_active": runs[0]["provenance"]["n_active"],
         })
-    return _clean({"schema_version": SCHEMA_VERSION, "deck_hash": deck_hash(deck_dir),
-                   "analysis_hash": analysis_hash(), "cases": out_cases})
+    summary = {"schema_version": SCHEMA_VERSION, "deck_hash": deck_hash(deck_dir),
+               "analysis_hash": analysis_hash(), "cases": out_cases}
+    summary["experiment_comparison"] = experiment_comparison(summary)
+    summary["gap_study"] = gap_study(summary)
+    summary["grain_study"] = grain_study(summary)
+    summary["cost_study"] = cost_study(summary)
+    return _clean(summary)
 
 
 def write_summary(archive: Path, cases: list[Case] | None = None) -> dict:
@@ -474,3 +485,119 @@ def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_ru
     summary = write_summary(archive, plan("all") if which != "tiny" else cases)
     summary["errors"] = errors
     return summary
+
+
+# ---------------------------------------------------------------------------------------------------------
+# the reference set against the experiment (Sec. 4.1, 4.2) and the studies
+
+def _case(summary: dict, name: str) -> dict | None:
+    return next((c for c in summary["cases"] if c["name"] == name), None)
+
+
+def _row(check: str, fact: dict | None, ref_id: str | None, published: float | None, tol: float | None,
+         kind: str = "band", unit: str = "") -> dict:
+    """One comparison: E = S - D (ASME V&V 20) with u_num the seed scatter of the DEM mean (its standard
+    error) and u_D the published point's tolerance; "within" when |E| <= sqrt(u_num^2 + u_D^2)."""
+    row = {"check": check, "reference_id": ref_id, "D": published, "u_D": tol, "unit": unit, "kind": kind}
+    if not fact or fact.get("mean") is None:
+        row.update(S=None, verdict="no data", reason="no finished run of this case (or the fact was not reached)")
+        return row
+    S, se, sd = fact["mean"], fact.get("se"), fact.get("sd")
+    row.update(S=S, sd=sd, u_num=se, n=fact.get("n"))
+    if kind == "band":
+        E = S - published
+        u_val = math.hypot(se or 0.0, tol or 0.0)
+        row.update(E=E, u_val=u_val, verdict="within" if abs(E) <= u_val else "missed",
+                   missed_by=max(0.0, abs(E) - u_val))
+    elif kind == "at-least":
+        row.update(E=S - published, verdict="within" if S >= published else "missed",
+                   missed_by=max(0.0, published - S))
+    elif kind == "negative":
+        row.update(verdict="within" if S < 0 else "missed", missed_by=None)
+    return row
+
+
+def experiment_comparison(summary: dict) -> list[dict]:
+    """The acceptance facts of the reference configuration beside the experiment: 45-FJ opening distance,
+    closing distance, theta_min and the sign of O1; 45-noFJ theta_min at 20 deg or more (the smallest no-FJ
+    closed angle the paper reports, theta_max 30) and above the joint's by more than the seed scatter."""
+    from rft_model.references import published
+    fj = _case(summary, "ref-45-FJ-reversal-buried-d4")
+    nofj = _case(summary, "ref-45-noFJ-reversal-buried-d4")
+    ff = fj["facts"] if fj else {}
+    nf = nofj["facts"] if nofj else {}
+    rows = []
+    for check, key, rid in (("45-FJ opening distance", "opening_distance_mm", "open_distance_45FJ_mm"),
+                            ("45-FJ closing distance", "closing_distance_mm", "close_distance_45FJ_mm"),
+                            ("45-FJ theta_min", "theta_min_deg", "theta_min_FJ_deg"),
+                            ("45-noFJ theta_min", "theta_min_deg", "theta_min_45noFJ_deg")):
+        ref = published(rid)
+        facts = nf if "noFJ" in check else ff
+        rows.append(_row(check, facts.get(key), rid, ref.value, ref.tolerance, unit=ref.unit))
+    floor = published("theta_min_30noFJ_deg")
+    rows.append(_row("45-noFJ theta_min at least the smallest no-FJ closed angle", nf.get("theta_min_deg"),
+                     floor.id, floor.value, None, kind="at-least", unit="deg"))
+    rows.append(_row("45-FJ opening fit O1 < 0 (rapid start)", ff.get("opening_O1_deg_per_mm2"),
+                     "shape_opening_rapid_start", None, None, kind="negative", unit="deg/mm2"))
+    a, b = ff.get("theta_min_deg"), nf.get("theta_min_deg")
+    row = {"check": "theta_min without the joint above with it by more than the seed scatter",
+           "reference_id": "theta_min_45noFJ_deg", "unit": "deg", "kind": "difference"}
+    if a and b and a.get("mean") is not None and b.get("mean") is not None:
+        diff = b["mean"] - a["mean"]
+        scatter = math.hypot(a.get("sd") or 0.0, b.get("sd") or 0.0)
+        row.update(S=diff, u_num=scatter, verdict="within" if diff > scatter else "missed",
+                   missed_by=max(0.0, scatter - diff))
+    else:
+        row.update(S=None, verdict="no data", reason="both reference cases are needed")
+    rows.append(row)
+    return rows
+
+
+def gap_study(summary: dict) -> list[dict]:
+    """theta_min and the closing distance against the ratio of joint gap to grain size (one pour each)."""
+    rows = [c for c in summary["cases"] if c["study"] == "gap"]
+    return sorted(({"gap_mm": c["gap_mm"], "grain_d_mm": c["grain_d_mm"], "gap_to_grain": c["gap_to_grain"],
+                    "n_seeds": c["n_seeds"],
+                    **{k: c["facts"].get(k, {}).get("mean") for k in ("theta_min_deg", "closing_distance_mm")}}
+                   for c in rows), key=lambda r: r["gap_to_grain"])
+
+
+def grain_study(summary: dict) -> dict:
+    """The reference 45-FJ drag at three or more grain sizes; observed order and GCI where the trend is
+    monotone (validation.convergence)."""
+    from validation.convergence import convergence
+    cases = [c for c in summary["cases"] if c["design"] == "45-FJ" and c["drag"] == "reversal"
+             and c["depth"] == "buried" and c["study"] in ("grain", "reference")]
+    cases.sort(key=lambda c: c["grain_d_mm"])
+    out = {"sizes_mm": [c["grain_d_mm"] for c in cases], "facts": {}}
+    for key in ("opening_distance_mm", "closing_distance_mm", "theta_min_deg"):
+        vals = [c["facts"].get(key, {}).get("mean") for c in cases]
+        entry = {"values": vals, "sd": [c["facts"].get(key, {}).get("sd") for c in cases]}
+        if len(cases) >= 3 and all(v is not None for v in vals[:3]):
+            entry["convergence"] = convergence(tuple(out["sizes_mm"][:3]), tuple(vals[:3]))
+        out["facts"][key] = entry
+    return out
+
+
+def cost_study(summary: dict) -> list[dict]:
+    """Each cost-cutting effect beside the full bed, on one seed, in one build: wall time as a ratio to the
+    full bed, and its theta_min / closing-distance error against the full bed beside the reference set's
+    seed scatter (the sd over its pours)."""
+    full = _case(summary, "cost-full-45-FJ-closing-buried-d4")
+    ref = _case(summary, "ref-45-FJ-reversal-buried-d4")
+    if not full:
+        return []
+    rows = []
+    for c in summary["cases"]:
+        if c["study"] != "cost":
+            continue
+        row = {"name": c["name"], "note": c["note"], "ranks": c["ranks"], "n_spheres": c["n_spheres"],
+               "n_active": c["n_active"], "wall_s": c["wall_s"]["mean"],
+               "wall_ratio_to_full": c["wall_s"]["mean"] / full["wall_s"]["mean"],
+               "core_s_ratio_to_full": c["wall_s"]["mean"] * c["ranks"] / full["wall_s"]["mean"]}
+        for key in ("theta_min_deg", "closing_distance_mm"):
+            a, b = c["facts"].get(key, {}).get("mean"), full["facts"].get(key, {}).get("mean")
+            row[f"{key}_error_vs_full"] = (a - b) if a is not None and b is not None else None
+            row[f"{key}_seed_sd"] = ref["facts"].get(key, {}).get("sd") if ref else None
+        rows.append(row)
+    return rows

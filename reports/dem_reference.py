@@ -1,0 +1,210 @@
+"""The DEM reference set's section of the report: the reference facts beside the experiment, the gap-to-grain
+and grain-size studies, the cost of each trick, theta(x) of every seed.  It only plots and tabulates what
+validation.dem.reference computed (validation/reference-data/dem/summary.json); figures are embedded.
+
+  python -m reports.dem_reference [--archive DIR] [--out build/dem-reference-report/index.html]
+"""
+from __future__ import annotations
+
+import argparse
+import base64
+import html
+import io
+import json
+import math
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+ARCHIVE = REPO / "validation" / "reference-data" / "dem"
+
+
+def _png(fig) -> str:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90)
+    plt.close(fig)
+    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode()
+
+
+def _num(x, digits=3, unit=""):
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return ""
+    return f"{x:.{digits}g}" + (f" {unit}" if unit else "")
+
+
+def _mean_sd(stats: dict | None, digits=3) -> str:
+    if not stats or stats.get("mean") is None:
+        return ""
+    txt = _num(stats["mean"], digits)
+    if stats.get("sd") is not None:
+        txt += f" ± {_num(stats['sd'], 2)}"
+    return txt + f" (n={stats.get('n', 0)})"
+
+
+def _fig_gap(rows: list[dict], summary: dict) -> str | None:
+    from rft_model.references import published
+    rows = [r for r in rows if r.get("theta_min_deg") is not None]
+    if not rows:
+        return None
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6))
+    x = [r["gap_to_grain"] for r in rows]
+    a.plot(x, [r["theta_min_deg"] for r in rows], "o-", color="C3", label="DEM, surface, one pour each")
+    fj, nofj = published("theta_min_FJ_deg"), published("theta_min_45noFJ_deg")
+    a.axhspan(fj.value - fj.tolerance, fj.value + fj.tolerance, color="C0", alpha=0.2,
+              label=f"experiment with FJ ({fj.value:g} ± {fj.tolerance:g} deg)")
+    a.axhspan(nofj.value - nofj.tolerance, nofj.value + nofj.tolerance, color="C1", alpha=0.2,
+              label=f"experiment without FJ, 45 ({nofj.value:g} ± {nofj.tolerance:g} deg)")
+    a.axvline(1.0, color="k", lw=0.8, ls=":")
+    a.set_xlabel("joint gap / grain diameter"); a.set_ylabel("closed angle theta_min, deg"); a.legend(fontsize=7)
+    cd = [r.get("closing_distance_mm") for r in rows]
+    b.plot([xi for xi, c in zip(x, cd) if c is not None], [c for c in cd if c is not None], "s-", color="C3",
+           label="DEM")
+    dem = published("open_close_distance_dem_mm")
+    b.axhspan(dem.value - dem.tolerance, dem.value + dem.tolerance, color="0.6", alpha=0.3,
+              label=f"paper's DEM, about {dem.value:g} mm")
+    b.set_xlabel("joint gap / grain diameter"); b.set_ylabel("closing distance, mm"); b.legend(fontsize=7)
+    for ax in (a, b):
+        ax.grid(alpha=0.3)
+    fig.suptitle("Gap-to-grain study: 45-FJ closing from 45 deg at the surface, 4 mm grains")
+    fig.tight_layout()
+    return _png(fig)
+
+
+def _fig_grain(study: dict) -> str | None:
+    sizes = study.get("sizes_mm") or []
+    if len(sizes) < 2:
+        return None
+    keys = [("opening_distance_mm", "opening distance, mm"), ("closing_distance_mm", "closing distance, mm"),
+            ("theta_min_deg", "theta_min, deg")]
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.3))
+    for ax, (key, label) in zip(axes, keys):
+        e = study["facts"][key]
+        pts = [(s, v, sd) for s, v, sd in zip(sizes, e["values"], e["sd"]) if v is not None]
+        if pts:
+            ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[p[2] or 0.0 for p in pts], fmt="o-",
+                        color="C3", capsize=3)
+        ax.set_xlabel("grain diameter, mm"); ax.set_ylabel(label); ax.grid(alpha=0.3)
+    fig.suptitle("Grain-size study: 45-FJ reference drag, buried (error bars: seed sd where n > 1)")
+    fig.tight_layout()
+    return _png(fig)
+
+
+def _fig_theta(archive: Path, summary: dict) -> str | None:
+    from validation.dem import reference
+    planned = {c.name: c for c in reference.plan("all")}
+    cases = [c for c in summary["cases"] if c["reference"]]
+    if not cases:
+        return None
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
+    for ax, leg, title in ((axes[0], 0, "opening leg (dragged in -x)"), (axes[1], 1, "closing leg (back, +x)")):
+        for i, c in enumerate(cases):
+            for run in c["runs"]:
+                df = reference.read_archived_table(reference.run_dir(archive, planned[c["name"]], run["seed"]))
+                part = df[df["leg"] == leg]
+                if part.empty:
+                    continue
+                x = part["displacement_mm"] - part["displacement_mm"].iloc[0]
+                ax.plot(x, 0.5 * (part["theta_left_deg"] + part["theta_right_deg"]), color=f"C{i}", lw=0.9,
+                        alpha=0.7, label=c["design"] if run is c["runs"][0] else None)
+        ax.set_title(title, fontsize=9); ax.set_xlabel("displacement in the leg, mm"); ax.set_ylabel("theta, deg")
+        ax.grid(alpha=0.3); ax.legend(fontsize=8)
+    fig.suptitle("Reference set: mean plate angle of every pour (buried at the experiments' depth)")
+    fig.tight_layout()
+    return _png(fig)
+
+
+def section(summary: dict, archive: Path = ARCHIVE) -> str:
+    """The HTML section (figures embedded)."""
+    out = ["<section id='dem-reference'><h2>DEM reference set (LIGGGHTS)</h2>",
+           "<p>Archived runs of <code>make dem-reference</code> (validation/reference-data/dem). u_num is the seed "
+           "scatter of the DEM mean (its standard error); u_D the published point's stated tolerance; E = S − D "
+           "(ASME V&amp;V 20).</p>"]
+    stale = sum(c["stale_runs"] for c in summary["cases"])
+    if stale:
+        out.append(f"<p class='warn'><b>{stale} archived run(s) are STALE</b>: the decks or the run parameters "
+                   "changed since they ran (<code>python -m validation.dem reference --rerun-stale</code>).</p>")
+    out.append("<h3>Reference configuration against the experiment</h3><table><tr><th>check</th><th>DEM S</th>"
+               "<th>seed sd</th><th>n</th><th>published D ± u_D</th><th>E = S − D</th><th>verdict</th></tr>")
+    for r in summary.get("experiment_comparison", []):
+        d = "" if r.get("D") is None else f"{_num(r['D'])}" + (f" ± {_num(r['u_D'])}" if r.get("u_D") else "")
+        verdict = r["verdict"] + (f" (by {_num(r['missed_by'], 2)} {r['unit']})" if r.get("missed_by") else "")
+        out.append(f"<tr><td>{html.escape(r['check'])}</td><td>{_num(r.get('S'))} {html.escape(r['unit'])}</td>"
+                   f"<td>{_num(r.get('sd'), 2)}</td><td>{r.get('n') or ''}</td><td>{d}</td>"
+                   f"<td>{_num(r.get('E'))}</td><td>{html.escape(verdict)}</td></tr>")
+    out.append("</table>")
+    out.append("<h3>Every case</h3><table><tr><th>case</th><th>seeds</th><th>grain, mm</th><th>gap / grain</th>"
+               "<th>opening distance, mm</th><th>closing distance, mm</th><th>theta_min, deg</th><th>O1</th>"
+               "<th>packing</th><th>spheres (active)</th><th>wall s per run</th></tr>")
+    for c in summary["cases"]:
+        f = c["facts"]
+        out.append(
+            f"<tr><td>{html.escape(c['name'])}{' (reference)' if c['reference'] else ''}</td>"
+            f"<td>{c['n_seeds']}/{c['n_seeds_planned']}{' stale ' + str(c['stale_runs']) if c['stale_runs'] else ''}</td>"
+            f"<td>{_num(c['grain_d_mm'])}</td><td>{_num(c['gap_to_grain'], 2)}</td>"
+            f"<td>{_mean_sd(f.get('opening_distance_mm'))}</td><td>{_mean_sd(f.get('closing_distance_mm'))}</td>"
+            f"<td>{_mean_sd(f.get('theta_min_deg'))}</td><td>{_mean_sd(f.get('opening_O1_deg_per_mm2'), 2)}</td>"
+            f"<td>{_mean_sd(f.get('packing_fraction'))}</td><td>{c['n_spheres']} ({c['n_active']})</td>"
+            f"<td>{_mean_sd(c['wall_s'])}</td></tr>")
+    out.append("</table>")
+    for fig in (_fig_theta(archive, summary), _fig_gap(summary.get("gap_study", []), summary),
+                _fig_grain(summary.get("grain_study", {}))):
+        if fig:
+            out.append(f"<p><img src='{fig}' style='max-width:100%'></p>")
+    g = summary.get("grain_study", {}).get("facts", {})
+    conv = [(k, e["convergence"]) for k, e in g.items() if e.get("convergence")]
+    if conv:
+        out.append("<h3>Grid convergence (grain size as the grid)</h3><table><tr><th>fact</th><th>trend</th>"
+                   "<th>observed order</th><th>extrapolated</th><th>GCI fine</th></tr>")
+        for k, cv in conv:
+            out.append(f"<tr><td>{k}</td><td>{cv['trend']}</td><td>{_num(cv['observed_order'])}</td>"
+                       f"<td>{_num(cv['extrapolated'])}</td><td>{_num(cv['gci_fine_abs'])}</td></tr>")
+        out.append("</table>")
+    cost = summary.get("cost_study", [])
+    if cost:
+        out.append("<h3>Cost of each trick against the full bed (one seed, one build)</h3><table><tr><th>run</th>"
+                   "<th>spheres (active)</th><th>ranks</th><th>wall s</th><th>wall / full</th><th>core-s / full</th>"
+                   "<th>theta_min error vs full, deg</th><th>seed sd</th><th>closing distance error vs full, mm</th>"
+                   "<th>seed sd</th></tr>")
+        for r in cost:
+            out.append(f"<tr><td>{html.escape(r['note'])}</td><td>{r['n_spheres']} ({r['n_active']})</td>"
+                       f"<td>{r['ranks']}</td><td>{_num(r['wall_s'])}</td><td>{_num(r['wall_ratio_to_full'], 2)}</td>"
+                       f"<td>{_num(r['core_s_ratio_to_full'], 2)}</td><td>{_num(r['theta_min_deg_error_vs_full'], 2)}</td>"
+                       f"<td>{_num(r['theta_min_deg_seed_sd'], 2)}</td>"
+                       f"<td>{_num(r['closing_distance_mm_error_vs_full'], 2)}</td>"
+                       f"<td>{_num(r['closing_distance_mm_seed_sd'], 2)}</td></tr>")
+        out.append("</table>")
+    out.append("</section>")
+    return "\n".join(out)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m reports.dem_reference", description=__doc__.splitlines()[0])
+    p.add_argument("--archive", default=str(ARCHIVE))
+    p.add_argument("--out", default=str(REPO / "build" / "dem-reference-report" / "index.html"))
+    args = p.parse_args(argv)
+    path = Path(args.archive) / "summary.json"
+    try:
+        summary = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        print(f"error: {path}: no readable DEM reference summary ({exc}); run make dem-reference", file=sys.stderr)
+        return 2
+    page = ("<!doctype html><html><head><meta charset='utf-8'><title>DEM reference set</title><style>"
+            "body{font-family:sans-serif;margin:2em;max-width:1200px} table{border-collapse:collapse;font-size:13px}"
+            "td,th{border:1px solid #ccc;padding:3px 6px} .warn{color:#a00}</style></head><body>"
+            + section(summary, Path(args.archive)) + "</body></html>")
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_suffix(".tmp")
+    tmp.write_text(page)
+    tmp.replace(out)
+    print(out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
