@@ -156,10 +156,19 @@ def _top_depth(depth: str, foot_h_m: float) -> float:
     return 0.0 if depth == "surface" else EXPERIMENT_CENTROID_DEPTH_M - 0.5 * foot_h_m
 
 
+#: The reference drag's legs: opening, then closing (m).  The opening leg is half as long again as the
+#: experiment's opening distance plus its band, the closing leg longer than its closing distance plus its band
+#: (Sec. 4.2), so that both saturate inside their legs; the speed is the paper DEM's (Sec. 3.3.2).
+REFERENCE_LEGS_M = (0.070, 0.110)
+
+
 def reference_scene(name: str, grain_d_m: float, depth: str = "buried", drive: str = "reversal",
                     active: bool = True, **changes) -> FootScene:
-    """The reference drag of a design: the joint's real width as the gap (Sec. 2.1), 10 cm legs at 20 mm/s."""
+    """The reference drag of a design: the joint's real width as the gap (Sec. 2.1), opening then closing
+    over REFERENCE_LEGS_M at 20 mm/s."""
     foot = design(name)
+    if drive == "reversal":
+        changes.setdefault("legs_m", REFERENCE_LEGS_M)
     return FootScene(design_name=name, drive=drive, gap_m=foot.g_m, foot_top_depth_m=_top_depth(depth, foot.h_m),
                      active_margin_m=ACTIVE_MARGIN_GRAINS * grain_d_m if active else 0.0, **changes)
 

@@ -16,6 +16,8 @@ PACKING_ESTIMATE = 0.58
 WALL_CLEARANCE_GRAINS = 3.0
 DRIVES = ("opening", "closing", "reversal")
 HINGES = ("deck", "library-overdamped", "library-inertial")
+#: in.foot's legs: leg_0 ... leg_7.
+MAX_LEGS = 8
 #: The seeds in.bed gives its particle templates and distribution (a pour seed must differ from each).
 DECK_TEMPLATE_SEEDS = (15485867, 32452843, 32452867)
 
@@ -196,6 +198,8 @@ class FootScene:
     settle_time_s: float = 0.05
     x_offset_m: float = 0.0
     steps_per_call: int = 1                    # library loop: steps between hinge updates
+    legs_m: tuple | None = None                # lengths of the legs (at most MAX_LEGS); None: every leg stroke_m
+    hinge_locked: bool = False                 # True: the plates stay at theta_start (a locked foot, deck hinge)
     active_margin_m: float = 0.0               # > 0: only grains within this of the swept volume move (an
                                                # effect a scene may call for: "active-zone"); 0 = all move
 
@@ -209,7 +213,25 @@ class FootScene:
 
     @property
     def reversals(self) -> int:
+        if self.legs_m is not None:
+            return len(self.legs_m) - 1
         return self.n_reversals if self.n_reversals is not None else (1 if self.drive == "reversal" else 0)
+
+    @property
+    def legs(self) -> tuple:
+        """The length of each leg, m."""
+        if self.legs_m is not None:
+            return tuple(float(x) for x in self.legs_m)
+        return (float(self.stroke_m),) * (self.reversals + 1)
+
+    @property
+    def excursion_m(self) -> tuple[float, float]:
+        """(lowest, highest) hinge position relative to its start over the path (lo <= 0 <= hi)."""
+        pos, lo, hi = 0.0, 0.0, 0.0
+        for k, leg in enumerate(self.legs):
+            pos += self.first_dir * (1 if k % 2 == 0 else -1) * leg
+            lo, hi = min(lo, pos), max(hi, pos)
+        return lo, hi
 
     @property
     def theta_start(self) -> float:
@@ -223,7 +245,7 @@ class FootScene:
 
     @property
     def path_m(self) -> float:
-        return (self.reversals + 1) * self.stroke_m
+        return sum(self.legs)
 
     def validate(self, bed: BedSpec) -> "FootScene":
         foot = design(self.design_name)                      # ValueError for an unknown design
@@ -234,10 +256,28 @@ class FootScene:
         bed.validate()
         d = bed.grain_d_m
         clearance = WALL_CLEARANCE_GRAINS * d
-        _check("stroke_m", self.stroke_m, 1e-3, bed.box_x_m - foot.l_m - 2 * clearance, unit=" m (the path must "
-               f"stay {WALL_CLEARANCE_GRAINS:g} grain diameters from the walls)")
+        if self.legs_m is None:
+            _check("stroke_m", self.stroke_m, 1e-3, bed.box_x_m - foot.l_m - 2 * clearance, unit=" m (the path must "
+                   f"stay {WALL_CLEARANCE_GRAINS:g} grain diameters from the walls)")
         _check("speed_m_s", self.speed_m_s, 1e-4, 0.5, unit=" m/s")
-        _check_int("n_reversals", self.reversals, 0, 20)
+        if self.legs_m is not None:
+            if self.n_reversals is not None and self.n_reversals != len(self.legs_m) - 1:
+                raise ValueError(f"n_reversals must be len(legs_m) - 1 = {len(self.legs_m) - 1} when legs_m is "
+                                 f"given, got {self.n_reversals}")
+            if not isinstance(self.legs_m, (tuple, list)) or not 1 <= len(self.legs_m) <= MAX_LEGS:
+                raise ValueError(f"legs_m must be a list of 1 to {MAX_LEGS} leg lengths in m, got {self.legs_m!r}")
+            for k, leg in enumerate(self.legs_m):
+                _check(f"legs_m[{k}]", leg, 1e-3, bed.box_x_m, unit=" m")
+        _check_int("n_reversals", self.reversals, 0, MAX_LEGS - 1)
+        lo, hi = self.excursion_m
+        room = bed.box_x_m - foot.l_m - 2 * clearance
+        if hi - lo > room:
+            raise ValueError(f"the path's excursion must be at most {room * 1e3:.1f} mm (the box less the foot and "
+                             f"{WALL_CLEARANCE_GRAINS:g} grain diameters at each wall), got {(hi - lo) * 1e3:.1f} mm")
+        if not isinstance(self.hinge_locked, bool):
+            raise ValueError(f"hinge_locked must be true or false, got {self.hinge_locked!r}")
+        if self.hinge_locked and self.hinge != "deck":
+            raise ValueError(f"hinge_locked needs the deck hinge, got hinge {self.hinge!r}")
         _check("theta_closed_deg", self.theta_closed_deg, 0.0, foot.theta_max_deg, hi_open=True, unit=" deg")
         _check("theta_start_deg", self.theta_start, self.theta_closed_deg, foot.theta_max_deg,
                unit=" deg (between the closed limit and theta_max)")
@@ -264,7 +304,7 @@ class FootScene:
         if half_span + clearance > 0.5 * bed.box_y_m:
             raise ValueError(f"box_y_m must be at least {2 * (half_span + clearance):.4f} m for this foot open at "
                              f"theta_max, got {bed.box_y_m:g}")
-        x_room = bed.box_x_m - (self.stroke_m + foot.l_m) - 2 * clearance
+        x_room = bed.box_x_m - (hi - lo + foot.l_m) - 2 * clearance
         _check("x_offset_m", self.x_offset_m, -0.5 * x_room, 0.5 * x_room, unit=" m")
         return self
 
@@ -285,13 +325,14 @@ class FootScene:
             "omega_cap": self.omega_cap_rad_s, "speed": self.speed_m_s, "stroke": self.stroke_m,
             "first_dir": self.first_dir, "n_reversals": self.reversals, "x_offset": self.x_offset_m,
             "settle_time": self.settle_time_s, "out_every": self.out_every_m, "vtk_every": self.vtk_every_m,
-            "active_margin": self.active_margin_m,
+            "active_margin": self.active_margin_m, "hinge_locked": int(self.hinge_locked),
+            **{f"leg_{k}": leg for k, leg in enumerate(self.legs)},
         }
 
     def as_dict(self) -> dict:
         out = asdict(self)
         out.update(first_dir=self.first_dir, n_reversals=self.reversals, theta_start_deg=self.theta_start,
-                   gap_m=self.gap)
+                   gap_m=self.gap, legs_m=list(self.legs))
         return out
 
 
