@@ -211,8 +211,22 @@ def plan(which: str = "all") -> list[Case]:
     return groups[which]
 
 
+#: The build order of the whole plan (name prefix, seed index): a partial build (a session's worth) should
+#: hold the reference pair and the gap study's extremes before the further seeds and the studies.
+BUILD_ORDER = (("gap-0mm", 0), ("gap-1mm", 0), ("ref-45-FJ-", 0), ("ref-45-noFJ-", 0), ("gap-5mm", 0),
+               ("gap-8mm", 0), ("ref-45-FJ-", 1), ("ref-45-noFJ-", 1), ("gap-2mm", 0))
+
+
 def plan_runs(cases: list[Case]) -> list[tuple[Case, int]]:
-    """(case, seed) pairs, seed-major within each study so that partial builds cover every case early."""
+    """(case, seed) pairs: first those BUILD_ORDER names, then seed-major within each study so that partial
+    builds cover every case early."""
+    first = []
+    for prefix, i in BUILD_ORDER:
+        first += [(c, c.seeds[i]) for c in cases if c.name.startswith(prefix) and i < len(c.seeds)]
+    return first + [r for r in _seed_major(cases) if r not in first]
+
+
+def _seed_major(cases: list[Case]) -> list[tuple[Case, int]]:
     out = []
     by_study: dict[str, list[Case]] = {}
     for c in cases:
