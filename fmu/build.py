@@ -75,6 +75,7 @@ def build(out: Path, cc: str = "gcc"):
             shutil.rmtree(stage)
         stage_sources(version, gen, stage / "sources")
         shutil.copy2(gen / version / "modelDescription.xml", stage / "modelDescription.xml")
+        shutil.copytree(gen / "parameter_sets", stage / "resources" / "parameter_sets")
         (stage / "documentation").mkdir()
         shutil.copy2(gen / "documentation" / "index.html", stage / "documentation" / "index.html")
         so = stage / "binaries" / PLATFORM_DIR[version] / f"{generate.MODEL_NAME}.so"

@@ -40,12 +40,29 @@ SOURCES = ["burrower.c", "cosim.c"]
 HEADERS = ["burrower.h", "cosim.h", "model_vars.h", "rft_constants.h"]
 
 DESIGN_NAMES = list(D.DESIGNS)
+#: The DesignPreset item that selects the design parameters themselves (the default): then no start value
+#: is contradicted by a preset, and an importer that writes every start value gets what it wrote.
+PARAMETERS_ITEM = "parameters"
+#: Bounds (closed, as FMI's min/max are: every declared bound is an accepted value).  The smallest length,
+#: zeta and theta_max: 1 nm, 1e-9, 1e-9 rad (below them nothing physical is left; depth 0 gives no force).
+MIN_POSITIVE = 1e-9
+#: The largest foot angle: 89.9 deg (the documented hard case; at pi/2 the normal speed of Eq. 4-5 is 1 and
+#: atanh's argument reaches its domain's edge).
+THETA_LIMIT_RAD = math.radians(89.9)
 DRIVE_MODES = [("internal", "the FMU drives the actuator itself (stroke_m, period_s, waveform)"),
                ("external", "the actuator extension is the input actuator_extension_m")]
 WAVEFORMS = [("triangle", "constant-speed extension and contraction: the paper's switched DC actuator, Sec. 2.2"),
              ("sine", "extension(t) = stroke (1 - cos(2 pi t / period)) / 2")]
+#: LogCategories (the model descriptions and the C header's LOG_CATEGORY_NAMES come from here)
+LOG_CATEGORIES = [("logEvents", "what the FMU did: the design and drive in use at initialisation"),
+                  ("logStatusWarning", "a call that succeeded but did something the caller may not expect "
+                   "(an input or a design parameter set that the current mode ignores)"),
+                  ("logStatusError", "a call that was refused, with the variable or argument and what is allowed")]
 ENUMS = {
-    "DesignPreset": [(n, f"the paper's design {n} (Sec. 3.1) from rft_model.designs") for n in DESIGN_NAMES],
+    "DesignPreset": [(n, f"the paper's design {n} (Sec. 3.1) from rft_model.designs; the design parameters are "
+                         "not used") for n in DESIGN_NAMES]
+                    + [(PARAMETERS_ITEM, "the design parameters as set (theta_max_rad .. C4_per_m); their start "
+                        "values are the 45-FJ design's")],
     "DriveMode": DRIVE_MODES,
     "Waveform": WAVEFORMS,
 }
@@ -61,11 +78,9 @@ class Var:
     start: float | None = None
     min: float | None = None
     max: float | None = None
-    lo_open: bool = False    # min excluded (checked by the C code; FMI min/max are inclusive)
-    hi_open: bool = False
     declared: str = ""       # enumeration type
     display: str = ""        # display unit
-    design_field: bool = False   # taken from the design preset unless set explicitly
+    design_field: bool = False   # a design parameter (not used when design names one of the six designs)
     vr: int = 0
 
     @property
@@ -96,31 +111,30 @@ def variables() -> list[Var]:
     d0 = D.DESIGNS[DEFAULT_DESIGN]
     dv = _design_values(d0)
     src = D.SOURCES
-    half_pi = math.pi / 2
     V = [
         Var("time", "Real", "independent", "Simulation time", "s"),
-        Var("design", "Enumeration", "parameter", "Design preset (the paper's six, Sec. 3.1): sets every design "
-            "parameter that is not set explicitly", start=DESIGN_NAMES.index(DEFAULT_DESIGN) + 1,
-            declared="DesignPreset"),
+        Var("design", "Enumeration", "parameter", "Design: one of the paper's six (Sec. 3.1), whose table values "
+            "are then used instead of the design parameters, or 'parameters' (default): the design parameters "
+            "as set", start=len(DESIGN_NAMES) + 1, declared="DesignPreset"),
         Var("theta_max_rad", "Real", "parameter", f"Maximum (fully open) foot angle; {src['theta_max_rad']}",
-            "rad", min=0.0, max=half_pi, lo_open=True, hi_open=True, display="deg", design_field=True),
+            "rad", min=MIN_POSITIVE, max=THETA_LIMIT_RAD, display="deg", design_field=True),
         Var("theta_min_rad", "Real", "parameter", f"Minimum (closed) foot angle, <= theta_max_rad; "
-            f"{src['theta_min_rad']}", "rad", min=0.0, max=half_pi, hi_open=True, display="deg", design_field=True),
-        Var("l_m", "Real", "parameter", f"Foot plate length; {src['l_m']}", "m", min=0.0, max=10.0, lo_open=True,
+            f"{src['theta_min_rad']}", "rad", min=0.0, max=THETA_LIMIT_RAD, display="deg", design_field=True),
+        Var("l_m", "Real", "parameter", f"Foot plate length; {src['l_m']}", "m", min=MIN_POSITIVE, max=10.0,
             design_field=True),
-        Var("h_m", "Real", "parameter", f"Foot plate height; {src['h_m']}", "m", min=0.0, max=10.0, lo_open=True,
+        Var("h_m", "Real", "parameter", f"Foot plate height; {src['h_m']}", "m", min=MIN_POSITIVE, max=10.0,
             design_field=True),
         Var("w_c_m", "Real", "parameter", f"Central intruder width; {src['w_c_m']}", "m", min=0.0, max=10.0,
             design_field=True),
         Var("depth_m", "Real", "parameter", f"Depth of the feet below the surface; {src['depth_m']}; "
-            "0 gives no resistance and is refused", "m", min=0.0, max=100.0, lo_open=True, design_field=True),
+            "0 gives no resistance and is refused", "m", min=MIN_POSITIVE, max=100.0, design_field=True),
         Var("zeta", "Real", "parameter", f"RFT scaling factor of the medium (Li et al. 2013 generic coefficients "
-            f"times zeta); {src['medium']}", "1", min=0.0, max=10.0, lo_open=True, design_field=True),
+            f"times zeta); {src['medium']}", "1", min=MIN_POSITIVE, max=10.0, design_field=True),
         Var("opening_distance_m", "Real", "parameter", f"Displacement to open fully (calibrates the opening "
-            f"quadratic); {src['opening_distance_m']}", "m", min=0.0, max=10.0, lo_open=True, design_field=True),
+            f"quadratic); {src['opening_distance_m']}", "m", min=MIN_POSITIVE, max=10.0, design_field=True),
         Var("closing_distance_m", "Real", "parameter", f"Displacement to close to within 1 deg of theta_min "
-            f"(calibrates the closing exponential); {src['closing_distance_m']}", "m", min=0.0, max=10.0,
-            lo_open=True, design_field=True),
+            f"(calibrates the closing exponential); {src['closing_distance_m']}", "m", min=MIN_POSITIVE, max=10.0,
+            design_field=True),
         Var("use_fitted_coefficients", "Boolean", "parameter", "Use O1..O3, C1..C4 below instead of the "
             "calibration from the opening/closing distances (Sec. 3.3.1)", start=0),
         Var("O1_rad_per_m2", "Real", "parameter", "Opening law theta = O1 x^2 + O2 x + O3 (Sec. 3.3.1), O1",
@@ -143,7 +157,7 @@ def variables() -> list[Var]:
         Var("waveform", "Enumeration", "parameter", "Internal drive waveform: triangle (switched DC actuator, "
             "Sec. 2.2) or sine", start=1, declared="Waveform"),
         Var("stroke_m", "Real", "parameter", "Internal drive: stroke (max - min extension); Sec. 4.3 uses 30 and "
-            "100 mm", "m", start=PAPER_STROKE_M, min=0.0, max=10.0, lo_open=True),
+            "100 mm", "m", start=PAPER_STROKE_M, min=MIN_POSITIVE, max=10.0),
         Var("period_s", "Real", "parameter", "Internal drive: period of one extension + contraction cycle; "
             f"Sec. 4.3: {PAPER_PERIOD_S:g} s at 100 mm", "s", start=PAPER_PERIOD_S, min=1e-3, max=1e6),
         Var("front_force_external", "Boolean", "parameter", "Front pair resistance: false = internal RFT, "
@@ -178,6 +192,35 @@ def variables() -> list[Var]:
         if v.design_field:
             v.start = dv[v.name]
     return V
+
+
+#: FMI `quantity` of the variables of each unit (physical variables only)
+QUANTITY = {"m": "Length", "rad": "Angle", "N": "Force", "J": "Energy", "W": "Power", "s": "Time",
+            "rad/m": "AngularWavenumber", "rad/m2": "AngleCurvature", "1/m": "Wavenumber"}
+
+
+def metadata() -> dict:
+    """Model-description metadata: the project's version (pyproject.toml), the time of the commit the FMU
+    is built from (SOURCE_DATE_EPOCH when set, for reproducible builds; else now), author, license."""
+    import datetime
+    import os
+    import subprocess
+    import tomllib
+    version = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
+    when = None
+    if os.environ.get("SOURCE_DATE_EPOCH"):
+        when = datetime.datetime.fromtimestamp(int(os.environ["SOURCE_DATE_EPOCH"]), datetime.timezone.utc)
+    else:
+        try:
+            out = subprocess.run(["git", "-C", str(ROOT), "log", "-1", "--format=%ct"], capture_output=True,
+                                 text=True, check=True).stdout.strip()
+            when = datetime.datetime.fromtimestamp(int(out), datetime.timezone.utc)
+        except (OSError, subprocess.CalledProcessError, ValueError):
+            when = datetime.datetime.now(datetime.timezone.utc)
+    return {"version": version, "author": "burrower validation suite",
+            "license": "No license is granted: the project has no LICENSE file; ask its authors before "
+                       "redistributing",
+            "generationDateAndTime": when.strftime("%Y-%m-%dT%H:%M:%SZ")}
 
 
 UNITS = {  # name -> (SI base unit exponents, display units {name: factor})
@@ -218,6 +261,11 @@ def _units_xml(ind) -> str:
     return "\n".join(out)
 
 
+def _log_categories_xml() -> str:
+    return "\n".join(["  <LogCategories>"] + [f"    <Category{_attrs(name=n, description=d)}/>"
+                                               for n, d in LOG_CATEGORIES] + ["  </LogCategories>"])
+
+
 def _bounds(v: Var):
     return (repr(float(v.min)) if v.min is not None else None, repr(float(v.max)) if v.max is not None else None)
 
@@ -227,7 +275,7 @@ def fmi2_xml(V, guid) -> str:
              f'<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_NAME}" guid="{guid}"'
              ' description="Quasi-static two-pair burrower with passive origami feet (Kim et al. 2023, RFT, exact'
              ' stroke split)" generationTool="fmu/generate.py" variableNamingConvention="flat"'
-             ' numberOfEventIndicators="0">',
+             f' numberOfEventIndicators="0"{_attrs(**metadata())}>',
              f'  <CoSimulation modelIdentifier="{MODEL_NAME}" canHandleVariableCommunicationStepSize="true"'
              ' canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"'
              ' canInterpolateInputs="false" maxOutputDerivativeOrder="0">',
@@ -239,7 +287,7 @@ def fmi2_xml(V, guid) -> str:
         for i, (n, desc) in enumerate(items, start=1):
             lines.append(f'        <Item{_attrs(name=n, value=i, description=desc)}/>')
         lines += ['      </Enumeration>', '    </SimpleType>']
-    lines += ['  </TypeDefinitions>',
+    lines += ['  </TypeDefinitions>', _log_categories_xml(),
               f'  <DefaultExperiment startTime="0" stopTime="{PAPER_CYCLES * PAPER_PERIOD_S!r}"'
               f' stepSize="{PAPER_PERIOD_S / SAMPLES_PER_PERIOD!r}"/>', '  <ModelVariables>']
     for v in V:
@@ -249,7 +297,7 @@ def fmi2_xml(V, guid) -> str:
         start = _fmt_start(v) if v.causality not in ("output", "independent") else None
         lo, hi = _bounds(v)
         if v.type == "Real":
-            lines.append(f'      <Real{_attrs(unit=v.unit, displayUnit=v.display, min=lo, max=hi, start=start)}/>')
+            lines.append(f'      <Real{_attrs(quantity=QUANTITY.get(v.unit), unit=v.unit, displayUnit=v.display, min=lo, max=hi, start=start)}/>')
         elif v.type == "Integer":
             lines.append(f'      <Integer{_attrs(min=int(v.min) if v.min is not None else None, max=int(v.max) if v.max is not None else None, start=start)}/>')
         elif v.type == "Boolean":
@@ -271,7 +319,8 @@ def fmi3_xml(V, guid) -> str:
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
              f'<fmiModelDescription fmiVersion="3.0" modelName="{MODEL_NAME}" instantiationToken="{guid}"'
              ' description="Quasi-static two-pair burrower with passive origami feet (Kim et al. 2023, RFT, exact'
-             ' stroke split)" generationTool="fmu/generate.py" variableNamingConvention="flat">',
+             ' stroke split)" generationTool="fmu/generate.py" variableNamingConvention="flat"'
+             f'{_attrs(**metadata())}>',
              f'  <CoSimulation modelIdentifier="{MODEL_NAME}" canHandleVariableCommunicationStepSize="true"'
              ' canGetAndSetFMUState="true" canSerializeFMUState="true" providesIntermediateUpdate="false"'
              ' canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false"/>',
@@ -281,7 +330,7 @@ def fmi3_xml(V, guid) -> str:
         for i, (n, desc) in enumerate(items, start=1):
             lines.append(f'      <Item{_attrs(name=n, value=i, description=desc)}/>')
         lines.append('    </EnumerationType>')
-    lines += ['  </TypeDefinitions>',
+    lines += ['  </TypeDefinitions>', _log_categories_xml(),
               f'  <DefaultExperiment startTime="0" stopTime="{PAPER_CYCLES * PAPER_PERIOD_S!r}"'
               f' stepSize="{PAPER_PERIOD_S / SAMPLES_PER_PERIOD!r}"/>', '  <ModelVariables>']
     for v in V:
@@ -290,7 +339,7 @@ def fmi3_xml(V, guid) -> str:
         lo, hi = _bounds(v)
         extra = {}
         if v.type == "Real":
-            extra = dict(unit=v.unit, displayUnit=v.display, min=lo, max=hi)
+            extra = dict(quantity=QUANTITY.get(v.unit), unit=v.unit, displayUnit=v.display, min=lo, max=hi)
         elif v.type == "Integer":
             extra = dict(min=int(v.min) if v.min is not None else None, max=int(v.max) if v.max is not None else None)
         elif v.type == "Enumeration":
@@ -313,11 +362,34 @@ def build_description_xml() -> str:
             '  </BuildConfiguration>\n</fmiBuildDescription>\n')
 
 
+SSV_NS = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+
+
+def parameter_set_ssv(V, design: str, prefix: str = "") -> str:
+    """One of the paper's designs as an SSP 1.0 parameter set (.ssv): every design parameter (the Real ones
+    of the variable table that are design fields) with that design's value.  Applied after any start
+    values, with design = parameters (the default), it gives that design's physics; no preset is involved.
+    prefix: "<component>." for a set bound at system level in an .ssp (fmpy.ssp's naming)."""
+    dv = _design_values(D.DESIGNS[design])
+    rows = [f'    <ssv:Parameter name={quoteattr(prefix + v.name)}><ssv:Real value="{dv[v.name]!r}"/></ssv:Parameter>'
+            for v in V if v.design_field]
+    return "\n".join(['<?xml version="1.0" encoding="UTF-8"?>',
+                      f'<ssv:ParameterSet xmlns:ssv="{SSV_NS}" version="1.0" name={quoteattr(design)}>',
+                      '  <ssv:Parameters>', *rows, '  </ssv:Parameters>', '</ssv:ParameterSet>', ''])
+
+
 def _c(x: float) -> str:
     r = repr(float(x))
     if r in ("inf", "-inf"):
         return "INFINITY" if r == "inf" else "(-INFINITY)"
     return r
+
+
+def _c_ident(name: str) -> str:
+    """'30-noFJ' -> '30_NOFJ', 'StatusWarning' -> 'STATUS_WARNING'."""
+    import re
+    name = re.sub(r"(?<=[a-z])(?=[A-Z][a-z])", "_", name)
+    return re.sub(r"[^A-Za-z0-9]+", "_", name).upper()
 
 
 def model_vars_h(V, guid) -> str:
@@ -329,13 +401,22 @@ def model_vars_h(V, guid) -> str:
            f'#define MODEL_IDENTIFIER_STR "{MODEL_NAME}"', f'#define MODEL_GUID "{guid}"',
            f"#define N_VARS {len(V)}", "", "enum {"]
     out += [f"    VR_{v.name} = {v.vr}," for v in V]
-    out += ["};", "",
+    out += ["};", "", "/* enumeration items, 1-based as in the model description */"]
+    prefix = {"DesignPreset": "DESIGN", "DriveMode": "DRIVE", "Waveform": "WAVEFORM"}
+    for tname, items in ENUMS.items():
+        out.append("enum { " + ", ".join(f"{prefix[tname]}_{_c_ident(n)} = {i}" for i, (n, _) in
+                                       enumerate(items, start=1)) + " };")
+    out += ["", "/* LogCategories, in the order of the model description; bit LOG_x of Cosim.log_mask enables LOG_x */",
+            f"#define N_LOG_CATEGORIES {len(LOG_CATEGORIES)}",
+            "static const char *const LOG_CATEGORY_NAMES[N_LOG_CATEGORIES] = {"
+            + ", ".join(f'"{n}"' for n, _ in LOG_CATEGORIES) + "};",
+            "enum { " + ", ".join(f"LOG_{_c_ident(n[3:])} = {i}" for i, (n, _) in enumerate(LOG_CATEGORIES)) + " };",
+            "",
             "typedef enum { VT_REAL, VT_INT, VT_BOOL, VT_ENUM } VarType;",
             "typedef enum { VC_PARAMETER, VC_INPUT, VC_OUTPUT, VC_INDEPENDENT } VarCausality;",
             "typedef struct {",
             "    const char *name; const char *unit; VarType type; VarCausality causality;",
             "    double start, min, max;  /* bounds: -INFINITY/INFINITY when none */",
-            "    int lo_open, hi_open;     /* min / max excluded */",
             "    int design_field;         /* -1, or the column in PRESET_VALUES */",
             "} VarInfo;", "", "/* indexed by value reference; entry 0 unused */",
             "static const VarInfo VARS[N_VARS + 1] = {", '    {0},']
@@ -349,7 +430,7 @@ def model_vars_h(V, guid) -> str:
             lo, hi = 0, 1
         start = 0.0 if v.start is None else v.start
         out.append(f'    {{"{v.name}", "{v.unit}", {T[v.type]}, {C[v.causality]}, {_c(start)}, {_c(lo)}, {_c(hi)}, '
-                   f'{int(v.lo_open)}, {int(v.hi_open)}, {dcol.get(v.name, -1)}}},')
+                   f'{dcol.get(v.name, -1)}}},')
     out += ["};", "", f"#define N_PRESETS {len(DESIGN_NAMES)}", f"#define N_DESIGN_FIELDS {len(dcol)}",
             "static const char *const PRESET_NAMES[N_PRESETS] = {" + ", ".join(f'"{n}"' for n in DESIGN_NAMES) + "};",
             "static const unsigned DESIGN_FIELD_VR[N_DESIGN_FIELDS] = {" + ", ".join(f"VR_{n}" for n in dcol) + "};",
@@ -392,7 +473,7 @@ def _range_text(v: Var) -> str:
         return ""
     lo = "-inf" if v.min is None else f"{v.min:g}"
     hi = "inf" if v.max is None else f"{v.max:g}"
-    return f"{'(' if v.lo_open else '['}{lo}, {hi}{')' if v.hi_open else ']'}"
+    return f"[{lo}, {hi}]"
 
 
 def index_html(V, readme: str) -> str:
@@ -414,7 +495,8 @@ def index_html(V, readme: str) -> str:
     golden = "\n".join(
         f"<tr><td><code>{n}</code></td><td>{html.escape(desc)}</td><td><code>{html.escape(repr(sv) if sv else 'defaults')}"
         f"</code></td><td>{nc}</td></tr>" for n, (desc, sv, nc) in make_golden.SCENARIOS.items())
-    body = DOC_TEMPLATE.format(golden=golden,
+    body = DOC_TEMPLATE.format(golden=golden, log_categories="; ".join(
+        f"<code>{n}</code> ({html.escape(d)})" for n, d in LOG_CATEGORIES),
         model=MODEL_NAME, rows="\n".join(rows), preset_head="".join(f"<th>{c}</th>" for c in cols),
         presets="\n".join(presets), scaling=html.escape(D.SCALING_ASSUMPTION), readme=html.escape(readme),
         stop=PAPER_CYCLES * PAPER_PERIOD_S, step=PAPER_PERIOD_S / SAMPLES_PER_PERIOD,
@@ -466,16 +548,23 @@ steps, the current half-stroke is closed and a new one opened at the current sta
 mobilisation carry over), so the new force applies from that step on. The outputs have no direct dependency
 on the inputs (the inputs act through doStep), so there is no algebraic loop in a coupled co-simulation.</p>
 
-<h2>Design presets and the override rule</h2>
-<p><code>design</code> selects one of the paper's six designs (Sec. 3.1), read from the project's one design
-table (rft_model.designs). <b>Rule: a design parameter that the importer sets explicitly (fmi2SetReal /
-fmi3SetFloat64, before the end of initialisation) wins over the preset, whatever the order of the calls;
-every design parameter not set explicitly takes the preset's value.</b> Reading a design parameter returns the
-value in effect. Note that tools which write every start value explicitly thereby override the preset with
-the 45-FJ defaults of the model description; leave the design parameters unset to use a preset. The
-opening/closing distances are not rescaled when theta_max_rad is overridden (set them too). The kinematics
+<h2>Designs: parameter sets, and the design selector</h2>
+<p>The design parameters (theta_max_rad .. C4_per_m) are plain parameters: the value in use is the value
+written, or the start value (the 45-FJ design's). Nothing changes them behind the importer's back. Two ways
+to choose one of the paper's six designs (Sec. 3.1, from the project's one design table, rft_model.designs):</p>
+<ul>
+<li><b>Parameter sets</b> (any importer, also one that writes every start value first):
+<code>resources/parameter_sets/&lt;design&gt;.ssv</code> in this FMU (SSP 1.0 parameter values), one per design,
+setting every design parameter to that design's value. Apply it after the start values, with
+<code>design = parameters</code> (the default).</li>
+<li><b>The selector</b> <code>design</code>: <code>parameters</code> (default) uses the design parameters as set;
+one of the six names uses that design's table values instead, and the design parameters are then not used.
+If one of them was set to another value than its start value, the end of initialisation returns Warning and
+logs which ones are not used.</li>
+</ul>
+<p>The opening/closing distances are not rescaled when theta_max_rad is changed (set them too). The kinematics
 coefficients O1..C4 are used only with <code>use_fitted_coefficients = true</code>; otherwise they are calibrated
-from the distances (rft_model.kinematics.FootKinematics.from_design) and the values shown are the preset's.
+from the distances (rft_model.kinematics.FootKinematics.from_design) and the values given are the design's.
 Scaling assumption of the design table: {scaling}.</p>
 <table><tr><th>design</th>{preset_head}</tr>
 {presets}
@@ -485,9 +574,27 @@ Scaling assumption of the design table: {scaling}.</p>
 <table><tr><th>vr</th><th>name</th><th>causality</th><th>type</th><th>unit</th><th>start</th><th>range</th><th>description</th></tr>
 {rows}
 </table>
-<p>Ranges in parentheses exclude the bound (checked by the FMU; FMI min/max attributes are inclusive).
-A value outside its range, NaN or Inf is refused: the set call returns fmi2Error / fmi3Error and the logger
-receives a sentence naming the variable and its allowed range.</p>
+<p>Every range is closed and equals the declared min/max: each bound is an accepted value. A value outside
+its range, NaN or Inf is refused: the set call returns fmi2Error / fmi3Error and the logger receives a
+sentence naming the variable and its allowed range; the variable keeps its value.</p>
+
+<h2>Set-up, status and logging</h2>
+<ul>
+<li><b>Stop time</b>: a stop time given at set-up (fmi2SetupExperiment / fmi3EnterInitializationMode) is
+honoured: a doStep that would end past it (by more than 1e-9 (|stop| + 1) s, an importer's roundoff) returns
+an error with a logged sentence, before anything changes. Without a stop time any step is accepted.</li>
+<li><b>Step size</b>: communicationStepSize must be &gt; 0 (FMI 2.0 and 3.0); 0, negative or NaN steps are
+errors. The communication point must equal the FMU's time.</li>
+<li><b>fmi2GetStatus</b>: doStep is synchronous and never returns fmi2Pending, so fmi2DoStepStatus and
+fmi2PendingStatus are errors (fmi2Error, logged at error level). fmi2GetRealStatus(fmi2LastSuccessfulTime) gives
+the time reached, fmi2GetBooleanStatus(fmi2Terminated) false.</li>
+<li><b>Log categories</b>: {log_categories}. Warnings and errors are reported unless switched off with
+SetDebugLogging; the events need logging on (loggingOn at instantiation, or SetDebugLogging with logEvents).
+An unknown category name is an error.</li>
+<li><b>Ignored inputs</b>: an input that the current mode ignores (actuator_extension_m with the internal drive;
+a force input whose pair is not external), set to another value than its start value, gives status Warning
+and a logged sentence: at the set call in step mode, or at the end of initialisation if set before.</li>
+</ul>
 
 <h2>Step size advice</h2>
 <p>Any communication step from 1e-6 s to 100 s is accepted (variable steps too). Because the split of the
@@ -495,8 +602,7 @@ actuator travel is solved exactly within each half-stroke (no time integration),
 does not depend on the steps taken to reach it: different step sizes give the same values at common
 communication points to roundoff (stated tolerance 1e-9 relative; the tests measure below 1e-15 for steps
 from 1e-6 s to 100 s). Choose the step for the output resolution you want, e.g. period / 100. A step that
-would cross more than 10^6 turning points is refused (before anything changes). A step of size 0 leaves
-the internal drive unchanged; with the external drive it moves the actuator to the input at once. The FMU
+would cross more than 10^6 turning points is refused (before anything changes). A step must be &gt; 0. The FMU
 has no inertia: it is quasi-static, so there is no stability limit on the step.</p>
 
 <h2>Numerically hard cases (each has a test through fmpy)</h2>
@@ -505,10 +611,11 @@ has no inertia: it is quasi-static, so there is no stability limit on the step.<
 current angle without a jump (hysteresis, Sec. 3.3.1); results equal rft_model at every stroke.</li>
 <li><b>theta_max = theta_min</b> (a foot that cannot fold): allowed; the angle stays fixed, the pair resists with
 the constant anchoring and penetrating forces at that angle.</li>
-<li><b>stroke -> 0</b>: any stroke in (0, 10] m; 0 is refused with an error. Tiny strokes (1e-6 m) stay finite.</li>
-<li><b>depth -> 0</b>: no resistance. depth_m = 0 (or a depth so small that the force scale underflows) is refused
-at the set call / at the end of initialisation with an error naming depth_m; never NaN.</li>
-<li><b>theta up to 89.9 deg</b> and the edge of atanh's domain: theta_max_rad must be below pi/2; the normal speed in
+<li><b>stroke -> 0</b>: any stroke in [1e-9, 10] m; 0 is refused with an error. Tiny strokes (1e-6 m) stay finite.</li>
+<li><b>depth -> 0</b>: no resistance. depth_m below 1e-9 m (0, or a depth so small that the force scale would
+underflow) is refused at the set call with an error naming depth_m; never NaN.</li>
+<li><b>theta up to 89.9 deg</b> and the edge of atanh's domain: theta_max_rad and theta_min_rad are at most 89.9 deg
+(1.569 rad); the normal speed in
 f_23 is clamped to [0, 1], so atanh's argument stays in [-0.974, 0.638].</li>
 <li><b>Equal resistances at both pairs (a tie)</b>: caps within 1e-12 relative are a tie, and the travel beyond
 them is split equally: deterministic, no chatter.</li>
@@ -553,6 +660,9 @@ def main(out_dir: str):
     (out / "fmi2" / "modelDescription.xml").write_text(fmi2_xml(V, guid))
     (out / "fmi3" / "modelDescription.xml").write_text(fmi3_xml(V, guid))
     (out / "fmi3" / "buildDescription.xml").write_text(build_description_xml())
+    (out / "parameter_sets").mkdir(exist_ok=True)
+    for name in DESIGN_NAMES:
+        (out / "parameter_sets" / f"{name}.ssv").write_text(parameter_set_ssv(V, name))
     (out / "include" / "model_vars.h").write_text(model_vars_h(V, guid))
     (out / "include" / "rft_constants.h").write_text(rft_constants_h())
     readme = (Path(__file__).parent / "readme.md").read_text()

@@ -19,6 +19,15 @@ FMU_PATHS = {2: BUILD / "OrigamiBurrower.fmu", 3: BUILD / "OrigamiBurrower_fmi3.
 OUTPUTS = ("x_front_m", "x_rear_m", "x_body_m", "theta_front_rad", "theta_rear_rad", "force_front_N",
            "force_rear_N", "actuator_force_N", "extension_m", "net_displacement_m", "translation_ratio",
            "actuator_work_J", "cycle_work_J", "mean_power_W")
+
+
+def _design_parameters() -> tuple:
+    import generate
+    return tuple(v.name for v in generate.variables() if v.design_field)
+
+
+#: The design parameters (the design fields of fmu/generate.py's variable table): what a parameter set sets
+DESIGN_PARAMETERS = _design_parameters()
 ENUM_VALUES = {"drive_mode": {"internal": 1, "external": 2}, "waveform": {"triangle": 1, "sine": 2}}
 
 _unzipped: dict = {}
@@ -38,8 +47,10 @@ def unzipped(version: int) -> tuple[str, object]:
 
 
 def design_index(name: str) -> int:
+    """The FMU's DesignPreset item of a design name, or of "parameters" (the design parameters as set)."""
     from rft_model.designs import DESIGNS
-    return list(DESIGNS).index(name) + 1
+    names = list(DESIGNS) + ["parameters"]
+    return names.index(name) + 1
 
 
 class FmiCallError(RuntimeError):
@@ -120,15 +131,17 @@ class Slave:
         out["cycle_count"] = self.get("cycle_count")
         return out
 
-    def init(self, start_time: float = 0.0, **params):
+    def init(self, start_time: float = 0.0, stop_time: float | None = None, **params):
+        """Set-up (start time, optional stop time), the parameters, initialisation; returns the exit status."""
         if self.version == 2:
-            self._call(self.fmu.setupExperiment, None, start_time)
+            self._call(self.fmu.setupExperiment, None, start_time, stop_time)
         self.set(**params)
         if self.version == 2:
             self._call(self.fmu.enterInitializationMode)
         else:
-            self._call(self.fmu.enterInitializationMode, None, start_time)
-        self._call(self.fmu.exitInitializationMode)
+            self._call(self.fmu.enterInitializationMode, None, start_time, stop_time)
+        raw = self.fmu.fmi2ExitInitializationMode if self.version == 2 else self.fmu.fmi3ExitInitializationMode
+        self.exit_status = self._call(raw, self.fmu.component)      # fmpy's wrapper returns the raw status
         self.t = start_time
         return self
 
@@ -138,7 +151,9 @@ class Slave:
         self.t = t + h
 
     def step_to(self, t_end: float):
-        self.step(t_end - self.t)
+        """One step to t_end (none if already there: FMI refuses a step of 0)."""
+        if t_end > self.t:
+            self.step(t_end - self.t)
 
     # FMU state (FMI 2.0 and 3.0 spell the functions differently)
     def _fn(self, v2: str, v3: str):

@@ -63,21 +63,22 @@ def test_one_variable_table_for_both_versions():
 
 
 def test_defaults_and_presets_come_from_the_design_table():
+    """The design parameters' start values are 45-FJ's; the DesignPreset items are the table's six designs and
+    'parameters', the default (the design parameters as set: no start value is contradicted by a preset)."""
     from fmpy import read_model_description
     md = read_model_description(str(H.FMU_PATHS[2]))
     v = {x.name: x for x in md.modelVariables}
     d = D.DESIGNS["45-FJ"]
     for name, value in H.fmu_design_params(d).items():
         assert float(v[name].start) == value, name
+    k = d.kinematics()
+    assert (float(v["O1_rad_per_m2"].start), float(v["O2_rad_per_m"].start), float(v["O3_rad"].start)) == k.O
     items = [i.name for i in md.typeDefinitions[0].items] if md.typeDefinitions[0].name == "DesignPreset" else None
-    assert items == list(D.DESIGNS)
+    assert items == list(D.DESIGNS) + ["parameters"]
+    assert int(v["design"].start) == len(items)
     s = H.Slave(2)
-    for name, des in D.DESIGNS.items():
-        s.set(design=name)
-        for p, value in H.fmu_design_params(des).items():
-            assert s.get(p) == value, (name, p)
-        k = des.kinematics()
-        assert (s.get("O1_rad_per_m2"), s.get("O2_rad_per_m"), s.get("O3_rad")) == k.O
+    s.set(design="60-noFJ")
+    assert s.get("theta_max_rad") == d.theta_max_rad     # a plain parameter: selecting a design changes no value
     s.free()
 
 
@@ -105,5 +106,5 @@ def test_documentation_page_covers_the_user_questions():
         page = z.read("documentation/index.html").decode()
     for phrase in ("Drive modes", "Coupling inputs", "Step size advice", "Numerically hard cases", "theta_max = theta_min",
                    "depth -> 0", "89.9 deg", "tie", "10,000 cycles", "get/set FMU state", "NaN / Inf",
-                   "Calls out of order", "override rule", "front_force_input_N", "actuator_extension_m", "mobilisation"):
+                   "Calls out of order", "Parameter sets", "Stop time", "Log categories", "Ignored inputs", "front_force_input_N", "actuator_extension_m", "mobilisation"):
         assert phrase in page, phrase

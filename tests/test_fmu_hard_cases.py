@@ -59,18 +59,16 @@ def test_stroke_to_zero():
         # reference model walks backwards, R_T -> -1 (rft_model's physics, reproduced)
         assert -1.0 - 1e-12 <= r["translation_ratio"][-1] <= 1.0
     s = H.Slave(2)
-    with pytest.raises(H.FmiCallError, match=r"stroke_m must be in \(0, 10\] m"):
+    with pytest.raises(H.FmiCallError, match=r"stroke_m must be in \[1e-09, 10\] m"):
         s.set(stroke_m=0.0)
     s.free()
 
 
 def test_depth_to_zero_is_a_clear_error_never_nan():
     s = H.Slave(2)
-    with pytest.raises(H.FmiCallError, match=r"depth_m must be in \(0, 100\] m"):
-        s.set(depth_m=0.0)
-    s.set(depth_m=1e-310)                    # > 0 but the force scale underflows: refused at initialisation
-    with pytest.raises(H.FmiCallError, match="depth_m .* gives no resistance"):
-        s.init()
+    for depth in (0.0, 1e-310):               # 1e-310: > 0 but the force scale would underflow
+        with pytest.raises(H.FmiCallError, match=r"depth_m must be in \[1e-09, 100\] m"):
+            s.set(depth_m=depth)
     s.free()
     # a tiny but representable depth scales every force: R_T does not change, nothing is NaN
     r_tiny = H.simulate(2, output_interval=0.061, start_values={"depth_m": 1e-9})
@@ -267,7 +265,7 @@ def test_reset_returns_to_a_fresh_instance():
         s.step(0.3)
     first = s.outputs()
     s.reset()
-    assert s.get("stroke_m") == 0.1 and s.get("design") == H.design_index("45-FJ")
+    assert s.get("stroke_m") == 0.1 and s.get("design") == H.design_index("parameters")
     s.init(design="30-FJ", stroke_m=0.05)
     for _ in range(20):
         s.step(0.3)
@@ -280,13 +278,13 @@ def test_nan_inf_and_out_of_range_values_are_refused_with_a_sentence(version):
     s = H.Slave(version)
     cases = [("theta_max_rad", float("nan"), "theta_max_rad must be finite"),
              ("l_m", float("inf"), "l_m must be finite"),
-             ("theta_max_rad", 1.6, r"theta_max_rad must be in \(0, 1.570796327\) rad"),
+             ("theta_max_rad", 1.6, r"theta_max_rad must be in \[1e-09, 1.569050998\] rad"),
              ("w_c_m", -0.001, r"w_c_m must be in \[0, 10\] m"),
              ("period_s", 0.0, r"period_s must be in \[0.001, 1000000\] s"),
              ("mobilisation_length_m", 11.0, "mobilisation_length_m must be in"),
              ("zeta", 0.0, "zeta must be in"),
              ("orientation", 0, "orientation must be \\+1 or -1"),
-             ("design", 7, "design must be in"),
+             ("design", 8, "design must be in"),
              ("drive_mode", 3, "drive_mode must be in")]
     for name, value, msg in cases:
         before = s.get(name)
@@ -331,7 +329,7 @@ def test_calls_out_of_order_return_errors(version):
     with pytest.raises(H.FmiCallError, match="differs from the FMU's time"):
         s.step(0.1, 5.0)
     s.step(0.1)
-    with pytest.raises(H.FmiCallError, match="step >= 0"):
+    with pytest.raises(H.FmiCallError, match="step > 0"):
         s.step(-0.1)
     s.terminate()
     with pytest.raises(H.FmiCallError, match="DoStep must not be called in terminated"):

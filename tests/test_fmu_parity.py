@@ -133,24 +133,34 @@ def test_external_force_law_matches_rft_model(front, rear):
     s.free()
 
 
-def test_preset_and_override_rule():
-    """design sets every design parameter not set explicitly; one set explicitly wins, in either order."""
+def test_named_design_uses_its_table_and_warns_about_ignored_parameters():
+    """design = a named design uses that design's table; a design parameter set to another value than its
+    start value is then not used, and the end of initialisation says so (status Warning, logged)."""
     d60 = D.DESIGNS["60-noFJ"]
-    for order in ("preset first", "override first"):
+    want = L.burrow(d60, 0.06, PERIOD, n_cycles=4).translation_ratio
+    for order in ("design first", "parameter first"):
         s = H.Slave(2)
-        if order == "preset first":
+        if order == "design first":
             s.set(design="60-noFJ", depth_m=0.03)
         else:
             s.set(depth_m=0.03, design="60-noFJ")
-        assert s.get("theta_max_rad") == d60.theta_max_rad
-        assert s.get("closing_distance_m") == d60.closing_distance_m
-        assert s.get("depth_m") == 0.03
-        s.init(stroke_m=0.06)
-        s.step_to(4 * PERIOD)
-        got = s.get("translation_ratio")
+        assert s.get("depth_m") == 0.03 and s.get("theta_max_rad") == D.DESIGNS["45-FJ"].theta_max_rad
+        s.set(stroke_m=0.06)
+        s._call(s.fmu.setupExperiment, None, 0.0)
+        s._call(s.fmu.enterInitializationMode)
+        n = len(s.messages)
+        assert s._call(s.fmu.exitInitializationMode) == 1            # fmi2Warning
+        assert any("design = 60-noFJ uses that design's table values" in m and "depth_m" in m
+                   for m in s.messages[n:]), s.messages[n:]
+        s.step(4 * PERIOD)
+        assert s.get("translation_ratio") == pytest.approx(want, rel=RTOL)
         s.free()
-        want = L.burrow(d60.with_(depth_m=0.03), 0.06, PERIOD, n_cycles=4).translation_ratio
-        assert got == pytest.approx(want, rel=RTOL)
+    # design = parameters (the default) uses them
+    s = H.Slave(2).init(**H.fmu_design_params(d60.with_(depth_m=0.03)), stroke_m=0.06)
+    s.step(4 * PERIOD)
+    assert s.get("translation_ratio") == pytest.approx(L.burrow(d60.with_(depth_m=0.03), 0.06, PERIOD, n_cycles=4)
+                                                       .translation_ratio, rel=RTOL)
+    s.free()
 
 
 def test_design_parameters_reproduce_a_custom_design():

@@ -14,11 +14,16 @@ static const char *const MODE_NAMES[] = {"instantiated", "initialization mode", 
 #define MAX_TURNS_PER_STEP 1000000L
 /* A communication point this close to a turning point (in half-periods) is on it. */
 #define TURN_SNAP 1e-9
-#define SERIAL_MAGIC "OBUR0001"
+#define SERIAL_MAGIC "OBUR0002"
+/* A step may end this far (relative to the stop time + 1 s) past the stop time: the roundoff of an
+ * importer that sums its steps. */
+#define STOP_TOL 1e-9
 
 void cs_log(Cosim *c, CsStatus status, const char *fmt, ...)
 {
-    if (!c->logger || (status == CS_OK && !c->logging_on)) return;
+    if (!c->logger) return;
+    if (status == CS_OK && !(c->log_mask & (1u << LOG_EVENTS))) return;
+    if (status == CS_WARNING && !(c->log_mask & (1u << LOG_STATUS_WARNING))) return;
     char msg[1024];
     va_list ap;
     va_start(ap, fmt);
@@ -35,20 +40,37 @@ CsStatus cs_allowed(Cosim *c, const char *fn, unsigned mask)
     return CS_ERROR;
 }
 
-static void apply_preset(CsData *d)
-{
-    int p = (int)d->v[VR_design] - 1;
-    for (int j = 0; j < N_DESIGN_FIELDS; j++) {
-        unsigned vr = DESIGN_FIELD_VR[j];
-        if (!d->user_set[vr]) d->v[vr] = PRESET_VALUES[p][j];
-    }
-}
-
 static void set_defaults(CsData *d)
 {
     memset(d, 0, sizeof *d);
     for (unsigned vr = 1; vr <= N_VARS; vr++) d->v[vr] = VARS[vr].start;
-    apply_preset(d);
+}
+
+#define ALL_LOG_CATEGORIES ((1u << N_LOG_CATEGORIES) - 1u)
+/* warnings and errors are reported unless switched off; the events need logging on */
+#define DEFAULT_LOG_MASK ((1u << LOG_STATUS_WARNING) | (1u << LOG_STATUS_ERROR))
+
+CsStatus cs_set_debug_logging(Cosim *c, const char *fn, int logging_on, size_t n, const char *const names[])
+{
+    if (n > 0 && !names) {
+        cs_log(c, CS_ERROR, "%s: nCategories = %zu but categories is null.", fn, n);
+        return CS_ERROR;
+    }
+    unsigned mask = n == 0 ? ALL_LOG_CATEGORIES : 0u;
+    for (size_t i = 0; i < n; i++) {
+        int k = -1;
+        for (int j = 0; j < N_LOG_CATEGORIES; j++)
+            if (names[i] && strcmp(names[i], LOG_CATEGORY_NAMES[j]) == 0) k = j;
+        if (k < 0) {
+            cs_log(c, CS_ERROR, "%s: there is no log category \"%s\" (allowed: %s, %s, %s).", fn,
+                   names[i] ? names[i] : "(null)", LOG_CATEGORY_NAMES[0], LOG_CATEGORY_NAMES[1],
+                   LOG_CATEGORY_NAMES[2]);
+            return CS_ERROR;
+        }
+        mask |= 1u << k;
+    }
+    c->log_mask = logging_on ? (n == 0 ? ALL_LOG_CATEGORIES : c->log_mask | mask) : c->log_mask & ~mask;
+    return CS_OK;
 }
 
 Cosim *cs_new(const char *name, CsLogger logger, void *env, int logging_on)
@@ -60,7 +82,7 @@ Cosim *cs_new(const char *name, CsLogger logger, void *env, int logging_on)
     strcpy(c->name, name ? name : "");
     c->logger = logger;
     c->env = env;
-    c->logging_on = logging_on;
+    c->log_mask = logging_on ? ALL_LOG_CATEGORIES : DEFAULT_LOG_MASK;
     c->mode = MODE_INSTANTIATED;
     set_defaults(&c->d);
     return c;
@@ -80,14 +102,27 @@ CsStatus cs_reset(Cosim *c)
     return CS_OK;
 }
 
-CsStatus cs_enter_init(Cosim *c, const char *fn, double start_time)
+CsStatus cs_setup_experiment(Cosim *c, const char *fn, double start_time, int stop_defined, double stop_time)
 {
     if (cs_allowed(c, fn, IN(MODE_INSTANTIATED))) return CS_ERROR;
     if (!isfinite(start_time)) {
         cs_log(c, CS_ERROR, "%s: startTime must be finite, got %g.", fn, start_time);
         return CS_ERROR;
     }
+    if (stop_defined && !(isfinite(stop_time) && stop_time >= start_time)) {
+        cs_log(c, CS_ERROR, "%s: stopTime must be finite and >= startTime = %.17g s, got %g.", fn, start_time,
+               stop_time);
+        return CS_ERROR;
+    }
     c->d.t0 = c->d.t = start_time;
+    c->d.stop_defined = stop_defined != 0;
+    c->d.stop = stop_defined ? stop_time : 0.0;
+    return CS_OK;
+}
+
+CsStatus cs_enter_init(Cosim *c, const char *fn)
+{
+    if (cs_allowed(c, fn, IN(MODE_INSTANTIATED))) return CS_ERROR;
     c->mode = MODE_INIT;
     return CS_OK;
 }
@@ -121,8 +156,19 @@ CsStatus cs_get(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as
 static void range_text(const VarInfo *v, char *buf, size_t n)
 {
     if (v->type == VT_BOOL) { snprintf(buf, n, "false or true"); return; }
-    snprintf(buf, n, "%s%.10g, %.10g%s%s%s", v->lo_open ? "(" : "[", v->min, v->max, v->hi_open ? ")" : "]",
-             v->unit[0] ? " " : "", v->unit);
+    snprintf(buf, n, "[%.10g, %.10g]%s%s", v->min, v->max, v->unit[0] ? " " : "", v->unit);
+}
+
+/* NULL if the current parameters use input vr, else why not */
+static const char *input_ignored(const CsData *d, unsigned vr)
+{
+    if (vr == VR_actuator_extension_m && (int)d->v[VR_drive_mode] != DRIVE_EXTERNAL)
+        return "drive_mode is internal (the FMU drives the actuator; set drive_mode = external to use it)";
+    if (vr == VR_front_force_input_N && d->v[VR_front_force_external] == 0.0)
+        return "front_force_external is false (the front pair's resistance is RFT; set it true to use the input)";
+    if (vr == VR_rear_force_input_N && d->v[VR_rear_force_external] == 0.0)
+        return "rear_force_external is false (the rear pair's resistance is RFT; set it true to use the input)";
+    return NULL;
 }
 
 CsStatus cs_set(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as_int, double value)
@@ -149,7 +195,7 @@ CsStatus cs_set(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as
         cs_log(c, CS_ERROR, "%s: %s must be finite (allowed %s), got %g.", fn, v->name, range, value);
         return CS_ERROR;
     }
-    int bad = value < v->min || value > v->max || (v->lo_open && value == v->min) || (v->hi_open && value == v->max);
+    int bad = value < v->min || value > v->max;
     if (v->type != VT_REAL && value != floor(value)) bad = 1;
     if (vr == VR_orientation && value == 0.0) bad = 1;
     if (bad) {
@@ -161,7 +207,12 @@ CsStatus cs_set(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as
     }
     c->d.v[vr] = value;
     c->d.user_set[vr] = 1;
-    if (vr == VR_design) apply_preset(&c->d);
+    /* in step mode the parameters are fixed, so an input the mode ignores is known now (before: at the end
+     * of initialisation) */
+    if (c->mode == MODE_STEP && v->causality == VC_INPUT && value != v->start && input_ignored(&c->d, vr)) {
+        cs_log(c, CS_WARNING, "%s: %s = %g is ignored: %s.", fn, v->name, value, input_ignored(&c->d, vr));
+        return CS_WARNING;
+    }
     return CS_OK;
 }
 
@@ -186,7 +237,7 @@ static void write_cycle_outputs(CsData *d, const BurOutputs *o)
     d->v[VR_translation_ratio] = o->translation_ratio;
     d->v[VR_cycle_count] = (double)o->cycles;
     d->v[VR_cycle_work_J] = o->cycle_work;
-    double T = (int)d->v[VR_drive_mode] == 1 ? d->v[VR_period_s] : d->last_cycle_s;
+    double T = (int)d->v[VR_drive_mode] == DRIVE_INTERNAL ? d->v[VR_period_s] : d->last_cycle_s;
     d->v[VR_mean_power_W] = (o->cycles > 0 && T > 0.0) ? o->cycle_work / T : 0.0;
 }
 
@@ -202,7 +253,40 @@ CsStatus cs_exit_init(Cosim *c, const char *fn)
 {
     if (cs_allowed(c, fn, IN(MODE_INIT))) return CS_ERROR;
     CsData *d = &c->d;
-    double *v = d->v;
+    CsStatus status = CS_OK;
+    /* the design in use: a named design's table row, or the design parameters as set */
+    double v[N_VARS + 1];
+    memcpy(v, d->v, sizeof v);
+    int design = (int)v[VR_design];
+    if (design != DESIGN_PARAMETERS) {
+        char ignored[512] = "";
+        size_t len = 0;
+        for (int j = 0; j < N_DESIGN_FIELDS; j++) {
+            unsigned vr = DESIGN_FIELD_VR[j];
+            if (d->user_set[vr] && v[vr] != VARS[vr].start && len + 40 < sizeof ignored)
+                len += (size_t)snprintf(ignored + len, sizeof ignored - len, "%s%s", len ? ", " : "", VARS[vr].name);
+            v[vr] = PRESET_VALUES[design - 1][j];
+        }
+        if (d->user_set[VR_use_fitted_coefficients] && v[VR_use_fitted_coefficients] != 0.0 &&
+            len + 40 < sizeof ignored)
+            len += (size_t)snprintf(ignored + len, sizeof ignored - len, "%suse_fitted_coefficients", len ? ", " : "");
+        v[VR_use_fitted_coefficients] = 0.0;
+        if (len) {
+            cs_log(c, CS_WARNING, "%s: design = %s uses that design's table values; the design parameters set "
+                   "to other values than their start values (%s) are not used (set design = parameters to use "
+                   "them).", fn, PRESET_NAMES[design - 1], ignored);
+            status = CS_WARNING;
+        }
+    }
+    static const unsigned INPUTS[] = {VR_actuator_extension_m, VR_front_force_input_N, VR_rear_force_input_N};
+    for (size_t i = 0; i < sizeof INPUTS / sizeof INPUTS[0]; i++) {
+        unsigned vr = INPUTS[i];
+        const char *why = input_ignored(d, vr);
+        if (d->user_set[vr] && v[vr] != VARS[vr].start && why) {
+            cs_log(c, CS_WARNING, "%s: %s = %g is ignored: %s.", fn, VARS[vr].name, v[vr], why);
+            status = CS_WARNING;
+        }
+    }
     BurDesign des = {
         .theta_max_rad = v[VR_theta_max_rad], .theta_min_rad = v[VR_theta_min_rad], .l_m = v[VR_l_m],
         .h_m = v[VR_h_m], .w_c_m = v[VR_w_c_m], .depth_m = v[VR_depth_m], .zeta = v[VR_zeta],
@@ -225,12 +309,20 @@ CsStatus cs_exit_init(Cosim *c, const char *fn)
     d->had_cyc = 0;
     d->last_cycle_s = 0.0;
     refresh(d);                          /* t0: at rest, no force yet (rft_model.burrow's first row) */
-    if ((int)v[VR_drive_mode] == 1) {    /* internal drive: the first half-stroke starts at t0, as burrow() */
+    if ((int)v[VR_drive_mode] == DRIVE_INTERNAL) {  /* the first half-stroke starts at t0, as burrow() */
         bur_begin_half(&d->bur, +1);
         d->had_cyc = 1;
     }
+    cs_log(c, CS_OK, "%s: design %s (theta %.4g..%.4g deg), %s drive%s, front pair %s, rear pair %s.", fn,
+           design == DESIGN_PARAMETERS ? "from the design parameters" : PRESET_NAMES[design - 1],
+           des.theta_min_rad * 180.0 / M_PI, des.theta_max_rad * 180.0 / M_PI,
+           (int)v[VR_drive_mode] == DRIVE_INTERNAL ? "internal" : "external",
+           (int)v[VR_drive_mode] != DRIVE_INTERNAL ? ""
+               : (int)v[VR_waveform] == WAVEFORM_SINE ? " (sine)" : " (triangle)",
+           v[VR_front_force_external] != 0.0 ? "external force" : "RFT",
+           v[VR_rear_force_external] != 0.0 ? "external force" : "RFT");
     c->mode = MODE_STEP;
-    return CS_OK;
+    return status;
 }
 
 CsStatus cs_terminate(Cosim *c, const char *fn)
@@ -246,7 +338,7 @@ static double drive_extension(const CsData *d, long k, double x)
 {
     double stroke = d->v[VR_stroke_m];
     x = x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x);
-    if ((int)d->v[VR_waveform] == 2) {
+    if ((int)d->v[VR_waveform] == WAVEFORM_SINE) {
         double c = cos(M_PI * x);
         return k % 2 == 0 ? stroke * (1.0 - c) / 2.0 : stroke * (1.0 + c) / 2.0;
     }
@@ -315,9 +407,9 @@ CsStatus cs_do_step(Cosim *c, const char *fn, double t, double h)
 {
     if (cs_allowed(c, fn, IN(MODE_STEP))) return CS_ERROR;
     CsData *d = &c->d;
-    if (!isfinite(t) || !isfinite(h) || h < 0.0) {
-        cs_log(c, CS_ERROR, "%s: the communication point and step size must be finite and the step >= 0, got "
-               "t = %g s, h = %g s.", fn, t, h);
+    if (!isfinite(t) || !isfinite(h) || h <= 0.0) {
+        cs_log(c, CS_ERROR, "%s: the communication point and step size must be finite and the step > 0 (FMI: "
+               "communicationStepSize > 0), got t = %g s, h = %g s.", fn, t, h);
         return CS_ERROR;
     }
     if (fabs(t - d->t) > 1e-9 * (fabs(d->t) + 1.0)) {
@@ -325,11 +417,15 @@ CsStatus cs_do_step(Cosim *c, const char *fn, double t, double h)
                d->t);
         return CS_ERROR;
     }
+    if (d->stop_defined && t + h > d->stop + STOP_TOL * (fabs(d->stop) + 1.0)) {
+        cs_log(c, CS_ERROR, "%s: the step from t = %.17g s by h = %.17g s ends past the stop time %.17g s given "
+               "at set-up; nothing was changed.", fn, t, h, d->stop);
+        return CS_ERROR;
+    }
     Burrower *b = &d->bur;
     if (b->external[0]) bur_set_external_force(b, 0, d->v[VR_front_force_input_N]);
     if (b->external[1]) bur_set_external_force(b, 1, d->v[VR_rear_force_input_N]);
-    int internal = (int)d->v[VR_drive_mode] == 1;
-    if (internal && h == 0.0) return CS_OK;      /* the drive is a function of time: nothing moves */
+    int internal = (int)d->v[VR_drive_mode] == DRIVE_INTERNAL;
     CsStatus s = internal ? advance_internal(c, fn, t + h) : advance_external(c, t);
     if (s != CS_OK) {
         c->mode = MODE_ERROR;

@@ -23,6 +23,8 @@ typedef struct {
     unsigned char user_set[N_VARS + 1];   /* set explicitly by the importer (wins over the preset) */
     Burrower bur;
     double t0, t;                         /* start time and current time, s */
+    int stop_defined;                     /* a stop time was given at set-up ... */
+    double stop;                          /* ... this one, s: no step may end past it */
     long half;                            /* internal drive: index of the running half-stroke */
     double cyc_t_start, last_cycle_s;     /* external drive: start time / duration of the cycles */
     long cycles_seen;
@@ -34,16 +36,20 @@ typedef struct {
     char *name;
     CsLogger logger;
     void *env;
-    int logging_on;
+    unsigned log_mask;                    /* bit LOG_x: category LOG_x is reported (errors always are) */
     CsMode mode;
     CsData d;
 } Cosim;
 
 Cosim *cs_new(const char *name, CsLogger logger, void *env, int logging_on);
+/* fmi2SetDebugLogging / fmi3SetDebugLogging: n = 0 means every category; an unknown name is an error */
+CsStatus cs_set_debug_logging(Cosim *c, const char *fn, int logging_on, size_t n, const char *const names[]);
 void cs_free(Cosim *c);
 void cs_log(Cosim *c, CsStatus status, const char *fmt, ...);
 CsStatus cs_reset(Cosim *c);
-CsStatus cs_enter_init(Cosim *c, const char *fn, double start_time);
+/* the experiment: start time, and the stop time if stop_defined (doStep refuses to pass it) */
+CsStatus cs_setup_experiment(Cosim *c, const char *fn, double start_time, int stop_defined, double stop_time);
+CsStatus cs_enter_init(Cosim *c, const char *fn);
 CsStatus cs_exit_init(Cosim *c, const char *fn);
 CsStatus cs_terminate(Cosim *c, const char *fn);
 CsStatus cs_do_step(Cosim *c, const char *fn, double t, double h);

@@ -72,25 +72,21 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nC
                                const fmi2String categories[])
 {
     INST(c, "fmi2SetDebugLogging");
-    (void)nCategories; (void)categories;
-    cs->logging_on = loggingOn;
-    return fmi2OK;
+    return st(cs_set_debug_logging(cs, FN, loggingOn, nCategories, (const char *const *)categories));
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
                                fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
 {
     INST(c, "fmi2SetupExperiment");
-    (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
-    if (cs_allowed(cs, FN, IN(MODE_INSTANTIATED))) return fmi2Error;
-    cs->d.t0 = cs->d.t = startTime;
-    return fmi2OK;
+    (void)toleranceDefined; (void)tolerance;   /* quasi-static and exact: no tolerance to honour */
+    return st(cs_setup_experiment(cs, FN, startTime, stopTimeDefined, stopTime));
 }
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 {
     INST(c, "fmi2EnterInitializationMode");
-    return st(cs_enter_init(cs, FN, cs->d.t0));
+    return st(cs_enter_init(cs, FN));
 }
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component c)
@@ -133,9 +129,13 @@ GETTER(fmi2GetBoolean, fmi2Boolean, VT_BOOL, v != 0.0 ? fmi2True : fmi2False)
     {                                                                                                  \
         INST(c, #NAME);                                                                                \
         if (nvr > 0 && (!vr || !value)) { cs_log(cs, CS_ERROR, "%s: null argument.", FN); return fmi2Error; } \
-        for (size_t i = 0; i < nvr; i++)                                                               \
-            if (cs_set(cs, FN, vr[i], VT, 1, CONV)) return fmi2Error;                                  \
-        return fmi2OK;                                                                                 \
+        CsStatus worst = CS_OK;                                                                        \
+        for (size_t i = 0; i < nvr; i++) {                                                             \
+            CsStatus s = cs_set(cs, FN, vr[i], VT, 1, CONV);                                           \
+            if (s == CS_ERROR) return fmi2Error;                                                       \
+            if (s > worst) worst = s;                                                                  \
+        }                                                                                              \
+        return st(worst);                                                                              \
     }
 SETTER(fmi2SetReal, fmi2Real, VT_REAL, value[i])
 SETTER(fmi2SetInteger, fmi2Integer, VT_INT, (double)value[i])
@@ -269,43 +269,47 @@ fmi2Status fmi2CancelStep(fmi2Component c)
     return fmi2Error;
 }
 
-static fmi2Status no_status(Cosim *cs, const char *fn)
+/* doStep never returns fmi2Pending, so the asynchronous kinds (fmi2DoStepStatus, fmi2PendingStatus) have
+ * nothing to report: an error (logged, status fmi2Error), as for every call the FMU cannot serve. */
+static fmi2Status no_status(Cosim *cs, const char *fn, fmi2StatusKind s)
 {
-    cs_log(cs, CS_ERROR, "%s: doStep is synchronous; there is no asynchronous status.", fn);
-    return fmi2Discard;
+    cs_log(cs, CS_ERROR, "%s: status kind %d is not available (doStep is synchronous and never returns "
+           "fmi2Pending; available: fmi2LastSuccessfulTime by fmi2GetRealStatus, fmi2Terminated by "
+           "fmi2GetBooleanStatus).", fn, (int)s);
+    return fmi2Error;
 }
 
 fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value)
 {
     INST(c, "fmi2GetStatus");
-    (void)s; (void)value;
-    return no_status(cs, FN);
+    (void)value;
+    return no_status(cs, FN, s);
 }
 
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value)
 {
     INST(c, "fmi2GetRealStatus");
     if (s == fmi2LastSuccessfulTime && value) { *value = cs->d.t; return fmi2OK; }
-    return no_status(cs, FN);
+    return no_status(cs, FN, s);
 }
 
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value)
 {
     INST(c, "fmi2GetIntegerStatus");
-    (void)s; (void)value;
-    return no_status(cs, FN);
+    (void)value;
+    return no_status(cs, FN, s);
 }
 
 fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value)
 {
     INST(c, "fmi2GetBooleanStatus");
     if (s == fmi2Terminated && value) { *value = fmi2False; return fmi2OK; }
-    return no_status(cs, FN);
+    return no_status(cs, FN, s);
 }
 
 fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value)
 {
     INST(c, "fmi2GetStringStatus");
-    (void)s; (void)value;
-    return no_status(cs, FN);
+    (void)value;
+    return no_status(cs, FN, s);
 }

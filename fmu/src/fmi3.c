@@ -35,9 +35,7 @@ fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn, siz
                                const fmi3String categories[])
 {
     INST(instance, "fmi3SetDebugLogging");
-    (void)nCategories; (void)categories;
-    cs->logging_on = loggingOn;
-    return fmi3OK;
+    return st(cs_set_debug_logging(cs, FN, loggingOn, nCategories, (const char *const *)categories));
 }
 
 fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String instantiationToken,
@@ -105,8 +103,9 @@ fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean tolera
                                        fmi3Float64 startTime, fmi3Boolean stopTimeDefined, fmi3Float64 stopTime)
 {
     INST(instance, "fmi3EnterInitializationMode");
-    (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
-    return st(cs_enter_init(cs, FN, startTime));
+    (void)toleranceDefined; (void)tolerance;   /* quasi-static and exact: no tolerance to honour */
+    if (cs_setup_experiment(cs, FN, startTime, stopTimeDefined, stopTime)) return fmi3Error;
+    return st(cs_enter_init(cs, FN));
 }
 
 fmi3Status fmi3ExitInitializationMode(fmi3Instance instance)
@@ -156,9 +155,13 @@ GETTER(fmi3GetBoolean, fmi3Boolean, VT_BOOL, v != 0.0)
             cs_log(cs, CS_ERROR, "%s: expected %zu values (all scalar) and non-null arrays.", FN, nvr);             \
             return fmi3Error;                                                                                      \
         }                                                                                                          \
-        for (size_t i = 0; i < nvr; i++)                                                                           \
-            if (cs_set(cs, FN, vr[i], VT, 0, CONV)) return fmi3Error;                                              \
-        return fmi3OK;                                                                                             \
+        CsStatus worst = CS_OK;                                                                                    \
+        for (size_t i = 0; i < nvr; i++) {                                                                         \
+            CsStatus s = cs_set(cs, FN, vr[i], VT, 0, CONV);                                                       \
+            if (s == CS_ERROR) return fmi3Error;                                                                   \
+            if (s > worst) worst = s;                                                                              \
+        }                                                                                                          \
+        return st(worst);                                                                                          \
     }
 SETTER(fmi3SetFloat64, fmi3Float64, VT_REAL, values[i])
 SETTER(fmi3SetInt32, fmi3Int32, VT_INT, (double)values[i])
