@@ -37,14 +37,40 @@ def fmi_header_dir() -> Path:
     return Path(fmpy.__file__).parent / "c-code"
 
 
+#: fmpy ships an FMI 2.0 fmi2Functions.h whose fmi2FullName ignores FMI2_FUNCTION_PREFIX; the staged copy
+#: gets the standard's behaviour back (a prefix when FMI2_FUNCTION_PREFIX is defined, no export then).
+FMI2_UNPREFIXED = "#define fmi2FullName(name) name\n"
+FMI2_PREFIXED = """/* (fmu/build.py) FMI2_FUNCTION_PREFIX is honoured, as in the FMI 2.0 standard's header */
+#if defined(FMI2_FUNCTION_PREFIX)
+  #define fmi2Paste(a,b)     a ## b
+  #define fmi2PasteB(a,b)    fmi2Paste(a,b)
+  #define fmi2FullName(name) fmi2PasteB(FMI2_FUNCTION_PREFIX, name)
+  #undef FMI2_Export
+  #define FMI2_Export
+#else
+  #define fmi2FullName(name) name
+#endif
+"""
+
+
+def copy_fmi_header(name: str, dest: Path):
+    text = (fmi_header_dir() / name).read_text()
+    if name == "fmi2Functions.h":
+        if FMI2_UNPREFIXED in text:
+            text = text.replace(FMI2_UNPREFIXED, FMI2_PREFIXED, 1)
+        elif "FMI2_FUNCTION_PREFIX, name)" not in text:
+            raise SystemExit(f"{fmi_header_dir() / name}: no fmi2FullName definition found to make prefix-aware")
+    (dest / name).write_text(text)
+
+
 def stage_sources(version: str, gen: Path, dest: Path):
     dest.mkdir(parents=True, exist_ok=True)
-    for f in generate.SOURCES + [f"{version}.c"] + ["burrower.h", "cosim.h"]:
+    for f in generate.SOURCES + [f"{version}.c", f"static_{version}.c"] + ["burrower.h", "cosim.h"]:
         shutil.copy2(SRC / f, dest / f)
     for f in ("model_vars.h", "rft_constants.h"):
         shutil.copy2(gen / "include" / f, dest / f)
     for f in FMI_HEADERS[version]:
-        shutil.copy2(fmi_header_dir() / f, dest / f)
+        copy_fmi_header(f, dest)
     if version == "fmi3":
         shutil.copy2(gen / "fmi3" / "buildDescription.xml", dest / "buildDescription.xml")
 

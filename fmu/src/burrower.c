@@ -81,13 +81,13 @@ static double f_23(double v_n)
 }
 
 /* ---- stage forces (forces.py; angle convention: docs/references.md) ----------------------- */
-double bur_pair_anchor(const BurForces *F, double theta)
+BUR_API double bur_pair_anchor(const BurForces *F, double theta)
 {
     /* RF_1, Eq. 2 (RF_2, Eq. 3, at theta_max): 2 alpha_x z h l sin(theta) + alpha_x z h w_c */
     return 2.0 * (F->k_N_per_m * F->l_m * sin(theta)) + F->intruder_N;
 }
 
-double bur_pair_penetrate(const BurForces *F, double theta)
+BUR_API double bur_pair_penetrate(const BurForces *F, double theta)
 {
     /* RF_3, Eq. 4 (RF_4, Eq. 5, at theta_min): per plate F^_1(cos th) cos th + F^_23(sin th) sin th */
     double c = cos(theta), s = sin(theta);
@@ -390,7 +390,7 @@ static double work_total(const Burrower *b)
     return b->work0 + half_work(b, &b->hf, b->sf) + half_work(b, &b->hr, b->sr);
 }
 
-const char *bur_check_design(const BurDesign *d, double mobilisation_m, char *buf, int len)
+BUR_API const char *bur_check_design(const BurDesign *d, double mobilisation_m, char *buf, int len)
 {
     const double *v[] = {&d->theta_max_rad, &d->theta_min_rad, &d->l_m, &d->h_m, &d->w_c_m, &d->depth_m,
                          &d->zeta, &d->opening_distance_m, &d->closing_distance_m};
@@ -431,7 +431,7 @@ const char *bur_check_design(const BurDesign *d, double mobilisation_m, char *bu
     return NULL;
 }
 
-void bur_init(Burrower *b, const BurDesign *d, double mobilisation_m, int orientation,
+BUR_API void bur_init(Burrower *b, const BurDesign *d, double mobilisation_m, int orientation,
               int front_external, double front_force_N, int rear_external, double rear_force_N)
 {
     memset(b, 0, sizeof *b);
@@ -488,7 +488,7 @@ static void commit(Burrower *b)
 }
 
 /* Start a half-stroke in direction sign (+1 extension) at the current extension. */
-void bur_begin_half(Burrower *b, int sign)
+BUR_API void bur_begin_half(Burrower *b, int sign)
 {
     if (b->started) commit(b);
     double body = 0.5 * (b->xf0 + b->xr0);
@@ -507,7 +507,7 @@ void bur_begin_half(Burrower *b, int sign)
 }
 
 /* Set the actuator extension (m); a change of direction begins a new half-stroke. */
-void bur_move_to(Burrower *b, double ext_m)
+BUR_API void bur_move_to(Burrower *b, double ext_m)
 {
     double du = ext_m - b->ext;
     if (du == 0.0) return;
@@ -522,7 +522,7 @@ void bur_move_to(Burrower *b, double ext_m)
     split(b, b->u);
 }
 
-void bur_set_external_force(Burrower *b, int pair, double force_N)
+BUR_API void bur_set_external_force(Burrower *b, int pair, double force_N)
 {
     double F = fabs(force_N);
     if (!b->external[pair] || F == b->F_ext[pair]) return;
@@ -531,7 +531,7 @@ void bur_set_external_force(Burrower *b, int pair, double force_N)
     if (b->started) reopen(b, b->sign);
 }
 
-void bur_outputs(const Burrower *b, BurOutputs *o)
+BUR_API void bur_outputs(const Burrower *b, BurOutputs *o)
 {
     o->x_front = x_front(b);
     o->x_rear = x_rear(b);

@@ -11,6 +11,13 @@
 #define BURROWER_H
 
 #include <math.h>
+
+/* Linkage of the FMU's internal functions: external by default; the one-translation-unit builds
+ * (static_fmi2.c, static_fmi3.c) define it as static, so that several FMUs, each compiled with its own
+ * FMI2_FUNCTION_PREFIX / FMI3_FUNCTION_PREFIX, link into one program without clashing. */
+#ifndef BUR_API
+#define BUR_API
+#endif
 /* math.h constants that strict C modes leave out, for every source of the FMU */
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -93,18 +100,18 @@ typedef struct {
 } BurOutputs;
 
 /* Checks a design; returns NULL if usable, else a sentence naming the offending quantity (into buf). */
-const char *bur_check_design(const BurDesign *d, double mobilisation_m, char *buf, int len);
+BUR_API const char *bur_check_design(const BurDesign *d, double mobilisation_m, char *buf, int len);
 /* Sets up a burrower at rest (both pairs closed at theta_min, extension 0). Call bur_check_design first. */
-void bur_init(Burrower *b, const BurDesign *d, double mobilisation_m, int orientation,
+BUR_API void bur_init(Burrower *b, const BurDesign *d, double mobilisation_m, int orientation,
               int front_external, double front_force_N, int rear_external, double rear_force_N);
-void bur_begin_half(Burrower *b, int sign);
-void bur_move_to(Burrower *b, double ext_m);
+BUR_API void bur_begin_half(Burrower *b, int sign);
+BUR_API void bur_move_to(Burrower *b, double ext_m);
 /* Changes an external force (pair 0 front, 1 rear); a running half-stroke is closed and reopened. */
-void bur_set_external_force(Burrower *b, int pair, double force_N);
-void bur_outputs(const Burrower *b, BurOutputs *o);
+BUR_API void bur_set_external_force(Burrower *b, int pair, double force_N);
+BUR_API void bur_outputs(const Burrower *b, BurOutputs *o);
 
 /* pieces exposed for tests of the stage forces */
-double bur_pair_anchor(const BurForces *F, double theta);
-double bur_pair_penetrate(const BurForces *F, double theta);
+BUR_API double bur_pair_anchor(const BurForces *F, double theta);
+BUR_API double bur_pair_penetrate(const BurForces *F, double theta);
 
 #endif

@@ -19,7 +19,7 @@ static const char *const MODE_NAMES[] = {"instantiated", "initialization mode", 
  * importer that sums its steps. */
 #define STOP_TOL 1e-9
 
-void cs_log(Cosim *c, CsStatus status, const char *fmt, ...)
+BUR_API void cs_log(Cosim *c, CsStatus status, const char *fmt, ...)
 {
     if (!c->logger) return;
     if (status == CS_OK && !(c->log_mask & (1u << LOG_EVENTS))) return;
@@ -33,7 +33,7 @@ void cs_log(Cosim *c, CsStatus status, const char *fmt, ...)
     c->logger(c->env, c->name, status, cat, msg);
 }
 
-CsStatus cs_allowed(Cosim *c, const char *fn, unsigned mask)
+BUR_API CsStatus cs_allowed(Cosim *c, const char *fn, unsigned mask)
 {
     if (mask & IN(c->mode)) return CS_OK;
     cs_log(c, CS_ERROR, "%s must not be called in %s.", fn, MODE_NAMES[c->mode]);
@@ -50,7 +50,7 @@ static void set_defaults(CsData *d)
 /* warnings and errors are reported unless switched off; the events need logging on */
 #define DEFAULT_LOG_MASK ((1u << LOG_STATUS_WARNING) | (1u << LOG_STATUS_ERROR))
 
-CsStatus cs_set_debug_logging(Cosim *c, const char *fn, int logging_on, size_t n, const char *const names[])
+BUR_API CsStatus cs_set_debug_logging(Cosim *c, const char *fn, int logging_on, size_t n, const char *const names[])
 {
     if (n > 0 && !names) {
         cs_log(c, CS_ERROR, "%s: nCategories = %zu but categories is null.", fn, n);
@@ -73,7 +73,7 @@ CsStatus cs_set_debug_logging(Cosim *c, const char *fn, int logging_on, size_t n
     return CS_OK;
 }
 
-Cosim *cs_new(const char *name, CsLogger logger, void *env, int logging_on)
+BUR_API Cosim *cs_new(const char *name, CsLogger logger, void *env, int logging_on)
 {
     Cosim *c = calloc(1, sizeof *c);
     if (!c) return NULL;
@@ -88,21 +88,21 @@ Cosim *cs_new(const char *name, CsLogger logger, void *env, int logging_on)
     return c;
 }
 
-void cs_free(Cosim *c)
+BUR_API void cs_free(Cosim *c)
 {
     if (!c) return;
     free(c->name);
     free(c);
 }
 
-CsStatus cs_reset(Cosim *c)
+BUR_API CsStatus cs_reset(Cosim *c)
 {
     set_defaults(&c->d);
     c->mode = MODE_INSTANTIATED;
     return CS_OK;
 }
 
-CsStatus cs_setup_experiment(Cosim *c, const char *fn, double start_time, int stop_defined, double stop_time)
+BUR_API CsStatus cs_setup_experiment(Cosim *c, const char *fn, double start_time, int stop_defined, double stop_time)
 {
     if (cs_allowed(c, fn, IN(MODE_INSTANTIATED))) return CS_ERROR;
     if (!isfinite(start_time)) {
@@ -120,7 +120,7 @@ CsStatus cs_setup_experiment(Cosim *c, const char *fn, double start_time, int st
     return CS_OK;
 }
 
-CsStatus cs_enter_init(Cosim *c, const char *fn)
+BUR_API CsStatus cs_enter_init(Cosim *c, const char *fn)
 {
     if (cs_allowed(c, fn, IN(MODE_INSTANTIATED))) return CS_ERROR;
     c->mode = MODE_INIT;
@@ -146,7 +146,7 @@ static CsStatus check_vr(Cosim *c, const char *fn, unsigned vr, VarType type, in
     return CS_ERROR;
 }
 
-CsStatus cs_get(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as_int, double *value)
+BUR_API CsStatus cs_get(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as_int, double *value)
 {
     if (check_vr(c, fn, vr, type, enum_as_int)) return CS_ERROR;
     *value = vr == VR_time ? c->d.t : c->d.v[vr];
@@ -171,7 +171,7 @@ static const char *input_ignored(const CsData *d, unsigned vr)
     return NULL;
 }
 
-CsStatus cs_set(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as_int, double value)
+BUR_API CsStatus cs_set(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as_int, double value)
 {
     if (check_vr(c, fn, vr, type, enum_as_int)) return CS_ERROR;
     const VarInfo *v = &VARS[vr];
@@ -249,7 +249,7 @@ static void refresh(CsData *d)
     write_cycle_outputs(d, &o);
 }
 
-CsStatus cs_exit_init(Cosim *c, const char *fn)
+BUR_API CsStatus cs_exit_init(Cosim *c, const char *fn)
 {
     if (cs_allowed(c, fn, IN(MODE_INIT))) return CS_ERROR;
     CsData *d = &c->d;
@@ -325,7 +325,7 @@ CsStatus cs_exit_init(Cosim *c, const char *fn)
     return status;
 }
 
-CsStatus cs_terminate(Cosim *c, const char *fn)
+BUR_API CsStatus cs_terminate(Cosim *c, const char *fn)
 {
     if (cs_allowed(c, fn, IN(MODE_STEP) | IN(MODE_INIT))) return CS_ERROR;
     c->mode = MODE_TERMINATED;
@@ -403,7 +403,7 @@ static CsStatus advance_external(Cosim *c, double t_cp)
     return CS_OK;
 }
 
-CsStatus cs_do_step(Cosim *c, const char *fn, double t, double h)
+BUR_API CsStatus cs_do_step(Cosim *c, const char *fn, double t, double h)
 {
     if (cs_allowed(c, fn, IN(MODE_STEP))) return CS_ERROR;
     CsData *d = &c->d;
@@ -449,35 +449,35 @@ CsStatus cs_do_step(Cosim *c, const char *fn, double t, double h)
 }
 
 /* ---- FMU state ---------------------------------------------------------------------------------- */
-void cs_state_store(const Cosim *c, CsData *s)
+BUR_API void cs_state_store(const Cosim *c, CsData *s)
 {
     *s = c->d;
     s->mode = c->mode == MODE_TERMINATED ? MODE_STEP : (int)c->mode;
 }
 
-CsData *cs_state_new(const Cosim *c)
+BUR_API CsData *cs_state_new(const Cosim *c)
 {
     CsData *s = malloc(sizeof *s);
     if (s) cs_state_store(c, s);
     return s;
 }
 
-void cs_state_restore(Cosim *c, const CsData *s)
+BUR_API void cs_state_restore(Cosim *c, const CsData *s)
 {
     c->d = *s;
     c->mode = (CsMode)s->mode;
 }
 
-size_t cs_serialized_size(void) { return 8 + sizeof(MODEL_GUID) + sizeof(CsData); }
+BUR_API size_t cs_serialized_size(void) { return 8 + sizeof(MODEL_GUID) + sizeof(CsData); }
 
-void cs_serialize(const CsData *s, unsigned char *buf)
+BUR_API void cs_serialize(const CsData *s, unsigned char *buf)
 {
     memcpy(buf, SERIAL_MAGIC, 8);
     memcpy(buf + 8, MODEL_GUID, sizeof(MODEL_GUID));
     memcpy(buf + 8 + sizeof(MODEL_GUID), s, sizeof *s);
 }
 
-CsStatus cs_deserialize(Cosim *c, const char *fn, const unsigned char *buf, size_t size, CsData *s)
+BUR_API CsStatus cs_deserialize(Cosim *c, const char *fn, const unsigned char *buf, size_t size, CsData *s)
 {
     if (!buf || size != cs_serialized_size() || memcmp(buf, SERIAL_MAGIC, 8) != 0 ||
         memcmp(buf + 8, MODEL_GUID, sizeof(MODEL_GUID)) != 0) {

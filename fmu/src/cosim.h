@@ -41,33 +41,33 @@ typedef struct {
     CsData d;
 } Cosim;
 
-Cosim *cs_new(const char *name, CsLogger logger, void *env, int logging_on);
+BUR_API Cosim *cs_new(const char *name, CsLogger logger, void *env, int logging_on);
 /* fmi2SetDebugLogging / fmi3SetDebugLogging: n = 0 means every category; an unknown name is an error */
-CsStatus cs_set_debug_logging(Cosim *c, const char *fn, int logging_on, size_t n, const char *const names[]);
-void cs_free(Cosim *c);
-void cs_log(Cosim *c, CsStatus status, const char *fmt, ...);
-CsStatus cs_reset(Cosim *c);
+BUR_API CsStatus cs_set_debug_logging(Cosim *c, const char *fn, int logging_on, size_t n, const char *const names[]);
+BUR_API void cs_free(Cosim *c);
+BUR_API void cs_log(Cosim *c, CsStatus status, const char *fmt, ...);
+BUR_API CsStatus cs_reset(Cosim *c);
 /* the experiment: start time, and the stop time if stop_defined (doStep refuses to pass it) */
-CsStatus cs_setup_experiment(Cosim *c, const char *fn, double start_time, int stop_defined, double stop_time);
-CsStatus cs_enter_init(Cosim *c, const char *fn);
-CsStatus cs_exit_init(Cosim *c, const char *fn);
-CsStatus cs_terminate(Cosim *c, const char *fn);
-CsStatus cs_do_step(Cosim *c, const char *fn, double t, double h);
+BUR_API CsStatus cs_setup_experiment(Cosim *c, const char *fn, double start_time, int stop_defined, double stop_time);
+BUR_API CsStatus cs_enter_init(Cosim *c, const char *fn);
+BUR_API CsStatus cs_exit_init(Cosim *c, const char *fn);
+BUR_API CsStatus cs_terminate(Cosim *c, const char *fn);
+BUR_API CsStatus cs_do_step(Cosim *c, const char *fn, double t, double h);
 /* values travel as double; type is the FMI type the caller uses (VT_INT also accepts VT_ENUM when
  * enum_as_int) */
-CsStatus cs_get(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as_int, double *value);
-CsStatus cs_set(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as_int, double value);
+BUR_API CsStatus cs_get(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as_int, double *value);
+BUR_API CsStatus cs_set(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as_int, double value);
 /* returns CS_ERROR (logged) unless the call is allowed in the current mode; mask: 1 << CsMode */
-CsStatus cs_allowed(Cosim *c, const char *fn, unsigned mask);
+BUR_API CsStatus cs_allowed(Cosim *c, const char *fn, unsigned mask);
 #define IN(m) (1u << (m))
 #define ANY_MODE (IN(MODE_INSTANTIATED) | IN(MODE_INIT) | IN(MODE_STEP) | IN(MODE_TERMINATED) | IN(MODE_ERROR))
 
 /* FMU state */
-CsData *cs_state_new(const Cosim *c);
-void cs_state_store(const Cosim *c, CsData *s);
-void cs_state_restore(Cosim *c, const CsData *s);
-size_t cs_serialized_size(void);
-void cs_serialize(const CsData *s, unsigned char *buf);
-CsStatus cs_deserialize(Cosim *c, const char *fn, const unsigned char *buf, size_t size, CsData *s);
+BUR_API CsData *cs_state_new(const Cosim *c);
+BUR_API void cs_state_store(const Cosim *c, CsData *s);
+BUR_API void cs_state_restore(Cosim *c, const CsData *s);
+BUR_API size_t cs_serialized_size(void);
+BUR_API void cs_serialize(const CsData *s, unsigned char *buf);
+BUR_API CsStatus cs_deserialize(Cosim *c, const char *fn, const unsigned char *buf, size_t size, CsData *s);
 
 #endif
