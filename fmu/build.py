@@ -1,6 +1,6 @@
 """Build the FMI 2.0 and FMI 3.0 Co-Simulation FMUs with gcc, offline.
 
-    python fmu/build.py [--out build/fmu]
+    python -m fmu.build [--out build/fmu]
 
 Writes OUT/OrigamiBurrower.fmu (FMI 2.0, binaries/linux64) and OUT/OrigamiBurrower_fmi3.fmu (FMI 3.0,
 binaries/x86_64-linux), each with modelDescription.xml, sources/ (everything needed to rebuild, with the
@@ -14,17 +14,15 @@ import argparse
 import os
 import shutil
 import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(HERE))
-
-import generate  # noqa: E402
+from . import generate
 
 SRC = HERE / "src"
+GOLDEN = HERE / "golden"
 CFLAGS = ["-std=c99", "-O2", "-fPIC", "-ffp-contract=off", "-fvisibility=hidden", "-Wall", "-Wextra", "-Werror"]
 FMI_HEADERS = {"fmi2": ["fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"],
                "fmi3": ["fmi3Functions.h", "fmi3FunctionTypes.h", "fmi3PlatformTypes.h"]}
@@ -104,6 +102,9 @@ def build(out: Path, cc: str = "gcc"):
         shutil.copytree(gen / "parameter_sets", stage / "resources" / "parameter_sets")
         (stage / "documentation").mkdir()
         shutil.copy2(gen / "documentation" / "index.html", stage / "documentation" / "index.html")
+        (stage / "documentation" / "golden").mkdir()
+        for csv in sorted(GOLDEN.glob("*.csv")):       # the reference outputs travel with the FMU
+            shutil.copy2(csv, stage / "documentation" / "golden" / csv.name)
         so = stage / "binaries" / PLATFORM_DIR[version] / f"{generate.MODEL_NAME}.so"
         compile_shared(stage / "sources", version, so, cc)
         (out / "lib").mkdir(exist_ok=True)

@@ -6,7 +6,7 @@ FMI versions cannot drift.  Design defaults and presets are read from rft_model.
 of foot designs); the physical constants of the C core (Treers 2021, Li 2013, Gauss-Legendre nodes,
 split tolerances) are read from rft_model, so no number is copied by hand.
 
-    python fmu/generate.py OUTDIR     # writes OUTDIR/{fmi2,fmi3}/modelDescription.xml, OUTDIR/include/*.h, ...
+    python -m fmu.generate OUTDIR     # writes OUTDIR/{fmi2,fmi3}/modelDescription.xml, OUTDIR/include/*.h, ...
 """
 from __future__ import annotations
 
@@ -18,16 +18,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
+import numpy as np
+
+from rft_model import designs as D
+from rft_model import locomotion as L
+from rft_model import media as M
+from rft_model.references import value
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-import numpy as np  # noqa: E402
-
-from rft_model import designs as D  # noqa: E402
-from rft_model import locomotion as L  # noqa: E402
-from rft_model import media as M  # noqa: E402
-from rft_model.references import value  # noqa: E402
 
 MODEL_NAME = "OrigamiBurrower"
 DEFAULT_DESIGN = "45-FJ"
@@ -491,9 +489,9 @@ def index_html(V, readme: str) -> str:
         dv = _design_values(D.DESIGNS[n])
         presets.append("<tr><td>" + n + "</td>" + "".join(
             f"<td>{math.degrees(dv[c]):.4g} deg</td>" if c.endswith("_rad") else f"<td>{dv[c]:.4g}</td>" for c in cols) + "</tr>")
-    import make_golden
+    from . import make_golden
     golden = "\n".join(
-        f"<tr><td><code>{n}</code></td><td>{html.escape(desc)}</td><td><code>{html.escape(repr(sv) if sv else 'defaults')}"
+        f"<tr><td><a href=\"golden/{n}.csv\"><code>{n}</code></a></td><td>{html.escape(desc)}</td><td><code>{html.escape(repr(sv) if sv else 'defaults')}"
         f"</code></td><td>{nc}</td></tr>" for n, (desc, sv, nc) in make_golden.SCENARIOS.items())
     body = DOC_TEMPLATE.format(golden=golden, log_categories="; ".join(
         f"<code>{n}</code> ({html.escape(d)})" for n, d in LOG_CATEGORIES),
@@ -630,9 +628,10 @@ after initialisation, ...): error status and a logged sentence, never a crash.</
 </ul>
 
 <h2>Reference scenarios (golden CSVs)</h2>
-<p>Each scenario's output (output interval period / 100) is shipped with the project as
-<code>fmu/golden/&lt;name&gt;.csv</code>, written from the Python reference rft_model, and the FMUs are
-tested against it to 1e-9 relative. At a turning point the row holds the left limits (the end of the
+<p>Each scenario's output (output interval period / 100) travels in this archive as
+<code>documentation/golden/&lt;name&gt;.csv</code> (in the project: <code>fmu/golden/</code>), written from one
+call of the Python reference rft_model.locomotion.burrow, and the FMUs are tested against it to 1e-9 relative.
+A scenario's start values are given with the design by name (<code>design</code>). At a turning point the row holds the left limits (the end of the
 half-stroke that ends there) and the cycle that closes there is already counted.</p>
 <table><tr><th>name</th><th>scenario</th><th>start values</th><th>cycles</th></tr>
 {golden}

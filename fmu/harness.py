@@ -1,6 +1,6 @@
 """Drive the built FMUs through fmpy (FMU2Slave / FMU3Slave), and the matching rft_model references.
 
-Used by tests/test_fmu_*.py, fmu/bench.py and fmu/make_golden.py.  Variables are set and read by name;
+Used by tests/test_fmu_*.py and fmu.bench.  Variables are set and read by name;
 log messages are collected in ``Slave.messages``.
 """
 from __future__ import annotations
@@ -22,7 +22,7 @@ OUTPUTS = ("x_front_m", "x_rear_m", "x_body_m", "theta_front_rad", "theta_rear_r
 
 
 def _design_parameters() -> tuple:
-    import generate
+    from . import generate
     return tuple(v.name for v in generate.variables() if v.design_field)
 
 
@@ -204,53 +204,10 @@ def simulate(version: int = 2, output_interval: float | None = None, stop_time: 
 
 
 # ---- rft_model references ------------------------------------------------------------------------------
-class ExternalHalfStroke:
-    """The external-force half-stroke law (the FMU's coupling input): cap = force, s_cap = 0,
-    envelope = cap, s_of_force = 0 -- the tie law of the rft_model tests."""
-
-    def __init__(self, force_N: float, state, direction: int):
-        self.cap = abs(force_N)
-        self.s_cap = 0.0
-        self.theta0 = state.theta
-        self.direction = direction
-        self.kinks = []
-
-    def envelope(self, s):
-        return self.cap
-
-    def s_of_force(self, F, at_cap=False):
-        return 0.0
-
-    def force(self, s):
-        return self.cap
-
-    def theta_at(self, s):
-        return self.theta0
-
-    def work(self, s):
-        return self.cap * s if s > 0 else 0.0
-
-    def end_state(self, st, s):
-        from rft_model.locomotion import PairState
-        return st if s <= 0.0 else PairState(st.theta, self.direction)
-
-
-class PerPairLaw:
-    """A Burrower law that gives the front and the rear pair different laws (RFT or an external
-    force); Burrower.begin_half starts the front's half-stroke first, then the rear's."""
-
-    def __init__(self, design, mobilisation_m=0.0, front_force_N=None, rear_force_N=None):
-        from rft_model.locomotion import RftPairLaw
-        self.rft = RftPairLaw(design, mobilisation_m)
-        self.forces = (front_force_N, rear_force_N)
-        self._next = 0
-
-    def start(self, state, direction, orientation):
-        F = self.forces[self._next]
-        self._next = 1 - self._next
-        if F is None:
-            return self.rft.start(state, direction, orientation)
-        return ExternalHalfStroke(F, state, direction)
+# The external-force law and the per-pair law choice live in rft_model (the one reference model); these
+# names are kept for the callers that used them from here.
+from rft_model.locomotion import ExternalForceHalfStroke as ExternalHalfStroke  # noqa: E402,F401
+from rft_model.locomotion import PerPairLaw  # noqa: E402,F401
 
 
 def fmu_design_params(d) -> dict:

@@ -1,6 +1,6 @@
 """Write the golden output CSVs fmu/golden/<scenario>.csv from the reference rft_model (not from the FMU).
 
-    python fmu/make_golden.py
+    python -m fmu.make_golden
 
 Each scenario is documented in SCENARIOS (FMU start values) and on the documentation page; the FMU run
 with those start values, output interval period/100, must reproduce the CSV to 1e-9 relative
@@ -9,20 +9,15 @@ that ends there, as rft_model.burrow samples them) and the cycle that closes the
 """
 from __future__ import annotations
 
-import math
-import sys
 from pathlib import Path
 
 import numpy as np
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
-sys.path.insert(0, str(HERE))
+from rft_model import designs as D
+from rft_model import locomotion as L
+from rft_model.references import value
 
-from rft_model import designs as D  # noqa: E402
-from rft_model import locomotion as L  # noqa: E402
-from rft_model.references import value  # noqa: E402
-import harness as H  # noqa: E402
+HERE = Path(__file__).resolve().parent
 
 GOLDEN = HERE / "golden"
 COLUMNS = ("time", "extension_m", "x_front_m", "x_rear_m", "x_body_m", "theta_front_rad", "theta_rear_rad",
@@ -48,40 +43,18 @@ SCENARIOS = {
 
 
 def reference(start_values: dict, n_cycles: int, n: int = 50) -> dict:
-    """rft_model.Burrower driven as rft_model.burrow drives it (begin_half at every turning point),
-    with the scenario's waveform and pair laws; arrays per column."""
+    """One rft_model.burrow() call with the scenario's design, drive, waveform and pair laws; arrays per
+    column (R_T 0 before the first complete cycle, as the FMU reports it)."""
     sv = dict(start_values)
-    d = D.DESIGNS[sv.get("design", "45-FJ")]
-    stroke, period = sv.get("stroke_m", 0.1), sv.get("period_s", _T100)
-    mob = sv.get("mobilisation_length_m", 0.0)
     front = sv.get("front_force_input_N", 0.0) if sv.get("front_force_external") else None
     rear = sv.get("rear_force_input_N", 0.0) if sv.get("rear_force_external") else None
-    law = H.PerPairLaw(d, mob, front, rear) if (front is not None or rear is not None) else None
-    b = L.Burrower(d, mob, law=law)
-    sine = sv.get("waveform") == "sine"
-
-    def ext(sign, x):
-        if sine:
-            c = math.cos(math.pi * x)
-            return stroke * (1 - c) / 2 if sign > 0 else stroke * (1 + c) / 2
-        return stroke * x if sign > 0 else stroke * (1 - x)
-
-    def row(t):
-        rt = b.translation_ratio
-        return [t, b.ext, b.x_front, b.x_rear, b.x_body, b.theta_front, b.theta_rear, b.force_front, b.force_rear,
-                b.force, b.work, 0.0 if math.isnan(rt) else rt, len(b.cycles)]
-
-    rows = [row(0.0)]
-    for k in range(n_cycles):
-        for half, sign in ((0, +1), (1, -1)):
-            b.begin_half(sign)
-            for j in range(1, n + 1):
-                # the triangle exactly as burrow() samples it, or the sine
-                b.move_to(ext(sign, j / n) if sine else stroke * j / n if sign > 0 else stroke * (n - j) / n)
-                rows.append(row(period * (2 * k + half + j / n) / 2))
-        b.begin_half(+1)                                   # the cycle closes at the turning point
-        rows[-1][-2:] = row(0.0)[-2:]
-    return {c: np.array([r[i] for r in rows]) for i, c in enumerate(COLUMNS)}
+    r = L.burrow(D.DESIGNS[sv.get("design", "45-FJ")], sv.get("stroke_m", 0.1), sv.get("period_s", _T100),
+                 sv.get("mobilisation_length_m", 0.0), n_cycles=n_cycles, samples_per_half=n,
+                 waveform=sv.get("waveform", "triangle"), front_force_N=front, rear_force_N=rear)
+    rt = np.nan_to_num(r.last_cycle_translation_ratio, nan=0.0)
+    cols = (r.t_s, r.actuator_extension_m, r.x_front_m, r.x_rear_m, r.x_body_m, r.theta_front_rad,
+            r.theta_rear_rad, r.force_front_N, r.force_rear_N, r.actuator_force_N, r.work_J, rt, r.cycle_count)
+    return dict(zip(COLUMNS, (np.asarray(c) for c in cols)))
 
 
 def main():

@@ -4,7 +4,7 @@
 FMU_OUT    := build/fmu
 FMU_FILES  := $(FMU_OUT)/OrigamiBurrower.fmu $(FMU_OUT)/OrigamiBurrower_fmi3.fmu
 # rft_model is an input: the design table and the constants of the C core are generated from it
-FMU_INPUTS := $(wildcard fmu/src/*.c fmu/src/*.h fmu/*.py) fmu/readme.md \
+FMU_INPUTS := $(wildcard fmu/src/*.c fmu/src/*.h fmu/*.py fmu/golden/*.csv) fmu/readme.md \
               rft_model/designs.py rft_model/media.py rft_model/locomotion.py rft_model/kinematics.py
 
 .PHONY: fmu bench-fmu
@@ -12,10 +12,10 @@ FMU_INPUTS := $(wildcard fmu/src/*.c fmu/src/*.h fmu/*.py) fmu/readme.md \
 fmu: $(FMU_FILES)
 
 $(FMU_FILES) &: $(FMU_INPUTS) | $(STAMP)
-	$(VPY) fmu/build.py --out $(FMU_OUT)
+	$(VPY) -m fmu.build --out $(FMU_OUT)
 
 bench-fmu: fmu
-	$(VPY) fmu/bench.py --out $(FMU_OUT)
+	$(VPY) -m fmu.bench --out $(FMU_OUT)
 
 TEST_DEPS  += fmu
 BENCH_DEPS += bench-fmu

@@ -215,6 +215,74 @@ def split(hf, hr, u: float):
     return sf, sr, force
 
 
+class ExternalForceHalfStroke:
+    """A pair whose resistance comes from outside (the FMU's coupling input, e.g. a DEM force): along one
+    half-stroke its resistance is the constant |force_N| whatever the displacement, so cap = |force_N|,
+    s_cap = 0, envelope = cap, s_of_force = 0 (it does not move while the actuator force is below the cap,
+    and takes all the travel beyond the other pair's resistance once reached); its foot angle is not
+    modelled and keeps its value; work = cap s."""
+
+    def __init__(self, force_N: float, state: PairState, direction: int):
+        self.cap = abs(force_N)
+        self.s_cap = 0.0
+        self.theta0 = state.theta
+        self.direction = direction
+        self.kinks: list = []
+
+    def envelope(self, s: float) -> float:
+        return self.cap
+
+    def s_of_force(self, F: float, at_cap: bool = False) -> float:
+        return 0.0
+
+    def force(self, s: float) -> float:
+        return self.cap
+
+    def theta_at(self, s: float) -> float:
+        return self.theta0
+
+    def work(self, s: float) -> float:
+        return self.cap * s if s > 0 else 0.0
+
+    def end_state(self, st: PairState, s: float) -> PairState:
+        return st if s <= 0.0 else PairState(st.theta, self.direction)
+
+
+class PerPairLaw:
+    """A Burrower law that gives the front and the rear pair each its own law: RFT (force None) or an
+    external force (ExternalForceHalfStroke).  Burrower starts the front's half-stroke first, then the
+    rear's, so the calls alternate front, rear.  set_force changes one pair's external force (the
+    Burrower's set_external_force closes and reopens the running half-stroke for it)."""
+
+    def __init__(self, design: FootDesign, mobilisation_m: float = 0.0, front_force_N: float | None = None,
+                 rear_force_N: float | None = None):
+        self.rft = RftPairLaw(design, mobilisation_m)
+        self.forces = [front_force_N, rear_force_N]
+        self._next = 0
+
+    def start(self, state: PairState, direction: int, orientation: int):
+        F = self.forces[self._next]
+        self._next = 1 - self._next
+        if F is None:
+            return self.rft.start(state, direction, orientation)
+        return ExternalForceHalfStroke(F, state, direction)
+
+
+WAVEFORMS = ("triangle", "sine")
+
+
+def extension_at(waveform: str, stroke_m: float, sign: int, x: float) -> float:
+    """The internal drive: actuator extension at fraction x in [0, 1] of a half-stroke (sign +1 extension,
+    -1 contraction).  triangle: constant speed (the paper's switched DC actuator, Sec. 2.2);
+    sine: extension(t) = stroke (1 - cos(2 pi t / period)) / 2."""
+    if waveform == "sine":
+        c = math.cos(math.pi * x)
+        return stroke_m * (1 - c) / 2 if sign > 0 else stroke_m * (1 + c) / 2
+    if waveform != "triangle":
+        raise ValueError(f"waveform must be one of {', '.join(WAVEFORMS)}, got {waveform!r}")
+    return stroke_m * x if sign > 0 else stroke_m * (1 - x)
+
+
 class Burrower:
     """The quasi-static burrower as a stepper: feed it actuator extensions, read its state.
 
@@ -316,6 +384,28 @@ class Burrower:
         self.u += abs(du)
         self.sf, self.sr, self.force = split(self.hf, self.hr, self.u)
 
+    def set_external_force(self, pair: str, force_N: float):
+        """Change the external force of pair "front" or "rear" (law: a PerPairLaw where that pair is
+        external): the running half-stroke is closed and a new one opened at the current state (positions,
+        angles, mobilisation and work carry over; no cycle bookkeeping), so the new force applies from here
+        on.  The FMU does this when its force input changes between two communication steps."""
+        i = ("front", "rear").index(pair)
+        law = self.law
+        if not isinstance(law, PerPairLaw) or law.forces[i] is None:
+            raise ValueError(f"the {pair} pair has no external force (use PerPairLaw with {pair}_force_N)")
+        if abs(force_N) == abs(law.forces[i]):
+            return
+        if self.hf is not None:
+            self.work0 = self.work
+            self.front = self.hf.end_state(self.front, self.sf)
+            self.rear = self.hr.end_state(self.rear, self.sr)
+            self.xf0, self.xr0 = self.x_front, self.x_rear
+        law.forces[i] = abs(force_N)
+        if self.hf is not None:
+            self.hf = law.start(self.front, +self.sign, self.orientation)
+            self.hr = law.start(self.rear, -self.sign, self.orientation)
+            self.u = self.sf = self.sr = self.force = 0.0
+
     @property
     def translation_ratio(self) -> float:
         """R_T of the last complete cycle (Eq. 1), NaN before the first."""
@@ -346,6 +436,11 @@ class BurrowResult:
     cycles: list = field(default_factory=list)
     cycles_to_periodic: int | None = None
     translation_ratio: float = math.nan
+    #: per sample: complete cycles so far, and R_T of the last of them (NaN before the first); at a turning
+    #: point the cycle that closes there is counted
+    cycle_count: np.ndarray | None = None
+    last_cycle_translation_ratio: np.ndarray | None = None
+    waveform: str = "triangle"
 
     @property
     def x_body_m(self):
@@ -379,11 +474,14 @@ def _check_positive(name, value, hi, unit):
 
 def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_45FJ_100mm_s"), mobilisation_m: float = 0.0,
            n_cycles: int | None = None, max_cycles: int = 500, periodic_tol: float = 1e-10,
-           samples_per_half: int = 50, orientation: int = +1, law=None) -> BurrowResult:
+           samples_per_half: int = 50, orientation: int = +1, law=None, waveform: str = "triangle",
+           front_force_N: float | None = None, rear_force_N: float | None = None) -> BurrowResult:
     """Run the quasi-static burrower with the paper's triangle drive until its cycle repeats.
 
     The actuator follows a triangle wave (the switched DC actuator of Sec. 2.2): extension by the
-    stroke over the first half period, contraction over the second.  Both pairs start closed
+    stroke over the first half period, contraction over the second; or, with waveform="sine", the
+    sine of ``extension_at``.  front_force_N / rear_force_N (N, constant) make that pair's resistance
+    the external force instead of RFT (``PerPairLaw``, the FMU's coupling inputs).  Both pairs start closed
     (theta_min).  orientation = -1 turns both pairs' feet around.  The cycle is periodic once the
     per-cycle net displacement (relative) and both pairs' end angles (rad) change by less than
     periodic_tol from one cycle to the next; R_T is then net forward displacement per cycle / stroke
@@ -394,8 +492,15 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
     _check_positive("period_s", period_s, 1e6, "s")
     if n_cycles is not None and not (isinstance(n_cycles, int) and 1 <= n_cycles <= 100_000):
         raise ValueError(f"n_cycles must be an integer in [1, 100000], got {n_cycles!r}")
+    if waveform not in WAVEFORMS:
+        raise ValueError(f"waveform must be one of {', '.join(WAVEFORMS)}, got {waveform!r}")
+    if front_force_N is not None or rear_force_N is not None:
+        if law is not None:
+            raise ValueError("give either law or front_force_N / rear_force_N, not both")
+        law = PerPairLaw(design, mobilisation_m, front_force_N, rear_force_N)
     b = Burrower(design, mobilisation_m, orientation, law)
     rows = [(0.0, 0.0, 0.0, 0.0, b.theta_front, b.theta_rear, 0.0, 0.0, 0.0, 0.0)]
+    counts, ratios = [0], [math.nan]
     limit = n_cycles if n_cycles is not None else max_cycles
     periodic_at, prev = None, None
     n = samples_per_half
@@ -403,11 +508,17 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
         for half, sign in ((0, +1), (1, -1)):
             b.begin_half(sign)
             for j in range(1, n + 1):
-                ext = stroke_m * j / n if sign > 0 else stroke_m * (n - j) / n
+                if waveform == "triangle":    # exactly these samples (kept bit-for-bit from before the sine)
+                    ext = stroke_m * j / n if sign > 0 else stroke_m * (n - j) / n
+                else:
+                    ext = extension_at(waveform, stroke_m, sign, j / n)
                 b.move_to(ext)
                 rows.append((period_s * (2 * k + half + j / n) / 2, b.ext, b.x_front, b.x_rear, b.theta_front,
                              b.theta_rear, b.force_front, b.force_rear, b.force, b.work))
+                counts.append(len(b.cycles))
+                ratios.append(b.translation_ratio)
         b.begin_half(+1)                      # closes the cycle at the turning point t = (k+1) T
+        counts[-1], ratios[-1] = len(b.cycles), b.translation_ratio
         cyc = b.cycles[-1]
         cur = (cyc["displacement_m"], b.front.theta, b.rear.theta)
         if prev is not None and periodic_at is None:
@@ -420,7 +531,9 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
         prev = cur
     a = np.array(rows)
     res = BurrowResult(design.name, stroke_m, period_s, mobilisation_m, *a.T, cycles=b.cycles,
-                       cycles_to_periodic=periodic_at, translation_ratio=b.translation_ratio)
+                       cycles_to_periodic=periodic_at, translation_ratio=b.translation_ratio,
+                       cycle_count=np.array(counts), last_cycle_translation_ratio=np.array(ratios),
+                       waveform=waveform)
     return res
 
 

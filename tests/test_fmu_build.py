@@ -9,12 +9,11 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "fmu"))
-import harness as H  # noqa: E402
+from fmu import harness as H
 
-from rft_model import designs as D  # noqa: E402
-from rft_model import locomotion as L  # noqa: E402
-from rft_model.references import value  # noqa: E402
+from rft_model import designs as D
+from rft_model import locomotion as L
+from rft_model.references import value
 
 T_PAPER, N_PAPER = value("period_45FJ_100mm_s"), int(value("cycles_45FJ_100mm"))
 

@@ -1,5 +1,4 @@
-"""The FMUs reproduce the golden CSVs fmu/golden/*.csv (written from rft_model by fmu/make_golden.py)."""
-import sys
+"""The FMUs reproduce the golden CSVs fmu/golden/*.csv (written from rft_model by fmu.make_golden)."""
 import zipfile
 from pathlib import Path
 
@@ -7,10 +6,9 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "fmu"))
-import harness as H  # noqa: E402
-import make_golden as G  # noqa: E402
-from rft_model.references import value  # noqa: E402
+from fmu import harness as H
+from fmu import make_golden as G
+from rft_model.references import value
 
 pytestmark = pytest.mark.fmu
 RTOL = 1e-9
@@ -19,6 +17,22 @@ RTOL = 1e-9
 def read_csv(path):
     data = np.genfromtxt(path, delimiter=",", names=True)
     return {n: data[n] for n in data.dtype.names}
+
+
+def archived_csv(version, name):
+    """The golden CSV as it travels in the FMU archive (documentation/golden/<name>.csv)."""
+    import io
+    with zipfile.ZipFile(H.FMU_PATHS[version]) as z:
+        return read_csv(io.BytesIO(z.read(f"documentation/golden/{name}.csv")))
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_golden_csvs_travel_in_the_archive(version):
+    with zipfile.ZipFile(H.FMU_PATHS[version]) as z:
+        names = sorted(n for n in z.namelist() if n.startswith("documentation/golden/"))
+        assert names == sorted(f"documentation/golden/{n}.csv" for n in G.SCENARIOS)
+        for n in G.SCENARIOS:
+            assert z.read(f"documentation/golden/{n}.csv") == (G.GOLDEN / f"{n}.csv").read_bytes(), n
 
 
 def test_every_golden_csv_belongs_to_a_documented_scenario():
@@ -33,7 +47,7 @@ def test_every_golden_csv_belongs_to_a_documented_scenario():
 @pytest.mark.parametrize("name", list(G.SCENARIOS))
 def test_fmu_matches_golden(name, version):
     desc, sv, n_cycles = G.SCENARIOS[name]
-    gold = read_csv(G.GOLDEN / f"{name}.csv")
+    gold = archived_csv(version, name)
     period = sv.get("period_s", value("period_45FJ_100mm_s"))
     r = H.simulate(version, output_interval=period / 100, stop_time=n_cycles * period, start_values=sv)
     assert len(r) == len(gold["time"])
@@ -48,7 +62,7 @@ def test_fmu_matches_golden(name, version):
 
 @pytest.mark.parametrize("name", list(G.SCENARIOS))
 def test_golden_is_still_the_rft_model_reference(name):
-    """The CSVs are rft_model's output (regenerate with `python fmu/make_golden.py` if rft_model changes)."""
+    """The CSVs are rft_model's output (regenerate with `python -m fmu.make_golden` if rft_model changes)."""
     desc, sv, n_cycles = G.SCENARIOS[name]
     gold = read_csv(G.GOLDEN / f"{name}.csv")
     ref = G.reference(sv, n_cycles)

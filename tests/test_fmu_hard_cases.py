@@ -1,17 +1,15 @@
 """The numerically hard cases listed on the FMU's documentation page, each through fmpy."""
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "fmu"))
-import harness as H  # noqa: E402
+from fmu import harness as H
 
-from rft_model import designs as D  # noqa: E402
-from rft_model import locomotion as L  # noqa: E402
-from rft_model.references import value  # noqa: E402
+from rft_model import designs as D
+from rft_model import locomotion as L
+from rft_model.references import value
 
 pytestmark = pytest.mark.fmu
 RTOL = 1e-9

@@ -2,18 +2,16 @@
 designs as SSP parameter sets, the stop time, the corner cases of doStep, declared bounds, the status
 functions, log categories and the warnings for ignored inputs (issue 12, items 1-3)."""
 import math
-import sys
 import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "fmu"))
-import harness as H  # noqa: E402
+from fmu import harness as H
 
-from rft_model import designs as D  # noqa: E402
-from rft_model import locomotion as L  # noqa: E402
+from rft_model import designs as D
+from rft_model import locomotion as L
 
 pytestmark = pytest.mark.fmu
 RTOL = 1e-9

@@ -2,15 +2,13 @@
 misuse -> free, in both FMUs' shared libraries loaded with dlopen (driver: fmu/tests/memcheck.c)."""
 import shutil
 import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "fmu"))
-import harness as H  # noqa: E402
+from fmu import harness as H
 
 pytestmark = pytest.mark.fmu
 

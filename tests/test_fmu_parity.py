@@ -2,18 +2,16 @@
 (through fmpy.simulate_fmu, a co-simulation with communication points on burrow()'s samples), the
 external drive against locomotion.drive(), the external-force law, and the preset override rule."""
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "fmu"))
-import harness as H  # noqa: E402
+from fmu import harness as H
 
-from rft_model import designs as D  # noqa: E402
-from rft_model import locomotion as L  # noqa: E402
-from rft_model.references import value  # noqa: E402
+from rft_model import designs as D
+from rft_model import locomotion as L
+from rft_model.references import value
 
 pytestmark = pytest.mark.fmu
 RTOL = 1e-9

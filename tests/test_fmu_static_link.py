@@ -3,17 +3,15 @@ FMU, each one translation unit (sources/static_fmi*.c), link statically into one
 with different designs, each reproducing rft_model (issue 12, item 4)."""
 import re
 import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "fmu"))
-import harness as H  # noqa: E402
+from fmu import harness as H
 
-from rft_model import designs as D  # noqa: E402
-from rft_model import locomotion as L  # noqa: E402
+from rft_model import designs as D
+from rft_model import locomotion as L
 
 pytestmark = pytest.mark.fmu
 CFLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror"]
