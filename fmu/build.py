@@ -63,7 +63,7 @@ def copy_fmi_header(name: str, dest: Path):
 
 def stage_sources(version: str, gen: Path, dest: Path):
     dest.mkdir(parents=True, exist_ok=True)
-    for f in generate.SOURCES + [f"{version}.c", f"static_{version}.c"] + ["burrower.h", "cosim.h"]:
+    for f in generate.SOURCES + [f"{version}.c", f"static_{version}.c"] + ["burrower.h", "cosim.h", "model.h"]:
         shutil.copy2(SRC / f, dest / f)
     for f in ("model_vars.h", "rft_constants.h"):
         shutil.copy2(gen / "include" / f, dest / f)

@@ -34,8 +34,8 @@ PAPER_STROKE_M = 0.100
 PAPER_PERIOD_S = value("period_45FJ_100mm_s")
 PAPER_CYCLES = int(value("cycles_45FJ_100mm"))
 SAMPLES_PER_PERIOD = 100
-SOURCES = ["burrower.c", "cosim.c"]
-HEADERS = ["burrower.h", "cosim.h", "model_vars.h", "rft_constants.h"]
+SOURCES = ["burrower.c", "cosim.c", "model.c"]
+HEADERS = ["burrower.h", "cosim.h", "model.h", "model_vars.h", "rft_constants.h"]
 
 DESIGN_NAMES = list(D.DESIGNS)
 #: The DesignPreset item that selects the design parameters themselves (the default): then no start value

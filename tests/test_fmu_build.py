@@ -88,12 +88,12 @@ def test_archive_layout_and_sources_rebuild(version, tmp_path):
         names = set(z.namelist())
         z.extractall(tmp_path)
     assert {"modelDescription.xml", f"binaries/{plat}/OrigamiBurrower.so", "documentation/index.html",
-            "sources/burrower.c", "sources/cosim.c", f"sources/fmi{version}.c"} <= names
+            "sources/burrower.c", "sources/cosim.c", "sources/model.c", f"sources/fmi{version}.c"} <= names
     if version == 3:
         assert "sources/buildDescription.xml" in names
     src = tmp_path / "sources"
     out = tmp_path / "rebuilt.so"
-    files = [str(src / f) for f in ("burrower.c", "cosim.c", f"fmi{version}.c")]
+    files = [str(src / f) for f in ("burrower.c", "cosim.c", "model.c", f"fmi{version}.c")]
     subprocess.run(["gcc", "-std=c99", "-shared", "-fPIC", "-O2", "-I", str(src), *files, "-o", str(out), "-lm"],
                    check=True)
     syms = subprocess.run(["nm", "-D", "--defined-only", str(out)], capture_output=True, text=True).stdout

@@ -1,7 +1,9 @@
-/* Co-simulation layer shared by fmi2.c and fmi3.c (see cosim.h). */
+/* The generic co-simulation layer shared by fmi2.c and fmi3.c (see cosim.h): the FMI state machine,
+ * argument checks with logged sentences, logging and its categories, the experiment (start and stop time),
+ * variables by value reference with their declared types and bounds, and the FMU state.  Nothing here
+ * knows the burrower: the model's part is model.c, reached through the hooks declared in cosim.h. */
 #include "cosim.h"
 
-#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -10,10 +12,6 @@
 
 static const char *const MODE_NAMES[] = {"instantiated", "initialization mode", "step mode", "terminated",
                                          "error"};
-/* A step may cross at most this many turning points of the internal drive. */
-#define MAX_TURNS_PER_STEP 1000000L
-/* A communication point this close to a turning point (in half-periods) is on it. */
-#define TURN_SNAP 1e-9
 #define SERIAL_MAGIC "OBUR0002"
 /* A step may end this far (relative to the stop time + 1 s) past the stop time: the roundoff of an
  * importer that sums its steps. */
@@ -149,7 +147,7 @@ static CsStatus check_vr(Cosim *c, const char *fn, unsigned vr, VarType type, in
 BUR_API CsStatus cs_get(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as_int, double *value)
 {
     if (check_vr(c, fn, vr, type, enum_as_int)) return CS_ERROR;
-    *value = vr == VR_time ? c->d.t : c->d.v[vr];
+    *value = VARS[vr].causality == VC_INDEPENDENT ? c->d.t : c->d.v[vr];
     return CS_OK;
 }
 
@@ -157,18 +155,6 @@ static void range_text(const VarInfo *v, char *buf, size_t n)
 {
     if (v->type == VT_BOOL) { snprintf(buf, n, "false or true"); return; }
     snprintf(buf, n, "[%.10g, %.10g]%s%s", v->min, v->max, v->unit[0] ? " " : "", v->unit);
-}
-
-/* NULL if the current parameters use input vr, else why not */
-static const char *input_ignored(const CsData *d, unsigned vr)
-{
-    if (vr == VR_actuator_extension_m && (int)d->v[VR_drive_mode] != DRIVE_EXTERNAL)
-        return "drive_mode is internal (the FMU drives the actuator; set drive_mode = external to use it)";
-    if (vr == VR_front_force_input_N && d->v[VR_front_force_external] == 0.0)
-        return "front_force_external is false (the front pair's resistance is RFT; set it true to use the input)";
-    if (vr == VR_rear_force_input_N && d->v[VR_rear_force_external] == 0.0)
-        return "rear_force_external is false (the rear pair's resistance is RFT; set it true to use the input)";
-    return NULL;
 }
 
 BUR_API CsStatus cs_set(Cosim *c, const char *fn, unsigned vr, VarType type, int enum_as_int, double value)
@@ -197,10 +183,10 @@ BUR_API CsStatus cs_set(Cosim *c, const char *fn, unsigned vr, VarType type, int
     }
     int bad = value < v->min || value > v->max;
     if (v->type != VT_REAL && value != floor(value)) bad = 1;
-    if (vr == VR_orientation && value == 0.0) bad = 1;
-    if (bad) {
-        if (vr == VR_orientation)
-            cs_log(c, CS_ERROR, "%s: orientation must be +1 or -1, got %g.", fn, value);
+    const char *refused = bad ? NULL : model_refuse_value(vr, value);
+    if (bad || refused) {
+        if (refused)
+            cs_log(c, CS_ERROR, "%s: %s, got %g.", fn, refused, value);
         else
             cs_log(c, CS_ERROR, "%s: %s must be in %s, got %.17g.", fn, v->name, range, value);
         return CS_ERROR;
@@ -209,197 +195,27 @@ BUR_API CsStatus cs_set(Cosim *c, const char *fn, unsigned vr, VarType type, int
     c->d.user_set[vr] = 1;
     /* in step mode the parameters are fixed, so an input the mode ignores is known now (before: at the end
      * of initialisation) */
-    if (c->mode == MODE_STEP && v->causality == VC_INPUT && value != v->start && input_ignored(&c->d, vr)) {
-        cs_log(c, CS_WARNING, "%s: %s = %g is ignored: %s.", fn, v->name, value, input_ignored(&c->d, vr));
+    const char *why = c->mode == MODE_STEP && v->causality == VC_INPUT && value != v->start
+                          ? model_input_ignored(&c->d, vr) : NULL;
+    if (why) {
+        cs_log(c, CS_WARNING, "%s: %s = %g is ignored: %s.", fn, v->name, value, why);
         return CS_WARNING;
     }
     return CS_OK;
 }
 
-/* ---- outputs ------------------------------------------------------------------------------------ */
-static void write_outputs(CsData *d, const BurOutputs *o)
-{
-    d->v[VR_x_front_m] = o->x_front;
-    d->v[VR_x_rear_m] = o->x_rear;
-    d->v[VR_x_body_m] = o->x_body;
-    d->v[VR_theta_front_rad] = o->theta_front;
-    d->v[VR_theta_rear_rad] = o->theta_rear;
-    d->v[VR_force_front_N] = o->force_front;
-    d->v[VR_force_rear_N] = o->force_rear;
-    d->v[VR_actuator_force_N] = o->actuator_force;
-    d->v[VR_extension_m] = o->ext;
-    d->v[VR_net_displacement_m] = o->x_body;
-    d->v[VR_actuator_work_J] = o->work;
-}
-
-static void write_cycle_outputs(CsData *d, const BurOutputs *o)
-{
-    d->v[VR_translation_ratio] = o->translation_ratio;
-    d->v[VR_cycle_count] = (double)o->cycles;
-    d->v[VR_cycle_work_J] = o->cycle_work;
-    double T = (int)d->v[VR_drive_mode] == DRIVE_INTERNAL ? d->v[VR_period_s] : d->last_cycle_s;
-    d->v[VR_mean_power_W] = (o->cycles > 0 && T > 0.0) ? o->cycle_work / T : 0.0;
-}
-
-static void refresh(CsData *d)
-{
-    BurOutputs o;
-    bur_outputs(&d->bur, &o);
-    write_outputs(d, &o);
-    write_cycle_outputs(d, &o);
-}
-
 BUR_API CsStatus cs_exit_init(Cosim *c, const char *fn)
 {
     if (cs_allowed(c, fn, IN(MODE_INIT))) return CS_ERROR;
-    CsData *d = &c->d;
-    CsStatus status = CS_OK;
-    /* the design in use: a named design's table row, or the design parameters as set */
-    double v[N_VARS + 1];
-    memcpy(v, d->v, sizeof v);
-    int design = (int)v[VR_design];
-    if (design != DESIGN_PARAMETERS) {
-        char ignored[512] = "";
-        size_t len = 0;
-        for (int j = 0; j < N_DESIGN_FIELDS; j++) {
-            unsigned vr = DESIGN_FIELD_VR[j];
-            if (d->user_set[vr] && v[vr] != VARS[vr].start && len + 40 < sizeof ignored)
-                len += (size_t)snprintf(ignored + len, sizeof ignored - len, "%s%s", len ? ", " : "", VARS[vr].name);
-            v[vr] = PRESET_VALUES[design - 1][j];
-        }
-        if (d->user_set[VR_use_fitted_coefficients] && v[VR_use_fitted_coefficients] != 0.0 &&
-            len + 40 < sizeof ignored)
-            len += (size_t)snprintf(ignored + len, sizeof ignored - len, "%suse_fitted_coefficients", len ? ", " : "");
-        v[VR_use_fitted_coefficients] = 0.0;
-        if (len) {
-            cs_log(c, CS_WARNING, "%s: design = %s uses that design's table values; the design parameters set "
-                   "to other values than their start values (%s) are not used (set design = parameters to use "
-                   "them).", fn, PRESET_NAMES[design - 1], ignored);
-            status = CS_WARNING;
-        }
-    }
-    static const unsigned INPUTS[] = {VR_actuator_extension_m, VR_front_force_input_N, VR_rear_force_input_N};
-    for (size_t i = 0; i < sizeof INPUTS / sizeof INPUTS[0]; i++) {
-        unsigned vr = INPUTS[i];
-        const char *why = input_ignored(d, vr);
-        if (d->user_set[vr] && v[vr] != VARS[vr].start && why) {
-            cs_log(c, CS_WARNING, "%s: %s = %g is ignored: %s.", fn, VARS[vr].name, v[vr], why);
-            status = CS_WARNING;
-        }
-    }
-    BurDesign des = {
-        .theta_max_rad = v[VR_theta_max_rad], .theta_min_rad = v[VR_theta_min_rad], .l_m = v[VR_l_m],
-        .h_m = v[VR_h_m], .w_c_m = v[VR_w_c_m], .depth_m = v[VR_depth_m], .zeta = v[VR_zeta],
-        .opening_distance_m = v[VR_opening_distance_m], .closing_distance_m = v[VR_closing_distance_m],
-        .use_fitted = v[VR_use_fitted_coefficients] != 0.0,
-        .O = {v[VR_O1_rad_per_m2], v[VR_O2_rad_per_m], v[VR_O3_rad]},
-        .C = {v[VR_C1_rad], v[VR_C2_per_m], v[VR_C3_rad], v[VR_C4_per_m]},
-    };
-    char buf[512];
-    const char *err = bur_check_design(&des, v[VR_mobilisation_length_m], buf, sizeof buf);
-    if (err) {
-        cs_log(c, CS_ERROR, "%s: %s.", fn, err);
-        return CS_ERROR;
-    }
-    bur_init(&d->bur, &des, v[VR_mobilisation_length_m], (int)v[VR_orientation],
-             v[VR_front_force_external] != 0.0, v[VR_front_force_input_N],
-             v[VR_rear_force_external] != 0.0, v[VR_rear_force_input_N]);
-    d->half = 0;
-    d->cycles_seen = 0;
-    d->had_cyc = 0;
-    d->last_cycle_s = 0.0;
-    refresh(d);                          /* t0: at rest, no force yet (rft_model.burrow's first row) */
-    if ((int)v[VR_drive_mode] == DRIVE_INTERNAL) {  /* the first half-stroke starts at t0, as burrow() */
-        bur_begin_half(&d->bur, +1);
-        d->had_cyc = 1;
-    }
-    cs_log(c, CS_OK, "%s: design %s (theta %.4g..%.4g deg), %s drive%s, front pair %s, rear pair %s.", fn,
-           design == DESIGN_PARAMETERS ? "from the design parameters" : PRESET_NAMES[design - 1],
-           des.theta_min_rad * 180.0 / M_PI, des.theta_max_rad * 180.0 / M_PI,
-           (int)v[VR_drive_mode] == DRIVE_INTERNAL ? "internal" : "external",
-           (int)v[VR_drive_mode] != DRIVE_INTERNAL ? ""
-               : (int)v[VR_waveform] == WAVEFORM_SINE ? " (sine)" : " (triangle)",
-           v[VR_front_force_external] != 0.0 ? "external force" : "RFT",
-           v[VR_rear_force_external] != 0.0 ? "external force" : "RFT");
-    c->mode = MODE_STEP;
-    return status;
+    CsStatus s = model_exit_init(c, fn);
+    if (s != CS_ERROR) c->mode = MODE_STEP;
+    return s;
 }
 
 BUR_API CsStatus cs_terminate(Cosim *c, const char *fn)
 {
     if (cs_allowed(c, fn, IN(MODE_STEP) | IN(MODE_INIT))) return CS_ERROR;
     c->mode = MODE_TERMINATED;
-    return CS_OK;
-}
-
-/* ---- the drive ---------------------------------------------------------------------------------- */
-/* internal drive: extension at fraction x in [0, 1] of half-stroke k (k even: extension) */
-static double drive_extension(const CsData *d, long k, double x)
-{
-    double stroke = d->v[VR_stroke_m];
-    x = x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x);
-    if ((int)d->v[VR_waveform] == WAVEFORM_SINE) {
-        double c = cos(M_PI * x);
-        return k % 2 == 0 ? stroke * (1.0 - c) / 2.0 : stroke * (1.0 + c) / 2.0;
-    }
-    return k % 2 == 0 ? stroke * x : stroke * (1.0 - x);
-}
-
-/* Advance the internal drive to t_end; every turning point t0 + k T/2 in the step begins a new
- * half-stroke exactly as rft_model.burrow does (move to the end extension, then begin_half). */
-static CsStatus advance_internal(Cosim *c, const char *fn, double t_end)
-{
-    CsData *d = &c->d;
-    Burrower *b = &d->bur;
-    double half_T = 0.5 * d->v[VR_period_s];
-    double tau = t_end - d->t0;
-    double tol = TURN_SNAP * half_T + 4.0 * DBL_EPSILON * fabs(tau);
-    if (tau / half_T - (double)d->half > (double)MAX_TURNS_PER_STEP) {   /* refused before any change */
-        cs_log(c, CS_ERROR, "%s: the communication step crosses more than %ld turning points of the drive "
-               "(period_s = %g s); use a shorter step.", fn, MAX_TURNS_PER_STEP, d->v[VR_period_s]);
-        return CS_ERROR;
-    }
-    for (;;) {
-        long k = d->half;
-        double tp = (double)(k + 1) * half_T;
-        if (tau < tp - tol) {
-            bur_move_to(b, drive_extension(d, k, (tau - (double)k * half_T) / half_T));
-            refresh(d);
-            return CS_OK;
-        }
-        bur_move_to(b, k % 2 == 0 ? d->v[VR_stroke_m] : 0.0);
-        int at_end = tau <= tp + tol;
-        BurOutputs before;
-        if (at_end) bur_outputs(b, &before);
-        bur_begin_half(b, k % 2 == 0 ? -1 : +1);
-        d->half = k + 1;
-        if (at_end) {
-            /* at a turning point the outputs are the left limits (the end of the half-stroke that ends
-             * here, as burrow() samples them); the cycle that closes here is already counted */
-            BurOutputs after;
-            bur_outputs(b, &after);
-            write_outputs(d, &before);
-            write_cycle_outputs(d, &after);
-            return CS_OK;
-        }
-    }
-}
-
-static CsStatus advance_external(Cosim *c, double t_cp)
-{
-    CsData *d = &c->d;
-    Burrower *b = &d->bur;
-    bur_move_to(b, d->v[VR_actuator_extension_m]);  /* zero-order hold: the input set before the step */
-    if (b->has_cyc && !d->had_cyc) {
-        d->had_cyc = 1;
-        d->cyc_t_start = t_cp;
-    }
-    if (b->n_cycles != d->cycles_seen) {
-        d->cycles_seen = b->n_cycles;
-        d->last_cycle_s = t_cp - d->cyc_t_start;
-        d->cyc_t_start = t_cp;
-    }
-    refresh(d);
     return CS_OK;
 }
 
@@ -422,12 +238,8 @@ BUR_API CsStatus cs_do_step(Cosim *c, const char *fn, double t, double h)
                "at set-up; nothing was changed.", fn, t, h, d->stop);
         return CS_ERROR;
     }
-    Burrower *b = &d->bur;
-    if (b->external[0]) bur_set_external_force(b, 0, d->v[VR_front_force_input_N]);
-    if (b->external[1]) bur_set_external_force(b, 1, d->v[VR_rear_force_input_N]);
-    int internal = (int)d->v[VR_drive_mode] == DRIVE_INTERNAL;
-    CsStatus s = internal ? advance_internal(c, fn, t + h) : advance_external(c, t);
-    if (s != CS_OK) {
+    CsStatus s = model_do_step(c, fn, t, h);
+    if (s == CS_ERROR) {
         c->mode = MODE_ERROR;
         return s;
     }
@@ -440,12 +252,7 @@ BUR_API CsStatus cs_do_step(Cosim *c, const char *fn, double t, double h)
             return CS_ERROR;
         }
     }
-    if (b->error) {
-        cs_log(c, CS_ERROR, "%s: a root finder of the stroke split did not converge at t = %g s.", fn, d->t);
-        c->mode = MODE_ERROR;
-        return CS_ERROR;
-    }
-    return CS_OK;
+    return s;
 }
 
 /* ---- FMU state ---------------------------------------------------------------------------------- */

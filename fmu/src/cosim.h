@@ -1,5 +1,6 @@
-/* The co-simulation layer shared by the FMI 2.0 and FMI 3.0 wrappers: state machine, argument checks,
- * logging, variables by value reference, the drive (time -> extension, turning points) and the FMU state.
+/* The generic co-simulation layer shared by the FMI 2.0 and FMI 3.0 wrappers (cosim.c): state machine,
+ * argument checks, logging, the experiment, variables by value reference, the FMU state.  The model's part
+ * (model.c: the burrower glue, its drive and outputs) is reached through the model_* hooks below.
  * No FMI types here: fmi2.c and fmi3.c translate.
  */
 #ifndef COSIM_H
@@ -7,7 +8,7 @@
 
 #include <stddef.h>
 
-#include "burrower.h"
+#include "model.h"
 #include "model_vars.h"
 
 typedef enum { CS_OK = 0, CS_WARNING = 1, CS_ERROR = 3 } CsStatus;
@@ -20,15 +21,11 @@ typedef void (*CsLogger)(void *env, const char *instance, CsStatus status, const
 /* Everything a restored FMU state must bring back: plain data, copied with memcpy. */
 typedef struct {
     double v[N_VARS + 1];                 /* every variable's value, by value reference */
-    unsigned char user_set[N_VARS + 1];   /* set explicitly by the importer (wins over the preset) */
-    Burrower bur;
+    unsigned char user_set[N_VARS + 1];   /* set explicitly by the importer */
     double t0, t;                         /* start time and current time, s */
     int stop_defined;                     /* a stop time was given at set-up ... */
     double stop;                          /* ... this one, s: no step may end past it */
-    long half;                            /* internal drive: index of the running half-stroke */
-    double cyc_t_start, last_cycle_s;     /* external drive: start time / duration of the cycles */
-    long cycles_seen;
-    int had_cyc;
+    ModelState m;                         /* the model's own state (model.h) */
     int mode;                             /* the CsMode when the state was taken (restored with it) */
 } CsData;
 
@@ -69,5 +66,17 @@ BUR_API void cs_state_restore(Cosim *c, const CsData *s);
 BUR_API size_t cs_serialized_size(void);
 BUR_API void cs_serialize(const CsData *s, unsigned char *buf);
 BUR_API CsStatus cs_deserialize(Cosim *c, const char *fn, const unsigned char *buf, size_t size, CsData *s);
+
+/* ---- hooks the model implements (model.c) ---- */
+/* End of initialisation: set the model up from the parameters in c->d.v and write the outputs at t0.
+ * CS_OK, CS_WARNING (logged) or CS_ERROR (logged; the caller stays in initialisation mode). */
+BUR_API CsStatus model_exit_init(Cosim *c, const char *fn);
+/* One communication step from t by h > 0 (already checked): advance and write the outputs at t + h. */
+BUR_API CsStatus model_do_step(Cosim *c, const char *fn, double t, double h);
+/* NULL if the model accepts value for vr (already within the declared bounds), else the sentence
+ * "<name> must ..." saying what is allowed */
+BUR_API const char *model_refuse_value(unsigned vr, double value);
+/* NULL if the current parameters use input vr, else why not (one clause) */
+BUR_API const char *model_input_ignored(const CsData *d, unsigned vr);
 
 #endif

@@ -6,4 +6,5 @@
 #define BUR_API static
 #include "burrower.c"
 #include "cosim.c"
+#include "model.c"
 #include "fmi3.c"

@@ -1,0 +1,235 @@
+/* The burrower behind the generic co-simulation layer (the hooks of cosim.h): parameters -> design and
+ * burrower (the named designs' table rows or the design parameters), the drive (time -> extension with
+ * its turning points, or the external extension input), the coupling force inputs, and the outputs.
+ * The split of cosim.c (generic FMI plumbing) and model.c follows the Reference FMUs' cosimulation.c /
+ * model.c. */
+#include "cosim.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* A step may cross at most this many turning points of the internal drive. */
+#define MAX_TURNS_PER_STEP 1000000L
+/* A communication point this close to a turning point (in half-periods) is on it. */
+#define TURN_SNAP 1e-9
+
+/* ---- outputs ------------------------------------------------------------------------------------ */
+static void write_outputs(CsData *d, const BurOutputs *o)
+{
+    d->v[VR_x_front_m] = o->x_front;
+    d->v[VR_x_rear_m] = o->x_rear;
+    d->v[VR_x_body_m] = o->x_body;
+    d->v[VR_theta_front_rad] = o->theta_front;
+    d->v[VR_theta_rear_rad] = o->theta_rear;
+    d->v[VR_force_front_N] = o->force_front;
+    d->v[VR_force_rear_N] = o->force_rear;
+    d->v[VR_actuator_force_N] = o->actuator_force;
+    d->v[VR_extension_m] = o->ext;
+    d->v[VR_net_displacement_m] = o->x_body;
+    d->v[VR_actuator_work_J] = o->work;
+}
+
+static void write_cycle_outputs(CsData *d, const BurOutputs *o)
+{
+    const ModelState *m = &d->m;
+    d->v[VR_translation_ratio] = o->translation_ratio;
+    d->v[VR_cycle_count] = (double)o->cycles;
+    d->v[VR_cycle_work_J] = o->cycle_work;
+    double T = (int)d->v[VR_drive_mode] == DRIVE_INTERNAL ? d->v[VR_period_s] : m->last_cycle_s;
+    d->v[VR_mean_power_W] = (o->cycles > 0 && T > 0.0) ? o->cycle_work / T : 0.0;
+}
+
+static void refresh(CsData *d)
+{
+    ModelState *m = &d->m;
+    BurOutputs o;
+    bur_outputs(&m->bur, &o);
+    write_outputs(d, &o);
+    write_cycle_outputs(d, &o);
+}
+
+BUR_API CsStatus model_exit_init(Cosim *c, const char *fn)
+{
+    CsData *d = &c->d;
+    ModelState *m = &d->m;
+    CsStatus status = CS_OK;
+    /* the design in use: a named design's table row, or the design parameters as set */
+    double v[N_VARS + 1];
+    memcpy(v, d->v, sizeof v);
+    int design = (int)v[VR_design];
+    if (design != DESIGN_PARAMETERS) {
+        char ignored[512] = "";
+        size_t len = 0;
+        for (int j = 0; j < N_DESIGN_FIELDS; j++) {
+            unsigned vr = DESIGN_FIELD_VR[j];
+            if (d->user_set[vr] && v[vr] != VARS[vr].start && len + 40 < sizeof ignored)
+                len += (size_t)snprintf(ignored + len, sizeof ignored - len, "%s%s", len ? ", " : "", VARS[vr].name);
+            v[vr] = PRESET_VALUES[design - 1][j];
+        }
+        if (d->user_set[VR_use_fitted_coefficients] && v[VR_use_fitted_coefficients] != 0.0 &&
+            len + 40 < sizeof ignored)
+            len += (size_t)snprintf(ignored + len, sizeof ignored - len, "%suse_fitted_coefficients", len ? ", " : "");
+        v[VR_use_fitted_coefficients] = 0.0;
+        if (len) {
+            cs_log(c, CS_WARNING, "%s: design = %s uses that design's table values; the design parameters set "
+                   "to other values than their start values (%s) are not used (set design = parameters to use "
+                   "them).", fn, PRESET_NAMES[design - 1], ignored);
+            status = CS_WARNING;
+        }
+    }
+    static const unsigned INPUTS[] = {VR_actuator_extension_m, VR_front_force_input_N, VR_rear_force_input_N};
+    for (size_t i = 0; i < sizeof INPUTS / sizeof INPUTS[0]; i++) {
+        unsigned vr = INPUTS[i];
+        const char *why = model_input_ignored(d, vr);
+        if (d->user_set[vr] && v[vr] != VARS[vr].start && why) {
+            cs_log(c, CS_WARNING, "%s: %s = %g is ignored: %s.", fn, VARS[vr].name, v[vr], why);
+            status = CS_WARNING;
+        }
+    }
+    BurDesign des = {
+        .theta_max_rad = v[VR_theta_max_rad], .theta_min_rad = v[VR_theta_min_rad], .l_m = v[VR_l_m],
+        .h_m = v[VR_h_m], .w_c_m = v[VR_w_c_m], .depth_m = v[VR_depth_m], .zeta = v[VR_zeta],
+        .opening_distance_m = v[VR_opening_distance_m], .closing_distance_m = v[VR_closing_distance_m],
+        .use_fitted = v[VR_use_fitted_coefficients] != 0.0,
+        .O = {v[VR_O1_rad_per_m2], v[VR_O2_rad_per_m], v[VR_O3_rad]},
+        .C = {v[VR_C1_rad], v[VR_C2_per_m], v[VR_C3_rad], v[VR_C4_per_m]},
+    };
+    char buf[512];
+    const char *err = bur_check_design(&des, v[VR_mobilisation_length_m], buf, sizeof buf);
+    if (err) {
+        cs_log(c, CS_ERROR, "%s: %s.", fn, err);
+        return CS_ERROR;
+    }
+    bur_init(&m->bur, &des, v[VR_mobilisation_length_m], (int)v[VR_orientation],
+             v[VR_front_force_external] != 0.0, v[VR_front_force_input_N],
+             v[VR_rear_force_external] != 0.0, v[VR_rear_force_input_N]);
+    m->half = 0;
+    m->cycles_seen = 0;
+    m->had_cyc = 0;
+    m->last_cycle_s = 0.0;
+    refresh(d);                          /* t0: at rest, no force yet (rft_model.burrow's first row) */
+    if ((int)v[VR_drive_mode] == DRIVE_INTERNAL) {  /* the first half-stroke starts at t0, as burrow() */
+        bur_begin_half(&m->bur, +1);
+        m->had_cyc = 1;
+    }
+    cs_log(c, CS_OK, "%s: design %s (theta %.4g..%.4g deg), %s drive%s, front pair %s, rear pair %s.", fn,
+           design == DESIGN_PARAMETERS ? "from the design parameters" : PRESET_NAMES[design - 1],
+           des.theta_min_rad * 180.0 / M_PI, des.theta_max_rad * 180.0 / M_PI,
+           (int)v[VR_drive_mode] == DRIVE_INTERNAL ? "internal" : "external",
+           (int)v[VR_drive_mode] != DRIVE_INTERNAL ? ""
+               : (int)v[VR_waveform] == WAVEFORM_SINE ? " (sine)" : " (triangle)",
+           v[VR_front_force_external] != 0.0 ? "external force" : "RFT",
+           v[VR_rear_force_external] != 0.0 ? "external force" : "RFT");
+    return status;
+}
+
+/* ---- the drive ---------------------------------------------------------------------------------- */
+/* internal drive: extension at fraction x in [0, 1] of half-stroke k (k even: extension) */
+static double drive_extension(const CsData *d, long k, double x)
+{
+    double stroke = d->v[VR_stroke_m];
+    x = x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x);
+    if ((int)d->v[VR_waveform] == WAVEFORM_SINE) {
+        double c = cos(M_PI * x);
+        return k % 2 == 0 ? stroke * (1.0 - c) / 2.0 : stroke * (1.0 + c) / 2.0;
+    }
+    return k % 2 == 0 ? stroke * x : stroke * (1.0 - x);
+}
+
+/* Advance the internal drive to t_end; every turning point t0 + k T/2 in the step begins a new
+ * half-stroke exactly as rft_model.burrow does (move to the end extension, then begin_half). */
+static CsStatus advance_internal(Cosim *c, const char *fn, double t_end)
+{
+    CsData *d = &c->d;
+    ModelState *m = &d->m;
+    Burrower *b = &m->bur;
+    double half_T = 0.5 * d->v[VR_period_s];
+    double tau = t_end - d->t0;
+    double tol = TURN_SNAP * half_T + 4.0 * DBL_EPSILON * fabs(tau);
+    if (tau / half_T - (double)m->half > (double)MAX_TURNS_PER_STEP) {   /* refused before any change */
+        cs_log(c, CS_ERROR, "%s: the communication step crosses more than %ld turning points of the drive "
+               "(period_s = %g s); use a shorter step.", fn, MAX_TURNS_PER_STEP, d->v[VR_period_s]);
+        return CS_ERROR;
+    }
+    for (;;) {
+        long k = m->half;
+        double tp = (double)(k + 1) * half_T;
+        if (tau < tp - tol) {
+            bur_move_to(b, drive_extension(d, k, (tau - (double)k * half_T) / half_T));
+            refresh(d);
+            return CS_OK;
+        }
+        bur_move_to(b, k % 2 == 0 ? d->v[VR_stroke_m] : 0.0);
+        int at_end = tau <= tp + tol;
+        BurOutputs before;
+        if (at_end) bur_outputs(b, &before);
+        bur_begin_half(b, k % 2 == 0 ? -1 : +1);
+        m->half = k + 1;
+        if (at_end) {
+            /* at a turning point the outputs are the left limits (the end of the half-stroke that ends
+             * here, as burrow() samples them); the cycle that closes here is already counted */
+            BurOutputs after;
+            bur_outputs(b, &after);
+            write_outputs(d, &before);
+            write_cycle_outputs(d, &after);
+            return CS_OK;
+        }
+    }
+}
+
+static CsStatus advance_external(Cosim *c, double t_cp)
+{
+    CsData *d = &c->d;
+    ModelState *m = &d->m;
+    Burrower *b = &m->bur;
+    bur_move_to(b, d->v[VR_actuator_extension_m]);  /* zero-order hold: the input set before the step */
+    if (b->has_cyc && !m->had_cyc) {
+        m->had_cyc = 1;
+        m->cyc_t_start = t_cp;
+    }
+    if (b->n_cycles != m->cycles_seen) {
+        m->cycles_seen = b->n_cycles;
+        m->last_cycle_s = t_cp - m->cyc_t_start;
+        m->cyc_t_start = t_cp;
+    }
+    refresh(d);
+    return CS_OK;
+}
+
+
+BUR_API CsStatus model_do_step(Cosim *c, const char *fn, double t, double h)
+{
+    CsData *d = &c->d;
+    Burrower *b = &d->m.bur;
+    if (b->external[0]) bur_set_external_force(b, 0, d->v[VR_front_force_input_N]);
+    if (b->external[1]) bur_set_external_force(b, 1, d->v[VR_rear_force_input_N]);
+    int internal = (int)d->v[VR_drive_mode] == DRIVE_INTERNAL;
+    CsStatus s = internal ? advance_internal(c, fn, t + h) : advance_external(c, t);
+    if (s != CS_OK) return s;
+    if (b->error) {
+        cs_log(c, CS_ERROR, "%s: a root finder of the stroke split did not converge at t = %g s.", fn, t + h);
+        return CS_ERROR;
+    }
+    return CS_OK;
+}
+
+BUR_API const char *model_refuse_value(unsigned vr, double value)
+{
+    if (vr == VR_orientation && value == 0.0) return "orientation must be +1 or -1";
+    return NULL;
+}
+
+/* ---- hooks of cosim.h ---------------------------------------------------------------------------- */
+BUR_API const char *model_input_ignored(const CsData *d, unsigned vr)
+{
+    if (vr == VR_actuator_extension_m && (int)d->v[VR_drive_mode] != DRIVE_EXTERNAL)
+        return "drive_mode is internal (the FMU drives the actuator; set drive_mode = external to use it)";
+    if (vr == VR_front_force_input_N && d->v[VR_front_force_external] == 0.0)
+        return "front_force_external is false (the front pair's resistance is RFT; set it true to use the input)";
+    if (vr == VR_rear_force_input_N && d->v[VR_rear_force_external] == 0.0)
+        return "rear_force_external is false (the rear pair's resistance is RFT; set it true to use the input)";
+    return NULL;
+}
+
