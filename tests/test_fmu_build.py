@@ -107,3 +107,20 @@ def test_documentation_page_covers_the_user_questions():
                    "depth -> 0", "89.9 deg", "tie", "10,000 cycles", "get/set FMU state", "NaN / Inf",
                    "Calls out of order", "Parameter sets", "Stop time", "Log categories", "Ignored inputs", "front_force_input_N", "actuator_extension_m", "mobilisation"):
         assert phrase in page, phrase
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_model_description_metadata(version):
+    """generationDateAndTime (the commit's time, ISO 8601 UTC), version (pyproject.toml), license, and a
+    quantity on every physical (unit-carrying, non-dimensionless) Real variable."""
+    import re
+    import tomllib
+    from fmpy import read_model_description
+    md = read_model_description(str(H.FMU_PATHS[version]))
+    assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", md.generationDateAndTime)
+    assert md.version == tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
+    assert md.license and md.author
+    physical = [v for v in md.modelVariables if v.type in ("Real", "Float64") and v.unit not in (None, "1")]
+    assert len(physical) >= 30
+    assert all(v.quantity for v in physical), [v.name for v in physical if not v.quantity]
+    assert {v.name: v.quantity for v in physical}["force_front_N"] == "Force"
