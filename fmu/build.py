@@ -14,6 +14,7 @@ import argparse
 import os
 import shutil
 import subprocess
+import sys
 import zipfile
 from pathlib import Path
 
@@ -27,6 +28,8 @@ CFLAGS = ["-std=c99", "-O2", "-fPIC", "-ffp-contract=off", "-fvisibility=hidden"
 FMI_HEADERS = {"fmi2": ["fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"],
                "fmi3": ["fmi3Functions.h", "fmi3FunctionTypes.h", "fmi3PlatformTypes.h"]}
 PLATFORM_DIR = {"fmi2": "linux64", "fmi3": "x86_64-linux"}
+WINDOWS_DIR = {"fmi2": "win64", "fmi3": "x86_64-windows"}
+WINDOWS_CC = "x86_64-w64-mingw32-gcc"
 FMU_NAME = {"fmi2": "OrigamiBurrower.fmu", "fmi3": "OrigamiBurrower_fmi3.fmu"}
 
 
@@ -73,11 +76,21 @@ def stage_sources(version: str, gen: Path, dest: Path):
         shutil.copy2(gen / "fmi3" / "buildDescription.xml", dest / "buildDescription.xml")
 
 
-def compile_shared(sources_dir: Path, version: str, out_so: Path, cc: str = "gcc"):
-    out_so.parent.mkdir(parents=True, exist_ok=True)
-    srcs = [str(sources_dir / f) for f in generate.SOURCES + [f"{version}.c"]]
-    cmd = [cc, *CFLAGS, "-shared", "-I", str(sources_dir), *srcs, "-o", str(out_so), "-lm"]
+def compile_shared(sources_dir: Path, sources: list, out_lib: Path, cc: str = "gcc", windows: bool = False):
+    """One shared library from sources (in sources_dir).  windows: a DLL with the mingw-w64 cross compiler
+    (no -fPIC: all Windows code is position independent; libgcc linked statically, so the DLL needs only
+    the Windows system DLLs)."""
+    out_lib.parent.mkdir(parents=True, exist_ok=True)
+    flags = [f for f in CFLAGS if not (windows and f in ("-fPIC", "-fvisibility=hidden"))]
+    extra = ["-static-libgcc"] if windows else []
+    cmd = [cc, *flags, "-shared", "-I", str(sources_dir), *[str(sources_dir / f) for f in sources], "-o", str(out_lib),
+           *extra, "-lm"]
     subprocess.run(cmd, check=True)
+
+
+def windows_cc() -> str | None:
+    """The mingw-w64 cross compiler (Debian's gcc-mingw-w64-x86-64, from tools/setup-apt.sh), or None."""
+    return shutil.which(WINDOWS_CC)
 
 
 def zip_dir(src: Path, fmu: Path):
@@ -89,33 +102,91 @@ def zip_dir(src: Path, fmu: Path):
     os.replace(tmp, fmu)          # atomic: a reader never sees a half-written FMU
 
 
-def build(out: Path, cc: str = "gcc"):
+def build_binaries(stage: Path, version: str, name: str, sources: list, cc: str, wcc: str | None) -> Path:
+    so = stage / "binaries" / PLATFORM_DIR[version] / f"{name}.so"
+    compile_shared(stage / "sources", sources, so, cc)
+    if wcc:
+        compile_shared(stage / "sources", sources, stage / "binaries" / WINDOWS_DIR[version] / f"{name}.dll", wcc,
+                       windows=True)
+    return so
+
+
+def build_burrower(out: Path, gen: Path, version: str, cc: str, wcc: str | None):
+    stage = out / f"stage_{version}"
+    if stage.exists():
+        shutil.rmtree(stage)
+    stage_sources(version, gen, stage / "sources")
+    shutil.copy2(gen / version / "modelDescription.xml", stage / "modelDescription.xml")
+    shutil.copytree(gen / "parameter_sets", stage / "resources" / "parameter_sets")
+    (stage / "documentation").mkdir()
+    shutil.copy2(gen / "documentation" / "index.html", stage / "documentation" / "index.html")
+    (stage / "documentation" / "golden").mkdir()
+    for csv in sorted(GOLDEN.glob("*.csv")):       # the reference outputs travel with the FMU
+        shutil.copy2(csv, stage / "documentation" / "golden" / csv.name)
+    so = build_binaries(stage, version, generate.MODEL_NAME, generate.SOURCES + [f"{version}.c"], cc, wcc)
+    (out / "lib").mkdir(exist_ok=True)
+    shutil.copy2(so, out / "lib" / f"{generate.MODEL_NAME}_{version}.so")
+    zip_dir(stage, out / FMU_NAME[version])
+    print(f"built {out / FMU_NAME[version]}")
+
+
+def build_signal(out: Path, gen: Path, cc: str, wcc: str | None):
+    """ForceSignal.fmu (FMI 2.0): the coupling example's second component, the same cosim.c and fmi2.c with
+    its own model.c (src/signal/)."""
+    stage = out / "stage_signal"
+    if stage.exists():
+        shutil.rmtree(stage)
+    src = stage / "sources"
+    src.mkdir(parents=True)
+    for f in ("cosim.c", "cosim.h", "fmi2.c"):
+        shutil.copy2(SRC / f, src / f)
+    for f in ("model.c", "model.h"):
+        shutil.copy2(SRC / "signal" / f, src / f)
+    shutil.copy2(gen / "signal" / "include" / "model_vars.h", src / "model_vars.h")
+    for f in FMI_HEADERS["fmi2"]:
+        copy_fmi_header(f, src)
+    shutil.copy2(gen / "signal" / "modelDescription.xml", stage / "modelDescription.xml")
+    build_binaries(stage, "fmi2", generate.SIGNAL_NAME, generate.SIGNAL_SOURCES, cc, wcc)
+    zip_dir(stage, out / f"{generate.SIGNAL_NAME}.fmu")
+    print(f"built {out / generate.SIGNAL_NAME}.fmu")
+
+
+def build_ssps(out: Path, gen: Path):
+    """OrigamiBurrower.ssp (the FMI 2.0 FMU, the six designs' parameter sets, a default experiment) and
+    OrigamiBurrower_coupling.ssp (ForceSignal driving the rear pair's force input)."""
+    fmus = {"OrigamiBurrower.fmu": out / FMU_NAME["fmi2"], "ForceSignal.fmu": out / f"{generate.SIGNAL_NAME}.fmu"}
+    for ssp, members in ((generate.SSP_BURROWER, ["OrigamiBurrower.fmu"]),
+                         (generate.SSP_COUPLING, ["ForceSignal.fmu", "OrigamiBurrower.fmu"])):
+        stage = out / f"stage_{ssp}"
+        if stage.exists():
+            shutil.rmtree(stage)
+        shutil.copytree(gen / "ssp" / ssp, stage)
+        for m in members:
+            shutil.copy2(fmus[m], stage / "resources" / m)
+        zip_dir(stage, out / ssp)
+        print(f"built {out / ssp}")
+
+
+def build(out: Path, cc: str = "gcc", windows: bool = True):
+    """Both FMUs, ForceSignal and the SSPs.  windows: also the Windows x86_64 binaries when the mingw-w64
+    cross compiler is installed (tools/setup-apt.sh installs it); without it the Linux binaries only,
+    with a warning."""
     out.mkdir(parents=True, exist_ok=True)
     gen = out / "gen"
     generate.main(str(gen))
+    wcc = windows_cc() if windows else None
+    if windows and not wcc:
+        print(f"warning: {WINDOWS_CC} not found (run tools/setup-apt.sh): Linux binaries only", file=sys.stderr)
     for version in ("fmi2", "fmi3"):
-        stage = out / f"stage_{version}"
-        if stage.exists():
-            shutil.rmtree(stage)
-        stage_sources(version, gen, stage / "sources")
-        shutil.copy2(gen / version / "modelDescription.xml", stage / "modelDescription.xml")
-        shutil.copytree(gen / "parameter_sets", stage / "resources" / "parameter_sets")
-        (stage / "documentation").mkdir()
-        shutil.copy2(gen / "documentation" / "index.html", stage / "documentation" / "index.html")
-        (stage / "documentation" / "golden").mkdir()
-        for csv in sorted(GOLDEN.glob("*.csv")):       # the reference outputs travel with the FMU
-            shutil.copy2(csv, stage / "documentation" / "golden" / csv.name)
-        so = stage / "binaries" / PLATFORM_DIR[version] / f"{generate.MODEL_NAME}.so"
-        compile_shared(stage / "sources", version, so, cc)
-        (out / "lib").mkdir(exist_ok=True)
-        shutil.copy2(so, out / "lib" / f"{generate.MODEL_NAME}_{version}.so")
-        zip_dir(stage, out / FMU_NAME[version])
-        print(f"built {out / FMU_NAME[version]}")
+        build_burrower(out, gen, version, cc, wcc)
+    build_signal(out, gen, cc, wcc)
+    build_ssps(out, gen)
 
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=str(ROOT / "build" / "fmu"))
     ap.add_argument("--cc", default=os.environ.get("CC", "gcc"))
+    ap.add_argument("--linux-only", action="store_true", help="no Windows binaries even if mingw-w64 is there")
     a = ap.parse_args()
-    build(Path(a.out), a.cc)
+    build(Path(a.out), a.cc, not a.linux_only)

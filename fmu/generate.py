@@ -221,6 +221,27 @@ def metadata() -> dict:
             "generationDateAndTime": when.strftime("%Y-%m-%dT%H:%M:%SZ")}
 
 
+#: The coupling example's second component (fmu/src/signal/model.c behind the same cosim.c): a force that
+#: varies in time, to drive one pair's force input.  Its default: 3 N +- 1.5 N over 4 s (about the RFT
+#: forces of the 45-FJ pairs, 2-5 N, and a period unrelated to the drive's 6.1 s).
+SIGNAL_NAME = "ForceSignal"
+SIGNAL_DESCRIPTION = ("A force that varies in time, force_N = offset_N + amplitude_N sin(2 pi (t - t0) / period_s), "
+                      "the value at each communication point: the second component of the burrower's coupling "
+                      "example (one pair's force input driven by it)")
+SIGNAL_SOURCES = ["cosim.c", "model.c", "fmi2.c"]
+
+
+def signal_variables() -> list[Var]:
+    V = [Var("time", "Real", "independent", "Simulation time", "s"),
+         Var("offset_N", "Real", "parameter", "Mean force", "N", start=3.0, min=-1e6, max=1e6),
+         Var("amplitude_N", "Real", "parameter", "Amplitude of the sine", "N", start=1.5, min=-1e6, max=1e6),
+         Var("period_s", "Real", "parameter", "Period of the sine", "s", start=4.0, min=1e-3, max=1e6),
+         Var("force_N", "Real", "output", "The force at the communication point", "N")]
+    for i, v in enumerate(V, start=1):
+        v.vr = i
+    return V
+
+
 UNITS = {  # name -> (SI base unit exponents, display units {name: factor})
     "m": ({"m": 1}, {"mm": 1000.0}), "rad": ({"rad": 1}, {"deg": 180.0 / math.pi}), "N": ({"kg": 1, "m": 1, "s": -2}, {}),
     "J": ({"kg": 1, "m": 2, "s": -2}, {}), "W": ({"kg": 1, "m": 2, "s": -3}, {}), "s": ({"s": 1}, {}),
@@ -268,26 +289,35 @@ def _bounds(v: Var):
     return (repr(float(v.min)) if v.min is not None else None, repr(float(v.max)) if v.max is not None else None)
 
 
-def fmi2_xml(V, guid) -> str:
+BURROWER_DESCRIPTION = ("Quasi-static two-pair burrower with passive origami feet (Kim et al. 2023, RFT, exact "
+                        "stroke split)")
+
+
+def fmi2_xml(V, guid, name: str = MODEL_NAME, description: str = BURROWER_DESCRIPTION, enums: dict | None = None,
+             sources: list | None = None, stop_s: float = PAPER_CYCLES * PAPER_PERIOD_S,
+             step_s: float = PAPER_PERIOD_S / SAMPLES_PER_PERIOD) -> str:
+    enums = ENUMS if enums is None else enums
+    sources = SOURCES + ["fmi2.c"] if sources is None else sources
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
-             f'<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_NAME}" guid="{guid}"'
-             ' description="Quasi-static two-pair burrower with passive origami feet (Kim et al. 2023, RFT, exact'
-             ' stroke split)" generationTool="fmu/generate.py" variableNamingConvention="flat"'
+             f'<fmiModelDescription fmiVersion="2.0" modelName="{name}" guid="{guid}"'
+             f' description={quoteattr(description)} generationTool="fmu/generate.py" variableNamingConvention="flat"'
              f' numberOfEventIndicators="0"{_attrs(**metadata())}>',
-             f'  <CoSimulation modelIdentifier="{MODEL_NAME}" canHandleVariableCommunicationStepSize="true"'
+             f'  <CoSimulation modelIdentifier="{name}" canHandleVariableCommunicationStepSize="true"'
              ' canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"'
              ' canInterpolateInputs="false" maxOutputDerivativeOrder="0">',
-             '    <SourceFiles>'] + [f'      <File name="{s}"/>' for s in SOURCES + ["fmi2.c"]] + [
-             '    </SourceFiles>', '  </CoSimulation>', _units_xml("  "), '  <TypeDefinitions>']
-    for tname, items in ENUMS.items():
+             '    <SourceFiles>'] + [f'      <File name="{s}"/>' for s in sources] + [
+             '    </SourceFiles>', '  </CoSimulation>', _units_xml("  ")]
+    if enums:
+        lines.append('  <TypeDefinitions>')
+    for tname, items in enums.items():
         lines.append(f'    <SimpleType name="{tname}">')
         lines.append('      <Enumeration>')
         for i, (n, desc) in enumerate(items, start=1):
             lines.append(f'        <Item{_attrs(name=n, value=i, description=desc)}/>')
         lines += ['      </Enumeration>', '    </SimpleType>']
-    lines += ['  </TypeDefinitions>', _log_categories_xml(),
-              f'  <DefaultExperiment startTime="0" stopTime="{PAPER_CYCLES * PAPER_PERIOD_S!r}"'
-              f' stepSize="{PAPER_PERIOD_S / SAMPLES_PER_PERIOD!r}"/>', '  <ModelVariables>']
+    lines += (['  </TypeDefinitions>'] if enums else []) + [
+        _log_categories_xml(), f'  <DefaultExperiment startTime="0" stopTime="{stop_s!r}" stepSize="{step_s!r}"/>',
+        '  <ModelVariables>']
     for v in V:
         lines.append(f'    <!-- {v.vr} -->')
         initial = "exact" if v.causality == "parameter" else None
@@ -376,6 +406,93 @@ def parameter_set_ssv(V, design: str, prefix: str = "") -> str:
                       '  <ssv:Parameters>', *rows, '  </ssv:Parameters>', '</ssv:ParameterSet>', ''])
 
 
+SSD_NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+          "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon"}
+#: The SSP systems (fmu/build.py packs them): the RFT-only burrower with the six designs' parameter sets,
+#: and the coupling example, the rear pair's force input driven by ForceSignal.
+SSP_BURROWER = "OrigamiBurrower.ssp"
+SSP_COUPLING = "OrigamiBurrower_coupling.ssp"
+#: the coupling example's parameter set: the rear pair's resistance is the external force input
+COUPLING_PARAMETERS = {"burrower.rear_force_external": True}
+#: burrower outputs offered as SSP connectors
+SSP_OUTPUTS = ("x_front_m", "x_rear_m", "x_body_m", "theta_front_rad", "theta_rear_rad", "force_front_N",
+               "force_rear_N", "actuator_force_N", "extension_m", "translation_ratio", "cycle_count")
+
+
+def parameter_values_ssv(name: str, values: dict) -> str:
+    """An SSP 1.0 parameter set (.ssv) of plain values (float -> Real, bool -> Boolean)."""
+    def entry(v):
+        return f'<ssv:Boolean value="{"true" if v else "false"}"/>' if isinstance(v, bool) else f'<ssv:Real value="{float(v)!r}"/>'
+    rows = [f'    <ssv:Parameter name={quoteattr(k)}>{entry(v)}</ssv:Parameter>' for k, v in values.items()]
+    return "\n".join(['<?xml version="1.0" encoding="UTF-8"?>',
+                      f'<ssv:ParameterSet xmlns:ssv="{SSV_NS}" version="1.0" name={quoteattr(name)}>',
+                      '  <ssv:Parameters>', *rows, '  </ssv:Parameters>', '</ssv:ParameterSet>', ''])
+
+
+def _ssd_metadata() -> str:
+    m = metadata()
+    return _attrs(author=m["author"], fileversion=m["version"], license=m["license"], generationTool="fmu/generate.py",
+                  generationDateAndTime=m["generationDateAndTime"])
+
+
+def ssd_xml(name: str, description: str, components: list, connections: list, binding: str | None) -> str:
+    """SystemStructure.ssd (SSP 1.0).  components: (name, source, [(connector, kind, type)]); connections:
+    (start element, start connector, end element, end connector); binding: a parameter set (.ssv) in the
+    archive bound at system level (its names are <component>.<variable>)."""
+    out = ['<?xml version="1.0" encoding="UTF-8"?>',
+           f'<ssd:SystemStructureDescription xmlns:ssd="{SSD_NS["ssd"]}" xmlns:ssc="{SSD_NS["ssc"]}" version="1.0"'
+           f' name={quoteattr(name)}{_ssd_metadata()}>',
+           f'  <ssd:System name="system" description={quoteattr(description)}>']
+    if binding:
+        out += ['    <ssd:ParameterBindings>', f'      <ssd:ParameterBinding source={quoteattr(binding)}/>',
+                '    </ssd:ParameterBindings>']
+    out.append('    <ssd:Elements>')
+    for cname, source, connectors in components:
+        out.append(f'      <ssd:Component name={quoteattr(cname)} type="application/x-fmu-sharedlibrary"'
+                   f' source={quoteattr(source)}>')
+        out.append('        <ssd:Connectors>')
+        for n, kind, typ in connectors:
+            out.append(f'          <ssd:Connector name={quoteattr(n)} kind="{kind}"><ssc:{typ}/></ssd:Connector>')
+        out += ['        </ssd:Connectors>', '      </ssd:Component>']
+    out.append('    </ssd:Elements>')
+    if connections:
+        out.append('    <ssd:Connections>')
+        out += [f'      <ssd:Connection startElement="{a}" startConnector="{b}" endElement="{c}" endConnector="{d}"/>'
+                for a, b, c, d in connections]
+        out.append('    </ssd:Connections>')
+    out += ['  </ssd:System>',
+            f'  <ssd:DefaultExperiment startTime="0" stopTime="{PAPER_CYCLES * PAPER_PERIOD_S!r}"/>',
+            '</ssd:SystemStructureDescription>', '']
+    return "\n".join(out)
+
+
+def burrower_connectors(extra=()) -> list:
+    types = {"cycle_count": "Integer"}
+    return [*extra, *((n, "output", types.get(n, "Real")) for n in SSP_OUTPUTS)]
+
+
+def write_ssp_files(out: Path, V):
+    """The files of both SSPs besides the FMUs: OUT/ssp/<ssp name>/{SystemStructure.ssd, resources/*.ssv}."""
+    base = out / "ssp" / SSP_BURROWER
+    (base / "resources").mkdir(parents=True, exist_ok=True)
+    for name in DESIGN_NAMES:
+        (base / "resources" / f"{name}.ssv").write_text(parameter_set_ssv(V, name, prefix="burrower."))
+    (base / "SystemStructure.ssd").write_text(ssd_xml(
+        MODEL_NAME, "The RFT-only burrower (FMI 2.0); the design by one of resources/<design>.ssv (45-FJ bound by "
+        "default; fmpy.ssp.simulate_ssp takes the set as parameter_set)",
+        [("burrower", f"resources/{MODEL_NAME}.fmu", burrower_connectors())], [], "resources/45-FJ.ssv"))
+    cpl = out / "ssp" / SSP_COUPLING
+    (cpl / "resources").mkdir(parents=True, exist_ok=True)
+    (cpl / "resources" / "coupling.ssv").write_text(parameter_values_ssv("coupling", COUPLING_PARAMETERS))
+    (cpl / "SystemStructure.ssd").write_text(ssd_xml(
+        f"{MODEL_NAME}_coupling", "Coupling example: the rear pair's resistance is the force input "
+        "rear_force_input_N, driven by the time-varying force of the component signal (ForceSignal); "
+        "resources/coupling.ssv switches the rear pair to the external force",
+        [("signal", f"resources/{SIGNAL_NAME}.fmu", [("force_N", "output", "Real")]),
+         ("burrower", f"resources/{MODEL_NAME}.fmu", burrower_connectors([("rear_force_input_N", "input", "Real")]))],
+        [("signal", "force_N", "burrower", "rear_force_input_N")], "resources/coupling.ssv"))
+
+
 def _c(x: float) -> str:
     r = repr(float(x))
     if r in ("inf", "-inf"):
@@ -390,18 +507,21 @@ def _c_ident(name: str) -> str:
     return re.sub(r"[^A-Za-z0-9]+", "_", name).upper()
 
 
-def model_vars_h(V, guid) -> str:
+def model_vars_h(V, guid, name: str = MODEL_NAME, enums: dict | None = None, burrower: bool = True) -> str:
+    """The C header of a model's variables (what cosim.c needs: VARS, N_VARS, MODEL_GUID, LOG_*), plus, for
+    the burrower, its enumeration items and the design table rows."""
+    enums = ENUMS if enums is None else enums
     T = {"Real": "VT_REAL", "Integer": "VT_INT", "Boolean": "VT_BOOL", "Enumeration": "VT_ENUM"}
     C = {"parameter": "VC_PARAMETER", "input": "VC_INPUT", "output": "VC_OUTPUT", "independent": "VC_INDEPENDENT"}
-    n_items = {v.vr: len(ENUMS[v.declared]) for v in V if v.type == "Enumeration"}
+    n_items = {v.vr: len(enums[v.declared]) for v in V if v.type == "Enumeration"}
     out = ["/* GENERATED by fmu/generate.py from its variable table and rft_model.designs: do not edit. */",
            "#ifndef MODEL_VARS_H", "#define MODEL_VARS_H", "", "#include <math.h>", "",
-           f'#define MODEL_IDENTIFIER_STR "{MODEL_NAME}"', f'#define MODEL_GUID "{guid}"',
+           f'#define MODEL_IDENTIFIER_STR "{name}"', f'#define MODEL_GUID "{guid}"',
            f"#define N_VARS {len(V)}", "", "enum {"]
     out += [f"    VR_{v.name} = {v.vr}," for v in V]
     out += ["};", "", "/* enumeration items, 1-based as in the model description */"]
     prefix = {"DesignPreset": "DESIGN", "DriveMode": "DRIVE", "Waveform": "WAVEFORM"}
-    for tname, items in ENUMS.items():
+    for tname, items in enums.items():
         out.append("enum { " + ", ".join(f"{prefix[tname]}_{_c_ident(n)} = {i}" for i, (n, _) in
                                        enumerate(items, start=1)) + " };")
     out += ["", "/* LogCategories, in the order of the model description; bit LOG_x of Cosim.log_mask enables LOG_x */",
@@ -429,6 +549,8 @@ def model_vars_h(V, guid) -> str:
         start = 0.0 if v.start is None else v.start
         out.append(f'    {{"{v.name}", "{v.unit}", {T[v.type]}, {C[v.causality]}, {_c(start)}, {_c(lo)}, {_c(hi)}, '
                    f'{dcol.get(v.name, -1)}}},')
+    if not burrower:
+        return "\n".join(out + ["};", "", "#endif", ""])
     out += ["};", "", f"#define N_PRESETS {len(DESIGN_NAMES)}", f"#define N_DESIGN_FIELDS {len(dcol)}",
             "static const char *const PRESET_NAMES[N_PRESETS] = {" + ", ".join(f'"{n}"' for n in DESIGN_NAMES) + "};",
             "static const unsigned DESIGN_FIELD_VR[N_DESIGN_FIELDS] = {" + ", ".join(f"VR_{n}" for n in dcol) + "};",
@@ -664,6 +786,13 @@ def main(out_dir: str):
         (out / "parameter_sets" / f"{name}.ssv").write_text(parameter_set_ssv(V, name))
     (out / "include" / "model_vars.h").write_text(model_vars_h(V, guid))
     (out / "include" / "rft_constants.h").write_text(rft_constants_h())
+    SV = signal_variables()
+    sguid = _guid(SV)
+    (out / "signal" / "include").mkdir(parents=True, exist_ok=True)
+    (out / "signal" / "modelDescription.xml").write_text(
+        fmi2_xml(SV, sguid, SIGNAL_NAME, SIGNAL_DESCRIPTION, {}, SIGNAL_SOURCES, 12.0, 0.04))
+    (out / "signal" / "include" / "model_vars.h").write_text(model_vars_h(SV, sguid, SIGNAL_NAME, {}, burrower=False))
+    write_ssp_files(out, V)
     readme = (Path(__file__).parent / "readme.md").read_text()
     (out / "documentation" / "index.html").write_text(index_html(V, readme))
 

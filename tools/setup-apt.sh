@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the project needs, only those missing (idempotent).
-# liggghts: the DEM engine (issue 4); valgrind: the FMU memcheck test (issue 3).
+# liggghts: the DEM engine (issue 4); valgrind: the FMU memcheck test (issue 3);
+# gcc-mingw-w64-x86-64: the FMUs' Windows x86_64 binaries, cross-built (issue 12), with binutils-mingw-w64-x86-64
+# (its objdump checks their exported FMI symbols).
 set -euo pipefail
 need=()
-for pkg in liggghts libliggghts-dev liggghts-doc valgrind; do
+for pkg in liggghts libliggghts-dev liggghts-doc valgrind gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || need+=("$pkg")
 done
 if [ ${#need[@]} -eq 0 ]; then

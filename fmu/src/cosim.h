@@ -8,6 +8,11 @@
 
 #include <stddef.h>
 
+/* internal linkage for the one-translation-unit builds (see burrower.h) */
+#ifndef BUR_API
+#define BUR_API
+#endif
+
 #include "model.h"
 #include "model_vars.h"
 

@@ -1,0 +1,96 @@
+"""The SSP files run in fmpy.ssp.simulate_ssp (issue 12, item 6): the RFT-only burrower with each design's
+parameter set, and the coupling example (the rear pair's force input driven by ForceSignal, a second small
+FMU) checked against rft_model's external-force law, step by step."""
+import math
+import zipfile
+
+import numpy as np
+import pytest
+
+from fmu import generate as G
+from fmu import harness as H
+from rft_model import designs as D
+from rft_model import locomotion as L
+
+pytestmark = pytest.mark.fmu
+PERIOD_S = 6.1
+STEP_S = PERIOD_S / 100
+N_CYCLES = 3
+SSP = H.BUILD / G.SSP_BURROWER
+SSP_COUPLING = H.BUILD / G.SSP_COUPLING
+
+
+def test_ssp_archives_hold_what_they_say():
+    with zipfile.ZipFile(SSP) as z:
+        names = set(z.namelist())
+        ssd = z.read("SystemStructure.ssd").decode()
+    assert {"SystemStructure.ssd", "resources/OrigamiBurrower.fmu"} <= names
+    assert {f"resources/{d}.ssv" for d in D.DESIGNS} <= names
+    assert '<ssd:DefaultExperiment startTime="0" stopTime="48.8"/>' in ssd
+    with zipfile.ZipFile(SSP_COUPLING) as z:
+        assert {"resources/OrigamiBurrower.fmu", "resources/ForceSignal.fmu", "resources/coupling.ssv"} <= set(z.namelist())
+    from fmpy.ssp.ssd import read_ssd                 # fmpy checks both against the SSD schema
+    for p in (SSP, SSP_COUPLING):
+        assert read_ssd(str(p)).system.parameterBindings
+
+
+@pytest.mark.parametrize("design", ["30-FJ", "45-FJ", "60-noFJ"])
+def test_simulate_ssp_runs_each_design(design):
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import read_ssv
+    ps = read_ssv(str(SSP), resource=f"resources/{design}.ssv")
+    r = simulate_ssp(str(SSP), stop_time=N_CYCLES * PERIOD_S, step_size=STEP_S, parameter_set=ps)
+    want = L.burrow(D.DESIGNS[design], 0.100, PERIOD_S, n_cycles=N_CYCLES).translation_ratio
+    assert int(r["burrower.cycle_count"][-1]) == N_CYCLES
+    assert r["burrower.translation_ratio"][-1] == pytest.approx(want, rel=1e-9)
+
+
+def reference_coupled(times, h, forces, d, stroke_m=0.100, period_s=PERIOD_S):
+    """rft_model's external-force law under the FMU's internal triangle drive: the rear pair's force in step
+    k is forces[k] (held over the step; a change closes and reopens the half-stroke,
+    Burrower.set_external_force); the drive begins a half-stroke at every turning point t = j T/2, a
+    communication point within 1e-9 half-periods of one being on it (the FMU's rule)."""
+    b = L.Burrower(d, law=L.PerPairLaw(d, 0.0, None, forces[0]))
+    b.begin_half(+1)
+    half_T, k = period_s / 2, 0
+    rows = []
+    for t, F in zip(times, forces):
+        b.set_external_force("rear", F)
+        tau = t + h
+        tol = 1e-9 * half_T + 4 * np.finfo(float).eps * abs(tau)
+        while True:
+            tp = (k + 1) * half_T
+            sign = +1 if k % 2 == 0 else -1
+            if tau < tp - tol:
+                b.move_to(L.extension_at("triangle", stroke_m, sign, (tau - k * half_T) / half_T))
+                break
+            b.move_to(stroke_m if sign > 0 else 0.0)
+            b.begin_half(-sign)
+            k += 1
+            if tau <= tp + tol:
+                break
+        rows.append((b.x_front, b.x_rear, b.x_body, b.work))
+    rt = b.translation_ratio
+    return np.array(rows), rt
+
+
+def test_coupling_example_matches_rft_model_external_force_law():
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import read_ssv
+    ps = read_ssv(str(SSP_COUPLING), resource="resources/coupling.ssv")
+    r = simulate_ssp(str(SSP_COUPLING), stop_time=N_CYCLES * PERIOD_S, step_size=STEP_S, parameter_set=ps)
+    # the force the rear pair had in each step: fmpy's master passes, in step k, the signal's output after
+    # step k-1 (the force at t_k), and 0 (every connector's initial value) in the first step
+    applied = np.concatenate([[0.0], r["burrower.rear_force_input_N"][:-1]])
+    t_k = r["time"]
+    expected_F = 3.0 + 1.5 * np.sin(2 * math.pi * t_k[1:] / 4.0)
+    np.testing.assert_allclose(applied[1:], expected_F, rtol=1e-12)      # a time-varying signal, 1.5-4.5 N
+    assert applied[1:].max() - applied[1:].min() > 2.9
+    ref, rt = reference_coupled(t_k, STEP_S, applied, D.DESIGNS["45-FJ"])
+    for i, name in enumerate(("x_front_m", "x_rear_m", "x_body_m")):
+        assert H.rel_err(r[f"burrower.{name}"], ref[:, i]) <= 1e-9, name
+    np.testing.assert_allclose(r["burrower.force_rear_N"][1:], applied[1:], rtol=1e-12)  # the law: force = |input|
+    assert int(r["burrower.cycle_count"][-1]) == N_CYCLES
+    assert r["burrower.translation_ratio"][-1] == pytest.approx(rt, rel=1e-9)
+    # the coupling changes the result: RFT at the rear gives another R_T
+    assert abs(rt - L.burrow(D.DESIGNS["45-FJ"], 0.1, PERIOD_S, n_cycles=N_CYCLES).translation_ratio) > 0.01
