@@ -1,12 +1,14 @@
-"""Build the FMI 2.0 and FMI 3.0 Co-Simulation FMUs with gcc, offline.
+"""Build the FMI 2.0 and FMI 3.0 Co-Simulation FMUs with gcc (and mingw-w64 for Windows), offline.
 
-    python -m fmu.build [--out build/fmu]
+    python -m fmu.build [--out build/fmu] [--linux-only]
 
-Writes OUT/OrigamiBurrower.fmu (FMI 2.0, binaries/linux64) and OUT/OrigamiBurrower_fmi3.fmu (FMI 3.0,
-binaries/x86_64-linux), each with modelDescription.xml, sources/ (everything needed to rebuild, with the
-generated headers and the FMI headers shipped by fmpy), documentation/index.html; FMI 3.0 also
-sources/buildDescription.xml.  Also OUT/lib/ with the bare shared libraries and OUT/gen/ with the
-generated files.
+Writes OUT/OrigamiBurrower.fmu (FMI 2.0, binaries/linux64 and win64) and OUT/OrigamiBurrower_fmi3.fmu
+(FMI 3.0, binaries/x86_64-linux and x86_64-windows), each with modelDescription.xml, sources/ (everything
+needed to rebuild, with the generated headers and the FMI headers shipped by fmpy, and the one-translation-
+unit sources for static builds), resources/parameter_sets/<design>.ssv, documentation/index.html and
+documentation/golden/*.csv; FMI 3.0 also sources/buildDescription.xml.  Also OUT/ForceSignal.fmu (the
+coupling example's second component), OUT/OrigamiBurrower.ssp and OUT/OrigamiBurrower_coupling.ssp, OUT/lib/
+with the bare Linux libraries and OUT/gen/ with the generated files.
 """
 from __future__ import annotations
 

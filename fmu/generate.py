@@ -51,6 +51,11 @@ DRIVE_MODES = [("internal", "the FMU drives the actuator itself (stroke_m, perio
                ("external", "the actuator extension is the input actuator_extension_m")]
 WAVEFORMS = [("triangle", "constant-speed extension and contraction: the paper's switched DC actuator, Sec. 2.2"),
              ("sine", "extension(t) = stroke (1 - cos(2 pi t / period)) / 2")]
+#: The newest glibc symbol versions the Linux binaries need, measured with `objdump -T` on the built library
+#: (gcc 12 on Debian 12, glibc 2.36): exp and log have had new versions since glibc 2.29; everything else is
+#: GLIBC_2.2.5, the x86_64 baseline.  tests/test_fmu_binaries.py measures it again on every build.
+GLIBC_FLOOR = "2.29"
+GLIBC_FLOOR_SYMBOLS = ("exp", "log")
 #: LogCategories (the model descriptions and the C header's LOG_CATEGORY_NAMES come from here)
 LOG_CATEGORIES = [("logEvents", "what the FMU did: the design and drive in use at initialisation"),
                   ("logStatusWarning", "a call that succeeded but did something the caller may not expect "
@@ -615,7 +620,7 @@ def index_html(V, readme: str) -> str:
     golden = "\n".join(
         f"<tr><td><a href=\"golden/{n}.csv\"><code>{n}</code></a></td><td>{html.escape(desc)}</td><td><code>{html.escape(repr(sv) if sv else 'defaults')}"
         f"</code></td><td>{nc}</td></tr>" for n, (desc, sv, nc) in make_golden.SCENARIOS.items())
-    body = DOC_TEMPLATE.format(golden=golden, log_categories="; ".join(
+    body = DOC_TEMPLATE.format(golden=golden, glibc=GLIBC_FLOOR, glibc_symbols=", ".join(GLIBC_FLOOR_SYMBOLS), log_categories="; ".join(
         f"<code>{n}</code> ({html.escape(d)})" for n, d in LOG_CATEGORIES),
         model=MODEL_NAME, rows="\n".join(rows), preset_head="".join(f"<th>{c}</th>" for c in cols),
         presets="\n".join(presets), scaling=html.escape(D.SCALING_ASSUMPTION), readme=html.escape(readme),
@@ -758,6 +763,30 @@ half-stroke that ends there) and the cycle that closes there is already counted.
 <table><tr><th>name</th><th>scenario</th><th>start values</th><th>cycles</th></tr>
 {golden}
 </table>
+
+<h2>Platforms</h2>
+<p>Binaries for Linux x86_64 (<code>binaries/linux64</code>, FMI 3.0 <code>binaries/x86_64-linux</code>) and Windows
+x86_64 (<code>binaries/win64</code>, FMI 3.0 <code>binaries/x86_64-windows</code>, cross-built with Debian's
+mingw-w64, libgcc linked statically: the DLL needs only KERNEL32.dll and msvcrt.dll). The Linux library needs
+glibc {glibc} or newer (the symbols {glibc_symbols} are versioned GLIBC_{glibc}; everything else GLIBC_2.2.5),
+measured with <code>objdump -T</code>; it was built and tested on glibc 2.36 only. For an older Linux, or
+another platform, rebuild from <code>sources/</code> (C99, libm only).</p>
+
+<h2>SSP: parameter sets and a coupling example</h2>
+<p>Beside the FMUs the project builds two SSP 1.0 archives (FMI 2.0 inside):</p>
+<ul>
+<li><code>OrigamiBurrower.ssp</code>: this FMU as component <code>burrower</code>, the six designs' parameter sets
+(<code>resources/&lt;design&gt;.ssv</code>, names <code>burrower.&lt;parameter&gt;</code>; 45-FJ bound by default) and
+the default experiment (8 periods). fmpy runs it (fmpy's SSP runner does not apply the SSD's bindings; pass the
+set): <code>simulate_ssp("OrigamiBurrower.ssp", stop_time=18.3, step_size=0.061,
+parameter_set=read_ssv("OrigamiBurrower.ssp", resource="resources/60-noFJ.ssv"))</code>.</li>
+<li><code>OrigamiBurrower_coupling.ssp</code>: the coupling example. A second small FMU, <code>ForceSignal</code>
+(force_N = offset_N + amplitude_N sin(2 pi t / period_s), default 3 +- 1.5 N over 4 s, the same co-simulation
+layer as this FMU), is connected to <code>rear_force_input_N</code>; <code>resources/coupling.ssv</code> sets
+<code>burrower.rear_force_external = true</code>. The rear pair then resists with the signal's force of each
+step (the external-force law above); the project's test checks every step of it against rft_model's
+external-force law (<code>PerPairLaw</code>, <code>Burrower.set_external_force</code>) to 1e-9.</li>
+</ul>
 
 <h2>Instances and state</h2>
 <p>Any number of instances in one process; there is no global state. canGetAndSetFMUstate and
