@@ -228,7 +228,7 @@ def metadata() -> dict:
 
 #: The coupling example's second component (fmu/src/signal/model.c behind the same cosim.c): a force that
 #: varies in time, to drive one pair's force input.  Its default: 3 N +- 1.5 N over 4 s (about the RFT
-#: forces of the 45-FJ pairs, 2-5 N, and a period unrelated to the drive's 6.1 s).
+#: forces of the 45-FJ pairs, 2-5 N, and a period unrelated to the paper's drive period).
 SIGNAL_NAME = "ForceSignal"
 SIGNAL_DESCRIPTION = ("A force that varies in time, force_N = offset_N + amplitude_N sin(2 pi (t - t0) / period_s), "
                       "the value at each communication point: the second component of the burrower's coupling "

@@ -12,10 +12,11 @@ from fmu import harness as H
 
 from rft_model import designs as D
 from rft_model import locomotion as L
+from rft_model.references import value
 
 pytestmark = pytest.mark.fmu
 RTOL = 1e-9
-PERIOD_S = 6.1
+PERIOD_S = value("period_45FJ_100mm_s")
 N_CYCLES = 3
 
 

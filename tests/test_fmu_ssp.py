@@ -11,9 +11,10 @@ from fmu import generate as G
 from fmu import harness as H
 from rft_model import designs as D
 from rft_model import locomotion as L
+from rft_model.references import value
 
 pytestmark = pytest.mark.fmu
-PERIOD_S = 6.1
+PERIOD_S = value("period_45FJ_100mm_s")
 STEP_S = PERIOD_S / 100
 N_CYCLES = 3
 SSP = H.BUILD / G.SSP_BURROWER

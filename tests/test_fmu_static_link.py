@@ -12,6 +12,7 @@ from fmu import harness as H
 
 from rft_model import designs as D
 from rft_model import locomotion as L
+from rft_model.references import value
 
 pytestmark = pytest.mark.fmu
 CFLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror"]
@@ -34,7 +35,7 @@ DECLARE(CopyB_)
     fmi2ValueReference d = VR_design, vr = VR_translation_ratio; fmi2Integer k = DESIGN; fmi2Real rt = 0.0; \
     int bad = !c || P##fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) \
         || P##fmi2SetInteger(c, &d, 1, &k) || P##fmi2EnterInitializationMode(c) \
-        || P##fmi2ExitInitializationMode(c) || P##fmi2DoStep(c, 0.0, 3 * 6.1, fmi2True) \
+        || P##fmi2ExitInitializationMode(c) || P##fmi2DoStep(c, 0.0, 3 * VARS[VR_period_s].start, fmi2True) \
         || P##fmi2GetReal(c, &vr, 1, &rt); \
     printf("%s %s %.17g\n", #P, bad ? "error" : P##fmi2GetVersion(), rt); \
     P##fmi2FreeInstance(c); } while (0)
@@ -80,7 +81,7 @@ def test_two_prefixed_fmi2_copies_link_statically_and_run(tmp_path):
     for line, design in zip(out, ("30-FJ", "60-noFJ")):
         prefix, version, rt = line.split()
         assert version == "2.0", line
-        want = L.burrow(D.DESIGNS[design], 0.100, 6.1, n_cycles=3).translation_ratio
+        want = L.burrow(D.DESIGNS[design], 0.100, value("period_45FJ_100mm_s"), n_cycles=3).translation_ratio
         assert float(rt) == pytest.approx(want, rel=1e-9), (design, line)
 
 
