@@ -1,6 +1,6 @@
 """Drive the built FMUs through fmpy (FMU2Slave / FMU3Slave), and the matching rft_model references.
 
-Used by tests/test_fmu_*.py, fmu/bench.py and fmu/make_golden.py.  Variables are set and read by name;
+Used by tests/test_fmu_*.py and fmu.bench.  Variables are set and read by name;
 log messages are collected in ``Slave.messages``.
 """
 from __future__ import annotations
@@ -19,6 +19,15 @@ FMU_PATHS = {2: BUILD / "OrigamiBurrower.fmu", 3: BUILD / "OrigamiBurrower_fmi3.
 OUTPUTS = ("x_front_m", "x_rear_m", "x_body_m", "theta_front_rad", "theta_rear_rad", "force_front_N",
            "force_rear_N", "actuator_force_N", "extension_m", "net_displacement_m", "translation_ratio",
            "actuator_work_J", "cycle_work_J", "mean_power_W")
+
+
+def _design_parameters() -> tuple:
+    from . import generate
+    return tuple(v.name for v in generate.variables() if v.design_field)
+
+
+#: The design parameters (the design fields of fmu/generate.py's variable table): what a parameter set sets
+DESIGN_PARAMETERS = _design_parameters()
 ENUM_VALUES = {"drive_mode": {"internal": 1, "external": 2}, "waveform": {"triangle": 1, "sine": 2}}
 
 _unzipped: dict = {}
@@ -38,8 +47,10 @@ def unzipped(version: int) -> tuple[str, object]:
 
 
 def design_index(name: str) -> int:
+    """The FMU's DesignPreset item of a design name, or of "parameters" (the design parameters as set)."""
     from rft_model.designs import DESIGNS
-    return list(DESIGNS).index(name) + 1
+    names = list(DESIGNS) + ["parameters"]
+    return names.index(name) + 1
 
 
 class FmiCallError(RuntimeError):
@@ -120,15 +131,17 @@ class Slave:
         out["cycle_count"] = self.get("cycle_count")
         return out
 
-    def init(self, start_time: float = 0.0, **params):
+    def init(self, start_time: float = 0.0, stop_time: float | None = None, **params):
+        """Set-up (start time, optional stop time), the parameters, initialisation; returns the exit status."""
         if self.version == 2:
-            self._call(self.fmu.setupExperiment, None, start_time)
+            self._call(self.fmu.setupExperiment, None, start_time, stop_time)
         self.set(**params)
         if self.version == 2:
             self._call(self.fmu.enterInitializationMode)
         else:
-            self._call(self.fmu.enterInitializationMode, None, start_time)
-        self._call(self.fmu.exitInitializationMode)
+            self._call(self.fmu.enterInitializationMode, None, start_time, stop_time)
+        raw = self.fmu.fmi2ExitInitializationMode if self.version == 2 else self.fmu.fmi3ExitInitializationMode
+        self.exit_status = self._call(raw, self.fmu.component)      # fmpy's wrapper returns the raw status
         self.t = start_time
         return self
 
@@ -138,7 +151,9 @@ class Slave:
         self.t = t + h
 
     def step_to(self, t_end: float):
-        self.step(t_end - self.t)
+        """One step to t_end (none if already there: FMI refuses a step of 0)."""
+        if t_end > self.t:
+            self.step(t_end - self.t)
 
     # FMU state (FMI 2.0 and 3.0 spell the functions differently)
     def _fn(self, v2: str, v3: str):
@@ -189,53 +204,10 @@ def simulate(version: int = 2, output_interval: float | None = None, stop_time: 
 
 
 # ---- rft_model references ------------------------------------------------------------------------------
-class ExternalHalfStroke:
-    """The external-force half-stroke law (the FMU's coupling input): cap = force, s_cap = 0,
-    envelope = cap, s_of_force = 0 -- the tie law of the rft_model tests."""
-
-    def __init__(self, force_N: float, state, direction: int):
-        self.cap = abs(force_N)
-        self.s_cap = 0.0
-        self.theta0 = state.theta
-        self.direction = direction
-        self.kinks = []
-
-    def envelope(self, s):
-        return self.cap
-
-    def s_of_force(self, F, at_cap=False):
-        return 0.0
-
-    def force(self, s):
-        return self.cap
-
-    def theta_at(self, s):
-        return self.theta0
-
-    def work(self, s):
-        return self.cap * s if s > 0 else 0.0
-
-    def end_state(self, st, s):
-        from rft_model.locomotion import PairState
-        return st if s <= 0.0 else PairState(st.theta, self.direction)
-
-
-class PerPairLaw:
-    """A Burrower law that gives the front and the rear pair different laws (RFT or an external
-    force); Burrower.begin_half starts the front's half-stroke first, then the rear's."""
-
-    def __init__(self, design, mobilisation_m=0.0, front_force_N=None, rear_force_N=None):
-        from rft_model.locomotion import RftPairLaw
-        self.rft = RftPairLaw(design, mobilisation_m)
-        self.forces = (front_force_N, rear_force_N)
-        self._next = 0
-
-    def start(self, state, direction, orientation):
-        F = self.forces[self._next]
-        self._next = 1 - self._next
-        if F is None:
-            return self.rft.start(state, direction, orientation)
-        return ExternalHalfStroke(F, state, direction)
+# The external-force law and the per-pair law choice live in rft_model (the one reference model); these
+# names are kept for the callers that used them from here.
+from rft_model.locomotion import ExternalForceHalfStroke as ExternalHalfStroke  # noqa: E402,F401
+from rft_model.locomotion import PerPairLaw  # noqa: E402,F401
 
 
 def fmu_design_params(d) -> dict:

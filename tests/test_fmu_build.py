@@ -9,12 +9,11 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "fmu"))
-import harness as H  # noqa: E402
+from fmu import harness as H
 
-from rft_model import designs as D  # noqa: E402
-from rft_model import locomotion as L  # noqa: E402
-from rft_model.references import value  # noqa: E402
+from rft_model import designs as D
+from rft_model import locomotion as L
+from rft_model.references import value
 
 T_PAPER, N_PAPER = value("period_45FJ_100mm_s"), int(value("cycles_45FJ_100mm"))
 
@@ -63,21 +62,22 @@ def test_one_variable_table_for_both_versions():
 
 
 def test_defaults_and_presets_come_from_the_design_table():
+    """The design parameters' start values are 45-FJ's; the DesignPreset items are the table's six designs and
+    'parameters', the default (the design parameters as set: no start value is contradicted by a preset)."""
     from fmpy import read_model_description
     md = read_model_description(str(H.FMU_PATHS[2]))
     v = {x.name: x for x in md.modelVariables}
     d = D.DESIGNS["45-FJ"]
     for name, value in H.fmu_design_params(d).items():
         assert float(v[name].start) == value, name
+    k = d.kinematics()
+    assert (float(v["O1_rad_per_m2"].start), float(v["O2_rad_per_m"].start), float(v["O3_rad"].start)) == k.O
     items = [i.name for i in md.typeDefinitions[0].items] if md.typeDefinitions[0].name == "DesignPreset" else None
-    assert items == list(D.DESIGNS)
+    assert items == list(D.DESIGNS) + ["parameters"]
+    assert int(v["design"].start) == len(items)
     s = H.Slave(2)
-    for name, des in D.DESIGNS.items():
-        s.set(design=name)
-        for p, value in H.fmu_design_params(des).items():
-            assert s.get(p) == value, (name, p)
-        k = des.kinematics()
-        assert (s.get("O1_rad_per_m2"), s.get("O2_rad_per_m"), s.get("O3_rad")) == k.O
+    s.set(design="60-noFJ")
+    assert s.get("theta_max_rad") == d.theta_max_rad     # a plain parameter: selecting a design changes no value
     s.free()
 
 
@@ -88,12 +88,12 @@ def test_archive_layout_and_sources_rebuild(version, tmp_path):
         names = set(z.namelist())
         z.extractall(tmp_path)
     assert {"modelDescription.xml", f"binaries/{plat}/OrigamiBurrower.so", "documentation/index.html",
-            "sources/burrower.c", "sources/cosim.c", f"sources/fmi{version}.c"} <= names
+            "sources/burrower.c", "sources/cosim.c", "sources/model.c", f"sources/fmi{version}.c"} <= names
     if version == 3:
         assert "sources/buildDescription.xml" in names
     src = tmp_path / "sources"
     out = tmp_path / "rebuilt.so"
-    files = [str(src / f) for f in ("burrower.c", "cosim.c", f"fmi{version}.c")]
+    files = [str(src / f) for f in ("burrower.c", "cosim.c", "model.c", f"fmi{version}.c")]
     subprocess.run(["gcc", "-std=c99", "-shared", "-fPIC", "-O2", "-I", str(src), *files, "-o", str(out), "-lm"],
                    check=True)
     syms = subprocess.run(["nm", "-D", "--defined-only", str(out)], capture_output=True, text=True).stdout
@@ -105,5 +105,22 @@ def test_documentation_page_covers_the_user_questions():
         page = z.read("documentation/index.html").decode()
     for phrase in ("Drive modes", "Coupling inputs", "Step size advice", "Numerically hard cases", "theta_max = theta_min",
                    "depth -> 0", "89.9 deg", "tie", "10,000 cycles", "get/set FMU state", "NaN / Inf",
-                   "Calls out of order", "override rule", "front_force_input_N", "actuator_extension_m", "mobilisation"):
+                   "Calls out of order", "Parameter sets", "Stop time", "Log categories", "Ignored inputs", "front_force_input_N", "actuator_extension_m", "mobilisation"):
         assert phrase in page, phrase
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_model_description_metadata(version):
+    """generationDateAndTime (the commit's time, ISO 8601 UTC), version (pyproject.toml), license, and a
+    quantity on every physical (unit-carrying, non-dimensionless) Real variable."""
+    import re
+    import tomllib
+    from fmpy import read_model_description
+    md = read_model_description(str(H.FMU_PATHS[version]))
+    assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", md.generationDateAndTime)
+    assert md.version == tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
+    assert md.license and md.author
+    physical = [v for v in md.modelVariables if v.type in ("Real", "Float64") and v.unit not in (None, "1")]
+    assert len(physical) >= 30
+    assert all(v.quantity for v in physical), [v.name for v in physical if not v.quantity]
+    assert {v.name: v.quantity for v in physical}["force_front_N"] == "Force"
