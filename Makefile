@@ -29,8 +29,10 @@ setup: venv apt
 # Further targets of each part (fmu, dem-*, bench-*) live in mk/*.mk.
 include $(wildcard mk/*.mk)
 
+# make validate SUITE=nightly (or a scene name, or a scene file); the last line names the report
+SUITE  ?= quick
 validate: setup fmu $(VALIDATE_DEPS)
-	$(VPY) -m validation run --out $(OUT)
+	$(VPY) -m validation run $(SUITE) --out $(OUT)
 
 test: setup $(TEST_DEPS)
 	$(VPY) -m pytest -q $(PYTEST_ARGS)

@@ -131,6 +131,7 @@ def reversal_discrepancy(aligned: pd.DataFrame, x_reversal: float, window: float
     e0 = float(after.E.iloc[0])
     d0 = float(after.D.iloc[0])
     out = {"E_at_reversal": e0, "E_at_reversal_rel": e0 / d0 if d0 else math.nan,
+           "mean_E_in_window": float(np.mean(after.E)),
            "mean_abs_E_in_window": float(np.mean(np.abs(after.E))),
            "mean_abs_E_after_window": float(np.mean(np.abs(rest.E))) if not rest.empty else math.nan,
            "window": window}

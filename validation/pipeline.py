@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import time
 from pathlib import Path
 
 import numpy as np
@@ -83,6 +85,8 @@ def compare_drag(scene: Scene, rft: pd.DataFrame, dem: pd.DataFrame) -> dict:
         before = float(_legs(dem, 0).resistance_N.iloc[-max(1, len(_legs(dem, 0)) // 10):].mean())
         after = float(m1.resistance_N.iloc[-max(1, len(m1) // 4):].mean())
         # resistance is positive against the motion on both legs: the x-force changed sign
+        rev["dem_resistance_before_reversal_N"] = before
+        rev["dem_resistance_after_reversal_N"] = after
         rev["dem_force_sign_change"] = bool(before > 0 and after > 0)
         lengths = {}
         for name, df in (("dem", dem), ("rft", rft)):
@@ -122,28 +126,205 @@ def compare_burrow(rft: pd.DataFrame, fmu: pd.DataFrame) -> dict:
             "translation_ratio": {"rft": rft.attrs["translation_ratio"], "fmu": fmu.attrs["translation_ratio"]}}
 
 
+def rft_predictions(out_dir: Path) -> dict:
+    """The RFT fidelity's predictions for the published scenes (work map, stage forces, translation
+    ratios, the mobilisation calibration) as CSVs in out_dir; returns their figures (the scene's metrics)."""
+    from rft_model.workmap import PAPER_OPTIMUM_60MM_DEG
+    from . import rft_predictions as rp
+    t0 = time.perf_counter()
+    tables = {}
+    grid, opt, wm = rp.work_map_table()
+    tables["workmap_grid"], tables["workmap_optimum"] = grid, opt
+    tables["stage_forces"] = rp.stage_force_table()
+    tables["translation_ratios"] = rt = rp.translation_ratio_table()
+    tables["mobilisation_calibration"] = cal = rp.mobilisation_calibration()
+    tables["trajectory_45FJ_100mm"] = rp.trajectory_table()
+    kin, kin_meta = rp.kinematics_check()
+    tables["designs"] = kin
+    for name, df in tables.items():
+        df.to_csv(out_dir / f"{name}.csv", index=False)
+    ratios = {f"{r.design}_{r.stroke_mm:.0f}mm_dm{r.mobilisation_mm:.0f}mm": float(r.translation_ratio)
+              for r in rt.itertuples()}
+    # differences from the published points, each published number read from its one home
+    diff = {"optimum_theta_max_60mm_deg": wm["optimal_theta_max_at_60mm_deg"] - PAPER_OPTIMUM_60MM_DEG,
+            "stroke_60_beats_45_mm": wm["stroke_where_60_beats_45_mm"] - wm["paper_stroke_where_60_beats_45_mm"]}
+    for s_m, paper in sorted(PAPER_RT_45FJ.items()):
+        diff[f"RT_45FJ_{s_m * 1e3:.0f}mm_rigid_plastic"] = ratios[f"45-FJ_{s_m * 1e3:.0f}mm_dm0mm"] - paper
+    calib = {f"{r.stroke_mm:.0f}mm": _finite(float(r.mobilisation_mm_reproducing_it)) for r in cal.itertuples()}
+    return {"scene": "rft_predictions", "kind": "rft-predictions", "work_map": wm, "kinematics": kin_meta,
+            "published": rp.PUBLISHED, "translation_ratio": ratios, "minus_published": diff,
+            "mobilisation_mm_reproducing_published": calib,
+            "per_fidelity": {"rft": {"wall_s": time.perf_counter() - t0}}}
+
+
 def run(scene: Scene, out_dir: Path, progress: bool = True) -> dict:
-    """Run and compare one scene; writes <fidelity>.csv and comparison.json into out_dir."""
+    """Run and compare one scene; writes <fidelity>.csv and comparison.json into out_dir; returns the
+    scene's metrics (everything its gates and the report read)."""
     out_dir.mkdir(parents=True, exist_ok=True)
+    if scene.kind == "rft-predictions":
+        summary = rft_predictions(out_dir)
+        (out_dir / "comparison.json").write_text(json.dumps(summary, indent=1, default=float))
+        return summary
     dfs, summary = {}, {"scene": scene.name, "kind": scene.kind, "design": scene.design,
-                        "description": scene.description, "fidelities": {}}
+                        "description": scene.description, "stroke_mm": scene.stroke_mm, "per_fidelity": {}}
     for fid in scene.fidelities:
         fn = RUNNERS[(scene.kind, fid)]
         df = fn(scene, out_dir / "dem", progress=progress) if fid == "dem" else fn(scene)
         dfs[fid] = df
         df.to_csv(out_dir / f"{fid}.csv", index=False)
-        summary["fidelities"][fid] = {k: v for k, v in df.attrs.items() if isinstance(v, (int, float, str))}
+        summary["per_fidelity"][fid] = {k: v for k, v in df.attrs.items() if isinstance(v, (int, float, str))}
     if scene.kind == "foot-drag" and {"rft", "dem"} <= set(dfs):
         summary["comparison"] = compare_drag(scene, dfs["rft"], dfs["dem"])
     if scene.kind == "burrow":
         if "rft" in dfs:
             summary["translation_ratio_rft"] = dfs["rft"].attrs["translation_ratio"]
             if scene.design == "45-FJ":
-                summary["paper_translation_ratio"] = PAPER_RT_45FJ.get(round(scene.stroke_mm * 1e-3, 6))
+                paper = PAPER_RT_45FJ.get(round(scene.stroke_mm * 1e-3, 6))
+                summary["paper_translation_ratio"] = paper
+                if paper is not None:
+                    summary["translation_ratio_rft_minus_paper"] = summary["translation_ratio_rft"] - paper
         if {"rft", "fmu"} <= set(dfs):
             summary["comparison"] = compare_burrow(dfs["rft"], dfs["fmu"])
-    walls = {f: v.get("wall_s") for f, v in summary["fidelities"].items()}
+    walls = {f: v.get("wall_s") for f, v in summary["per_fidelity"].items()}
     if "rft" in walls and walls["rft"]:
         summary["wall_s_over_rft"] = {f: w / walls["rft"] for f, w in walls.items() if w}
     (out_dir / "comparison.json").write_text(json.dumps(summary, indent=1, default=float))
     return summary
+
+
+def _json_safe(obj):
+    """NaN and infinities become null (summary.json is strict JSON); numpy scalars become numbers."""
+    if isinstance(obj, dict):
+        return {str(k): _json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_json_safe(v) for v in obj]
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return float(obj) if math.isfinite(obj) else None
+    return obj
+
+
+def scene_entry(scene: Scene, folder: Path, progress: bool = True) -> dict:
+    """Run one scene into folder and return its entry of summary.json (status, gates with verdicts,
+    metrics, wall time, cache use, effects).  A failed simulation does not raise: its entry has status
+    "error", the error line and the log (kept inside folder)."""
+    from .dem.runner import LiggghtsError
+    from .gates import scene_status, verdict
+    folder.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    entry = {"status": "error", "kind": scene.kind, "fidelities": list(scene.fidelities), "gates": [],
+             "metrics": {}, "wall_s": None, "cached": False, "effects_simulated": scene.effects_simulated,
+             "effects_skipped": scene.effects_skipped, "scene_hash": scene.content_hash,
+             "description": scene.description, "heavy": scene.heavy}
+    try:
+        metrics = run(scene, folder, progress=progress)
+    except LiggghtsError as e:
+        entry["error"] = e.error_line
+        if e.log_path is not None and Path(e.log_path).exists():
+            log = Path(e.log_path).resolve()
+            try:
+                entry["log"] = str(log.relative_to(folder.resolve().parent.parent))
+            except ValueError:
+                entry["log"] = str(log)
+    except (ValueError, RuntimeError, OSError) as e:
+        entry["error"] = f"{type(e).__name__}: {e}".splitlines()[0][:500]
+    else:
+        runs = metrics.get("per_fidelity", {})
+        cached = {f: r for f, r in runs.items() if r.get("cached")}
+        entry.update(metrics=_json_safe(metrics), cached=bool(cached))
+        if cached:
+            entry["cached_fidelities"] = sorted(cached)
+            entry["cached_run_wall_s"] = {f: r.get("run_wall_s") for f, r in cached.items()}
+        entry["gates"] = [verdict(g, entry["metrics"]) for g in scene.gates]
+        entry["status"] = scene_status(entry["gates"])
+    entry["wall_s"] = time.perf_counter() - t0
+    entry = _json_safe(entry)
+    tmp = folder / ".entry.json.tmp"
+    tmp.write_text(json.dumps(entry, indent=1))
+    os.replace(tmp, folder / "entry.json")
+    return entry
+
+
+# ---------------------------------------------------------------------------------------------------------
+# the job: scenes and suites by name, run, gated, recorded, written
+
+SCHEMA_VERSION = 2
+
+
+def validate(targets: list[str], out="build/validate", jobs: int | None = None, dask: str | None = None,
+             history_db=None, compare_history: bool | None = None, progress: bool = True) -> dict:
+    """Run the named scenes and suites (or scene files), hold each to its gates, record the run in history
+    and write DIR/summary.json and DIR/index.html.  Returns the summary (its "exit_status": 0 every gate
+    passed or is a known failure, 1 a gate failed or a figure regressed, 3 a simulation failed).
+
+    Bad input (scenes.SceneError, output.OutputError, both ValueErrors) is raised before anything runs or
+    is written.  A SIGINT, SIGTERM or SIGHUP raises lifecycle.Interrupted after every child was stopped and
+    the temporary folders removed; nothing is written then.
+    """
+    import signal
+    import threading
+
+    from . import execute, history, lifecycle, output
+    from .dem.runner import CACHE_DIR
+    from .gates import exit_status
+    from .runners import DEM_RUN_CACHE
+    from .scenes import SceneError, select
+
+    history_db = Path(history_db) if history_db is not None else history.DEFAULT_DB
+    sel = select(list(targets))
+    out = output.check_out(Path(out))
+    if jobs is None:
+        jobs = os.cpu_count() or 1
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or not 1 <= jobs <= 1024:
+        raise SceneError(f"--jobs must be an integer in [1, 1024], got {jobs!r}")
+    too_wide = [s.name for s in sel.scenes if s.dem_ranks > jobs]
+    if too_wide and dask is None:
+        raise SceneError(f"scene {too_wide[0]} runs on more MPI ranks than --jobs {jobs} allows")
+    compare = sel.compare_history if compare_history is None else compare_history
+    lifecycle.sweep_stale(out.parent, DEM_RUN_CACHE, CACHE_DIR)
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = lifecycle.install_signal_handlers() if main_thread else {}
+    started = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+    t0 = time.perf_counter()
+    tmp = lifecycle.make_temp_dir(out.parent, "validate")
+    try:
+        scenes = {s.name: s for s in sel.scenes}
+        if dask:
+            entries = execute.run_dask(list(sel.scenes), tmp, dask, progress=progress)
+        else:
+            entries = execute.run_local(list(sel.scenes), tmp, jobs, progress=progress)
+        summary = {"schema_version": SCHEMA_VERSION, "exit_status": None, "suite": sel.label,
+                   "started_utc": started, "compare_history": compare, "scenes": entries}
+        from reports.scene_report import write_figures
+        write_figures(tmp, summary)                    # the slow part of the report, before history
+        # from here to the folder's swap, a signal waits: the run is recorded and written whole or not at all
+        if main_thread:
+            signal.pthread_sigmask(signal.SIG_BLOCK, list(lifecycle.SIGNAL_EXIT))
+        try:
+            rec = history.record_run(history_db, sel.label, started, time.perf_counter() - t0, entries, scenes,
+                                     compare, exit_status)
+            summary["exit_status"] = rec["exit_status"]
+            summary["wall_s"] = time.perf_counter() - t0
+            summary["history"] = {"db": str(history_db), "run_id": rec["run_id"], "drift": rec["drift"],
+                                  "trend": rec["trend"], "provenance": rec["provenance"],
+                                  "regressions": {n: e["regressions"] for n, e in entries.items()
+                                                  if e.get("regressions")}}
+            summary = _json_safe(summary)
+            (tmp / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+            from reports.scene_report import write_index
+            write_index(tmp, summary)
+            output.publish(tmp, out)
+        finally:
+            if main_thread:
+                signal.pthread_sigmask(signal.SIG_UNBLOCK, list(lifecycle.SIGNAL_EXIT))
+        summary["out"] = str(out)
+        return summary
+    finally:
+        if tmp.exists():
+            import shutil
+            shutil.rmtree(tmp, ignore_errors=True)
+        if main_thread:
+            lifecycle.restore_signal_handlers(previous)

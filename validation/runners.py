@@ -13,7 +13,6 @@ import json
 import math
 import os
 import shutil
-import tempfile
 import time
 from pathlib import Path
 
@@ -24,6 +23,8 @@ from rft_model.designs import design
 from rft_model.forces import stage_path
 from rft_model.locomotion import burrow
 
+from .dem.runner import LiggghtsError
+from .lifecycle import make_temp_dir
 from .scenes import Scene
 
 REPO = Path(__file__).resolve().parents[1]
@@ -83,8 +84,11 @@ def _dem_specs(scene: Scene):
 
 #: Finished DEM foot runs, by a hash of everything that shapes them (an unchanged run is never repeated).
 DEM_RUN_CACHE = REPO / "build" / "dem-cache" / "runs"
+#: Every file that shapes a cached run: the decks, the meshes, the hinge child, the scene's deck variables and
+#: the runner that reads the deck's table back (the conversion into what is cached).
 _DEM_SOURCES = ("liggghts_inputs/in.bed", "liggghts_inputs/in.foot", "liggghts_inputs/in.finish",
-                "validation/dem/meshes.py", "validation/dem/hinge.py", "validation/dem/scene.py")
+                "validation/dem/meshes.py", "validation/dem/hinge.py", "validation/dem/scene.py",
+                "validation/dem/runner.py")
 
 
 def dem_run_key(foot, bed, ranks: int) -> str:
@@ -103,19 +107,32 @@ def dem_drag(scene: Scene, out_dir: Path, progress: bool = True) -> pd.DataFrame
     foot.validate(bed)
     key = dem_run_key(foot, bed, scene.dem["ranks"])
     cached = DEM_RUN_CACHE / key
+    t0 = time.perf_counter()
     if (cached / "attrs.json").exists() and (cached / "table.csv").exists():
         raw = pd.read_csv(cached / "table.csv")
         raw.attrs.update(json.loads((cached / "attrs.json").read_text()))
         raw.attrs["cached_run"] = key
     else:
-        DEM_RUN_CACHE.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{key}-", dir=DEM_RUN_CACHE))
+        tmp = make_temp_dir(DEM_RUN_CACHE, key)      # .tmp-<pid>-...: swept once this process is gone
         try:
             raw = run_scene(foot, bed, tmp, ranks=scene.dem["ranks"], timeout_s=scene.dem["timeout_s"],
                             progress=progress)
             (tmp / "attrs.json").write_text(json.dumps({k: v for k, v in raw.attrs.items()
                                                         if isinstance(v, (int, float, str))}))
-            os.replace(tmp, cached)          # the entry appears whole or not at all
+            try:
+                os.replace(tmp, cached)          # the entry appears whole or not at all
+            except OSError:                      # another run finished the same entry first: keep theirs
+                pass
+        except LiggghtsError as e:
+            # keep the failed run's log and screen inside the output folder (the temporary folder goes)
+            out_dir.mkdir(parents=True, exist_ok=True)
+            kept = []
+            for name in ("log.foot", "log.bed", "screen.txt"):
+                if (tmp / name).exists():
+                    shutil.copy2(tmp / name, out_dir / name)
+                    kept.append(out_dir / name)
+            log = out_dir / "log.foot" if (out_dir / "log.foot").exists() else (kept[0] if kept else None)
+            raise LiggghtsError(e.error_line, log) from None
         finally:
             if tmp.exists():
                 shutil.rmtree(tmp, ignore_errors=True)
@@ -126,10 +143,14 @@ def dem_drag(scene: Scene, out_dir: Path, progress: bool = True) -> pd.DataFrame
                        "theta_deg": 0.5 * (raw["theta_left_deg"] + raw["theta_right_deg"]),
                        "resistance_N": -direction * raw["force_x_total_N"],
                        "resistance_intruder_N": -direction * raw["force_x_intruder_N"]})
-    df.attrs.update({k: raw.attrs[k] for k in ("wall_s", "n_spheres", "steps", "particle_steps_per_s", "dt_s")})
+    df.attrs.update({k: raw.attrs[k] for k in ("n_spheres", "steps", "particle_steps_per_s", "dt_s")})
     df.attrs["bed"] = scene.dem["bed"]
     df.attrs["dem_run"] = key
-    df.attrs["from_cache"] = int("cached_run" in raw.attrs)
+    from_cache = "cached_run" in raw.attrs
+    df.attrs["cached"] = int(from_cache)
+    # wall_s: this run's time; run_wall_s: the LIGGGHTS run's own (an earlier run's when cached)
+    df.attrs["run_wall_s"] = raw.attrs["wall_s"]
+    df.attrs["wall_s"] = time.perf_counter() - t0 if from_cache else raw.attrs["wall_s"]
     return df
 
 

@@ -1,37 +1,54 @@
-"""Scenes: what to run, at which fidelities, with which effects.  A scene is a JSON file (data, never
-code); it is checked whole before anything runs, and nothing in it reaches a shell or a LIGGGHTS command
-as text: names are looked up in fixed tables and numbers are range-checked.
+"""Scenes and suites: what to run, at which fidelities, with which effects, held to which gates.  A scene
+is a JSON file (data, never code); it is checked whole before anything runs, in its own units, including
+the DEM bed's limits and the fidelity/option combinations, and nothing in it reaches a shell or a LIGGGHTS
+command as text: names are looked up in fixed tables and numbers are range-checked.  JSON booleans must be
+booleans.  A suite (validation/suites.json) is a named list of shipped scenes and suites.
 
-Only the effects a scene calls for are simulated: force mobilisation is off unless ``effects`` asks for
-it, VTK dumps are written only on request, and a fidelity runs only if it is listed.
+Only the effects a scene calls for are simulated (EFFECTS, the one declared set): force mobilisation is
+off unless ``effects`` asks for it, VTK dumps are written only on request, and a fidelity runs only if it
+is listed.
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import re
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from rft_model.designs import DESIGNS
 from rft_model.references import BURROWER_RUNS, paper_period_s, value
 
 SCENE_DIR = Path(__file__).resolve().parent / "scenes"
-KINDS = ("foot-drag", "burrow")
+SUITES_FILE = Path(__file__).resolve().parent / "suites.json"
+KINDS = ("foot-drag", "burrow", "rft-predictions")
 DRAGS = ("opening", "closing", "reversal")
-FIDELITIES = {"foot-drag": ("rft", "dem"), "burrow": ("rft", "fmu")}
+FIDELITIES = {"foot-drag": ("rft", "dem"), "burrow": ("rft", "fmu"), "rft-predictions": ("rft",)}
 DEM_BEDS = ("tiny", "paper", "paper-reading")
 DEM_HINGES = ("deck", "library-overdamped", "library-inertial")
 WAVEFORMS = ("triangle", "sine")
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
+_METRIC = re.compile(r"^[A-Za-z0-9_%-]+(\.[A-Za-z0-9_%-]+)*$")
 
-_COMMON = {"name", "kind", "design", "fidelities", "effects", "description", "heavy"}
+_COMMON = {"name", "kind", "design", "fidelities", "effects", "description", "heavy", "gates"}
 _KEYS = {
     "foot-drag": _COMMON | {"drag", "stroke_mm", "speed_mm_s", "depth_mm", "dem"},
     "burrow": _COMMON | {"stroke_mm", "period_s", "n_cycles", "waveform"},
+    "rft-predictions": {"name", "kind", "fidelities", "description", "heavy", "gates"},
 }
-_EFFECTS = {"mobilisation_mm", "vtk_every_mm"}
+#: The effects a scene may call for: the one declared set.  Each: its key under "effects", its unit, the
+#: fidelities that simulate it, and the range of the key.  (The DEM and hybrid issues add more.)
+EFFECTS = {
+    "mobilisation": {"key": "mobilisation_mm", "fidelities": ("rft", "fmu"), "range": (0.0, 50.0), "unit": " mm",
+                     "what": "force mobilisation after each reversal, r = min(K s, R_RFT) (rft_model)"},
+    "vtk_dumps": {"key": "vtk_every_mm", "fidelities": ("dem",), "range": (0.0, 100.0), "unit": " mm",
+                  "what": "VTK dumps of the grains and the foot every so many mm of drag (LIGGGHTS)"},
+}
+_EFFECT_KEYS = {e["key"]: name for name, e in EFFECTS.items()}
 _DEM_KEYS = {"bed", "hinge", "ranks", "timeout_s", "theta_start_deg"}
+GATE_OPS = ("<", "<=", ">", ">=", "|x| <=", "within")
+_GATE_KEYS = {"metric", "op", "value", "why", "reference", "tolerance", "known_failure"}
 
 
 class SceneError(ValueError):
@@ -60,11 +77,26 @@ def _keys(where: str, d, allowed):
 
 
 @dataclass(frozen=True)
+class Gate:
+    """A check on one figure of a scene: ``metric`` (a dotted path into the scene's metrics in summary.json)
+    ``op`` ``value``; ``why`` says what it stands for; ``reference`` the published point it holds the figure
+    to, if any; ``tolerance`` the drift allowed against history (absolute, in the metric's unit); a gate with
+    ``known_failure`` (its reason) is a known discrepancy: reported, not counted, and loud when it passes."""
+    metric: str
+    op: str
+    value: object
+    why: str
+    reference: str = ""
+    tolerance: float | None = None
+    known_failure: str = ""
+
+
+@dataclass(frozen=True)
 class Scene:
     name: str
     kind: str
-    design: str
-    fidelities: tuple
+    design: str = "45-FJ"
+    fidelities: tuple = ()
     drag: str = "reversal"
     stroke_mm: float = 100.0
     speed_mm_s: float = 20.0
@@ -77,9 +109,120 @@ class Scene:
     dem: dict = field(default_factory=dict)
     heavy: bool = False
     description: str = ""
+    gates: tuple = ()
+    source: str = ""                   # the file it was read from ("" when built in code)
+
+    def content(self) -> dict:
+        """What shapes the scene's results (not its name, text, gates or file)."""
+        d = asdict(self)
+        for k in ("name", "description", "gates", "heavy", "source"):
+            d.pop(k)
+        return d
+
+    @property
+    def content_hash(self) -> str:
+        """Hash of the scene's content: history compares a figure only with runs of the same hash."""
+        return hashlib.sha256(json.dumps(self.content(), sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+    @property
+    def effects_simulated(self) -> list[str]:
+        return [n for n, e in EFFECTS.items() if getattr(self, e["key"], 0.0) > 0
+                and set(e["fidelities"]) & set(self.fidelities)]
+
+    @property
+    def effects_skipped(self) -> list[str]:
+        return [n for n in EFFECTS if n not in self.effects_simulated]
+
+    @property
+    def dem_ranks(self) -> int:
+        return int(self.dem.get("ranks", 1)) if "dem" in self.fidelities else 0
 
 
-def parse_scene(data) -> Scene:
+def _bool(where: str, v) -> bool:
+    if not isinstance(v, bool):
+        raise SceneError(f"{where} must be a JSON boolean (true or false), got {v!r}")
+    return v
+
+
+def _text(where: str, v, limit: int = 500) -> str:
+    if not isinstance(v, str):
+        raise SceneError(f"{where} must be a string, got {v!r}")
+    if len(v) > limit:
+        raise SceneError(f"{where} must be at most {limit} characters, got {len(v)}")
+    return v
+
+
+def parse_gate(where: str, g) -> Gate:
+    _keys(where, g, _GATE_KEYS)
+    for k in ("metric", "op", "value", "why"):
+        if k not in g:
+            raise SceneError(f"{where} needs {k!r} (a gate has metric, op, value and why)")
+    metric = g["metric"]
+    if not isinstance(metric, str) or not _METRIC.match(metric) or len(metric) > 200:
+        raise SceneError(f"{where}.metric must be a dotted path of names (letters, digits, '_', '-'), got {metric!r}")
+    op = _choice(f"{where}.op", g["op"], GATE_OPS)
+    if op == "within":
+        v = g["value"]
+        if not (isinstance(v, list) and len(v) == 2):
+            raise SceneError(f"{where}.value must be [lo, hi] for op 'within', got {v!r}")
+        lo = _num(f"{where}.value[0]", v[0], -1e300, 1e300)
+        hi = _num(f"{where}.value[1]", v[1], lo, 1e300)
+        value = [lo, hi]
+    else:
+        value = _num(f"{where}.value", g["value"], 0.0 if op == "|x| <=" else -1e300, 1e300)
+    tol = g.get("tolerance")
+    if tol is not None:
+        tol = _num(f"{where}.tolerance", tol, 0.0, 1e300)
+    kf = g.get("known_failure", "")
+    if kf != "" and (not isinstance(kf, str) or not kf.strip()):
+        raise SceneError(f"{where}.known_failure must be a sentence giving the reason, got {kf!r}")
+    return Gate(metric=metric, op=op, value=value, why=_text(f"{where}.why", g["why"]),
+                reference=_text(f"{where}.reference", g.get("reference", "")), tolerance=tol, known_failure=kf)
+
+
+def _check_dem(kw: dict):
+    """The DEM part of a foot-drag scene against its bed and design, in the scene's units (mm, deg)."""
+    from rft_model.designs import design as design_of
+    from .dem.scene import WALL_CLEARANCE_GRAINS
+    from .runners import _dem_specs
+    sc = Scene(**kw)
+    foot_design = design_of(sc.design)
+    foot, bed = _dem_specs(sc)
+    bed_name = sc.dem["bed"]
+    try:
+        bed.validate()
+        depth = bed.estimated_depth_m()
+        if depth < foot_design.h_m + bed.grain_d_m:
+            foot.validate(bed)          # raises, naming the sphere count the bed would need
+    except ValueError as e:
+        raise SceneError(f"dem.bed {bed_name!r} cannot hold this foot: {e}") from None
+    clearance = WALL_CLEARANCE_GRAINS * bed.grain_d_m
+    stroke_max_mm = (bed.box_x_m - foot_design.l_m - 2 * clearance) * 1e3
+    _num("stroke_mm", sc.stroke_mm, 0.0, stroke_max_mm,
+         f" mm for the DEM bed {bed_name!r} (the path stays {WALL_CLEARANCE_GRAINS:g} grain diameters from its walls)",
+         lo_open=True)
+    if "theta_start_deg" in sc.dem:
+        _num("dem.theta_start_deg", sc.dem["theta_start_deg"], 0.0, foot_design.theta_max_deg,
+             f" deg (between the closed limit and theta_max of {sc.design})")
+    h_mm = foot_design.h_m * 1e3
+    depth_max_mm = (depth - 0.5 * foot_design.h_m - bed.grain_d_m) * 1e3
+    if sc.depth_mm is not None:
+        _num("depth_mm", sc.depth_mm, h_mm / 2, depth_max_mm,
+             f" mm for the DEM bed {bed_name!r} (centroid depth; the foot stays a grain above its floor)")
+    if sc.vtk_every_mm:
+        path_mm = foot.path_m * 1e3
+        _num("effects.vtk_every_mm", sc.vtk_every_mm, foot.out_every_m * 1e3, path_mm,
+             f" mm (0 = no dumps; at most the path of {path_mm:g} mm)")
+    if sc.dem["hinge"] != "deck" and sc.dem["ranks"] != 1:
+        raise SceneError(f"dem.ranks must be 1 with dem.hinge {sc.dem['hinge']!r} (the library loop is serial), "
+                         f"got {sc.dem['ranks']}")
+    try:
+        foot.validate(bed)
+    except ValueError as e:           # anything left is the DEM runner's own check, named as it names it
+        raise SceneError(f"dem: {e}") from None
+
+
+def parse_scene(data, source: str = "") -> Scene:
     """A checked Scene from a decoded JSON object (SceneError names the first thing wrong)."""
     if not isinstance(data, dict):
         raise SceneError("a scene must be a JSON object")
@@ -89,35 +232,51 @@ def parse_scene(data) -> Scene:
     if not isinstance(name, str) or not _NAME.match(name):
         raise SceneError("name must be 1-64 letters, digits, '.', '_' or '-', starting with a letter or digit, "
                          f"got {name!r}")
-    design = _choice("design", data.get("design", "45-FJ"), tuple(DESIGNS))
     fids = data.get("fidelities", list(FIDELITIES[kind]))
     if not isinstance(fids, list) or not fids:
         raise SceneError(f"fidelities must be a non-empty list drawn from {', '.join(FIDELITIES[kind])}")
     for f in fids:
         _choice("fidelities[]", f, FIDELITIES[kind])
+    gates = data.get("gates", [])
+    if not isinstance(gates, list):
+        raise SceneError("gates must be a list of gates")
+    kw = {"name": name, "kind": kind, "fidelities": tuple(dict.fromkeys(fids)),
+          "heavy": _bool("heavy", data.get("heavy", False)),
+          "description": _text("description", data.get("description", "")),
+          "gates": tuple(parse_gate(f"gates[{i}]", g) for i, g in enumerate(gates)), "source": source}
+    if kind == "rft-predictions":
+        return Scene(**kw)
+    kw["design"] = _choice("design", data.get("design", "45-FJ"), tuple(DESIGNS))
     eff = data.get("effects", {})
-    _keys("effects", eff, _EFFECTS)
-    kw = {"name": name, "kind": kind, "design": design, "fidelities": tuple(dict.fromkeys(fids)),
-          "mobilisation_mm": _num("effects.mobilisation_mm", eff.get("mobilisation_mm", 0.0), 0.0, 50.0, " mm"),
-          "vtk_every_mm": _num("effects.vtk_every_mm", eff.get("vtk_every_mm", 0.0), 0.0, 100.0, " mm"),
-          "heavy": bool(data.get("heavy", False)), "description": str(data.get("description", ""))[:500]}
+    _keys("effects", eff, set(_EFFECT_KEYS))
+    for key, ename in _EFFECT_KEYS.items():
+        e = EFFECTS[ename]
+        kw[key] = _num(f"effects.{key}", eff.get(key, 0.0), *e["range"], e["unit"])
+        if kw[key] > 0 and not set(e["fidelities"]) & set(kw["fidelities"]):
+            raise SceneError(f"effects.{key} ({ename}) is simulated by {', '.join(e['fidelities'])} only; "
+                             f"this scene's fidelities are {', '.join(kw['fidelities'])}")
     if kind == "foot-drag":
         kw["drag"] = _choice("drag", data.get("drag", "reversal"), DRAGS)
         kw["stroke_mm"] = _num("stroke_mm", data.get("stroke_mm", 100.0), 0.0, 150.0, " mm", lo_open=True)
         kw["speed_mm_s"] = _num("speed_mm_s", data.get("speed_mm_s", 20.0), 0.1, 500.0, " mm/s")
-        h_mm = DESIGNS[design].h_m * 1e3
+        h_mm = DESIGNS[kw["design"]].h_m * 1e3
         if "depth_mm" in data:
             kw["depth_mm"] = _num("depth_mm", data["depth_mm"], h_mm / 2, 500.0,
                                   f" mm (centroid depth; {h_mm / 2:g} mm puts the top edges at the surface)")
         dem = data.get("dem", {})
         _keys("dem", dem, _DEM_KEYS)
+        ranks = dem.get("ranks", 1)
+        if isinstance(ranks, bool) or not isinstance(ranks, int) or not 1 <= ranks <= 2:
+            raise SceneError(f"dem.ranks must be an integer in [1, 2], got {ranks!r}")
         checked = {"bed": _choice("dem.bed", dem.get("bed", "tiny"), DEM_BEDS),
                    "hinge": _choice("dem.hinge", dem.get("hinge", "deck"), DEM_HINGES),
-                   "ranks": int(_num("dem.ranks", dem.get("ranks", 1), 1, 2)),
+                   "ranks": ranks,
                    "timeout_s": _num("dem.timeout_s", dem.get("timeout_s", 600.0), 1.0, 86400.0, " s")}
         if "theta_start_deg" in dem:
             checked["theta_start_deg"] = _num("dem.theta_start_deg", dem["theta_start_deg"], 0.0, 89.9, " deg")
         kw["dem"] = checked
+        if "dem" in kw["fidelities"]:
+            _check_dem(kw)
     else:
         kw["stroke_mm"] = _num("stroke_mm", data.get("stroke_mm", 100.0), 0.0, 1000.0, " mm", lo_open=True)
         # default period: the paper's at that stroke (Sec. 4.3), else the 100 mm run's
@@ -128,6 +287,9 @@ def parse_scene(data) -> Scene:
             raise SceneError(f"n_cycles must be an integer in [1, 10000], got {n!r}")
         kw["n_cycles"] = n
         kw["waveform"] = _choice("waveform", data.get("waveform", "triangle"), WAVEFORMS)
+        if kw["waveform"] == "sine" and "rft" in kw["fidelities"]:
+            raise SceneError("waveform 'sine' is driven by fidelity fmu only (rft_model's burrower drives a "
+                             "triangle wave); drop rft from fidelities or use waveform 'triangle'")
     return Scene(**kw)
 
 
@@ -137,17 +299,119 @@ def load_scene(path) -> Scene:
         text = path.read_text()
     except OSError as e:
         raise SceneError(f"cannot read scene {str(path)!r}: {e.strerror}") from None
+    except UnicodeDecodeError:
+        raise SceneError(f"scene {path.name} is not UTF-8 text") from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as e:
         raise SceneError(f"scene {path.name} is not valid JSON: {e.msg} at line {e.lineno}") from None
     try:
-        return parse_scene(data)
+        return parse_scene(data, source=str(path))
     except SceneError as e:
         raise SceneError(f"scene {path.name}: {e}") from None
+    except RecursionError:
+        raise SceneError(f"scene {path.name}: nested too deeply") from None
+
+
+def shipped_scenes() -> dict[str, Scene]:
+    """Every scene of validation/scenes/, by name."""
+    out = {}
+    for p in sorted(SCENE_DIR.glob("*.json")):
+        sc = load_scene(p)
+        if sc.name in out:
+            raise SceneError(f"scene {p.name}: name {sc.name!r} is used twice in {SCENE_DIR}")
+        out[sc.name] = sc
+    return out
 
 
 def default_scenes(heavy: bool = False) -> list[Scene]:
     """The scenes shipped in validation/scenes/ (heavy ones, paper-scale DEM, only when asked)."""
-    scenes = [load_scene(p) for p in sorted(SCENE_DIR.glob("*.json"))]
-    return [s for s in scenes if heavy or not s.heavy]
+    return [s for s in shipped_scenes().values() if heavy or not s.heavy]
+
+
+# ---------------------------------------------------------------------------------------------------------
+# suites
+
+_SUITE_KEYS = {"description", "scenes", "suites", "compare_history"}
+
+
+def load_suites(scenes: dict[str, Scene] | None = None) -> dict[str, dict]:
+    """The suites of validation/suites.json, each resolved to its scene names (in order, no repeats)."""
+    scenes = shipped_scenes() if scenes is None else scenes
+    raw = json.loads(SUITES_FILE.read_text())
+    out = {}
+
+    def expand(name, seen):
+        if name in seen:
+            raise SceneError(f"suites.json: suite {name!r} includes itself")
+        spec = raw[name]
+        _keys(f"suites.json: suite {name!r}", spec, _SUITE_KEYS)
+        names = []
+        for sub in spec.get("suites", []):
+            if sub not in raw:
+                raise SceneError(f"suites.json: suite {name!r} includes unknown suite {sub!r}")
+            names += expand(sub, seen | {name})
+        for sc in spec.get("scenes", []):
+            if sc not in scenes:
+                raise SceneError(f"suites.json: suite {name!r} names unknown scene {sc!r}")
+            names.append(sc)
+        return list(dict.fromkeys(names))
+
+    for name, spec in raw.items():
+        if name in scenes:
+            raise SceneError(f"suites.json: suite {name!r} has the name of a scene")
+        out[name] = {"description": spec.get("description", ""), "scenes": expand(name, set()),
+                     "compare_history": bool(spec.get("compare_history", False))}
+    return out
+
+
+@dataclass(frozen=True)
+class Selection:
+    """What a ``run`` was asked for: its label (the suite's name, or the names joined), the scenes in
+    order, and whether regressions against history fail it."""
+    label: str
+    scenes: tuple
+    compare_history: bool
+
+
+def select(targets: list[str]) -> Selection:
+    """Scenes for NAME|PATH arguments: a shipped suite, a shipped scene, or a scene file (SceneError if
+    any is none of these; every scene is checked whole here, before anything runs)."""
+    if not targets:
+        raise SceneError("name a scene or suite to run (python -m validation list shows them)")
+    shipped = shipped_scenes()
+    suites = load_suites(shipped)
+    chosen, compare = {}, False
+    for t in targets:
+        if t in suites:
+            compare |= suites[t]["compare_history"]
+            for n in suites[t]["scenes"]:
+                chosen.setdefault(n, shipped[n])
+        elif t in shipped:
+            chosen.setdefault(t, shipped[t])
+        elif t.endswith(".json") or "/" in t or Path(t).is_file():
+            sc = load_scene(t)
+            if sc.name in chosen and chosen[sc.name] != sc:
+                raise SceneError(f"scene {t}: name {sc.name!r} is already taken by another scene of this run")
+            chosen[sc.name] = sc
+        else:
+            raise SceneError(f"unknown scene or suite {t!r}; suites: {', '.join(suites)}; scenes: "
+                             f"{', '.join(shipped)}; or give a scene file (*.json)")
+    label = targets[0] if len(targets) == 1 else "+".join(targets)
+    return Selection(label=label[:200], scenes=tuple(chosen.values()), compare_history=compare)
+
+
+def rough_cost_s(sc: Scene) -> float:
+    """A rough wall time of a scene on one core, for ``list`` and the progress line's time left."""
+    if sc.kind == "rft-predictions":
+        return 20.0
+    if sc.kind == "burrow":
+        return 1.0 + 0.1 * sc.n_cycles
+    cost = 1.0
+    if "dem" in sc.fidelities:
+        from .runners import _dem_specs
+        foot, bed = _dem_specs(sc)
+        steps = foot.path_m / foot.speed_m_s / bed.dt_s
+        n = bed.n_spheres
+        cost += n * steps / 2.0e6 + n / 200.0           # about 2e6 particle-steps/s (README), and the start
+    return cost

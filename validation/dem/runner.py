@@ -15,7 +15,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,6 +22,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..lifecycle import Child, make_temp_dir
 from .meshes import write_foot_meshes
 from .scene import BedSpec, FootScene
 
@@ -152,8 +152,8 @@ def run_child(cmd: list[str], workdir: Path, log: Path, timeout_s: float | None 
     t0 = time.monotonic()
     last_print = 0.0
     with open(screen, "wb") as out:
-        proc = subprocess.Popen(cmd, cwd=workdir, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                start_new_session=True)
+        # its own process group, killed with this process even by SIGKILL (validation.lifecycle.Child)
+        proc = Child(cmd, cwd=workdir, stdout=out, stderr=subprocess.STDOUT)
         try:
             while True:
                 try:
@@ -163,17 +163,15 @@ def run_child(cmd: list[str], workdir: Path, log: Path, timeout_s: float | None 
                     pass
                 elapsed = time.monotonic() - t0
                 if timeout_s is not None and elapsed > timeout_s:
-                    os.killpg(proc.pid, signal.SIGKILL)
-                    proc.wait()
+                    proc.kill()
                     raise LiggghtsError(f"time limit of {timeout_s:g} s exceeded ({label})", log)
                 if progress and table is not None and elapsed - last_print >= 5.0:
                     last_print = elapsed
                     print(_progress_line(label, _last_path_mm(table), total_mm, elapsed), file=sys.stderr, flush=True)
         except BaseException:
-            if proc.poll() is None:
-                os.killpg(proc.pid, signal.SIGKILL)
-                proc.wait()
+            proc.kill()          # the whole group: mpirun and its ranks too
             raise
+        proc.signal_group(signal.SIGKILL)    # nothing of the group outlives a finished run
     wall = time.monotonic() - t0
     err = first_error_line(log, screen)
     if err:
@@ -285,11 +283,11 @@ def ensure_bed(spec: BedSpec, cache_dir: Path | None = None, ranks: int = 1, tim
             if not rebuild_corrupt:
                 raise
             print(f"dem: {exc}; rebuilding it", file=sys.stderr)
-            trash = Path(tempfile.mkdtemp(prefix=".corrupt-", dir=cache_dir))
+            trash = make_temp_dir(cache_dir, "corrupt")
             os.replace(folder, trash / "entry")
             shutil.rmtree(trash, ignore_errors=True)
     cache_dir.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{folder.name}-", dir=cache_dir))
+    tmp = make_temp_dir(cache_dir, folder.name)     # .tmp-<pid>-...: swept once this process is gone
     try:
         log = tmp / "log.bed"
         cmd = liggghts_command(DECK_DIR / "in.bed", spec.deck_vars(), log, ranks)   # writes into its cwd, tmp

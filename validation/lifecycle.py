@@ -1,0 +1,168 @@
+"""Child processes and temporary folders that never outlive the harness.
+
+Every child the harness starts (a scene worker, LIGGGHTS, mpirun, the library-loop child) is started with
+``spawn``: in a session of its own (so a terminal's Ctrl-C reaches the harness only, which then stops its
+children itself), with the kernel's parent-death signal set (Linux prctl PR_SET_PDEATHSIG: SIGKILL when the
+parent dies, even by SIGKILL), and with a watchdog that kills the child's whole process group when the
+parent's end of a pipe closes (mpirun's ranks do not inherit a parent-death signal; the group kill reaches
+them).  Temporary folders carry the creating process's id in their name (``.tmp-<pid>-...``), so a later
+start can sweep the folders of processes that no longer exist.
+"""
+from __future__ import annotations
+
+import ctypes
+import os
+import re
+import shutil
+import signal
+import subprocess
+import tempfile
+from pathlib import Path
+
+_PR_SET_PDEATHSIG = 1
+_TMP_NAME = re.compile(r"^\.tmp-(\d+)-")
+#: Exit status of an interrupted run, by signal (128 + the signal number, as a shell reports it).
+SIGNAL_EXIT = {signal.SIGINT: 130, signal.SIGTERM: 143, signal.SIGHUP: 129}
+
+
+class Interrupted(BaseException):
+    """Raised in the main thread by a SIGINT, SIGTERM or SIGHUP handler (a BaseException, so that no
+    ``except Exception`` of a runner swallows it)."""
+
+    def __init__(self, signum: int):
+        self.signum = signum
+        super().__init__(signal.Signals(signum).name)
+
+    @property
+    def exit_status(self) -> int:
+        return SIGNAL_EXIT.get(self.signum, 128 + self.signum)
+
+
+def _raise_interrupted(signum, _frame):
+    raise Interrupted(signum)
+
+
+def install_signal_handlers():
+    """SIGINT, SIGTERM and SIGHUP raise Interrupted in the main thread; returns the previous handlers."""
+    return {s: signal.signal(s, _raise_interrupted) for s in SIGNAL_EXIT}
+
+
+def restore_signal_handlers(previous: dict):
+    for s, h in previous.items():
+        signal.signal(s, h)
+
+
+def _libc():
+    try:
+        return ctypes.CDLL(None, use_errno=True)
+    except OSError:
+        return None
+
+
+_LIBC = _libc()
+
+
+def _child_setup():
+    """Runs in the child between fork and exec: die with the parent."""
+    if _LIBC is not None:
+        _LIBC.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    # the parent may have blocked or ignored signals; the child starts clean
+    for s in SIGNAL_EXIT:
+        signal.signal(s, signal.SIG_DFL)
+
+
+#: The watchdog: waits on its stdin (the parent's pipe); EOF without "done" means the parent died, so it
+#: kills the child's process group.  A shell, so that it costs nothing to start.
+_WATCHDOG = 'read -r line; [ "$line" = done ] || kill -KILL -- "-$1" 2>/dev/null; exit 0'
+
+
+class Child:
+    """A child process in its own process group, bound to this process's life (see module docstring)."""
+
+    def __init__(self, cmd, **popen_kw):
+        popen_kw.setdefault("stdin", subprocess.DEVNULL)
+        self.proc = subprocess.Popen(cmd, start_new_session=True, preexec_fn=_child_setup, **popen_kw)
+        self.pid = self.proc.pid
+        try:
+            self._dog = subprocess.Popen(["sh", "-c", _WATCHDOG, "watchdog", str(self.pid)], stdin=subprocess.PIPE,
+                                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                         start_new_session=True)
+        except OSError:
+            self._dog = None
+
+    def poll(self):
+        return self.proc.poll()
+
+    def wait(self, timeout=None):
+        rc = self.proc.wait(timeout)
+        self._release()
+        return rc
+
+    def signal_group(self, sig: int):
+        try:
+            os.killpg(self.pid, sig)
+        except (ProcessLookupError, PermissionError):
+            pass
+
+    def kill(self, grace_s: float = 0.0):
+        """Stop the whole process group: SIGTERM and up to grace_s to finish, then SIGKILL."""
+        if grace_s > 0 and self.proc.poll() is None:
+            self.signal_group(signal.SIGTERM)
+            try:
+                self.proc.wait(grace_s)
+            except subprocess.TimeoutExpired:
+                pass
+        self.signal_group(signal.SIGKILL)      # the group: mpirun's ranks, a worker's leftovers
+        try:
+            self.proc.wait(10)
+        except subprocess.TimeoutExpired:
+            pass
+        self._release()
+
+    def _release(self):
+        """The child is gone: tell the watchdog so (it then exits without killing anything)."""
+        if self._dog is not None:
+            try:
+                self._dog.stdin.write(b"done\n")
+                self._dog.stdin.close()
+            except (BrokenPipeError, OSError):
+                pass
+            try:
+                self._dog.wait(5)
+            except subprocess.TimeoutExpired:
+                self._dog.kill()
+            self._dog = None
+
+
+def make_temp_dir(parent: Path, label: str = "") -> Path:
+    """A temporary folder under parent named .tmp-<pid>-<label>-..., swept by ``sweep_stale`` once this
+    process is gone."""
+    parent = Path(parent)
+    parent.mkdir(parents=True, exist_ok=True)
+    return Path(tempfile.mkdtemp(prefix=f".tmp-{os.getpid()}-{label}{'-' if label else ''}", dir=parent))
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def sweep_stale(*parents: Path) -> list[Path]:
+    """Remove the .tmp-<pid>-* folders under parents whose creating process no longer exists."""
+    removed = []
+    for parent in parents:
+        try:
+            entries = list(Path(parent).iterdir())
+        except OSError:
+            continue
+        for p in entries:
+            m = _TMP_NAME.match(p.name)
+            if m and p.is_dir() and not p.is_symlink() and not _alive(int(m.group(1))):
+                shutil.rmtree(p, ignore_errors=True)
+                removed.append(p)
+    return removed
