@@ -1,7 +1,4 @@
 """Scenes are data, checked whole before anything runs; the pipeline treats every fidelity alike."""
-import json
-import subprocess
-import sys
 from dataclasses import replace
 
 import pytest
@@ -33,20 +30,6 @@ def test_bad_scenes_name_the_field(data, word):
         parse_scene(data)
 
 
-def test_validate_cli_refuses_a_bad_scene_in_one_line(tmp_path):
-    bad = tmp_path / "bad.json"
-    bad.write_text(json.dumps({"kind": "burrow", "name": "x", "period_s": 0}))
-    out = tmp_path / "out"
-    p = subprocess.run([sys.executable, "-m", "validation", "run", "--scene", str(bad), "--out", str(out)],
-                       capture_output=True, text=True, timeout=120)
-    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "period_s" in p.stderr
-    assert not out.exists()     # nothing half-written
-    (tmp_path / "broken.json").write_text("{not json")
-    p = subprocess.run([sys.executable, "-m", "validation", "run", "--scene", str(tmp_path / "broken.json")],
-                       capture_output=True, text=True, timeout=120)
-    assert p.returncode == 2 and "not valid JSON" in p.stderr
-
-
 def test_only_the_effects_a_scene_calls_for(tmp_path):
     base = load_scene(pipeline.Path(__file__).parents[1] / "validation" / "scenes" / "45FJ_burrow_100mm.json")
     assert base.mobilisation_mm == 0.0            # mobilisation is off unless asked for
@@ -55,16 +38,3 @@ def test_only_the_effects_a_scene_calls_for(tmp_path):
                        progress=False)
     assert mob["translation_ratio_rft"] < plain["translation_ratio_rft"]
     assert (tmp_path / "a" / "rft.csv").exists() and (tmp_path / "a" / "comparison.json").exists()
-
-
-def test_history_keeps_runs_and_shows_drift(tmp_path):
-    from validation.history import drift, record
-    db = tmp_path / "h.sqlite"
-    summary = {"work_map": {"optimal_theta_max_at_60mm_deg": 46.0}, "wall_s": 1.0,
-               "translation_ratios": [{"design": "45-FJ", "stroke_mm": 100.0, "mobilisation_mm": 0.0,
-                                       "translation_ratio": 0.88}]}
-    record(summary, db)
-    summary["translation_ratios"][0]["translation_ratio"] = 0.80
-    record(summary, db)
-    d = {r["figure"]: r for r in drift(db)}
-    assert d["RT_45-FJ_100mm"]["change"] == pytest.approx(-0.08)

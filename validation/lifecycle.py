@@ -143,13 +143,18 @@ def make_temp_dir(parent: Path, label: str = "") -> Path:
 
 
 def _alive(pid: int) -> bool:
+    """Whether pid is a running process (a zombie, dead but not yet reaped, is not)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
     except PermissionError:
         return True
-    return True
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+        return stat[stat.rindex(")") + 2] not in "ZX"
+    except (OSError, ValueError, IndexError):
+        return True
 
 
 def sweep_stale(*parents: Path) -> list[Path]:
