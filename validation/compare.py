@@ -1,4 +1,6 @@
-"""Alignment and metrics shared by every fidelity (after a runner, every DataFrame is treated alike).
+"""Alignment and metrics shared by every fidelity (after a runner, every DataFrame is treated alike), and
+the figures read off a DEM foot run's table (Sec. 4.2; validation.dem.analysis re-exports them): one
+definition each of the closed angle, the steady force and the mobilisation length.
 
 Vocabulary of ASME V&V 20: the comparison error E = S - D of a simulation result S against reference
 data D, on a common abscissa.  The loading reversal (the foot switches from anchoring to penetrating) gets
@@ -17,6 +19,23 @@ from rft_model.references import published
 #: Window after the loading reversal over which the discrepancy is reported (paper Sec. 4.2: RFT and
 #: measurements converge at about 20 mm).
 REVERSAL_WINDOW_MM = published("reversal_convergence_mm").value
+#: The steady force of a leg: its mean over the last STEADY_TAIL_FRACTION of the leg (choice of this project).
+STEADY_TAIL_FRACTION = 0.3
+#: The closed angle: the mean plate angle over the last CLOSED_TAIL_FRACTION of a closing leg (choice of this
+#: project).
+CLOSED_TAIL_FRACTION = 0.15
+
+
+def tail_mean(values, fraction: float) -> float:
+    """Mean of the last ``fraction`` of the rows (at least one row)."""
+    v = np.asarray(values, dtype=float)
+    n = max(1, int(len(v) * fraction))
+    return float(np.mean(v[-n:]))
+
+
+def steady_force(force, tail_fraction: float = STEADY_TAIL_FRACTION) -> float:
+    """The steady value of a leg's force: its mean over the leg's last tail_fraction of rows."""
+    return tail_mean(force, tail_fraction)
 
 
 def _clean(x, y):
@@ -75,7 +94,8 @@ def running_mean(x, y, window: float):
     return pd.Series(y).rolling(n, center=True, min_periods=1).mean().to_numpy()
 
 
-def mobilisation_length(x, force, x_reversal: float, fraction: float = 0.95, steady_tail: float = 0.3,
+def mobilisation_length(x, force, x_reversal: float, fraction: float = 0.95,
+                        steady_tail: float = STEADY_TAIL_FRACTION,
                         smooth_window: float = 2.0) -> float:
     """Displacement after the reversal for the force to reach fraction of its steady value.
 
@@ -87,16 +107,16 @@ def mobilisation_length(x, force, x_reversal: float, fraction: float = 0.95, ste
     xa, fa = _after_reversal(x, force, x_reversal, steady_tail)
     if xa.size < 4:
         return math.nan
-    steady = float(np.mean(fa[xa >= (1.0 - steady_tail) * xa[-1]]))
+    steady = steady_force(fa, steady_tail)
     return first_crossing(xa, running_mean(xa, fa, smooth_window), fraction * steady, rising=True)
 
 
-def _after_reversal(x, force, x_reversal: float, steady_tail: float = 0.25):
+def _after_reversal(x, force, x_reversal: float, steady_tail: float = STEADY_TAIL_FRACTION):
     """Displacement since the reversal and the force signed so that its steady value is positive."""
     x, f = _clean(x, force)
     after = x >= x_reversal
     xa, fa = x[after] - x_reversal, f[after]
-    if xa.size and np.mean(fa[xa >= (1.0 - steady_tail) * xa[-1]]) < 0:
+    if xa.size and steady_force(fa, steady_tail) < 0:
         fa = -fa
     return xa, fa
 
@@ -136,3 +156,62 @@ def reversal_discrepancy(aligned: pd.DataFrame, x_reversal: float, window: float
            "mean_abs_E_after_window": float(np.mean(np.abs(rest.E))) if not rest.empty else math.nan,
            "window": window}
     return out
+
+
+# ---------------------------------------------------------------------------------------------------------
+# figures of a DEM foot run's table (validation.dem.runner.read_table; Kim et al. 2023, Sec. 4.2)
+
+def mean_theta_deg(df: pd.DataFrame) -> pd.Series:
+    """The foot's angle: the mean of its two plates (a DEM table), or its theta_deg column (a runner's)."""
+    if "theta_left_deg" in df:
+        return 0.5 * (df["theta_left_deg"] + df["theta_right_deg"])
+    return df["theta_deg"]
+
+
+def smooth(series: pd.Series, df: pd.DataFrame, window_mm: float) -> pd.Series:
+    """Centred running mean over ``window_mm`` of displacement."""
+    return pd.Series(running_mean(df["displacement_mm"], series, window_mm), index=series.index)
+
+
+def first_crossing_mm(df: pd.DataFrame, mask: pd.Series) -> float:
+    """Displacement of the first row where ``mask`` holds (NaN if never)."""
+    hit = df.loc[mask.to_numpy(), "displacement_mm"]
+    return float(hit.iloc[0]) if len(hit) else float("nan")
+
+
+def opening_distance_mm(df: pd.DataFrame, theta_max_deg: float, tol_deg: float = 1.0) -> float:
+    """Displacement at which both plates have reached theta_max - tol (the paper's 'fully open', Sec. 4.2);
+    a table with one angle per row (theta_deg, RFT's) has both plates at it."""
+    both = df[["theta_left_deg", "theta_right_deg"]].min(axis=1) if "theta_left_deg" in df else df["theta_deg"]
+    return first_crossing_mm(df, both >= theta_max_deg - tol_deg)
+
+
+def closed_angle_deg(df: pd.DataFrame, tail_fraction: float = CLOSED_TAIL_FRACTION) -> float:
+    """The steady closed angle: mean foot angle over the last ``tail_fraction`` of the run (or leg)."""
+    return tail_mean(mean_theta_deg(df), tail_fraction)
+
+
+def closing_distance_mm(df: pd.DataFrame, tol_deg: float = 1.0) -> float:
+    """Displacement at which the mean plate angle first comes within tol of its steady closed angle."""
+    theta = smooth(mean_theta_deg(df), df, 1.0)
+    return first_crossing_mm(df, theta <= closed_angle_deg(df) + tol_deg)
+
+
+def reversal_figures(df: pd.DataFrame, window_mm: float = 2.0, steady_fraction: float = STEADY_TAIL_FRACTION) -> dict:
+    """Around the first reversal of a DEM table: the steady x-force before and after it, whether it changed
+    sign, and the mobilisation length (displacement after the reversal for the smoothed total force to
+    reach 95 % of its steady value on the second leg, mobilisation_length)."""
+    leg0, leg1 = df[df["leg"] == 0], df[df["leg"] == 1]
+    if leg0.empty or leg1.empty:
+        return {"force_sign_change_at_reversal": False, "mobilisation_length_mm": float("nan")}
+    f0 = steady_force(leg0["force_x_total_N"], steady_fraction)
+    f_steady = steady_force(leg1["force_x_total_N"], steady_fraction)
+    s_rev = float(leg0["displacement_mm"].iloc[-1])
+    mob = mobilisation_length(leg1["displacement_mm"], leg1["force_x_total_N"], s_rev, fraction=0.95,
+                              steady_tail=steady_fraction, smooth_window=window_mm)
+    return {
+        "force_before_reversal_N": f0, "force_steady_after_reversal_N": f_steady,
+        "force_sign_change_at_reversal": bool(np.sign(f0) != np.sign(f_steady) and f0 != 0 and f_steady != 0),
+        "mobilisation_length_mm": mob if math.isfinite(mob) else float("nan"),
+        "reversal_at_mm": s_rev,
+    }

@@ -24,8 +24,8 @@ from rft_model.locomotion import burrow
 from rft_model.references import published
 
 from . import runners
-from .compare import (REVERSAL_WINDOW_MM, align, error_metrics, first_crossing, fit_ramp_mobilisation,
-                      mobilisation_length, reversal_discrepancy)
+from .compare import (REVERSAL_WINDOW_MM, align, closed_angle_deg, error_metrics, fit_ramp_mobilisation,
+                      mobilisation_length, opening_distance_mm, reversal_discrepancy, steady_force)
 from .scenes import Scene
 
 #: Published DEM/experiment distances (Sec. 4.2) shown beside the fidelities' own (rft_model.references).
@@ -55,10 +55,9 @@ def compare_drag(scene: Scene, rft: pd.DataFrame, dem: pd.DataFrame) -> dict:
     first = _legs(dem, 0)
     rfirst = _legs(rft, 0)
     if scene.drag in ("opening", "reversal"):
-        lvl = d.theta_max_deg - 1.0
         out["opening_distance_mm"] = {
-            "dem": _finite(first_crossing(first.displacement_mm, first.theta_deg, lvl) - first.displacement_mm.iloc[0]),
-            "rft": _finite(first_crossing(rfirst.displacement_mm, rfirst.theta_deg, lvl)),
+            "dem": _finite(opening_distance_mm(first, d.theta_max_deg) - first.displacement_mm.iloc[0]),
+            "rft": _finite(opening_distance_mm(rfirst, d.theta_max_deg) - rfirst.displacement_mm.iloc[0]),
             "paper_dem": PAPER_DISTANCES_MM["dem_open_or_close"], "paper_experiment_45FJ": PAPER_DISTANCES_MM["exp_open_45FJ"]}
         x = (first.displacement_mm - first.displacement_mm.iloc[0]).to_numpy() * 1e-3
         try:
@@ -75,15 +74,15 @@ def compare_drag(scene: Scene, rft: pd.DataFrame, dem: pd.DataFrame) -> dict:
             out["dem_closing_fit"] = {"C": coeffs, "rms_residual_deg": math.degrees(res)}
         except (ValueError, RuntimeError) as e:
             out["dem_closing_fit"] = {"error": str(e)}
-        out["closed_angle_deg"] = {"dem_end": float(m.theta_deg.iloc[-max(1, len(m) // 7):].mean()),
+        out["closed_angle_deg"] = {"dem_end": closed_angle_deg(m),
                                    "rft_end": float(_legs(rft, leg).theta_deg.iloc[-1]), "design_theta_min": d.theta_min_deg}
     if scene.drag == "reversal":
         x_rev = scene.stroke_mm
         r1, m1 = _legs(rft, 1), _legs(dem, 1)
         al = align(r1.displacement_mm, r1.resistance_N, m1.displacement_mm, m1.resistance_N, n=401)
         rev = reversal_discrepancy(al, x_rev, REVERSAL_WINDOW_MM)
-        before = float(_legs(dem, 0).resistance_N.iloc[-max(1, len(_legs(dem, 0)) // 10):].mean())
-        after = float(m1.resistance_N.iloc[-max(1, len(m1) // 4):].mean())
+        before = steady_force(_legs(dem, 0).resistance_N)
+        after = steady_force(m1.resistance_N)
         # resistance is positive against the motion on both legs: the x-force changed sign
         rev["dem_resistance_before_reversal_N"] = before
         rev["dem_resistance_after_reversal_N"] = after

@@ -23,6 +23,7 @@ from rft_model.designs import design
 from rft_model.forces import stage_path
 from rft_model.locomotion import burrow
 
+from .compare import mean_theta_deg
 from .dem.runner import LiggghtsError
 from .lifecycle import make_temp_dir
 from .scenes import Scene
@@ -140,7 +141,8 @@ def dem_drag(scene: Scene, out_dir: Path, progress: bool = True) -> pd.DataFrame
     raw.to_csv(out_dir / "table.csv", index=False)
     direction = np.where(raw["leg"] % 2 == 0, foot.first_dir, -foot.first_dir)   # direction of motion per leg
     df = pd.DataFrame({"displacement_mm": raw["displacement_mm"], "leg": raw["leg"],
-                       "theta_deg": 0.5 * (raw["theta_left_deg"] + raw["theta_right_deg"]),
+                       "theta_deg": mean_theta_deg(raw), "theta_left_deg": raw["theta_left_deg"],
+                       "theta_right_deg": raw["theta_right_deg"],
                        "resistance_N": -direction * raw["force_x_total_N"],
                        "resistance_intruder_N": -direction * raw["force_x_intruder_N"]})
     df.attrs.update({k: raw.attrs[k] for k in ("n_spheres", "steps", "particle_steps_per_s", "dt_s")})
