@@ -4,7 +4,6 @@ kept small (rft-only burrows of one cycle, the tiny DEM bed) so that the suite s
 from __future__ import annotations
 
 import json
-import os
 import random
 import signal
 import sqlite3
@@ -257,6 +256,21 @@ def test_history_compares_a_figure_with_the_same_scene_hash_only(tmp_path):
     assert prov[0] and prov[1] in (0, 1) and "numpy" in json.loads(prov[2]) and prov[3] == str(tmp_path / "tiny_burrow.json")
 
 
+def test_a_schema_1_history_is_kept_aside_and_the_run_recorded(tmp_path, capsys):
+    db = tmp_path / "old.sqlite"
+    con = sqlite3.connect(db)
+    with con:
+        con.executescript("CREATE TABLE runs (id INTEGER PRIMARY KEY, started_utc TEXT, commit_id TEXT, wall_s REAL);"
+                          "CREATE TABLE figures (run_id INTEGER, scene TEXT, name TEXT, value REAL);"
+                          "INSERT INTO runs VALUES (1, 'then', 'abc', 1.0);")
+    con.close()
+    assert main(["run", str(_scene(tmp_path)), "--out", str(tmp_path / "o"), "--history", str(db), "--quiet"]) == 0
+    con = sqlite3.connect(db)
+    assert con.execute("SELECT commit_id FROM runs_v1").fetchall() == [("abc",)]
+    assert con.execute("SELECT count(*) FROM run").fetchone() == (1,)
+    assert con.execute("PRAGMA user_version").fetchone() == (2,)
+
+
 # ---------------------------------------------------------------------------------------------------------
 # signals and children
 
@@ -326,18 +340,22 @@ def _temp_folders(pids) -> list[Path]:
 
 
 @pytest.mark.dem
-def test_sigterm_during_a_dem_scene_stops_every_child_and_leaves_no_temporary_folder(tmp_path):
+@pytest.mark.parametrize("sig, status", [(signal.SIGTERM, 143), (signal.SIGINT, 130), (signal.SIGHUP, 129)],
+                         ids=["SIGTERM", "SIGINT", "SIGHUP"])
+def test_a_signal_during_a_dem_scene_stops_every_child_and_leaves_no_temporary_folder(tmp_path, sig, status):
     proc, kids = _start_dem_run(tmp_path)
     pids = kids | {proc.pid}
     assert _temp_folders(pids)                                   # the run's folder exists while it runs
-    proc.send_signal(signal.SIGTERM)
+    proc.send_signal(sig)
     rc = proc.wait(30)
     err = proc.stderr.read()
-    assert rc == 143, err
-    assert err.strip().splitlines()[-1].startswith("python -m validation run: interrupted by SIGTERM")
+    assert rc == status, err
+    assert err.strip().splitlines()[-1].startswith(f"python -m validation run: interrupted by {sig.name}")
     assert "Traceback" not in err
-    time.sleep(5)
-    assert not [k for k in kids if _alive(k)]
+    t0 = time.monotonic()
+    while [k for k in kids if _alive(k)] and time.monotonic() - t0 < 5:
+        time.sleep(0.1)
+    assert not [k for k in kids if _alive(k)], [(_comm(k), k) for k in kids if _alive(k)]
     assert not _temp_folders(pids)
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".tmp-")]
     assert not (tmp_path / "o").exists() and not (tmp_path / "h.sqlite").exists()

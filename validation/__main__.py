@@ -85,6 +85,13 @@ def main(argv=None) -> int:
     except Interrupted as e:
         print(f"{prog}: interrupted by {e}: children stopped, nothing written", file=sys.stderr)
         return e.exit_status
+    except KeyboardInterrupt:                 # before the harness's own handlers were in place
+        print(f"{prog}: interrupted by SIGINT before anything ran", file=sys.stderr)
+        return 130
+    if summary.get("interrupted_after_writing"):
+        e = Interrupted(summary["interrupted_after_writing"])
+        print(f"{prog}: interrupted by {e} after the run was written to {summary['out']}", file=sys.stderr)
+        return e.exit_status
     for line in _headlines(summary):
         print(f"validation: {line}")
     print(f"validation: exit status {summary['exit_status']}; report written to {summary['out']}/index.html "

@@ -12,12 +12,13 @@ import json
 import os
 import pickle
 import shutil
+import signal
 import sys
 import tempfile
 import time
 from pathlib import Path
 
-from .lifecycle import Child, make_temp_dir
+from .lifecycle import Child, make_temp_dir, signals_blocked
 from .scenes import Scene, rough_cost_s
 
 
@@ -84,10 +85,14 @@ def run_local(scenes: list[Scene], root: Path, jobs: int, progress: bool = True)
                     entries[name] = _crashed(sc, f"the scene's worker process ended with status {rc}")
                 prog.finished(sc, entries[name], jobs)
     finally:
-        # on an interruption (or any error here): stop every worker and what it started
-        for child, _, _ in running.values():
-            child.kill(grace_s=3.0)
-        shutil.rmtree(jobdir, ignore_errors=True)
+        # on an interruption (or any error here): stop every worker and what it started; a second signal
+        # waits until that is done
+        with signals_blocked():
+            for child, _, _ in running.values():
+                child.signal_group(signal.SIGTERM)      # each worker kills its LIGGGHTS and removes its folders
+            for child, _, _ in running.values():
+                child.kill(grace_s=3.0)
+            shutil.rmtree(jobdir, ignore_errors=True)
     return {sc.name: entries[sc.name] for sc in scenes}
 
 

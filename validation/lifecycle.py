@@ -52,6 +52,35 @@ def restore_signal_handlers(previous: dict):
         signal.signal(s, h)
 
 
+class signals_blocked:
+    """SIGINT, SIGTERM and SIGHUP wait (pending) while the block runs: for cleanup that a second signal
+    must not cut short, and for the last writes of a run.  On leaving, a pending signal is delivered (its
+    handler raises Interrupted), or with ``collect=True`` taken off and kept in ``caught`` (the caller
+    decides).  A no-op outside the main thread."""
+
+    def __init__(self, collect: bool = False):
+        self.collect = collect
+        self.caught: list[int] = []
+
+    def __enter__(self):
+        import threading
+        self._on = threading.current_thread() is threading.main_thread()
+        if self._on:
+            signal.pthread_sigmask(signal.SIG_BLOCK, list(SIGNAL_EXIT))
+        return self
+
+    def __exit__(self, *exc):
+        if self._on:
+            if self.collect:
+                while True:
+                    info = signal.sigtimedwait(list(SIGNAL_EXIT), 0)
+                    if info is None:
+                        break
+                    self.caught.append(info.si_signo)
+            signal.pthread_sigmask(signal.SIG_UNBLOCK, list(SIGNAL_EXIT))
+        return False
+
+
 def _libc():
     try:
         return ctypes.CDLL(None, use_errno=True)

@@ -263,7 +263,7 @@ def validate(targets: list[str], out="build/validate", jobs: int | None = None, 
     is written.  A SIGINT, SIGTERM or SIGHUP raises lifecycle.Interrupted after every child was stopped and
     the temporary folders removed; nothing is written then.
     """
-    import signal
+    import shutil
     import threading
 
     from . import execute, history, lifecycle, output
@@ -300,9 +300,7 @@ def validate(targets: list[str], out="build/validate", jobs: int | None = None, 
         from reports.scene_report import write_figures
         write_figures(tmp, summary)                    # the slow part of the report, before history
         # from here to the folder's swap, a signal waits: the run is recorded and written whole or not at all
-        if main_thread:
-            signal.pthread_sigmask(signal.SIG_BLOCK, list(lifecycle.SIGNAL_EXIT))
-        try:
+        with lifecycle.signals_blocked(collect=True) as held:
             rec = history.record_run(history_db, sel.label, started, time.perf_counter() - t0, entries, scenes,
                                      compare, exit_status)
             summary["exit_status"] = rec["exit_status"]
@@ -316,14 +314,13 @@ def validate(targets: list[str], out="build/validate", jobs: int | None = None, 
             from reports.scene_report import write_index
             write_index(tmp, summary)
             output.publish(tmp, out)
-        finally:
-            if main_thread:
-                signal.pthread_sigmask(signal.SIG_UNBLOCK, list(lifecycle.SIGNAL_EXIT))
         summary["out"] = str(out)
+        if held.caught:            # the signal came while the finished run was being written: it stands
+            summary["interrupted_after_writing"] = held.caught[0]
         return summary
     finally:
-        if tmp.exists():
-            import shutil
-            shutil.rmtree(tmp, ignore_errors=True)
+        with lifecycle.signals_blocked():
+            if tmp.exists():
+                shutil.rmtree(tmp, ignore_errors=True)
         if main_thread:
             lifecycle.restore_signal_handlers(previous)
