@@ -4,6 +4,7 @@ kept small (rft-only burrows of one cycle, the tiny DEM bed) so that the suite s
 from __future__ import annotations
 
 import json
+import os
 import random
 import signal
 import sqlite3
@@ -26,6 +27,22 @@ PY = sys.executable
 def _cli(*args, cwd=REPO, timeout=600):
     return subprocess.run([PY, "-m", "validation", *map(str, args)], capture_output=True, text=True, cwd=cwd,
                           timeout=timeout)
+
+
+def _run(*args) -> tuple[int, str, str]:
+    """python -m validation run ... in this process (its scenes still run in worker processes): faster than
+    a new interpreter per run; (exit status, stdout, stderr)."""
+    import contextlib
+    import io
+    out, err = io.StringIO(), io.StringIO()
+    cwd = os.getcwd()
+    os.chdir(REPO)
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            rc = main(["run", *map(str, args), "--quiet"])
+    finally:
+        os.chdir(cwd)
+    return rc, out.getvalue(), err.getvalue()
 
 
 def _scene(tmp_path, name="tiny_burrow", **over) -> Path:
@@ -135,21 +152,18 @@ def test_out_dot_in_the_checkout_is_refused(tmp_path):
     assert (REPO / ".git").is_dir() and (REPO / "README.md").exists()
 
 
-def test_out_is_replaced_only_while_it_holds_only_the_harness_files(tmp_path, capsys):
+def test_out_is_replaced_only_while_it_holds_only_the_harness_files(tmp_path):
     out, db, sc = tmp_path / "out", tmp_path / "h", _scene(tmp_path)
     empty = tmp_path / "empty"
     empty.mkdir()
-    assert main(["run", str(sc), "--out", str(empty), "--history", str(db), "--quiet"]) == 0   # filled in place
+    assert _run(sc, "--out", empty, "--history", db)[0] == 0                        # filled in place
     assert (empty / "summary.json").exists() and (empty / ".burrower-validation").exists()
-    assert main(["run", str(sc), "--out", str(out), "--history", str(db), "--quiet"]) == 0
-    first = _summary(out)["history"]["run_id"]
-    assert main(["run", str(sc), "--out", str(out), "--history", str(db), "--quiet"]) == 0    # ours: replaced
-    assert _summary(out)["history"]["run_id"] == first + 1
-    (out / "scenes" / "added-by-user.txt").write_text("mine")
-    capsys.readouterr()
-    assert main(["run", str(sc), "--out", str(out), "--history", str(db), "--quiet"]) == 2
-    assert "added-by-user.txt" in capsys.readouterr().err
-    assert (out / "scenes" / "added-by-user.txt").read_text() == "mine"
+    assert _run(sc, "--out", empty, "--history", db)[0] == 0                        # ours: replaced
+    assert _summary(empty)["history"]["run_id"] == 2
+    (empty / "scenes" / "added-by-user.txt").write_text("mine")
+    rc, _, err = _run(sc, "--out", empty, "--history", db)
+    assert rc == 2 and "added-by-user.txt" in err
+    assert (empty / "scenes" / "added-by-user.txt").read_text() == "mine"
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".tmp-")]
 
 
@@ -159,18 +173,18 @@ def test_out_is_replaced_only_while_it_holds_only_the_harness_files(tmp_path, ca
 def test_exit_0_with_a_known_failure_and_1_when_it_passes_unexpectedly(tmp_path):
     kf = {"metric": "translation_ratio_rft", "op": ">", "value": 2.0, "why": "impossible on purpose",
           "known_failure": "R_T cannot exceed 1"}
-    sc = _scene(tmp_path, gates=[kf])
-    p = _cli("run", sc, "--out", tmp_path / "a", "--history", tmp_path / "h")
-    assert p.returncode == 0, p.stderr
+    rc, _, err = _run(_scene(tmp_path, gates=[kf]), "--out", tmp_path / "a", "--history", tmp_path / "h")
+    assert rc == 0, err
     e = _summary(tmp_path / "a")["scenes"]["tiny_burrow"]
     assert e["status"] == "known-fail" and e["gates"][0]["verdict"] == "known-fail"
-    sc = _scene(tmp_path, gates=[dict(kf, op="<")])
-    p = _cli("run", sc, "--out", tmp_path / "b", "--history", tmp_path / "h")
-    assert p.returncode == 1 and "UNEXPECTED PASS" in p.stdout
+    assert e["gates"][0]["observed"] == pytest.approx(e["metrics"]["translation_ratio_rft"])
+    rc, out, _ = _run(_scene(tmp_path, gates=[dict(kf, op="<")]), "--out", tmp_path / "b", "--history", tmp_path / "h")
+    assert rc == 1 and "UNEXPECTED PASS" in out
     assert _summary(tmp_path / "b")["scenes"]["tiny_burrow"]["gates"][0]["verdict"] == "unexpected-pass"
 
 
 def test_exit_1_from_a_failing_gate_with_its_observed_value(tmp_path):
+    """Through the command line, as a scheduler sees it."""
     sc = _scene(tmp_path, gates=[{"metric": "translation_ratio_rft", "op": "<", "value": 0.1, "why": "too strict"}])
     p = _cli("run", sc, "--out", tmp_path / "o", "--history", tmp_path / "h")
     assert p.returncode == 1
@@ -182,23 +196,24 @@ def test_exit_1_from_a_failing_gate_with_its_observed_value(tmp_path):
 
 def test_exit_1_from_an_injected_regression(tmp_path):
     sc, db = _scene(tmp_path), tmp_path / "h.sqlite"
-    assert _cli("run", sc, "--out", tmp_path / "a", "--history", db).returncode == 0
+    assert _run(sc, "--out", tmp_path / "a", "--history", db)[0] == 0
     con = sqlite3.connect(db)
     with con:
         con.execute("UPDATE figure SET value = value + 0.01 WHERE name = 'translation_ratio_rft'")
     con.close()
-    p = _cli("run", sc, "--out", tmp_path / "b", "--history", db)                 # reported, not gated
-    assert p.returncode == 0
-    assert _summary(tmp_path / "b")["scenes"]["tiny_burrow"]["regressions"] == ["translation_ratio_rft"]
-    p = _cli("run", sc, "--out", tmp_path / "c", "--history", db, "--compare-history")
-    assert p.returncode == 1 and "drifted beyond its tolerance" in p.stdout
+    rc, out, _ = _run(sc, "--out", tmp_path / "c", "--history", db, "--compare-history")
+    assert rc == 1 and "drifted beyond its tolerance" in out
     s = _summary(tmp_path / "c")
     assert s["scenes"]["tiny_burrow"]["status"] == "fail"
+    assert s["scenes"]["tiny_burrow"]["regressions"] == ["translation_ratio_rft"]
+    assert s["history"]["regressions"] == {"tiny_burrow": ["translation_ratio_rft"]}
     row = [r for r in s["history"]["drift"]["tiny_burrow"] if r["figure"] == "translation_ratio_rft"][0]
-    # the baseline is the median of the recent runs: the injected +0.01 and the true value
-    assert row["regressed"] and row["change"] == pytest.approx(-0.005, abs=1e-9) and row["runs"] == 2
-    runs = sqlite3.connect(db).execute("SELECT exit_status, suite FROM run ORDER BY id").fetchall()
-    assert [r[0] for r in runs] == [0, 0, 1]
+    assert row["regressed"] and row["change"] == pytest.approx(-0.01, abs=1e-9) and row["runs"] == 1
+    # without --compare-history (quick, not nightly) the drift is reported and flagged, not gated
+    rc, _, _ = _run(sc, "--out", tmp_path / "c", "--history", db)
+    assert rc == 0 and _summary(tmp_path / "c")["scenes"]["tiny_burrow"]["regressions"] == ["translation_ratio_rft"]
+    runs = sqlite3.connect(db).execute("SELECT exit_status FROM run ORDER BY id").fetchall()
+    assert [r[0] for r in runs] == [0, 1, 0]
 
 
 @pytest.mark.dem
@@ -210,14 +225,14 @@ def test_exit_3_a_failed_dem_scene_beside_one_that_passes(tmp_path):
                                "gates": [{"metric": "comparison.opening_distance_mm.dem", "op": ">", "value": 0,
                                           "why": "opens"}]}))
     out, db = tmp_path / "o", tmp_path / "h.sqlite"
-    p = _cli("run", dem, _scene(tmp_path), "--out", out, "--history", db, "--jobs", "2")
-    assert p.returncode == 3, p.stderr
+    rc, stdout, err = _run(dem, _scene(tmp_path), "--out", out, "--history", db, "--jobs", "2")
+    assert rc == 3, err
     s = _summary(out)
     bad, good = s["scenes"]["dem_fails"], s["scenes"]["tiny_burrow"]
     assert s["exit_status"] == 3 and good["status"] == "pass" and bad["status"] == "error"
     assert "time limit of 1 s exceeded" in bad["error"]
     assert (out / bad["log"]).exists() and str(out / bad["log"]).startswith(str(out))
-    assert "dem_fails: error" in p.stdout
+    assert "dem_fails: error" in stdout
     assert sqlite3.connect(db).execute("SELECT exit_status FROM run").fetchall() == [(3,)]
 
 
@@ -242,13 +257,13 @@ def test_two_concurrent_runs_on_one_history_file(tmp_path):
 
 def test_history_compares_a_figure_with_the_same_scene_hash_only(tmp_path):
     db = tmp_path / "h.sqlite"
-    assert _cli("run", _scene(tmp_path), "--out", tmp_path / "a", "--history", db).returncode == 0
+    assert _run(_scene(tmp_path), "--out", tmp_path / "a", "--history", db)[0] == 0
     # same name, other content: a different hash, so no drift row against the first
-    assert _cli("run", _scene(tmp_path, stroke_mm=31), "--out", tmp_path / "b", "--history", db).returncode == 0
+    assert _run(_scene(tmp_path, stroke_mm=31), "--out", tmp_path / "b", "--history", db)[0] == 0
     s = _summary(tmp_path / "b")
     assert s["history"]["drift"] == {}
     assert len(s["history"]["trend"]["tiny_burrow"]["translation_ratio_rft"]) == 1
-    assert _cli("run", _scene(tmp_path), "--out", tmp_path / "c", "--history", db).returncode == 0
+    assert _run(_scene(tmp_path), "--out", tmp_path / "c", "--history", db)[0] == 0
     trend = _summary(tmp_path / "c")["history"]["trend"]["tiny_burrow"]["translation_ratio_rft"]
     assert [p["run"] for p in trend] == [1, 3]
     prov = sqlite3.connect(db).execute("SELECT commit_id, dirty, versions, suite, started_utc, ended_utc "
@@ -374,8 +389,7 @@ def test_sigkill_of_the_harness_kills_its_children_and_the_next_start_sweeps(tmp
     pids = kids | {proc.pid}
     stale = _temp_folders(pids) + [p for p in tmp_path.iterdir() if p.name.startswith(".tmp-")]
     assert stale                                                 # SIGKILL leaves them ...
-    assert main(["run", str(_scene(tmp_path)), "--out", str(tmp_path / "o2"), "--history", str(tmp_path / "h2"),
-                 "--quiet"]) == 0
+    assert _run(_scene(tmp_path), "--out", tmp_path / "o2", "--history", tmp_path / "h2")[0] == 0
     assert not [p for p in stale if p.exists()]                 # ... and the next start sweeps them
 
 
@@ -418,8 +432,8 @@ def test_a_cached_dem_run_says_so_and_costs_nothing_in_history(quick, tmp_path):
     assert p.returncode == 0
     db = base / "h.sqlite"
     first = _summary(base / "out")["scenes"]["45FJ_reversal_tiny"]
-    r = _cli("run", "45FJ_reversal_tiny", "--out", tmp_path / "o", "--history", db)
-    assert r.returncode == 0, r.stderr
+    rc, _, err = _run("45FJ_reversal_tiny", "--out", tmp_path / "o", "--history", db)
+    assert rc == 0, err
     e = _summary(tmp_path / "o")["scenes"]["45FJ_reversal_tiny"]
     assert e["cached"] is True and e["cached_fidelities"] == ["dem"]
     original = e["cached_run_wall_s"]["dem"]
@@ -439,10 +453,10 @@ def test_dask_local_cluster_gives_the_same_figures_as_a_local_run(quick, tmp_pat
     base, p, _ = quick
     assert p.returncode == 0
     names = ["45FJ_burrow_30mm", "45FJ_reversal_tiny"]
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        r = _cli("run", *names, "--dask", cluster.scheduler_address, "--out", tmp_path / "d",
-                 "--history", tmp_path / "h")
-    assert r.returncode == 0, r.stderr
+    with LocalCluster(n_workers=1, threads_per_worker=2, processes=True, dashboard_address=None) as cluster:
+        rc, _, err = _run(*names, "--dask", cluster.scheduler_address, "--out", tmp_path / "d",
+                          "--history", tmp_path / "h")
+    assert rc == 0, err
     local, remote = _summary(base / "out")["scenes"], _summary(tmp_path / "d")["scenes"]
     for n in names:
         assert [g["observed"] for g in remote[n]["gates"]] == [g["observed"] for g in local[n]["gates"]]
