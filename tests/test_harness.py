@@ -46,7 +46,7 @@ def _run(*args) -> tuple[int, str, str]:
 
 
 def _scene(tmp_path, name="tiny_burrow", **over) -> Path:
-    data = {"name": name, "kind": "burrow", "design": "45-FJ", "stroke_mm": 30, "period_s": 3.5, "n_cycles": 1,
+    data = {"name": name, "kind": "burrow", "design": "45-FJ", "stroke_mm": 30, "n_cycles": 1,
             "fidelities": ["rft"],
             "gates": [{"metric": "translation_ratio_rft", "op": "within", "value": [0.0, 1.0],
                        "why": "a ratio of travels"}]}
@@ -90,7 +90,7 @@ BAD = [
     ("malformed JSON", "{not json", "not valid JSON"),
     ("unknown key", {"grain": 3}, "unknown key 'grain'"),
     ("out of range", {"stroke_mm": -5}, "stroke_mm must be"),
-    ("string for a number", {"period_s": "6.1"}, "period_s must be a number"),
+    ("string for a number", {"period_s": "2"}, "period_s must be a number"),
     ("shell injection in a DEM number", {"kind": "foot-drag", "fidelities": ["rft", "dem"], "n_cycles": None,
                                          "dem": {"theta_start_deg": "25\nshell touch /tmp/pwned"}},
      "dem.theta_start_deg must be a number"),
@@ -101,6 +101,8 @@ BAD = [
     ("vtk without dem", {"effects": {"vtk_every_mm": 5}}, "simulated by dem only"),
     ("gate without why", {"gates": [{"metric": "a", "op": "<", "value": 1}]}, "needs 'why'"),
     ("gate op", {"gates": [{"metric": "a", "op": "==", "value": 1, "why": "x"}]}, "op must be one of"),
+    ("gate reference", {"gates": [{"metric": "a", "op": "<", "value": 1, "why": "x", "reference": "R_T 47 %"}]},
+     "id of a published point"),
 ]
 
 
@@ -153,7 +155,7 @@ def test_out_dot_in_the_checkout_is_refused(tmp_path):
 
 
 def test_out_is_replaced_only_while_it_holds_only_the_harness_files(tmp_path):
-    out, db, sc = tmp_path / "out", tmp_path / "h", _scene(tmp_path)
+    db, sc = tmp_path / "h", _scene(tmp_path)
     empty = tmp_path / "empty"
     empty.mkdir()
     assert _run(sc, "--out", empty, "--history", db)[0] == 0                        # filled in place
@@ -421,7 +423,7 @@ def test_quick_suite_end_to_end(quick):
             assert set(g) >= {"metric", "op", "value", "observed", "verdict"}
     assert s["scenes"]["45FJ_burrow_100mm"]["gates"][0]["observed"] < 1e-9              # FMU vs rft_model
     kf = [g for g in s["scenes"]["rft_predictions"]["gates"] if g["verdict"] == "known-fail"]
-    assert any("46.8" in g["reference"] for g in kf)
+    assert any(g["reference"] == "RT_45FJ_100mm_pct" and g["reference_point"]["kind"] == "experiment" for g in kf)
     assert s["scenes"]["45FJ_burrow_100mm_mobilised"]["effects_simulated"] == ["mobilisation"]
     assert (base / "out" / "index.html").exists() and "report written to" in p.stdout.splitlines()[-1]
 

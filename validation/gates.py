@@ -57,7 +57,12 @@ def verdict(gate: Gate, metrics: dict) -> dict:
     out = {"metric": gate.metric, "op": gate.op, "value": gate.value, "observed": observed, "verdict": v,
            "why": gate.why}
     if gate.reference:
+        from rft_model.references import published
+        ref = published(gate.reference)
         out["reference"] = gate.reference
+        out["reference_point"] = {"quantity": ref.quantity, "value": ref.value, "unit": ref.unit,
+                                  "tolerance": ref.tolerance, "kind": ref.kind, "section": ref.section,
+                                  "sentence": ref.sentence}
     if gate.known_failure:
         out["known_failure"] = gate.known_failure
     if observed is None:

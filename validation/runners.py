@@ -125,9 +125,13 @@ def dem_drag(scene: Scene, out_dir: Path, progress: bool = True) -> pd.DataFrame
             except OSError:                      # another run finished the same entry first: keep theirs
                 pass
         except LiggghtsError as e:
-            # keep the failed run's log and screen inside the output folder (the temporary folder goes)
+            # keep the failed run's log and screen inside the output folder (the temporary folder goes); a
+            # failed bed build hands its log over with the error (runner.ensure_bed)
             out_dir.mkdir(parents=True, exist_ok=True)
             kept = []
+            for name, data in getattr(e, "logs", {}).items():
+                (out_dir / name).write_bytes(data)
+                kept.append(out_dir / name)
             for name in ("log.foot", "log.bed", "screen.txt"):
                 if (tmp / name).exists():
                     shutil.copy2(tmp / name, out_dir / name)

@@ -18,7 +18,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from rft_model.designs import DESIGNS
-from rft_model.references import BURROWER_RUNS, paper_period_s, value
+from rft_model.references import BURROWER_RUNS, REFERENCES, paper_period_s, value
 
 SCENE_DIR = Path(__file__).resolve().parent / "scenes"
 SUITES_FILE = Path(__file__).resolve().parent / "suites.json"
@@ -79,8 +79,8 @@ def _keys(where: str, d, allowed):
 @dataclass(frozen=True)
 class Gate:
     """A check on one figure of a scene: ``metric`` (a dotted path into the scene's metrics in summary.json)
-    ``op`` ``value``; ``why`` says what it stands for; ``reference`` the published point it holds the figure
-    to, if any; ``tolerance`` the drift allowed against history (absolute, in the metric's unit); a gate with
+    ``op`` ``value``; ``why`` says what it stands for; ``reference`` the id of the published point
+    (rft_model.references) it holds the figure to, if any; ``tolerance`` the drift allowed against history (absolute, in the metric's unit); a gate with
     ``known_failure`` (its reason) is a known discrepancy: reported, not counted, and loud when it passes."""
     metric: str
     op: str
@@ -176,8 +176,12 @@ def parse_gate(where: str, g) -> Gate:
     kf = g.get("known_failure", "")
     if kf != "" and (not isinstance(kf, str) or not kf.strip()):
         raise SceneError(f"{where}.known_failure must be a sentence giving the reason, got {kf!r}")
-    return Gate(metric=metric, op=op, value=value, why=_text(f"{where}.why", g["why"]),
-                reference=_text(f"{where}.reference", g.get("reference", "")), tolerance=tol, known_failure=kf)
+    ref = _text(f"{where}.reference", g.get("reference", ""))
+    if ref and ref not in REFERENCES:
+        raise SceneError(f"{where}.reference must be the id of a published point in rft_model/references.py "
+                         f"(e.g. RT_45FJ_100mm_pct), got {ref!r}")
+    return Gate(metric=metric, op=op, value=value, why=_text(f"{where}.why", g["why"]), reference=ref,
+                tolerance=tol, known_failure=kf)
 
 
 def _check_dem(kw: dict):

@@ -316,7 +316,10 @@ def ensure_bed(spec: BedSpec, cache_dir: Path | None = None, ranks: int = 1, tim
         except OSError:            # another process finished the same bed first: keep theirs
             shutil.rmtree(tmp, ignore_errors=True)
         return check_bed(folder)
-    except BaseException:
+    except BaseException as exc:
+        if isinstance(exc, LiggghtsError):
+            # the temporary folder goes: keep the failed build's log with the error, for the caller to file
+            exc.logs = {p.name: p.read_bytes() for p in (tmp / "log.bed", tmp / "screen.txt") if p.exists()}
         shutil.rmtree(tmp, ignore_errors=True)
         raise
 
