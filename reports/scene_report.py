@@ -87,7 +87,9 @@ def write_index(root: Path, summary: dict):
     hist = summary.get("history", {})
     rows = []
     for name, e in summary["scenes"].items():
-        cached = " (cached: " + ", ".join(e.get("cached_fidelities", [])) + ")" if e.get("cached") else ""
+        cached = (" (reused from the cache: " + ", ".join(f"{f}, whose run took {_fmt(w)} s" for f, w in
+                                                        e.get("cached_run_wall_s", {}).items()) + ")"
+                  if e.get("cached") else "")
         rows.append(f"<tr class=\"{e['status']}\"><td>{html.escape(name)}</td><td>{e['status']}</td>"
                     f"<td>{html.escape(', '.join(e['fidelities']))}</td><td>{_fmt(e.get('wall_s'))} s{cached}</td>"
                     f"<td>{html.escape(', '.join(e.get('effects_simulated', [])) or '-')}</td>"

@@ -85,11 +85,12 @@ def _dem_specs(scene: Scene):
 
 #: Finished DEM foot runs, by a hash of everything that shapes them (an unchanged run is never repeated).
 DEM_RUN_CACHE = REPO / "build" / "dem-cache" / "runs"
-#: Every file that shapes a cached run: the decks, the meshes, the hinge child, the scene's deck variables and
-#: the runner that reads the deck's table back (the conversion into what is cached).
+#: Every file that shapes a cached run: the decks, the meshes, the hinge child, the scene's deck variables, the
+#: foot designs and published points they read, and the runner that reads the deck's table back (the
+#: conversion into what is cached).
 _DEM_SOURCES = ("liggghts_inputs/in.bed", "liggghts_inputs/in.foot", "liggghts_inputs/in.finish",
                 "validation/dem/meshes.py", "validation/dem/hinge.py", "validation/dem/scene.py",
-                "validation/dem/runner.py")
+                "validation/dem/runner.py", "rft_model/designs.py", "rft_model/references.py")
 
 
 def dem_run_key(foot, bed, ranks: int) -> str:
