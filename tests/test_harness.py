@@ -128,6 +128,15 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(tmp_path, capsys, what,
     assert not Path("/tmp/pwned").exists()
 
 
+def test_a_history_file_that_is_not_one_is_refused_before_anything_runs(tmp_path, capsys):
+    notes = tmp_path / "notes.txt"
+    notes.write_text("not a database")
+    assert main(["run", str(_scene(tmp_path)), "--out", str(tmp_path / "o"), "--history", str(notes)]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "not an SQLite file" in err
+    assert notes.read_text() == "not a database" and not (tmp_path / "o").exists()
+
+
 def test_unknown_name_lists_what_exists(tmp_path, capsys):
     assert main(["run", "quik", "--out", str(tmp_path / "o"), "--history", str(tmp_path / "h")]) == 2
     err = capsys.readouterr().err

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import platform
 import sqlite3
 import statistics
@@ -86,6 +87,27 @@ def figures_of(scene_name: str, entry: dict, gates) -> list[tuple[str, str, floa
         if not r.get("cached") and isinstance(r.get("wall_s"), (int, float)):
             out.append((f"wall_s.{fid}", "cost", float(r["wall_s"]), None))
     return out
+
+
+def check_db(db: Path) -> Path:
+    """The history file if it can be used (a ValueError naming the reason otherwise); nothing is created."""
+    db = Path(db)
+    if db.exists():
+        if not db.is_file():
+            raise ValueError(f"--history {str(db)!r} is not a file")
+        with open(db, "rb") as f:
+            head = f.read(16)
+        if head and head != b"SQLite format 3\x00":
+            raise ValueError(f"--history {str(db)!r} is not an SQLite file")
+        if not os.access(db, os.R_OK | os.W_OK):
+            raise ValueError(f"--history {str(db)!r} is not readable and writable")
+        return db
+    ancestor = db.parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir() or not os.access(ancestor, os.W_OK | os.X_OK):
+        raise ValueError(f"--history {str(db)!r}: cannot write in {str(ancestor)!r}")
+    return db
 
 
 def _connect(db: Path) -> sqlite3.Connection:

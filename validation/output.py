@@ -47,6 +47,11 @@ def check_out(out: Path) -> Path:
         raise OutputError(f"--out {given!r} is the checkout or holds it; give a new or empty subfolder")
     if REPO / ".git" in (res, *res.parents):
         raise OutputError(f"--out {given!r} is inside the checkout's .git")
+    ancestor = res.parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir() or not os.access(ancestor, os.W_OK | os.X_OK):
+        raise OutputError(f"--out {given!r}: cannot write in {str(ancestor)!r}")
     if not res.exists():
         return res
     if not res.is_dir():

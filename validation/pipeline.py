@@ -275,6 +275,7 @@ def validate(targets: list[str], out="build/validate", jobs: int | None = None, 
     history_db = Path(history_db) if history_db is not None else history.DEFAULT_DB
     sel = select(list(targets))
     out = output.check_out(Path(out))
+    history.check_db(history_db)
     if jobs is None:
         jobs = os.cpu_count() or 1
     if isinstance(jobs, bool) or not isinstance(jobs, int) or not 1 <= jobs <= 1024:
