@@ -105,12 +105,21 @@ def _child_setup():
 _WATCHDOG = 'read -r line; [ "$line" = done ] || kill -KILL -- "-$1" 2>/dev/null; exit 0'
 
 
+#: util-linux's setpriv sets the parent-death signal and then execs the command, so no Python code runs
+#: between fork and exec (a preexec_fn is unsafe in a process with threads); the fallback is the prctl call.
+_SETPRIV = shutil.which("setpriv")
+
+
 class Child:
     """A child process in its own process group, bound to this process's life (see module docstring)."""
 
     def __init__(self, cmd, **popen_kw):
         popen_kw.setdefault("stdin", subprocess.DEVNULL)
-        self.proc = subprocess.Popen(cmd, start_new_session=True, preexec_fn=_child_setup, **popen_kw)
+        if _SETPRIV:
+            self.proc = subprocess.Popen([_SETPRIV, "--pdeathsig", "KILL", "--", *cmd], start_new_session=True,
+                                         **popen_kw)
+        else:
+            self.proc = subprocess.Popen(cmd, start_new_session=True, preexec_fn=_child_setup, **popen_kw)
         self.pid = self.proc.pid
         try:
             self._dog = subprocess.Popen(["sh", "-c", _WATCHDOG, "watchdog", str(self.pid)], stdin=subprocess.PIPE,
