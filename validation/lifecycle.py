@@ -21,6 +21,7 @@ from pathlib import Path
 
 _PR_SET_PDEATHSIG = 1
 _TMP_NAME = re.compile(r"^\.tmp-(\d+)-")
+_PID_MAX = 4_194_304          # the kernel's largest pid_max
 #: Exit status of an interrupted run, by signal (128 + the signal number, as a shell reports it).
 SIGNAL_EXIT = {signal.SIGINT: 130, signal.SIGTERM: 143, signal.SIGHUP: 129}
 
@@ -205,7 +206,9 @@ def sweep_stale(*parents: Path) -> list[Path]:
             continue
         for p in entries:
             m = _TMP_NAME.match(p.name)
-            if m and p.is_dir() and not p.is_symlink() and not _alive(int(m.group(1))):
+            if not m or int(m.group(1)) > _PID_MAX:      # not a folder named by this module
+                continue
+            if p.is_dir() and not p.is_symlink() and not _alive(int(m.group(1))):
                 shutil.rmtree(p, ignore_errors=True)
                 removed.append(p)
     return removed
