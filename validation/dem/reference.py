@@ -550,20 +550,23 @@ def experiment_comparison(summary: dict) -> list[dict]:
     ff = fj["facts"] if fj else {}
     nf = nofj["facts"] if nofj else {}
     rows = []
-    for check, key, rid in (("45-FJ opening distance", "opening_distance_mm", "open_distance_45FJ_mm"),
-                            ("45-FJ closing distance", "closing_distance_mm", "close_distance_45FJ_mm"),
-                            ("45-FJ theta_min", "theta_min_deg", "theta_min_FJ_deg"),
-                            ("45-noFJ theta_min", "theta_min_deg", "theta_min_45noFJ_deg")):
+    for key_id, check, key, rid in (
+            ("opening_distance_45FJ", "45-FJ opening distance", "opening_distance_mm", "open_distance_45FJ_mm"),
+            ("closing_distance_45FJ", "45-FJ closing distance", "closing_distance_mm", "close_distance_45FJ_mm"),
+            ("theta_min_45FJ", "45-FJ theta_min", "theta_min_deg", "theta_min_FJ_deg"),
+            ("theta_min_45noFJ", "45-noFJ theta_min", "theta_min_deg", "theta_min_45noFJ_deg")):
         ref = published(rid)
         facts = nf if "noFJ" in check else ff
-        rows.append(_row(check, facts.get(key), rid, ref.value, ref.tolerance, unit=ref.unit))
+        rows.append({"id": key_id, **_row(check, facts.get(key), rid, ref.value, ref.tolerance, unit=ref.unit)})
     floor = published("theta_min_30noFJ_deg")
-    rows.append(_row("45-noFJ theta_min at least the smallest no-FJ closed angle", nf.get("theta_min_deg"),
-                     floor.id, floor.value, None, kind="at-least", unit="deg"))
-    rows.append(_row("45-FJ opening fit O1 < 0 (rapid start)", ff.get("opening_O1_deg_per_mm2"),
-                     "shape_opening_rapid_start", None, None, kind="negative", unit="deg/mm2"))
+    rows.append({"id": "theta_min_45noFJ_floor", **_row("45-noFJ theta_min at least the smallest no-FJ closed "
+                 "angle", nf.get("theta_min_deg"), floor.id, floor.value, None, kind="at-least", unit="deg")})
+    rows.append({"id": "opening_O1_45FJ", **_row("45-FJ opening fit O1 < 0 (rapid start)",
+                 ff.get("opening_O1_deg_per_mm2"), "shape_opening_rapid_start", None, None, kind="negative",
+                 unit="deg/mm2")})
     a, b = ff.get("theta_min_deg"), nf.get("theta_min_deg")
-    row = {"check": "theta_min without the joint above with it by more than the seed scatter",
+    row = {"id": "theta_min_joint_effect",
+           "check": "theta_min without the joint above with it by more than the seed scatter",
            "reference_id": "theta_min_45noFJ_deg", "unit": "deg", "kind": "difference"}
     if a and b and a.get("mean") is not None and b.get("mean") is not None:
         diff = b["mean"] - a["mean"]
@@ -624,3 +627,17 @@ def cost_study(summary: dict) -> list[dict]:
             row[f"{key}_seed_sd"] = ref["facts"].get(key, {}).get("sd") if ref else None
         rows.append(row)
     return rows
+
+
+def harness_metrics(summary: dict) -> dict:
+    """What the harness's dem-reference scene reads (no rerun): run counts, stale runs, each case's fact
+    means, and the comparison with the experiment by check id (its S, E, verdict)."""
+    cases = {c["name"]: {"n_seeds": c["n_seeds"], "stale_runs": c["stale_runs"],
+                         **{k: v.get("mean") for k, v in c["facts"].items()}} for c in summary["cases"]}
+    within = {r["id"]: (1.0 if r["verdict"] == "within" else 0.0 if r["verdict"] == "missed" else None)
+              for r in summary.get("experiment_comparison", [])}
+    return {"n_runs": sum(c["n_seeds"] for c in summary["cases"]),
+            "stale_runs": sum(c["stale_runs"] for c in summary["cases"]), "cases": cases,
+            "experiment": {r["id"]: {k: r.get(k) for k in ("S", "E", "u_num", "u_D", "D", "n", "missed_by")}
+                           for r in summary.get("experiment_comparison", [])},
+            "within_band": within}
