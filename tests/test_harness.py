@@ -408,11 +408,8 @@ def test_sigkill_of_the_harness_kills_its_children_and_the_next_start_sweeps(tmp
 # the quick suite end to end (CI runs the main job), cache honesty, Dask
 
 @pytest.fixture(scope="module")
-def quick(tmp_path_factory):
-    base = tmp_path_factory.mktemp("quick")
-    t0 = time.monotonic()
-    p = _cli("run", "quick", "--out", base / "out", "--history", base / "h.sqlite", "--jobs", "2")
-    return base, p, time.monotonic() - t0
+def quick(quick_run):
+    return quick_run            # tests/conftest.py: one run of the quick suite per session
 
 
 @pytest.mark.dem

@@ -19,12 +19,26 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.fixture(scope="module")
 def now():
-    return H.headline_figures()
+    return H.headline_figures(("work_map", "translation_ratio"))
 
 
 def test_headline_figures_match_the_golden_file(now):
-    bad = H.compare(now, H.read_golden())
+    golden = H.read_golden()
+    bad = H.compare(now, {g: golden[g] for g in now})
     assert not bad, "headline figures moved:\n" + "\n".join(bad)
+
+
+def test_the_golden_mobilisation_lengths_still_reproduce_the_published_R_T():
+    """The calibration pinned by what it means (cheaper than re-solving it): the model at each golden d_m
+    gives the published R_T within the R_T tolerance (R_T moves about 4 points per mm of d_m here)."""
+    from rft_model.designs import design
+    from rft_model.locomotion import burrow
+    from rft_model.references import BURROWER_RUNS, paper_period_s, value
+    golden = H.read_golden()["mobilisation_calibration"]
+    for s_mm, (rt_id, _) in BURROWER_RUNS.items():
+        dm_mm = golden[f"d_m_reproducing_{rt_id}"]["value"]
+        rt = burrow(design("45-FJ"), s_mm * 1e-3, paper_period_s(s_mm), mobilisation_m=dm_mm * 1e-3).translation_ratio
+        assert rt == pytest.approx(value(rt_id), abs=H.TOLERANCES["fraction"]), rt_id
 
 
 def test_the_golden_file_holds_every_readme_figure():

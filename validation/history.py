@@ -67,8 +67,11 @@ def provenance() -> dict:
         except metadata.PackageNotFoundError:
             pass
     status = _git("status", "--porcelain", "--untracked-files=no")
+    from .environment import environment
+    env = environment()
+    versions["liggghts"] = env.pop("liggghts")
     return {"commit": _git("rev-parse", "--short", "HEAD"), "dirty": None if status is None else bool(status),
-            "versions": versions}
+            "versions": versions, **env}
 
 
 def figures_of(scene_name: str, entry: dict, gates) -> list[tuple[str, str, float, object]]:

@@ -21,9 +21,9 @@ from rft_model.calibrate import PAPER_RT_45FJ
 from rft_model.designs import design
 from rft_model.kinematics import fit_closing, fit_opening
 from rft_model.locomotion import burrow
-from rft_model.references import published
+from rft_model.references import as_records, published
 
-from . import runners
+from . import against, runners
 from .compare import (REVERSAL_WINDOW_MM, align, closed_angle_deg, error_metrics, fit_ramp_mobilisation,
                       mobilisation_length, opening_distance_mm, reversal_discrepancy, steady_force)
 from .scenes import Scene
@@ -153,6 +153,8 @@ def rft_predictions(out_dir: Path) -> dict:
     return {"scene": "rft_predictions", "kind": "rft-predictions", "work_map": wm, "kinematics": kin_meta,
             "published": rp.PUBLISHED, "translation_ratio": ratios, "minus_published": diff,
             "mobilisation_mm_reproducing_published": calib,
+            "published_points": against.rft_predictions_block(wm, ratios),
+            "published_checks": against.rft_orderings(rt, opt),
             "per_fidelity": {"rft": {"wall_s": time.perf_counter() - t0}}}
 
 
@@ -184,6 +186,14 @@ def run(scene: Scene, out_dir: Path, progress: bool = True) -> dict:
                     summary["translation_ratio_rft_minus_paper"] = summary["translation_ratio_rft"] - paper
         if {"rft", "fmu"} <= set(dfs):
             summary["comparison"] = compare_burrow(dfs["rft"], dfs["fmu"])
+    # each fidelity against the paper's published points and the lab data sets the scene names
+    summary["published_points"] = (against.drag_block(scene, dfs) if scene.kind == "foot-drag"
+                                   else against.burrow_block(scene, dfs))
+    if scene.references:
+        summary["lab_references"] = against.lab_block(scene, dfs, out_dir)
+    if scene.kind == "foot-drag" and summary.get("comparison"):
+        summary["published_checks"] = against.shape_checks(summary["comparison"])
+    summary["warnings"] = against.warnings(scene, summary)
     walls = {f: v.get("wall_s") for f, v in summary["per_fidelity"].items()}
     if "rft" in walls and walls["rft"]:
         summary["wall_s_over_rft"] = {f: w / walls["rft"] for f, w in walls.items() if w}
@@ -297,7 +307,8 @@ def validate(targets: list[str], out="build/validate", jobs: int | None = None, 
         else:
             entries = execute.run_local(list(sel.scenes), tmp, jobs, progress=progress)
         summary = {"schema_version": SCHEMA_VERSION, "exit_status": None, "suite": sel.label,
-                   "started_utc": started, "compare_history": compare, "scenes": entries}
+                   "started_utc": started, "compare_history": compare, "scenes": entries,
+                   "published_references": as_records()}
         from reports.scene_report import write_figures
         write_figures(tmp, summary)                    # the slow part of the report, before history
         # from here to the folder's swap, a signal waits: the run is recorded and written whole or not at all

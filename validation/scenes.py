@@ -18,7 +18,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from rft_model.designs import DESIGNS
-from rft_model.references import BURROWER_RUNS, REFERENCES, paper_period_s, value
+from rft_model.references import BURROWER_RUNS, REFERENCES, paper_period_s, published, value
 
 SCENE_DIR = Path(__file__).resolve().parent / "scenes"
 SUITES_FILE = Path(__file__).resolve().parent / "suites.json"
@@ -33,7 +33,7 @@ _METRIC = re.compile(r"^[A-Za-z0-9_%-]+(\.[A-Za-z0-9_%-]+)*$")
 
 _COMMON = {"name", "kind", "design", "fidelities", "effects", "description", "heavy", "gates"}
 _KEYS = {
-    "foot-drag": _COMMON | {"drag", "stroke_mm", "speed_mm_s", "depth_mm", "dem"},
+    "foot-drag": _COMMON | {"drag", "stroke_mm", "speed_mm_s", "depth_mm", "dem", "references"},
     "burrow": _COMMON | {"stroke_mm", "period_s", "n_cycles", "waveform"},
     "rft-predictions": {"name", "kind", "fidelities", "description", "heavy", "gates"},
 }
@@ -111,11 +111,14 @@ class Scene:
     description: str = ""
     gates: tuple = ()
     source: str = ""                   # the file it was read from ("" when built in code)
+    references: tuple = ()             # foot-drag: lab data sets (validation.importers) held as D, resolved paths
+    references_digest: str = ""        # hash of those data sets' files: part of the content, so history
+                                       # never compares runs against different data
 
     def content(self) -> dict:
         """What shapes the scene's results (not its name, text, gates or file)."""
         d = asdict(self)
-        for k in ("name", "description", "gates", "heavy", "source"):
+        for k in ("name", "description", "gates", "heavy", "source", "references"):   # data: by references_digest
             d.pop(k)
         return d
 
@@ -168,6 +171,16 @@ def parse_gate(where: str, g) -> Gate:
         lo = _num(f"{where}.value[0]", v[0], -1e300, 1e300)
         hi = _num(f"{where}.value[1]", v[1], lo, 1e300)
         value = [lo, hi]
+    elif g["value"] == "u_D":
+        ref = g.get("reference", "")
+        try:
+            point = published(ref)
+        except KeyError:
+            raise SceneError(f"{where}.value 'u_D' needs a reference naming a published point, got {ref!r}") from None
+        if op != "|x| <=" or point.tolerance is None:
+            raise SceneError(f"{where}.value 'u_D' (the published point's tolerance) goes with op '|x| <=' and a "
+                             "point that states a tolerance")
+        value = point.tolerance
     else:
         value = _num(f"{where}.value", g["value"], 0.0 if op == "|x| <=" else -1e300, 1e300)
     tol = g.get("tolerance")
@@ -227,7 +240,8 @@ def _check_dem(kw: dict):
 
 
 def parse_scene(data, source: str = "") -> Scene:
-    """A checked Scene from a decoded JSON object (SceneError names the first thing wrong)."""
+    """A checked Scene from a decoded JSON object (SceneError names the first thing wrong).  Lab data sets
+    named in ``references`` are paths relative to the scene file's folder (source), checked here."""
     if not isinstance(data, dict):
         raise SceneError("a scene must be a JSON object")
     kind = _choice("kind", data.get("kind"), KINDS)
@@ -279,6 +293,24 @@ def parse_scene(data, source: str = "") -> Scene:
         if "theta_start_deg" in dem:
             checked["theta_start_deg"] = _num("dem.theta_start_deg", dem["theta_start_deg"], 0.0, 89.9, " deg")
         kw["dem"] = checked
+        refs = data.get("references", [])
+        if not isinstance(refs, list) or not all(isinstance(r, str) for r in refs):
+            raise SceneError("references must be a list of lab data-set files (JSON, validation.importers)")
+        from .importers import DataError, import_dataset, load_dataset
+        resolved, digest = [], hashlib.sha256()
+        for r in refs:
+            p = ((Path(source).resolve().parent if source else Path.cwd()) / r).resolve()
+            try:
+                import_dataset(p)          # the files whole, before anything runs
+                ds = load_dataset(p)
+            except DataError as e:
+                raise SceneError(f"references: {e}") from None
+            for f in [p, *sorted(ds.files.values())]:
+                digest.update(f.read_bytes())
+            resolved.append(str(p))
+        kw["references"] = tuple(resolved)
+        if resolved:
+            kw["references_digest"] = digest.hexdigest()[:16]
         if "dem" in kw["fidelities"]:
             _check_dem(kw)
     else:

@@ -1,0 +1,23 @@
+"""Shared fixtures: the quick suite run once per session (the harness's and the report's tests read it)."""
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(Path(__file__).resolve().parent))      # tests/make_lab_fixtures.py
+
+
+@pytest.fixture(scope="session")
+def quick_run(tmp_path_factory):
+    """``python -m validation run quick`` into a fresh folder: (base, completed process, wall s)."""
+    base = tmp_path_factory.mktemp("quick")
+    t0 = time.monotonic()
+    p = subprocess.run([sys.executable, "-m", "validation", "run", "quick", "--out", str(base / "out"),
+                        "--history", str(base / "h.sqlite"), "--jobs", "2"], capture_output=True, text=True,
+                       cwd=REPO, timeout=900)
+    return base, p, time.monotonic() - t0
