@@ -151,10 +151,13 @@ def section(summary: dict, archive: Path = ARCHIVE) -> str:
             f"<td>{_mean_sd(f.get('packing_fraction'))}</td><td>{c['n_spheres']} ({c['n_active']})</td>"
             f"<td>{_mean_sd(c['wall_s'])}</td></tr>")
     out.append("</table>")
-    for fig in (_fig_theta(archive, summary), _fig_gap(summary.get("gap_study", []), summary),
-                _fig_grain(summary.get("grain_study", {}))):
+    for fig, alt in ((_fig_theta(archive, summary), "theta(x) of every pour of the reference cases"),
+                     (_fig_gap(summary.get("gap_study", []), summary),
+                      "closed angle and closing distance against the ratio of joint gap to grain size"),
+                     (_fig_grain(summary.get("grain_study", {})), "opening, closing and closed angle against "
+                      "grain size")):
         if fig:
-            out.append(f"<p><img src='{fig}' style='max-width:100%'></p>")
+            out.append(f"<p><img src='{fig}' alt='{html.escape(alt)}' style='max-width:100%'></p>")
     g = summary.get("grain_study", {}).get("facts", {})
     conv = [(k, e["convergence"]) for k, e in g.items() if e.get("convergence")]
     if conv:
