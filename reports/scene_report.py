@@ -218,6 +218,8 @@ def write_figures(root: Path, summary: dict):
         if e["status"] == "error":
             continue
         m = e["metrics"]
+        if e["kind"] == "dem-reference":
+            continue                      # its figures are the archived reference set's section
         if e["kind"] == "rft-predictions":
             t = {k: pd.read_csv(folder / f"{k}.csv") for k in RFT_TABLES}
             R._fig_workmap(folder, t["workmap_grid"], t["workmap_optimum"], m["work_map"])
@@ -401,6 +403,9 @@ def _scene_section(root: Path, name: str, e: dict) -> str:
         out.append(f"<p class=\"warning\">&#9888; {html.escape(w)}</p>")
     if e["kind"] == "rft-predictions":
         out.append(_rft_section(folder, m))
+    elif e["kind"] == "dem-reference":
+        out.append("<p>The archived runs and their facts are in the DEM reference set's section below "
+                   "(<a href=\"#dem-reference\">DEM reference set</a>).</p>")
     else:
         out.append(_img(folder / "figure.png", f"{name}: every fidelity and every reference"))
     c = m.get("comparison") or {}

@@ -158,10 +158,30 @@ def rft_predictions(out_dir: Path) -> dict:
             "per_fidelity": {"rft": {"wall_s": time.perf_counter() - t0}}}
 
 
+def dem_reference(out_dir: Path) -> dict:
+    """The archived DEM reference set (validation/reference-data/dem, built by make dem-reference), read
+    without rerunning LIGGGHTS: its facts recomputed from the archived tables by today's analysis code, the
+    comparison with the experiment, and how many archived runs are stale (their decks or parameters changed).
+    The DEM fidelity counts as cached, with the archived runs' own wall time."""
+    from .dem import reference
+    t0 = time.perf_counter()
+    summary = reference.summarise(reference.ARCHIVE_DIR)
+    (out_dir / "dem_reference_summary.json").write_text(json.dumps(summary, indent=1))
+    metrics = reference.harness_metrics(summary)
+    run_wall = sum(r["provenance"]["wall_s"] for c in summary["cases"] for r in c["runs"])
+    metrics.update(scene="dem_reference", kind="dem-reference",
+                   per_fidelity={"dem": {"wall_s": time.perf_counter() - t0, "cached": 1, "run_wall_s": run_wall}})
+    return metrics
+
+
 def run(scene: Scene, out_dir: Path, progress: bool = True) -> dict:
     """Run and compare one scene; writes <fidelity>.csv and comparison.json into out_dir; returns the
     scene's metrics (everything its gates and the report read)."""
     out_dir.mkdir(parents=True, exist_ok=True)
+    if scene.kind == "dem-reference":
+        summary = dem_reference(out_dir)
+        (out_dir / "comparison.json").write_text(json.dumps(summary, indent=1, default=float))
+        return summary
     if scene.kind == "rft-predictions":
         summary = rft_predictions(out_dir)
         (out_dir / "comparison.json").write_text(json.dumps(summary, indent=1, default=float))

@@ -22,9 +22,10 @@ from rft_model.references import BURROWER_RUNS, REFERENCES, paper_period_s, publ
 
 SCENE_DIR = Path(__file__).resolve().parent / "scenes"
 SUITES_FILE = Path(__file__).resolve().parent / "suites.json"
-KINDS = ("foot-drag", "burrow", "rft-predictions")
+KINDS = ("foot-drag", "burrow", "rft-predictions", "dem-reference")
 DRAGS = ("opening", "closing", "reversal")
-FIDELITIES = {"foot-drag": ("rft", "dem"), "burrow": ("rft", "fmu"), "rft-predictions": ("rft",)}
+FIDELITIES = {"foot-drag": ("rft", "dem"), "burrow": ("rft", "fmu"), "rft-predictions": ("rft",),
+              "dem-reference": ("dem",)}
 DEM_BEDS = ("tiny", "paper", "paper-reading")
 DEM_HINGES = ("deck", "library-overdamped", "library-inertial")
 WAVEFORMS = ("triangle", "sine")
@@ -36,6 +37,8 @@ _KEYS = {
     "foot-drag": _COMMON | {"drag", "stroke_mm", "speed_mm_s", "depth_mm", "dem", "references"},
     "burrow": _COMMON | {"stroke_mm", "period_s", "n_cycles", "waveform"},
     "rft-predictions": {"name", "kind", "fidelities", "description", "heavy", "gates"},
+    # the archived DEM reference set (make dem-reference), read and held to its gates, never rerun here
+    "dem-reference": {"name", "kind", "fidelities", "description", "heavy", "gates"},
 }
 #: The effects a scene may call for: the one declared set.  Each: its key under "effects", its unit, the
 #: fidelities that simulate it, and the range of the key.  (The DEM and hybrid issues add more.)
@@ -262,7 +265,7 @@ def parse_scene(data, source: str = "") -> Scene:
           "heavy": _bool("heavy", data.get("heavy", False)),
           "description": _text("description", data.get("description", "")),
           "gates": tuple(parse_gate(f"gates[{i}]", g) for i, g in enumerate(gates)), "source": source}
-    if kind == "rft-predictions":
+    if kind in ("rft-predictions", "dem-reference"):
         return Scene(**kw)
     kw["design"] = _choice("design", data.get("design", "45-FJ"), tuple(DESIGNS))
     eff = data.get("effects", {})
@@ -441,6 +444,8 @@ def rough_cost_s(sc: Scene) -> float:
     """A rough wall time of a scene on one core, for ``list`` and the progress line's time left."""
     if sc.kind == "rft-predictions":
         return 20.0
+    if sc.kind == "dem-reference":
+        return 2.0
     if sc.kind == "burrow":
         return 1.0 + 0.1 * sc.n_cycles
     cost = 1.0

@@ -568,7 +568,11 @@ def experiment_comparison(summary: dict) -> list[dict]:
     row = {"id": "theta_min_joint_effect",
            "check": "theta_min without the joint above with it by more than the seed scatter",
            "reference_id": "theta_min_45noFJ_deg", "unit": "deg", "kind": "difference"}
-    if a and b and a.get("mean") is not None and b.get("mean") is not None:
+    if a and b and (a.get("sd") is None or b.get("sd") is None) and a.get("mean") is not None \
+            and b.get("mean") is not None:
+        row.update(S=b["mean"] - a["mean"], verdict="no data",
+                   reason="one pour of a case: no seed scatter to hold the difference against yet")
+    elif a and b and a.get("mean") is not None and b.get("mean") is not None:
         diff = b["mean"] - a["mean"]
         scatter = math.hypot(a.get("sd") or 0.0, b.get("sd") or 0.0)
         row.update(S=diff, u_num=scatter, verdict="within" if diff > scatter else "missed",
