@@ -42,7 +42,7 @@ KEY_FIGURES = {
     "rft-predictions": ("work_map.optimal_theta_max_at_60mm_deg", "work_map.stroke_where_60_beats_45_mm",
                         "translation_ratio.45-FJ_100mm_dm0mm", "translation_ratio.45-FJ_30mm_dm0mm",
                         "mobilisation_mm_reproducing_published.100mm", "mobilisation_mm_reproducing_published.30mm"),
-    "dem-reference": ("stale_runs", "n_runs", "experiment.opening_distance_45FJ.S", "experiment.closing_distance_45FJ.S",
+    "dem-reference": ("stale_runs", "experiment.opening_distance_45FJ.S", "experiment.closing_distance_45FJ.S",
                       "experiment.theta_min_45FJ.S", "experiment.theta_min_45noFJ.S"),
     "burrow": ("translation_ratio_rft", "comparison.translation_ratio.fmu", "comparison.worst"),
     "foot-drag": ("comparison.reversal.E_at_reversal", "comparison.reversal.mean_E_in_window",

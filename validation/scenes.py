@@ -123,6 +123,9 @@ class Scene:
         d = asdict(self)
         for k in ("name", "description", "gates", "heavy", "source", "references"):   # data: by references_digest
             d.pop(k)
+        if self.kind == "dem-reference":          # its results are the archive's: a new archived run starts a
+            from .dem.reference import archive_digest   # new series in history, never a drift
+            d["archive"] = archive_digest()
         return d
 
     @property

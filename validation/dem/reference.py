@@ -645,3 +645,14 @@ def harness_metrics(summary: dict) -> dict:
             "experiment": {r["id"]: {k: r.get(k) for k in ("S", "E", "u_num", "u_D", "D", "n", "missed_by")}
                            for r in summary.get("experiment_comparison", [])},
             "within_band": within}
+
+
+def archive_digest(archive: Path | None = None) -> str:
+    """Hash of the archived runs' records (every runs/<case>/<seed>/run.json): what the dem-reference scene's
+    results depend on."""
+    folder = Path(archive or ARCHIVE_DIR) / "runs"
+    h = hashlib.sha256()
+    for path in sorted(folder.glob("*/*/run.json")):
+        h.update(str(path.relative_to(folder)).encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
