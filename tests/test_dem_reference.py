@@ -139,3 +139,18 @@ def test_rft_side_of_a_dem_comparison_spans_the_dem_hinges():
     rft_only = rft_drag(dc_replace(scene, fidelities=("rft",)))
     leg0 = rft_only[rft_only["leg"] == 0]
     np.testing.assert_allclose(leg0["resistance_N"], k * plane_m(leg0, 0.0), rtol=1e-12)
+
+
+def test_a_dense_pour_packs_tighter_and_every_bed_reports_its_packing(tmp_path):
+    """pour_friction: the bed first settles with low friction, then with the real one (in.bed); the bulk
+    packing rises (measured here: 0.509 plain, 0.552 with pour_friction 0.1, tiny bed)."""
+    from dataclasses import replace as dc_replace
+    from validation.dem.runner import ensure_bed, packing_fraction
+    from validation.dem.scene import TINY_BED
+    out = {}
+    for name, spec in (("plain", TINY_BED), ("dense", dc_replace(TINY_BED, pour_friction=0.1))):
+        bed = ensure_bed(spec, cache_dir=tmp_path, progress=False)
+        out[name] = packing_fraction(bed.folder / "bed_atoms.txt", spec.box_x_m, spec.box_y_m, bed.surface_z_m)
+    assert 0.45 < out["plain"] < out["dense"] - 0.02 < 0.66      # random loose < dense < random close packing
+    with pytest.raises(ValueError, match="pour_friction"):
+        dc_replace(TINY_BED, pour_friction=0.9).validate()      # above the grain friction

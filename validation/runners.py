@@ -151,6 +151,7 @@ def dem_drag(scene: Scene, out_dir: Path, progress: bool = True) -> pd.DataFrame
                        "resistance_N": -direction * raw["force_x_total_N"],
                        "resistance_intruder_N": -direction * raw["force_x_intruder_N"]})
     df.attrs.update({k: raw.attrs[k] for k in ("n_spheres", "steps", "particle_steps_per_s", "dt_s")})
+    df.attrs["bed_packing_fraction"] = raw.attrs.get("bed_packing_fraction", float("nan"))
     df.attrs["bed"] = scene.dem["bed"]
     df.attrs["dem_run"] = key
     from_cache = "cached_run" in raw.attrs

@@ -41,7 +41,7 @@ from rft_model.designs import DEM_BED, design
 from rft_model.references import value as ref_value
 
 from . import analysis
-from .runner import DECK_DIR, REPO, LiggghtsError, ensure_bed, run_scene
+from .runner import DECK_DIR, REPO, LiggghtsError, ensure_bed, packing_fraction, run_scene
 from .scene import BedSpec, FootScene
 
 ARCHIVE_DIR = REPO / "validation" / "reference-data" / "dem"
@@ -288,14 +288,6 @@ def run_facts(df: pd.DataFrame, scene: FootScene) -> dict:
     return out
 
 
-def packing_fraction(atoms_file: Path, spec: BedSpec, surface_z_m: float) -> float:
-    """Bulk solid fraction of the settled bed: the grains' volume over the box floor times the surface height
-    (the runner's surface: median of the column tops), walls and surface roughness included."""
-    data = np.loadtxt(atoms_file, skiprows=9, ndmin=2)   # id type x y z radius
-    solid = float(np.sum(4.0 / 3.0 * math.pi * data[:, 5] ** 3))
-    return solid / (spec.box_x_m * spec.box_y_m * surface_z_m)
-
-
 # ---------------------------------------------------------------------------------------------------------
 # the archive
 
@@ -334,7 +326,7 @@ def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float
     df = run_scene(case.scene, bed, out, ranks=case.ranks, timeout_s=timeout_s, progress=progress)
     wall = time.monotonic() - t0
     load1 = os.getloadavg()[0]
-    packing = packing_fraction(cached.folder / "bed_atoms.txt", bed, cached.surface_z_m)
+    packing = packing_fraction(cached.folder / "bed_atoms.txt", bed.box_x_m, bed.box_y_m, cached.surface_z_m)
     facts = run_facts(df, case.scene)
     facts["packing_fraction"] = packing
     record = {

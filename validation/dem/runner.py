@@ -253,6 +253,13 @@ def surface_height_m(atoms_file: Path, spec: BedSpec) -> float:
     return float(np.median(top.to_numpy()))
 
 
+def packing_fraction(atoms_file: Path, box_x_m: float, box_y_m: float, surface_z_m: float) -> float:
+    """Bulk solid fraction of a settled bed: the grains' volume over the box floor times the surface height
+    (surface_height_m: the median of the column tops), walls and surface roughness included."""
+    data = np.loadtxt(atoms_file, skiprows=9, ndmin=2)   # id type x y z radius
+    return float(np.sum(4.0 / 3.0 * math.pi * data[:, 5] ** 3)) / (box_x_m * box_y_m * surface_z_m)
+
+
 def check_bed(folder: Path) -> Bed:
     """Open a cached bed; CorruptBedError if its manifest, restart or checksum is wrong."""
     manifest_path = folder / "manifest.json"
@@ -366,6 +373,9 @@ def run_scene(scene: FootScene, bed: BedSpec, out_dir: Path, ranks: int = 1, tim
              "deck_dir": DECK_DIR}
     (out_dir / "scene.json").write_text(json.dumps({"scene": scene.as_dict(), "bed": bed.as_dict(),
                                                     "bed_key": cached.folder.name, "foot_top_z_m": top_z,
+                                                    "bed_packing_fraction": packing_fraction(
+                                                        cached.folder / "bed_atoms.txt", bed.box_x_m, bed.box_y_m,
+                                                        cached.surface_z_m),
                                                     "variables": variables}, indent=1, default=str))
     if scene.hinge == "deck":
         cmd = liggghts_command(DECK_DIR / "in.foot", variables, log, ranks)
@@ -412,6 +422,7 @@ def load_run(out_dir: Path) -> pd.DataFrame:
     df = read_table(out_dir / "foot_table.txt")
     n = int(status["n_start"])
     steps = int(status["n_drive"]) + math.ceil(scene.settle_time_s / status["dt_s"])
+    df.attrs["bed_packing_fraction"] = info.get("bed_packing_fraction", float("nan"))
     df.attrs.update(wall_s=wall, n_spheres=n, n_active=int(status.get("n_active", n)), steps=steps, particle_steps_per_s=n * steps / wall,
                     dt_s=status["dt_s"], t_rayleigh_s=status["t_rayleigh_s"], bed_key=info.get("bed_key"),
                     bed_surface_z_m=info.get("foot_top_z_m", float("nan")) + scene.foot_top_depth_m,
