@@ -91,8 +91,11 @@ def test_every_scene_and_figure_is_on_the_page(report):
     assert all(a["src"].startswith("data:image/png;base64,") and len(a["src"]) > 5000 for a in imgs)
     alts = " ".join(a.get("alt", "") for a in imgs)
     for n, e in s["scenes"].items():
-        if e["kind"] != "rft-predictions":
+        if e["kind"] not in ("rft-predictions", "dem-reference"):
             assert f"{n}: every fidelity and every reference" in alts
+    if "dem_reference" in s["scenes"]:            # its figures are the archived reference set's section
+        assert "theta(x) of every pour of the reference cases" in alts
+        assert "against the ratio of joint gap to grain size" in alts
     for fig in ("Fig. 11", "Fig. 10", "Fig. 12", "Fig. 13 A"):
         assert fig in alts
 
