@@ -31,7 +31,7 @@ import shutil
 import sys
 import tempfile
 import time
-from dataclasses import asdict, dataclass, field, fields, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -348,9 +348,8 @@ def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float
     dest.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{seed}-", dir=dest.parent))
     try:
-        cols = [c for c in df.columns]
         buf = io.StringIO()
-        df[cols].to_csv(buf, index=False, float_format="%.6g")
+        df.to_csv(buf, index=False, float_format="%.6g")
         with gzip.open(tmp / "table.csv.gz", "wt", compresslevel=9) as f:
             f.write(buf.getvalue())
         (tmp / "run.json").write_text(json.dumps(_clean(record), indent=1))
@@ -453,6 +452,7 @@ def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_ru
     from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
     archive = Path(archive or ARCHIVE_DIR)
     cases = plan(which)
+    summary_cases = cases if which == "tiny" else plan("all")     # the summary always covers the whole plan
     todo, stale = [], []
     for case, seed in plan_runs(cases):
         st = archived_status(run_dir(archive, case, seed), case, seed)
@@ -496,8 +496,8 @@ def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_ru
                 except LiggghtsError as exc:
                     errors.append(f"{case.name} seed {seed}: {exc}")
                     print(f"dem-reference: FAILED {case.name} seed {seed}: {exc}", file=log, flush=True)
-                write_summary(archive, plan("all") if which != "tiny" else cases)
-    summary = write_summary(archive, plan("all") if which != "tiny" else cases)
+                write_summary(archive, summary_cases)
+    summary = write_summary(archive, summary_cases)
     summary["errors"] = errors
     return summary
 
