@@ -46,3 +46,15 @@ def test_bad_leg_lists_are_refused():
         FootScene(legs_m=(0.01, 0.01), n_reversals=3).validate(TINY_BED)
     with pytest.raises(ValueError, match="hinge_locked needs the deck hinge"):
         replace(TINY_SCENE, hinge_locked=True, hinge="library-overdamped").validate(TINY_BED)
+
+
+def test_the_locked_foot_resists_both_ways_in_fresh_grains(locked):
+    """The calibration facts of a locked run (issue 10): past 20 mm of fresh travel a locked foot resists
+    its motion in either direction, so both steady resistances are positive.  The tiny legs reach no fresh
+    grains 20 mm out, so the window is shortened here to 3 mm."""
+    from validation.dem import reference
+    scene = replace(TINY_SCENE, legs_m=LEGS_M, hinge_locked=True, theta_start_deg=25.0)
+    assert "opening_distance_mm" not in reference.run_facts(locked, scene)
+    facts = reference.locked_facts(locked, scene, steady_after_mm=3.0)
+    assert facts["theta_locked_deg"] == pytest.approx(25.0, abs=1e-6)
+    assert facts["force_anchoring_steady_N"] > 0 and facts["force_penetrating_steady_N"] > 0

@@ -6,7 +6,7 @@
   python -m validation.dem bench  [--out build/bench-dem]    particle-steps/s on 1 and 2 ranks, hinge cost
   python -m validation.dem run    --design 45-FJ --drive opening [--stroke-mm ...] ...   one scene
   python -m validation.dem meshes DIR                        the foot's STL files, for running decks by hand
-  python -m validation.dem reference [--plan all|reference|studies|tiny] [--jobs 2] [--max-runs N]
+  python -m validation.dem reference [--plan all|reference|studies|calibration|tiny] [--jobs 2] [--max-runs N]
                                   [--rerun-stale] [--status] [--archive DIR]
                                   build or resume the archived DEM reference set (make dem-reference)
 
@@ -299,7 +299,7 @@ def main(argv=None) -> int:
     s.add_argument("--timeout", type=float, default=None)
     s.add_argument("--out", default=str(REPO / "build" / "dem-run"))
     s = sub.add_parser("reference")
-    s.add_argument("--plan", default="all", choices=("all", "reference", "studies", "tiny"))
+    s.add_argument("--plan", default="all", choices=("all", "reference", "studies", "calibration", "tiny"))
     s.add_argument("--archive", default=None)
     s.add_argument("--jobs", type=int, default=2)
     s.add_argument("--max-runs", type=int, default=None)

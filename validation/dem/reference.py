@@ -117,7 +117,8 @@ class Case:
     """One DEM case of the reference set or of a study: a foot scene on a bed recipe, run for several seeds.
 
     ``study``: "reference", "gap" (theta_min against the gap-to-grain ratio), "grain" (resolution), "cost"
-    (each cost-cutting effect against the full bed) or "tiny" (the test configuration)."""
+    (each cost-cutting effect against the full bed), "calibration" (the reversal physics of issue 10) or
+    "tiny" (the test configuration)."""
 
     name: str
     scene: FootScene
@@ -202,13 +203,48 @@ def plan(which: str = "all") -> list[Case]:
     ]
     grain = [Case(f"grain-45-FJ-reversal-buried-d{d * 1e3:g}", reference_scene("45-FJ", d), buried_bed(d),
                   "buried", "grain", note="grain-size study, reference drag") for d in (0.006, 0.005)]
-    groups = {"reference": ref, "studies": gap + cost + grain}
+    groups = {"reference": ref, "studies": gap + cost + grain, "calibration": calibration_cases(ref_bed)}
     if which == "all":
         # the gap study first (it argues the reference configuration), then the reference seeds
-        return gap + ref + cost + grain
+        return gap + ref + cost + grain + groups["calibration"]
     if which not in groups:
-        raise ValueError(f"plan must be one of all, reference, studies, tiny; got {which!r}")
+        raise ValueError(f"plan must be one of all, {', '.join(groups)}, tiny; got {which!r}")
     return groups[which]
+
+
+#: Angles of the locked-foot calibration runs, deg (issue: at least 10, 20, 30 and 45).
+CALIBRATION_LOCKED_DEG = (10.0, 20.0, 30.0, 45.0)
+#: Locked-foot legs (m): anchoring in -x over a fresh bed, then penetrating in +x back through the wake and on
+#: over as much fresh bed again: a steady anchoring branch, a reversal at a fixed angle, a steady penetrating
+#: branch (the paper's forces converge within about 20 mm, Sec. 4.2).
+CALIBRATION_LOCKED_LEGS_M = (0.040, 0.080)
+#: The reversal matrix's legs (m), for a run that starts anchoring and one that starts penetrating.  Each
+#: reversal's pre-travel is the leg before it and its window the leg after it (every window at least 20 mm):
+#: anchoring first gives anchoring->penetrating after 10 and 40 mm and penetrating->anchoring after 70 and
+#: 20 mm; penetrating first gives the other kind at each.  Together: both kinds after 10, 20, 40 and 70 mm,
+#: each in the wake the foot made, as a reciprocating robot's feet reverse (choice of this project, a quarter
+#: of the cost of one fresh bed per reversal).
+CALIBRATION_MATRIX_LEGS_M = (0.010, 0.070, 0.040, 0.020, 0.040)
+
+
+def calibration_cases(ref_bed: BedSpec, grain_d_m: float = 0.004) -> list[Case]:
+    """The reversal-physics calibration runs (issue 10) in the reference configuration, four seeds each."""
+    tag = f"45-FJ-buried-d{grain_d_m * 1e3:g}"
+    locked = [Case(f"cal-locked-{a:g}deg-{tag}",
+                   reference_scene("45-FJ", grain_d_m, drive="opening", legs_m=CALIBRATION_LOCKED_LEGS_M,
+                                   hinge_locked=True, theta_start_deg=a),
+                   ref_bed, "buried", "calibration", seeds=SEEDS[:4],
+                   note=f"hinge locked at {a:g} deg: anchoring 40 mm, then penetrating 80 mm")
+              for a in CALIBRATION_LOCKED_DEG]
+    matrix = [Case(f"cal-matrix-anchor-first-{tag}",
+                   reference_scene("45-FJ", grain_d_m, drive="opening", legs_m=CALIBRATION_MATRIX_LEGS_M),
+                   ref_bed, "buried", "calibration", seeds=SEEDS[:4],
+                   note="free hinge from 10 deg; legs 10/70/40/20/40 mm, anchoring first"),
+              Case(f"cal-matrix-penetrate-first-{tag}",
+                   reference_scene("45-FJ", grain_d_m, drive="closing", legs_m=CALIBRATION_MATRIX_LEGS_M),
+                   ref_bed, "buried", "calibration", seeds=SEEDS[:4],
+                   note="free hinge from 45 deg; legs 10/70/40/20/40 mm, penetrating first")]
+    return locked + matrix
 
 
 #: The build order of the whole plan (name prefix, seed index): a partial build (a session's worth) should
@@ -255,6 +291,8 @@ def run_facts(df: pd.DataFrame, scene: FootScene) -> dict:
     theta_max = scene.foot.theta_max_deg
     out: dict = {}
     legs = sorted(df["leg"].unique())
+    if scene.hinge_locked:
+        return locked_facts(df, scene)
     open_leg = close_leg = None
     if scene.drive == "closing":
         close_leg = df[df["leg"] == legs[0]]
@@ -285,6 +323,33 @@ def run_facts(df: pd.DataFrame, scene: FootScene) -> dict:
         out["force_steady_after_reversal_N"] = rev["force_steady_after_reversal_N"]
     steady = df[df["leg"] == legs[-1]]
     out["force_x_total_end_N"] = float(steady["force_x_total_N"].iloc[-max(1, len(steady) // 5):].mean())
+    return out
+
+
+#: Where a locked foot's branch counts as steady: past this much travel into fresh grains, mm (the paper's
+#: forces converge within about 20 mm of the start of a drag, Sec. 4.2; choice of this project).
+STEADY_AFTER_MM = 20.0
+
+
+def locked_facts(df: pd.DataFrame, scene: FootScene, steady_after_mm: float = STEADY_AFTER_MM) -> dict:
+    """A locked foot's steady resistance (N, opposing the motion, so positive) in fresh grains: anchoring over
+    the legs in -x, penetrating over those in +x, each counted only where the hinge is more than
+    ``steady_after_mm`` beyond every point the foot reached before in that direction (behind it lies its own
+    wake)."""
+    out: dict = {"theta_locked_deg": float(analysis.mean_theta_deg(df).mean())}
+    reach = {-1: 0.0, +1: 0.0}                   # furthest hinge travel so far in each direction, mm
+    picked: dict = {-1: [], +1: []}
+    for k, leg in enumerate(scene.legs):
+        d = scene.first_dir * (1 if k % 2 == 0 else -1)
+        rows = df[df["leg"] == k]
+        ahead = d * rows["x_mm"] - reach[d]
+        picked[d].append(-d * rows.loc[ahead >= steady_after_mm, "force_x_total_N"])
+        if len(rows):
+            reach[d] = max(reach[d], float((d * rows["x_mm"]).max()))
+            reach[-d] = max(reach[-d], float((-d * rows["x_mm"]).max()))
+    for d, key in ((-1, "force_anchoring_steady_N"), (+1, "force_penetrating_steady_N")):
+        vals = pd.concat(picked[d]) if picked[d] else pd.Series(dtype=float)
+        out[key] = float(vals.mean()) if len(vals) else float("nan")
     return out
 
 
@@ -389,7 +454,8 @@ def _stats(values: list[float]) -> dict:
 
 FACT_KEYS = ("opening_distance_mm", "closing_distance_mm", "theta_min_deg", "opening_O1_deg_per_mm2",
              "opening_O1_sign", "packing_fraction", "force_sign_change_at_reversal", "theta_end_of_opening_deg",
-             "force_before_reversal_N", "force_steady_after_reversal_N", "force_x_total_end_N")
+             "force_before_reversal_N", "force_steady_after_reversal_N", "force_x_total_end_N",
+             "theta_locked_deg", "force_anchoring_steady_N", "force_penetrating_steady_N")
 
 
 def summarise(archive: Path, cases: list[Case] | None = None, deck_dir: Path | None = None) -> dict:
