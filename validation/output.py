@@ -10,14 +10,33 @@ from __future__ import annotations
 
 import ctypes
 import json
+import math
 import os
 import shutil
 from pathlib import Path
+
+import numpy as np
 
 MARKER = ".burrower-validation"
 _RENAME_EXCHANGE = 2
 _AT_FDCWD = -100
 REPO = Path(__file__).resolve().parents[1]
+
+
+def json_safe(obj):
+    """obj with NaN and infinities as null (the summaries and the archive are strict JSON), numpy scalars as
+    numbers, tuples as lists and keys as strings."""
+    if isinstance(obj, dict):
+        return {str(k): json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [json_safe(v) for v in obj]
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return float(obj) if math.isfinite(obj) else None
+    return obj
 
 
 class OutputError(ValueError):

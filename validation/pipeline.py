@@ -26,6 +26,7 @@ from rft_model.references import as_records, published
 from . import against, runners
 from .compare import (REVERSAL_WINDOW_MM, align, closed_angle_deg, error_metrics, fit_ramp_mobilisation,
                       mobilisation_length, opening_distance_mm, reversal_discrepancy, steady_force)
+from .output import json_safe
 from .scenes import Scene
 
 #: Published DEM/experiment distances (Sec. 4.2) shown beside the fidelities' own (rft_model.references).
@@ -221,21 +222,6 @@ def run(scene: Scene, out_dir: Path, progress: bool = True) -> dict:
     return summary
 
 
-def _json_safe(obj):
-    """NaN and infinities become null (summary.json is strict JSON); numpy scalars become numbers."""
-    if isinstance(obj, dict):
-        return {str(k): _json_safe(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_json_safe(v) for v in obj]
-    if isinstance(obj, (bool, np.bool_)):
-        return bool(obj)
-    if isinstance(obj, (int, np.integer)):
-        return int(obj)
-    if isinstance(obj, (float, np.floating)):
-        return float(obj) if math.isfinite(obj) else None
-    return obj
-
-
 def scene_entry(scene: Scene, folder: Path, progress: bool = True) -> dict:
     """Run one scene into folder and return its entry of summary.json (status, gates with verdicts,
     metrics, wall time, cache use, effects).  A failed simulation does not raise: its entry has status
@@ -263,14 +249,14 @@ def scene_entry(scene: Scene, folder: Path, progress: bool = True) -> dict:
     else:
         runs = metrics.get("per_fidelity", {})
         cached = {f: r for f, r in runs.items() if r.get("cached")}
-        entry.update(metrics=_json_safe(metrics), cached=bool(cached))
+        entry.update(metrics=json_safe(metrics), cached=bool(cached))
         if cached:
             entry["cached_fidelities"] = sorted(cached)
             entry["cached_run_wall_s"] = {f: r.get("run_wall_s") for f, r in cached.items()}
         entry["gates"] = [verdict(g, entry["metrics"]) for g in scene.gates]
         entry["status"] = scene_status(entry["gates"])
     entry["wall_s"] = time.perf_counter() - t0
-    entry = _json_safe(entry)
+    entry = json_safe(entry)
     tmp = folder / ".entry.json.tmp"
     tmp.write_text(json.dumps(entry, indent=1))
     os.replace(tmp, folder / "entry.json")
@@ -341,7 +327,7 @@ def validate(targets: list[str], out="build/validate", jobs: int | None = None, 
                                   "trend": rec["trend"], "provenance": rec["provenance"],
                                   "regressions": {n: e["regressions"] for n, e in entries.items()
                                                   if e.get("regressions")}}
-            summary = _json_safe(summary)
+            summary = json_safe(summary)
             (tmp / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
             from reports.scene_report import write_index
             write_index(tmp, summary)

@@ -29,6 +29,7 @@ from rft_model.references import published
 from . import analysis
 from .meshes import write_foot_meshes
 from .runner import REPO, CorruptBedError, LiggghtsError, ensure_bed, load_run, run_scene
+from ..output import json_safe
 from .scene import TINY_BED, BedSpec, FootScene
 
 #: Published figures to compare with (Sec. 4.2; rft_model.references).
@@ -47,20 +48,10 @@ def _json_default(o):
     return str(o)
 
 
-def _clean(obj):
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    return obj
-
-
 def write_json(path: Path, data: dict):
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(_clean(data), indent=1, default=_json_default))
+    tmp.write_text(json.dumps(json_safe(data), indent=1, default=_json_default))
     tmp.replace(path)
 
 
@@ -94,7 +85,7 @@ def cmd_smoke(args) -> int:
     summary["bed_key"] = bed.folder.name
     summary["total_wall_s"] = time.monotonic() - t0
     write_json(out / "summary.json", summary)
-    print(json.dumps(_clean(summary), indent=1))
+    print(json.dumps(json_safe(summary), indent=1))
     return 0
 
 
@@ -164,7 +155,7 @@ def cmd_paper(args) -> int:
     write_json(summary_path, summary)
     import pandas as pd
     pd.DataFrame(list(rows.values())).to_csv(out / "summary.csv", index=False)
-    print(json.dumps(_clean(summary), indent=1))
+    print(json.dumps(json_safe(summary), indent=1))
     return 1 if errors else 0
 
 
@@ -208,7 +199,7 @@ def cmd_bench(args) -> int:
     result["library_over_deck_cost_ratio"] = result["library_np1"]["drive_s"] / result["deck_np1"]["drive_s"]
     result["library_over_deck_wall_ratio"] = result["library_np1"]["wall_s"] / result["deck_np1"]["wall_s"]
     write_json(out / "bench.json", result)
-    print(json.dumps(_clean(result), indent=1))
+    print(json.dumps(json_safe(result), indent=1))
     return 0
 
 
@@ -226,7 +217,7 @@ def cmd_run(args) -> int:
                       theta_start_deg=args.theta_start_deg, plates=not args.bare, hinge=args.hinge,
                       vtk_every_m=args.vtk_every_mm * 1e-3)
     df = run_scene(scene, bed, Path(args.out), ranks=args.ranks, timeout_s=args.timeout)
-    print(json.dumps(_clean(paper_row("run", scene, df)), indent=1))
+    print(json.dumps(json_safe(paper_row("run", scene, df)), indent=1))
     return 0
 
 

@@ -42,6 +42,7 @@ from rft_model.references import value as ref_value
 
 from . import analysis
 from .runner import DECK_DIR, REPO, LiggghtsError, ensure_bed, packing_fraction, run_scene
+from ..output import json_safe
 from .scene import BedSpec, FootScene
 
 ARCHIVE_DIR = REPO / "validation" / "reference-data" / "dem"
@@ -417,7 +418,7 @@ def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float
         df.to_csv(buf, index=False, float_format="%.6g")
         with gzip.open(tmp / "table.csv.gz", "wt", compresslevel=9) as f:
             f.write(buf.getvalue())
-        (tmp / "run.json").write_text(json.dumps(_clean(record), indent=1))
+        (tmp / "run.json").write_text(json.dumps(json_safe(record), indent=1))
         if dest.exists():
             old = Path(tempfile.mkdtemp(prefix=".old-", dir=dest.parent))
             os.replace(dest, old / "entry")
@@ -428,18 +429,6 @@ def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float
         raise
     shutil.rmtree(out, ignore_errors=True)
     return record
-
-
-def _clean(obj):
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    if isinstance(obj, (np.floating, np.integer)):
-        return _clean(obj.item())
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    return obj
 
 
 def _stats(values: list[float]) -> dict:
@@ -475,7 +464,7 @@ def summarise(archive: Path, cases: list[Case] | None = None, deck_dir: Path | N
             df = read_archived_table(folder)
             facts = run_facts(df, case.scene)
             facts["packing_fraction"] = rec["facts"].get("packing_fraction")
-            runs.append({"seed": seed, "status": status, "facts": _clean(facts), "provenance": rec["provenance"]})
+            runs.append({"seed": seed, "status": status, "facts": json_safe(facts), "provenance": rec["provenance"]})
         if not runs:
             continue
         facts = {k: _stats([r["facts"].get(k) for r in runs]) for k in FACT_KEYS
@@ -496,7 +485,7 @@ def summarise(archive: Path, cases: list[Case] | None = None, deck_dir: Path | N
     summary["gap_study"] = gap_study(summary)
     summary["grain_study"] = grain_study(summary)
     summary["cost_study"] = cost_study(summary)
-    return _clean(summary)
+    return json_safe(summary)
 
 
 def write_summary(archive: Path, cases: list[Case] | None = None) -> dict:
