@@ -659,7 +659,8 @@ def grain_study(summary: dict) -> dict:
 def cost_study(summary: dict) -> list[dict]:
     """Each cost-cutting effect beside the full bed, on one seed, in one build: wall time as a ratio to the
     full bed, and its theta_min / closing-distance error against the full bed beside the reference set's
-    seed scatter (the sd over its pours)."""
+    seed scatter (the sd over its pours; the end force is the steady penetrating force after the closing in
+    both)."""
     full = _case(summary, "cost-full-45-FJ-closing-buried-d4")
     ref = _case(summary, "ref-45-FJ-reversal-buried-d4")
     if not full:
@@ -672,7 +673,7 @@ def cost_study(summary: dict) -> list[dict]:
                "n_active": c["n_active"], "wall_s": c["wall_s"]["mean"],
                "wall_ratio_to_full": c["wall_s"]["mean"] / full["wall_s"]["mean"],
                "core_s_ratio_to_full": c["wall_s"]["mean"] * c["ranks"] / full["wall_s"]["mean"]}
-        for key in ("theta_min_deg", "closing_distance_mm"):
+        for key in ("theta_min_deg", "closing_distance_mm", "force_x_total_end_N"):
             a, b = c["facts"].get(key, {}).get("mean"), full["facts"].get(key, {}).get("mean")
             row[f"{key}_error_vs_full"] = (a - b) if a is not None and b is not None else None
             row[f"{key}_seed_sd"] = ref["facts"].get(key, {}).get("sd") if ref else None
