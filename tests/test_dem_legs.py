@@ -58,3 +58,11 @@ def test_the_locked_foot_resists_both_ways_in_fresh_grains(locked):
     facts = reference.locked_facts(locked, scene, steady_after_mm=3.0)
     assert facts["theta_locked_deg"] == pytest.approx(25.0, abs=1e-6)
     assert facts["force_anchoring_steady_N"] > 0 and facts["force_penetrating_steady_N"] > 0
+
+
+def test_a_run_records_its_own_cpu_time_and_peak_memory(locked):
+    """wait4(2) on the LIGGGHTS child: one rank cannot use more CPU than its wall time, and a LIGGGHTS process
+    with a bed loaded holds tens of MB (the figures the cost ladder of issue 13 reports)."""
+    cpu, wall = locked.attrs["cpu_s"], locked.attrs["wall_s"]
+    assert 0 < cpu <= wall * 1.05
+    assert 10.0 < locked.attrs["peak_rss_mb"] < 4096.0

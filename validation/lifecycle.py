@@ -17,6 +17,7 @@ import shutil
 import signal
 import subprocess
 import tempfile
+import time
 from pathlib import Path
 
 _PR_SET_PDEATHSIG = 1
@@ -129,13 +130,38 @@ class Child:
         except OSError:
             self._dog = None
 
+    #: After the child is reaped: its CPU seconds (user + system, with every descendant it waited for, such as
+    #: mpirun's ranks) and its peak resident set, MB (the largest single process of them), from wait4(2).
+    cpu_s: float | None = None
+    peak_rss_mb: float | None = None
+
     def poll(self):
-        return self.proc.poll()
+        if self.proc.returncode is None:
+            self._reap(os.WNOHANG)
+        return self.proc.returncode
+
+    def _reap(self, flags: int) -> bool:
+        try:
+            pid, status, ru = os.wait4(self.pid, flags)
+        except ChildProcessError:        # reaped elsewhere: Popen's own bookkeeping has the status
+            self.proc.poll()
+            return self.proc.returncode is not None
+        if pid == 0:
+            return False
+        self.proc.returncode = os.waitstatus_to_exitcode(status)
+        self.cpu_s = ru.ru_utime + ru.ru_stime
+        self.peak_rss_mb = ru.ru_maxrss / 1024.0       # Linux: kB
+        return True
 
     def wait(self, timeout=None):
-        rc = self.proc.wait(timeout)
+        """Like Popen.wait (TimeoutExpired after ``timeout`` s), recording cpu_s and peak_rss_mb."""
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while self.proc.returncode is None and not self._reap(os.WNOHANG):
+            if deadline is not None and time.monotonic() >= deadline:
+                raise subprocess.TimeoutExpired(self.proc.args, timeout)
+            time.sleep(0.02 if deadline is None else min(0.02, max(0.0, deadline - time.monotonic())))
         self._release()
-        return rc
+        return self.proc.returncode
 
     def signal_group(self, sig: int):
         try:

@@ -400,6 +400,7 @@ def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float
         "provenance": {
             "run_code_hash": run_code_hash(case, seed), "deck_hash": deck_hash(), "seed": seed,
             "liggghts_version": liggghts_version(out / "log.foot"), "wall_s": wall,
+            "cpu_s": df.attrs.get("cpu_s"), "peak_rss_mb": df.attrs.get("peak_rss_mb"),
             "bed_build_wall_s": cached.manifest.get("build_wall_s"), "bed_key": cached.folder.name,
             "ranks": case.ranks, "n_spheres": int(df.attrs["n_spheres"]), "n_active": int(df.attrs["n_active"]),
             "steps": int(df.attrs["steps"]), "dt_s": df.attrs["dt_s"],

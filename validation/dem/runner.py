@@ -145,9 +145,11 @@ def _last_path_mm(table: Path) -> float:
 
 
 def run_child(cmd: list[str], workdir: Path, log: Path, timeout_s: float | None = None, label: str = "",
-              table: Path | None = None, total_mm: float = 0.0, progress: bool = True) -> float:
+              table: Path | None = None, total_mm: float = 0.0, progress: bool = True,
+              usage: dict | None = None) -> float:
     """Run ``cmd`` in its own process group; raise LiggghtsError on an ERROR line, a non-zero exit or the time
-    limit.  Progress (displacement done / total, time left) goes to stderr while it runs.  Returns wall s."""
+    limit.  Progress (displacement done / total, time left) goes to stderr while it runs.  Returns wall s;
+    ``usage`` (a dict) receives the child's cpu_s and peak_rss_mb (validation.lifecycle.Child)."""
     screen = workdir / "screen.txt"
     t0 = time.monotonic()
     last_print = 0.0
@@ -173,6 +175,8 @@ def run_child(cmd: list[str], workdir: Path, log: Path, timeout_s: float | None 
             raise
         proc.signal_group(signal.SIGKILL)    # nothing of the group outlives a finished run
     wall = time.monotonic() - t0
+    if usage is not None:
+        usage.update(cpu_s=proc.cpu_s, peak_rss_mb=proc.peak_rss_mb)
     err = first_error_line(log, screen)
     if err:
         raise LiggghtsError(err, log)
@@ -391,9 +395,10 @@ def run_scene(scene: FootScene, bed: BedSpec, out_dir: Path, ranks: int = 1, tim
         (out_dir / "hinge_job.json").write_text(json.dumps(job, indent=1))
         cmd = ["stdbuf", "-oL", "-eL", sys.executable, "-m", "validation.dem.hinge", str(out_dir / "hinge_job.json")]
     label = f"{scene.design_name} {scene.drive}" + ("" if scene.plates else " bare") + f" [{scene.hinge}]"
+    usage: dict = {}
     wall = run_child(cmd, out_dir, log, timeout_s, label=label, table=out_dir / "foot_table.txt",
-                     total_mm=scene.path_m * 1e3, progress=progress)
-    (out_dir / "run.json").write_text(json.dumps({"wall_s": wall, "ranks": ranks}))
+                     total_mm=scene.path_m * 1e3, progress=progress, usage=usage)
+    (out_dir / "run.json").write_text(json.dumps({"wall_s": wall, "ranks": ranks, **usage}))
     df = load_run(out_dir)
     df.to_csv(out_dir / "table.csv", index=False)
     return df
@@ -414,8 +419,11 @@ def load_run(out_dir: Path) -> pd.DataFrame:
     if status.get("n_lost", 0) > 0:
         raise LiggghtsError(f"{int(status['n_lost'])} spheres left the box during the foot run", log)
     run_info = out_dir / "run.json"
+    usage = {"cpu_s": None, "peak_rss_mb": None}
     if run_info.exists():
-        wall, ranks = json.loads(run_info.read_text())["wall_s"], json.loads(run_info.read_text())["ranks"]
+        rec = json.loads(run_info.read_text())
+        wall, ranks = rec["wall_s"], rec["ranks"]
+        usage.update({k: rec.get(k) for k in usage})
     else:   # a run of an older runner: from the files' times
         wall = (out_dir / "foot_status.txt").stat().st_mtime - (out_dir / "scene.json").stat().st_mtime
         ranks = 1
@@ -426,7 +434,7 @@ def load_run(out_dir: Path) -> pd.DataFrame:
     df.attrs.update(wall_s=wall, n_spheres=n, n_active=int(status.get("n_active", n)), steps=steps, particle_steps_per_s=n * steps / wall,
                     dt_s=status["dt_s"], t_rayleigh_s=status["t_rayleigh_s"], bed_key=info.get("bed_key"),
                     bed_surface_z_m=info.get("foot_top_z_m", float("nan")) + scene.foot_top_depth_m,
-                    scene=scene.as_dict(), out_dir=str(out_dir), ranks=ranks)
+                    scene=scene.as_dict(), out_dir=str(out_dir), ranks=ranks, **usage)
     timing = out_dir / "hinge_timing.json"
     if scene.hinge != "deck" and timing.exists():
         df.attrs["hinge_timing"] = json.loads(timing.read_text())
