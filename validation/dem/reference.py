@@ -54,6 +54,7 @@ SEEDS = (15485863, 49979687, 67867979, 86028121, 104395301, 122949829)
 #: around them does not).
 DECK_FILES = ("in.bed", "in.foot", "in.finish")
 MESH_CODE = "validation/dem/meshes.py"
+HINGE_CODE = "validation/dem/hinge.py"
 #: The files that turn an archived table into facts (recorded in the summary; no rerun needed when they change).
 ANALYSIS_FILES = ("validation/dem/analysis.py", "validation/dem/reference.py", "validation/compare.py")
 
@@ -84,11 +85,16 @@ def run_code_hash(case: "Case", seed: int, deck_dir: Path | None = None) -> str:
     from .runner import TABLE_COLUMNS
     deck_dir = Path(deck_dir or DECK_DIR)
     bed = case.bed_for(seed)
-    blob = json.dumps({"decks": _sha256_files([deck_dir / f for f in DECK_FILES] + [REPO / MESH_CODE]),
+    code = [deck_dir / f for f in DECK_FILES] + [REPO / MESH_CODE]
+    if case.scene.hinge != "deck":                   # the hinge law is stepped from Python
+        code.append(REPO / HINGE_CODE)
+    blob = json.dumps({"decks": _sha256_files(code),
                        "bed": {k: repr(v) for k, v in bed.deck_vars().items()},
                        "foot": {k: repr(v) for k, v in case.scene.deck_vars(bed, 0.0).items()},
                        "foot_top_depth_m": repr(case.scene.foot_top_depth_m), "ranks": case.ranks,
-                       "table": repr(sorted(TABLE_COLUMNS.items()))}, sort_keys=True)
+                       "table": repr(sorted(TABLE_COLUMNS.items())),
+                       **({"hinge": [case.scene.hinge, case.scene.steps_per_call]} if case.scene.hinge != "deck"
+                          else {})}, sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
@@ -118,7 +124,7 @@ class Case:
     """One DEM case of the reference set or of a study: a foot scene on a bed recipe, run for several seeds.
 
     ``study``: "reference", "gap" (theta_min against the gap-to-grain ratio), "grain" (resolution), "cost"
-    (each cost-cutting effect against the full bed), "calibration" (the reversal physics of issue 10) or
+    (each cost-cutting effect against the full bed), "ladder" (the cost ladder's settings), "calibration" (the reversal physics of issue 10) or
     "tiny" (the test configuration)."""
 
     name: str
@@ -204,13 +210,37 @@ def plan(which: str = "all") -> list[Case]:
     ]
     grain = [Case(f"grain-45-FJ-reversal-buried-d{d * 1e3:g}", reference_scene("45-FJ", d), buried_bed(d),
                   "buried", "grain", note="grain-size study, reference drag") for d in (0.006, 0.005)]
-    groups = {"reference": ref, "studies": gap + cost + grain, "calibration": calibration_cases(ref_bed)}
+    ladder = ladder_cases()
+    groups = {"reference": ref, "studies": gap + cost + grain + ladder, "calibration": calibration_cases(ref_bed)}
     if which == "all":
         # the gap study first (it argues the reference configuration), then the reference seeds
-        return gap + ref + cost + grain + groups["calibration"]
+        return gap + ref + cost + grain + ladder + groups["calibration"]
     if which not in groups:
         raise ValueError(f"plan must be one of all, {', '.join(groups)}, tiny; got {which!r}")
     return groups[which]
+
+
+#: Coupling intervals of the library-loop hinge on the cost ladder (LIGGGHTS steps between hinge updates).
+LADDER_LIBRARY_STEPS = (1, 10, 100)
+
+
+def ladder_cases(grain_d_m: float = 0.006) -> list[Case]:
+    """The cost ladder's DEM settings on the reference drag at the coarse grain of the grain study (issue 13):
+    each beside that grain case (time step 0.2 t_R, active zone on, deck hinge, one rank): a halved time
+    step, the active zone off, 2 MPI ranks, and the library-loop hinge at LADDER_LIBRARY_STEPS coupling
+    intervals (its stability).  The domain cut is not on it: the reversal's 110 mm excursion needs nearly
+    the whole box (it is measured on the closing drag of the cost study)."""
+    tag = f"45-FJ-reversal-buried-d{grain_d_m * 1e3:g}"
+    bed = buried_bed(grain_d_m)
+    sc = reference_scene("45-FJ", grain_d_m)
+    out = [Case(f"ladder-dt0.1-{tag}", sc, buried_bed(grain_d_m, dt_fraction=0.1), "buried", "ladder",
+                note="time step 0.1 t_R (half the reference's)"),
+           Case(f"ladder-full-{tag}", replace(sc, active_margin_m=0.0), bed, "buried", "ladder",
+                note="active zone off: every grain integrated"),
+           Case(f"ladder-mpi2-{tag}", sc, bed, "buried", "ladder", ranks=2, note="2 MPI ranks")]
+    out += [Case(f"ladder-lib{k}-{tag}", replace(sc, hinge="library-overdamped", steps_per_call=k), bed, "buried",
+                 "ladder", note=f"library-loop hinge, updated every {k} step(s)") for k in LADDER_LIBRARY_STEPS]
+    return out
 
 
 #: Angles of the locked-foot calibration runs, deg (issue: at least 10, 20, 30 and 45).
