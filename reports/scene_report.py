@@ -220,6 +220,10 @@ def write_figures(root: Path, summary: dict):
         m = e["metrics"]
         if e["kind"] == "dem-reference":
             continue                      # its figures are the archived reference set's section
+        if e["kind"] == "cost":
+            from .cost_report import figure
+            figure(folder, m)
+            continue
         if e["kind"] == "rft-predictions":
             t = {k: pd.read_csv(folder / f"{k}.csv") for k in RFT_TABLES}
             R._fig_workmap(folder, t["workmap_grid"], t["workmap_optimum"], m["work_map"])
@@ -406,6 +410,9 @@ def _scene_section(root: Path, name: str, e: dict) -> str:
     elif e["kind"] == "dem-reference":
         out.append("<p>The archived runs and their facts are in the DEM reference set's section below "
                    "(<a href=\"#dem-reference\">DEM reference set</a>).</p>")
+    elif e["kind"] == "cost":
+        from .cost_report import section
+        out.append(section(folder, m, _img))
     else:
         out.append(_img(folder / "figure.png", f"{name}: every fidelity and every reference"))
     c = m.get("comparison") or {}
@@ -543,8 +550,8 @@ reading tolerance); u_num and u_input are not estimated here.</p>
 <h2>History: each key figure's trend (last runs of the same scene content)</h2>
 {_table(["scene", "figure", "now", "trend", "drift"], trend_rows) if trend_rows else "<p>No history recorded for these scenes.</p>"}
 <h2>Cost: wall time per fidelity</h2>
-<p>The accuracy-versus-cost table follows once the cost study supplies its runs; here is each fidelity's wall
-time in this run (a cached run costs its cache read).</p>
+<p>Each fidelity's wall time in this run (a cached run costs its cache read). Error against cost, point by
+point with its Pareto front, is the <code>cost</code> suite's (<code>python -m validation run cost</code>).</p>
 {_table(["scene", "fidelity", "wall time", "run"], cost_rows)}
 <h2>Scenes</h2>
 {sections}

@@ -175,6 +175,29 @@ def dem_reference(out_dir: Path) -> dict:
     return metrics
 
 
+def cost_ladder(scene: Scene, out_dir: Path) -> dict:
+    """A cost ladder (validation.cost): its points (fresh RFT and FMU runs, archived DEM runs) with cost and
+    error, and the Pareto front; the points' table as pareto.csv."""
+    from . import cost
+    t0 = time.perf_counter()
+    metrics = cost.ladder(scene.ladder)
+    rows = [{"fidelity": p["fidelity"], "setting": p["setting"], "wall_s": p["wall_s"], "cpu_s": p["cpu_s"],
+             "peak_rss_mb": p["peak_rss_mb"], "fresh": p["fresh"], "stale": p["stale"],
+             "error_vs_finest_dem": cost.scalar_reversal(p) if scene.ladder == "reversal" else None,
+             "error_vs_published": (cost.scalar_published(p) if scene.ladder == "reversal"
+                                    else cost.scalar_burrow(p))} for p in metrics["pareto"]]
+    pd.DataFrame(rows).to_csv(out_dir / "pareto.csv", index=False)
+    fids = sorted({p["fidelity"] for p in metrics["pareto"]})
+    metrics.update(scene=scene.name, kind="cost", checks=cost.checks(metrics),
+                   per_fidelity={f: {"wall_s": sum(p["wall_s"] for p in metrics["pareto"] if p["fidelity"] == f),
+                                     **({"cached": 1, "run_wall_s": sum(p["wall_s"] for p in metrics["pareto"]
+                                                                         if p["fidelity"] == f)}
+                                        if not any(p["fresh"] for p in metrics["pareto"] if p["fidelity"] == f)
+                                        else {})} for f in fids})
+    metrics["wall_s_total"] = time.perf_counter() - t0
+    return metrics
+
+
 def run(scene: Scene, out_dir: Path, progress: bool = True) -> dict:
     """Run and compare one scene; writes <fidelity>.csv and comparison.json into out_dir; returns the
     scene's metrics (everything its gates and the report read)."""
@@ -182,6 +205,10 @@ def run(scene: Scene, out_dir: Path, progress: bool = True) -> dict:
     if scene.kind == "dem-reference":
         summary = dem_reference(out_dir)
         (out_dir / "comparison.json").write_text(json.dumps(summary, indent=1, default=float))
+        return summary
+    if scene.kind == "cost":
+        summary = cost_ladder(scene, out_dir)
+        (out_dir / "comparison.json").write_text(json.dumps(json_safe(summary), indent=1))
         return summary
     if scene.kind == "rft-predictions":
         summary = rft_predictions(out_dir)

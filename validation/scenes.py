@@ -22,10 +22,10 @@ from rft_model.references import BURROWER_RUNS, REFERENCES, paper_period_s, publ
 
 SCENE_DIR = Path(__file__).resolve().parent / "scenes"
 SUITES_FILE = Path(__file__).resolve().parent / "suites.json"
-KINDS = ("foot-drag", "burrow", "rft-predictions", "dem-reference")
+KINDS = ("foot-drag", "burrow", "rft-predictions", "dem-reference", "cost")
 DRAGS = ("opening", "closing", "reversal")
 FIDELITIES = {"foot-drag": ("rft", "dem"), "burrow": ("rft", "fmu"), "rft-predictions": ("rft",),
-              "dem-reference": ("dem",)}
+              "dem-reference": ("dem",), "cost": ("rft", "fmu", "dem")}
 DEM_BEDS = ("tiny", "paper", "paper-reading")
 DEM_HINGES = ("deck", "library-overdamped", "library-inertial")
 WAVEFORMS = ("triangle", "sine")
@@ -39,6 +39,8 @@ _KEYS = {
     "rft-predictions": {"name", "kind", "fidelities", "description", "heavy", "gates"},
     # the archived DEM reference set (make dem-reference), read and held to its gates, never rerun here
     "dem-reference": {"name", "kind", "fidelities", "description", "heavy", "gates"},
+    # a cost ladder (validation.cost): fresh RFT and FMU points, archived DEM points, each with its error
+    "cost": {"name", "kind", "fidelities", "description", "heavy", "gates", "ladder"},
 }
 #: The effects a scene may call for: the one declared set.  Each: its key under "effects", its unit, the
 #: fidelities that simulate it, and the range of the key.  (The DEM and hybrid issues add more.)
@@ -109,6 +111,7 @@ class Scene:
     waveform: str = "triangle"
     mobilisation_mm: float = 0.0
     vtk_every_mm: float = 0.0
+    ladder: str = ""                   # cost: which ladder (validation.cost.LADDERS)
     dem: dict = field(default_factory=dict)
     heavy: bool = False
     description: str = ""
@@ -123,9 +126,11 @@ class Scene:
         d = asdict(self)
         for k in ("name", "description", "gates", "heavy", "source", "references"):   # data: by references_digest
             d.pop(k)
-        if self.kind == "dem-reference":          # its results are the archive's: a new archived run starts a
-            from .dem.reference import archive_digest   # new series in history, never a drift
-            d["archive"] = archive_digest()
+        if not self.ladder:                       # only a cost scene has one (older scenes keep their hashes)
+            d.pop("ladder")
+        if self.kind == "dem-reference" or (self.kind == "cost" and self.ladder == "reversal"):
+            from .dem.reference import archive_digest   # its results are the archive's: a new archived run
+            d["archive"] = archive_digest()             # starts a new series in history, never a drift
         return d
 
     @property
@@ -270,6 +275,9 @@ def parse_scene(data, source: str = "") -> Scene:
           "gates": tuple(parse_gate(f"gates[{i}]", g) for i, g in enumerate(gates)), "source": source}
     if kind in ("rft-predictions", "dem-reference"):
         return Scene(**kw)
+    if kind == "cost":
+        from .cost import LADDERS
+        return Scene(ladder=_choice("ladder", data.get("ladder"), LADDERS), **kw)
     kw["design"] = _choice("design", data.get("design", "45-FJ"), tuple(DESIGNS))
     eff = data.get("effects", {})
     _keys("effects", eff, set(_EFFECT_KEYS))
@@ -449,6 +457,8 @@ def rough_cost_s(sc: Scene) -> float:
         return 20.0
     if sc.kind == "dem-reference":
         return 2.0
+    if sc.kind == "cost":                  # fresh RFT / FMU points in child processes, archived DEM read
+        return 15.0
     if sc.kind == "burrow":
         return 1.0 + 0.1 * sc.n_cycles
     cost = 1.0

@@ -1,0 +1,97 @@
+"""A cost ladder's part of the report (validation.cost, issue 13): error against wall time, log-log, one marker
+per fidelity, the front drawn, and the points' table (cost, error, fresh or archived)."""
+from __future__ import annotations
+
+import html
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+MARKERS = {"rft": ("o", "tab:blue"), "fmu": ("s", "tab:green"), "dem": ("^", "tab:red"), "hybrid": ("D", "tab:purple")}
+
+
+def _num(v, digits=3, unit=""):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return ""
+    return f"{v:.{digits}g}" + (f" {unit}" if unit else "")
+
+
+def _axes(metrics: dict):
+    """(label, scalar of a point, error bar of a point) per panel of the ladder's figure."""
+    from validation import cost
+    if metrics["ladder"] == "reversal":
+        return [("resistance: RMS of E against the finest DEM, N", cost.scalar_reversal,
+                 lambda p: (p.get("error_bar") or {}).get("force_rms_N")),
+                ("published points: RMS of E / u_D", cost.scalar_published, lambda p: None)]
+    return [("|R_T - published R_T|, points", cost.scalar_burrow, lambda p: None)]
+
+
+def figure(folder: Path, metrics: dict) -> Path:
+    """folder/pareto.png: each panel's points by fidelity and its Pareto front."""
+    panels = _axes(metrics)
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.2 * len(panels), 4.4), squeeze=False)
+    pts = metrics["pareto"]
+    for ax, (label, scalar, bar) in zip(axes[0], panels):
+        seen = set()
+        floor = min((scalar(p) for p in pts if scalar(p)), default=1e-3) / 10
+        for p in pts:
+            e = scalar(p)
+            if e is None or not p.get("wall_s"):
+                continue
+            m, col = MARKERS.get(p["fidelity"], ("x", "k"))
+            shown = max(e, floor)            # an exact zero cannot sit on a log axis
+            ax.errorbar([p["wall_s"]], [shown], yerr=[[0], [bar(p) or 0]] if bar(p) else None, fmt=m, color=col,
+                        mfc="none" if not p["fresh"] else col, ms=7, capsize=3,
+                        label=p["fidelity"] if p["fidelity"] not in seen else None)
+            seen.add(p["fidelity"])
+            ax.annotate(p["setting"][:34], (p["wall_s"], shown), fontsize=6, xytext=(4, 2), textcoords="offset points")
+        front = [next(p for p in pts if p["setting"] == s) for s in _front(metrics, scalar)]
+        if front:
+            ax.step([p["wall_s"] for p in front], [max(scalar(p), floor) for p in front], where="post", color="0.3",
+                    lw=1, ls="--", label="Pareto front")
+        ax.set_xscale("log"); ax.set_yscale("log")
+        ax.set_xlabel("wall time of the run, s (hollow: archived run, its own time)"); ax.set_ylabel(label)
+        ax.grid(alpha=0.3, which="both"); ax.legend(fontsize=7)
+    fig.suptitle(f"Cost ladder {metrics['ladder']}: error against wall time")
+    fig.tight_layout()
+    out = folder / "pareto.png"
+    fig.savefig(out, dpi=90)
+    plt.close(fig)
+    return out
+
+
+def _front(metrics: dict, scalar) -> list[str]:
+    from validation.cost import pareto_front
+    return pareto_front(metrics["pareto"], scalar)
+
+
+def section(folder: Path, metrics: dict, img) -> str:
+    """The ladder's HTML: its figure and its table."""
+    panels = _axes(metrics)
+    head = ["fidelity", "setting", "wall s", "CPU s", "peak MB", "fresh"] + [p[0] for p in panels] + ["note"]
+    rows = []
+    for p in metrics["pareto"]:
+        errs = "".join(f"<td class='n'>{_num(s(p))}{(' ± ' + _num(b(p), 2)) if b(p) else ''}</td>" for _, s, b in panels)
+        fresh = "fresh" if p["fresh"] else ("archived, STALE" if p.get("stale") else "archived")
+        rows.append(f"<tr><td>{html.escape(p['fidelity'])}</td><td>{html.escape(p['setting'])}</td>"
+                    f"<td class='n'>{_num(p['wall_s'], 4)}</td><td class='n'>{_num(p['cpu_s'], 4)}</td>"
+                    f"<td class='n'>{_num(p['peak_rss_mb'], 4)}</td><td>{fresh}</td>{errs}"
+                    f"<td>{html.escape(p.get('note', ''))}</td></tr>")
+    out = [img(folder / "pareto.png", f"cost ladder {metrics['ladder']}: error against wall time"),
+           "<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>" + "".join(rows) + "</table>"]
+    fronts = [(label, _front(metrics, s)) for label, s, _ in panels]
+    out.append("<p>" + "; ".join(f"front of {html.escape(label)}: {html.escape(' → '.join(f))}" for label, f in fronts)
+               + "</p>")
+    if metrics.get("not_on_the_ladder_yet"):
+        out.append("<p>Not on the ladder yet: " + html.escape("; ".join(metrics["not_on_the_ladder_yet"])) + ".</p>")
+    if metrics["ladder"] == "reversal":
+        out.append(f"<p>Errors against the finest DEM ({html.escape(metrics['finest_dem'])}, mean over "
+                   f"{metrics['finest_dem_pours']} pours): the reversal window is {_num(metrics['window_mm'])} mm after "
+                   f"the reversal at {_num(metrics['reversal_mm'])} mm of path, the steady branches the rest; the error "
+                   "bar is the seed scatter (sd over the finest case's pours of each pour's error). Each cost-cutting "
+                   "effect on the closing drag, against the full bed, is in the DEM reference set's section.</p>")
+    return "".join(out)

@@ -1,0 +1,387 @@
+"""What accuracy costs in time: one scene at every fidelity and setting, each point's cost beside its error,
+and the Pareto front (issue 13).
+
+Two ladders, each a scene of kind "cost":
+
+* ``reversal``: the DEM reference drag of 45-FJ (opened from 10 deg over 70 mm, then closed over 110 mm
+  through the loading reversal, buried at the single-foot experiments' depth, Sec. 3.1, 3.3.2):
+  rft_model with the paper's law and with one mobilisation length (fresh runs), and every archived DEM
+  setting of that drag (validation.dem.reference: the grain sizes and the cost ladder's settings).
+  Error against the finest DEM (the reference set's mean over its pours) as the RMS of E = S - D of the
+  mean plate angle and of the resistance, separately in the reversal window (REVERSAL_WINDOW_MM after the
+  reversal, Sec. 4.2) and on the steady branches (the rest of the path); error against the published
+  points (opening distance, closing distance, closed angle, Sec. 4.1-4.2) as E and E / u_D.
+* ``burrow-30mm``: the burrower with 45-FJ feet at the paper's 30 mm stroke (Sec. 4.3): rft_model with the
+  paper's law and with one mobilisation length, and the FMU through fmpy at several communication steps
+  (its exact split makes its R_T independent of the step: the cost changes, the error does not).  Error
+  against the published R_T in points.
+
+A fresh point runs in a child process of its own (validation.lifecycle.Child): its wall and CPU time are
+measured around the computation inside the child, its peak resident memory is the child's, from wait4(2).
+An archived DEM point is not rerun: it says so (``fresh`` false) and carries the time its run took, and a
+stale one (its provenance no longer matches the decks) is flagged and kept off the front.
+"""
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from rft_model.references import published
+
+from .compare import REVERSAL_WINDOW_MM
+
+REPO = Path(__file__).resolve().parents[1]
+LADDERS = ("reversal", "burrow-30mm")
+#: The finest DEM of the reversal ladder: the reference set's 45-FJ case (several pours).
+FINEST_DEM_CASE = "ref-45-FJ-reversal-buried-d4"
+#: The published points of the reversal ladder: (fact, reference id) (Sec. 4.1, 4.2).
+REVERSAL_FACTS = (("opening_distance_mm", "open_distance_45FJ_mm"), ("closing_distance_mm", "close_distance_45FJ_mm"),
+                  ("theta_min_deg", "theta_min_FJ_deg"))
+#: The burrower ladder's published point.
+BURROW_RT_ID = "RT_45FJ_30mm_pct"
+#: The FMU's communication steps on the burrower ladder, as fractions of the drive period.
+FMU_STEPS_PER_PERIOD = (20, 100, 1000)
+#: The mobilisation length of the ladders' second RFT rung: the shipped mobilised burrower scene's (one source).
+MOBILISED_SCENE = REPO / "validation" / "scenes" / "45FJ_burrow_100mm_mobilised.json"
+#: Grid of the curve comparison along the path, mm.
+GRID_STEP_MM = 0.5
+
+
+def mobilisation_mm() -> float:
+    return float(json.loads(MOBILISED_SCENE.read_text())["effects"]["mobilisation_mm"])
+
+
+# ---------------------------------------------------------------------------------------------------------
+# curves and their errors
+
+def drag_curve(table: pd.DataFrame, first_dir: int) -> pd.DataFrame:
+    """A DEM-format foot table as path s (mm), leg, mean plate angle (deg) and resistance (N, against the
+    motion)."""
+    direction = np.where(table["leg"] % 2 == 0, first_dir, -first_dir)
+    return pd.DataFrame({"s_mm": table["displacement_mm"].to_numpy(), "leg": table["leg"].to_numpy(),
+                         "theta_deg": 0.5 * (table["theta_left_deg"] + table["theta_right_deg"]).to_numpy(),
+                         "resistance_N": (-direction * table["force_x_total_N"]).to_numpy()})
+
+
+def on_grid(curve: pd.DataFrame, grid: np.ndarray) -> pd.DataFrame:
+    s = curve["s_mm"].to_numpy()
+    order = np.argsort(s, kind="stable")
+    return pd.DataFrame({"s_mm": grid, **{k: np.interp(grid, s[order], curve[k].to_numpy()[order])
+                                           for k in ("theta_deg", "resistance_N")}})
+
+
+def curve_errors(curve: pd.DataFrame, finest: pd.DataFrame, reversal_mm: float) -> dict:
+    """RMS of E = S - D of the angle (deg) and the resistance (N) against the finest DEM's mean, in the
+    reversal window and on the steady branches."""
+    c = on_grid(curve, finest["s_mm"].to_numpy())
+    s = finest["s_mm"].to_numpy()
+    window = (s >= reversal_mm) & (s <= reversal_mm + REVERSAL_WINDOW_MM)
+    out = {}
+    for key, name in (("theta_deg", "theta_rms_deg"), ("resistance_N", "force_rms_N")):
+        E = c[key].to_numpy() - finest[key].to_numpy()
+        out[name] = {"reversal": float(np.sqrt(np.mean(E[window] ** 2))),
+                     "steady": float(np.sqrt(np.mean(E[~window] ** 2))),
+                     "all": float(np.sqrt(np.mean(E ** 2)))}
+    return out
+
+
+def published_errors(facts: dict) -> dict:
+    """E = S - D of each published point of the reversal ladder, E / u_D, and their RMS (the ladder's
+    scalar error against the experiment)."""
+    out, ratios = {}, []
+    for fact, rid in REVERSAL_FACTS:
+        ref = published(rid)
+        S = facts.get(fact)
+        if S is None or not math.isfinite(S):
+            out[rid] = {"S": None, "E": None, "E_over_u_D": None}
+            continue
+        E = S - ref.value
+        ratio = E / ref.tolerance if ref.tolerance else None
+        out[rid] = {"S": S, "D": ref.value, "u_D": ref.tolerance, "E": E, "E_over_u_D": ratio}
+        if ratio is not None:
+            ratios.append(ratio)
+    out["rms_E_over_u_D"] = float(np.sqrt(np.mean(np.square(ratios)))) if len(ratios) == len(REVERSAL_FACTS) else None
+    return out
+
+
+# ---------------------------------------------------------------------------------------------------------
+# fresh points: each in a child process
+
+def _rft_reversal_table(mobilisation_m: float) -> pd.DataFrame:
+    """rft_model's stage path along the reference drag, as a DEM-format table (so that the facts come from
+    the one definition each in validation.dem.reference.run_facts)."""
+    import math as m
+    from rft_model.forces import stage_path
+    from .dem.reference import plan
+    case = next(c for c in plan("reference") if c.name == FINEST_DEM_CASE)
+    sc = case.scene
+    foot = sc.foot.with_(depth_m=sc.foot_top_depth_m + 0.5 * sc.foot.h_m, hinge_offset_m=sc.gap)
+    legs = sc.legs
+    total = sum(legs)
+    n = int(round(total * 1e3 / 0.25)) + 1
+    p = stage_path(foot, "reversal", total, n=n, reverse_at_m=legs[0], mobilisation_m=mobilisation_m,
+                   theta_start_rad=m.radians(sc.theta_start))
+    s_mm = p["x_m"] * 1e3
+    leg = (s_mm > legs[0] * 1e3 + 1e-9).astype(int)
+    direction = np.where(leg == 0, sc.first_dir, -sc.first_dir)
+    th = np.degrees(p["theta_rad"])
+    return pd.DataFrame({"displacement_mm": s_mm, "leg": leg, "theta_left_deg": th, "theta_right_deg": th,
+                         "force_x_total_N": -direction * p["force_pair_N"]})
+
+
+def _work(spec: dict) -> dict:
+    """One fresh point's computation (in the child): its result without the timing."""
+    if spec["ladder"] == "reversal":
+        from .dem.reference import plan, run_facts
+        case = next(c for c in plan("reference") if c.name == FINEST_DEM_CASE)
+        table = _rft_reversal_table(spec["mobilisation_mm"] * 1e-3)
+        facts = run_facts(table, case.scene)
+        return {"table": table.to_dict(orient="list"), "facts": facts}
+    from rft_model.designs import design
+    from rft_model.references import value
+    period = value("period_45FJ_30mm_s")
+    if spec["fidelity"] == "rft":
+        from rft_model.locomotion import burrow
+        r = burrow(design("45-FJ"), 0.030, period, mobilisation_m=spec["mobilisation_mm"] * 1e-3, n_cycles=8)
+        return {"translation_ratio": r.translation_ratio}
+    from fmpy import simulate_fmu
+    from .runners import FMU_PATHS
+    res = simulate_fmu(str(FMU_PATHS[2]), start_time=0.0, stop_time=8 * period, output_interval=period / spec["steps_per_period"],
+                       start_values={"design": 1 + _design_index("45-FJ"), "stroke_m": 0.030, "period_s": period},
+                       output=["translation_ratio"])
+    return {"translation_ratio": float(res["translation_ratio"][-1])}
+
+
+def _design_index(name: str) -> int:
+    from rft_model.designs import DESIGNS
+    return list(DESIGNS).index(name)
+
+
+def point_main(spec_path: str, out_path: str) -> int:
+    """The child's entry point: run one point, write its result with the wall and CPU time of the work."""
+    spec = json.loads(Path(spec_path).read_text())
+    t0, c0 = time.perf_counter(), time.process_time()
+    result = _work(spec)
+    result.update(wall_s=time.perf_counter() - t0, cpu_s=time.process_time() - c0)
+    tmp = Path(out_path).with_suffix(".tmp")
+    tmp.write_text(json.dumps(result, default=float))
+    tmp.replace(out_path)
+    return 0
+
+
+def run_fresh(spec: dict, timeout_s: float = 600.0) -> dict:
+    """Run one point in a child process; its result with wall_s, cpu_s (the work's) and peak_rss_mb (the
+    child's)."""
+    from .lifecycle import Child
+    with tempfile.TemporaryDirectory(prefix="cost-point-") as tmp:
+        sp, op = Path(tmp) / "spec.json", Path(tmp) / "out.json"
+        sp.write_text(json.dumps(spec))
+        child = Child([sys.executable, "-m", "validation.cost", str(sp), str(op)], cwd=str(REPO),
+                      stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        try:
+            rc = child.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            child.kill()
+            raise RuntimeError(f"cost point {spec} exceeded {timeout_s:g} s") from None
+        except BaseException:
+            child.kill()
+            raise
+        err = child.proc.stderr.read().decode(errors="replace").strip() if child.proc.stderr else ""
+        if rc != 0 or not op.exists():
+            raise RuntimeError(f"cost point {spec} failed (status {rc}): {err.splitlines()[-1:] or ''}")
+        out = json.loads(op.read_text())
+    out["peak_rss_mb"] = child.peak_rss_mb
+    return out
+
+
+# ---------------------------------------------------------------------------------------------------------
+# the ladders
+
+def _finest(archive: Path):
+    """The finest DEM's mean curve on the grid, its pours' curves, and the reversal's path position."""
+    from .dem import reference as R
+    case = next(c for c in R.plan("reference") if c.name == FINEST_DEM_CASE)
+    curves = []
+    for seed in case.seeds:
+        folder = R.run_dir(archive, case, seed)
+        if (folder / "table.csv.gz").exists():
+            curves.append(drag_curve(R.read_archived_table(folder), case.scene.first_dir))
+    if not curves:
+        return None, [], case
+    hi = min(c["s_mm"].max() for c in curves)
+    grid = np.arange(0.0, hi + 1e-9, GRID_STEP_MM)
+    gridded = [on_grid(c, grid) for c in curves]
+    mean = pd.DataFrame({"s_mm": grid, **{k: np.mean([g[k] for g in gridded], axis=0)
+                                           for k in ("theta_deg", "resistance_N")}})
+    return mean, gridded, case
+
+
+def _dem_points(summary: dict, archive: Path, finest: pd.DataFrame, pours: list, reversal_mm: float) -> list[dict]:
+    """Every archived DEM case of the reference drag (45-FJ reversal, buried) as a ladder point."""
+    from .dem import reference as R
+    planned = {c.name: c for c in R.plan("all")}
+    # the seed scatter as the error bar: the sd over the finest case's pours of each pour's error against
+    # their mean (for one pour of a coarser case the same spread is what a second pour would show)
+    floor = [curve_errors(p, finest, reversal_mm) for p in pours]
+    points = []
+    for c in summary["cases"]:
+        if not (c["design"] == "45-FJ" and c["drag"] == "reversal" and c["depth"] == "buried"
+                and c["study"] in ("reference", "grain", "ladder")):
+            continue
+        case = planned[c["name"]]
+        if c["name"] == FINEST_DEM_CASE:
+            err = {k: {w: float(np.mean([f[k][w] for f in floor])) for w in ("reversal", "steady", "all")}
+                   for k in ("theta_rms_deg", "force_rms_N")}
+            note = "reference set (the finest)"
+        else:
+            gridded = [on_grid(drag_curve(R.read_archived_table(R.run_dir(archive, case, r["seed"])),
+                                          case.scene.first_dir), finest["s_mm"].to_numpy()) for r in c["runs"]]
+            mean = pd.DataFrame({"s_mm": finest["s_mm"], **{k: np.mean([g[k] for g in gridded], axis=0)
+                                                             for k in ("theta_deg", "resistance_N")}})
+            err = curve_errors(mean, finest, reversal_mm)
+            note = c["note"] or "reference drag"
+        facts = {k: (c["facts"].get(k) or {}).get("mean") for k, _ in REVERSAL_FACTS}
+        prov = [r["provenance"] for r in c["runs"]]
+        cpu = [p.get("cpu_s") for p in prov]
+        rss = [p.get("peak_rss_mb") for p in prov]
+        points.append({
+            "fidelity": "dem", "setting": f"d{c['grain_d_mm']:g} mm, {note}", "case": c["name"],
+            "grain_d_mm": c["grain_d_mm"], "n_pours": c["n_seeds"], "ranks": c["ranks"],
+            "wall_s": c["wall_s"]["mean"],
+            "cpu_s": float(np.mean(cpu)) if all(x is not None for x in cpu) else None,
+            "peak_rss_mb": float(np.max(rss)) if all(x is not None for x in rss) else None,
+            "error": {"vs_finest_dem": err, "vs_published": published_errors(facts)},
+            "error_bar": {k: float(np.std([f[k]["all"] for f in floor], ddof=1)) if len(floor) > 1 else None
+                          for k in ("theta_rms_deg", "force_rms_N")},
+            "fresh": False, "stale": c["stale_runs"] > 0,
+            "note": ("its error against the finest is the mean over its pours of each pour's RMS difference "
+                     "from their mean (the seed scatter)") if c["name"] == FINEST_DEM_CASE else
+                    f"mean of {c['n_seeds']} pour(s)",
+            "ran_utc": [p.get("started_utc") for p in prov],
+        })
+    return points
+
+
+def reversal_ladder(archive: Path | None = None) -> dict:
+    from .dem import reference as R
+    archive = Path(archive or R.ARCHIVE_DIR)
+    summary = R.summarise(archive)
+    finest, pours, case = _finest(archive)
+    reversal_mm = case.scene.legs[0] * 1e3
+    points = []
+    for label, dm in (("paper law", 0.0), (f"paper law, mobilisation {mobilisation_mm():g} mm", mobilisation_mm())):
+        r = run_fresh({"ladder": "reversal", "fidelity": "rft", "mobilisation_mm": dm})
+        table = pd.DataFrame(r["table"])
+        err = {"vs_finest_dem": curve_errors(drag_curve(table, case.scene.first_dir), finest, reversal_mm)
+               if finest is not None else None,
+               "vs_published": published_errors(r["facts"])}
+        points.append({"fidelity": "rft", "setting": label, "wall_s": r["wall_s"], "cpu_s": r["cpu_s"],
+                       "peak_rss_mb": r["peak_rss_mb"], "error": err, "fresh": True, "stale": False,
+                       "note": "rft_model's kinematics are the paper's fits to the experiment's opening and closing "
+                               "(Sec. 3.3.1): its angle facts meet the published points by construction"})
+    if finest is not None:
+        points += _dem_points(summary, archive, finest, pours, reversal_mm)
+    return {"ladder": "reversal", "points": points, "finest_dem": FINEST_DEM_CASE,
+            "finest_dem_pours": len(pours), "reversal_mm": reversal_mm, "window_mm": REVERSAL_WINDOW_MM,
+            "front": pareto_front(points, scalar_reversal),
+            "front_vs_published": pareto_front(points, scalar_published),
+            "cost_effects_closing_drag": summary.get("cost_study", []),
+            "convergence": summary.get("grain_study", {})}
+
+
+def burrow_ladder() -> dict:
+    ref = published(BURROW_RT_ID)
+    points = []
+    for label, dm in (("paper law", 0.0), (f"paper law, mobilisation {mobilisation_mm():g} mm", mobilisation_mm())):
+        r = run_fresh({"ladder": "burrow-30mm", "fidelity": "rft", "mobilisation_mm": dm})
+        points.append(_burrow_point("rft", label, r, ref))
+    for k in FMU_STEPS_PER_PERIOD:
+        r = run_fresh({"ladder": "burrow-30mm", "fidelity": "fmu", "steps_per_period": k})
+        points.append(_burrow_point("fmu", f"FMI 2.0 through fmpy, communication step T/{k}", r, ref))
+    fmu = [p["translation_ratio"] for p in points if p["fidelity"] == "fmu"]
+    return {"ladder": "burrow-30mm", "points": points,
+            "fmu_translation_ratio_spread": float(max(fmu) - min(fmu)),
+            "front": pareto_front(points, scalar_burrow),
+            "not_on_the_ladder_yet": ["rft_model's DEM-calibrated law (issue 10)",
+                                      "the coupled burrower with DEM foot pairs (issue 11)"]}
+
+
+def _burrow_point(fid: str, label: str, r: dict, ref) -> dict:
+    rt_pct = 100.0 * r["translation_ratio"]
+    return {"fidelity": fid, "setting": label, "wall_s": r["wall_s"], "cpu_s": r["cpu_s"],
+            "peak_rss_mb": r["peak_rss_mb"], "translation_ratio": r["translation_ratio"], "fresh": True,
+            "stale": False, "error": {"vs_finest_dem": None,
+                                      "vs_published": {BURROW_RT_ID: {"S": rt_pct, "D": ref.value, "u_D": ref.tolerance,
+                                                                      "E": rt_pct - ref.value}}}}
+
+
+def scalar_reversal(p: dict) -> float | None:
+    e = p["error"].get("vs_finest_dem")
+    return e["force_rms_N"]["all"] if e else None
+
+
+def scalar_published(p: dict) -> float | None:
+    return p["error"]["vs_published"].get("rms_E_over_u_D")
+
+
+def scalar_burrow(p: dict) -> float | None:
+    return abs(p["error"]["vs_published"][BURROW_RT_ID]["E"])
+
+
+def pareto_front(points: list[dict], scalar) -> list[str]:
+    """Settings on the front of error against wall time: each cheaper than every point with an error as small
+    or smaller (stale points are kept off)."""
+    ok = [(p["wall_s"], scalar(p), p["setting"]) for p in points
+          if not p.get("stale") and p.get("wall_s") and scalar(p) is not None and math.isfinite(scalar(p))]
+    front, best = [], math.inf
+    for wall, err, setting in sorted(ok):
+        if err < best:
+            front.append(setting)
+            best = err
+    return front
+
+
+def checks(metrics: dict) -> dict:
+    """Named figures of a ladder for its scene's gates."""
+    pts = {p["setting"]: p for p in metrics["pareto"]}
+    out = {"n_points": metrics["n_points"], "stale_points": metrics["stale_points"]}
+    if metrics["ladder"] == "reversal":
+        e = (pts.get("paper law") or {}).get("error", {}).get("vs_finest_dem")
+        if e:
+            out["rft_paper_force_error_reversal_over_steady"] = e["force_rms_N"]["reversal"] / e["force_rms_N"]["steady"]
+        dem = [p for p in metrics["pareto"] if p["fidelity"] == "dem" and p.get("case") != FINEST_DEM_CASE
+               and p["error"]["vs_finest_dem"]]
+        out["n_dem_settings_besides_finest"] = len(dem)
+    else:
+        out["fmu_translation_ratio_spread"] = metrics["fmu_translation_ratio_spread"]
+        rft = pts.get("paper law")
+        fmu = [p for p in metrics["pareto"] if p["fidelity"] == "fmu"]
+        if rft and fmu:
+            out["fmu_minus_rft_translation_ratio_max_abs"] = max(abs(p["translation_ratio"] - rft["translation_ratio"])
+                                                                 for p in fmu)
+    return out
+
+
+def ladder(name: str, archive: Path | None = None) -> dict:
+    if name not in LADDERS:
+        raise ValueError(f"ladder must be one of {', '.join(LADDERS)}, got {name!r}")
+    t0 = time.perf_counter()
+    out = reversal_ladder(archive) if name == "reversal" else burrow_ladder()
+    out["pareto"] = out.pop("points")
+    out["n_points"] = len(out["pareto"])
+    out["n_fresh"] = sum(p["fresh"] for p in out["pareto"])
+    out["stale_points"] = sum(bool(p.get("stale")) for p in out["pareto"])
+    out["ladder_wall_s"] = time.perf_counter() - t0
+    return out
+
+
+if __name__ == "__main__":
+    sys.exit(point_main(sys.argv[1], sys.argv[2]))
