@@ -38,7 +38,8 @@ test: setup $(TEST_DEPS)
 	$(VPY) -m pytest -q $(PYTEST_ARGS)
 
 bench: setup $(BENCH_DEPS)
-	$(VPY) -m rft_model.bench
+	$(VPY) -m rft_model.bench --out build/bench/rft.json
+	$(VPY) -m validation.bench
 
 clean:
 	rm -rf build

@@ -4,8 +4,10 @@ Prints wall times side by side in one run, and what a finer grid or denser sampl
 """
 from __future__ import annotations
 
+import argparse
 import json
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -23,7 +25,7 @@ def _timed(fn, repeat=3):
     return best, out
 
 
-def main():
+def main(out: Path | None = None):
     rows = {}
     for n in (60, 120, 240):
         th, st = np.linspace(20, 80, n), np.linspace(10, 150, n)
@@ -43,8 +45,15 @@ def main():
         ref = base if k.startswith("work_map") else rows["RT_6designs_x_2strokes_samples10"]["wall_s"]
         extra = {a: round(b, 6) for a, b in v.items() if a != "wall_s"}
         print(f"{k:42s} {v['wall_s']:9.4f} {v['wall_s']/ref:7.2f}  {json.dumps(extra)}")
+        v["ratio_to_coarsest"] = v["wall_s"] / ref
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(json.dumps(rows, indent=1) + "\n")
     return rows
 
 
 if __name__ == "__main__":
-    main()
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default=None, help="also write the rows as JSON here")
+    a = ap.parse_args()
+    main(Path(a.out) if a.out else None)

@@ -179,8 +179,8 @@ BENCH_KEYS = ("wall_s", "particle_steps_per_s", "n_spheres", "steps", "drive_s",
 
 
 def cmd_bench(args) -> int:
-    """Particle-steps/s on 1 and 2 ranks (paper-reading bed, a short opening), and the library-loop hinge's
-    cost against the in-deck hinge, both measured in this one invocation."""
+    """Particle-steps/s on 1 and 2 ranks (paper-reading bed, a short opening), with the active zone, and the
+    library-loop hinge's cost against the in-deck hinge, all measured in this one invocation."""
     out = Path(args.out)
     bed = BedSpec.paper_reading()
     ensure_bed(bed, timeout_s=args.timeout)
@@ -190,6 +190,11 @@ def cmd_bench(args) -> int:
     for ranks in (1, 2):
         df = run_scene(scene, bed, out / f"deck_np{ranks}", ranks=ranks, timeout_s=args.timeout)
         result[f"deck_np{ranks}"] = {k: df.attrs[k] for k in BENCH_KEYS}
+    # the active zone (grains more than 3 d outside the swept volume frozen), same bed, same drag
+    df = run_scene(replace(scene, active_margin_m=3 * bed.grain_d_m), bed, out / "deck_np1_active", timeout_s=args.timeout)
+    result["deck_np1_active"] = {k: df.attrs[k] for k in BENCH_KEYS}
+    result["deck_np1_active"]["n_active"] = int(df.attrs["n_active"])
+    result["active_over_full_drive_ratio"] = result["deck_np1_active"]["drive_s"] / result["deck_np1"]["drive_s"]
     df = run_scene(replace(scene, hinge="library-overdamped"), bed, out / "library_np1", timeout_s=args.timeout)
     result["library_np1"] = {k: df.attrs[k] for k in BENCH_KEYS}
     result["library_np1"]["hinge_timing"] = df.attrs.get("hinge_timing")
