@@ -88,6 +88,22 @@ def section(folder: Path, metrics: dict, img) -> str:
                + "</p>")
     if metrics.get("not_on_the_ladder_yet"):
         out.append("<p>Not on the ladder yet: " + html.escape("; ".join(metrics["not_on_the_ladder_yet"])) + ".</p>")
+    st = metrics.get("library_hinge_stability") or {}
+    if st.get("rows"):
+        out.append("<h4>Library-loop hinge: coupling interval against the deck hinge at the same grain</h4>"
+                   f"<p>Stable when the angle's RMS difference from the deck hinge's run ({html.escape(st['deck_case'])})"
+                   f" is at most {_num(st['tolerance_theta_rms_deg'])} deg (twice the finest DEM's seed scatter). "
+                   f"Default interval {st['default_steps_per_call']} step(s); largest stable "
+                   f"{st.get('largest_stable_steps')}; smallest unstable {st.get('smallest_unstable_steps')}; "
+                   f"margin {_num(st.get('default_margin'))}.</p><table><tr><th>steps per hinge update</th>"
+                   "<th>status</th><th>angle RMS diff, deg</th><th>resistance RMS diff, N</th><th>wall / deck</th>"
+                   "<th>stable</th></tr>"
+                   + "".join(f"<tr><td>{r['steps_per_call']}</td><td>{html.escape(r['status'])}</td>"
+                             f"<td class='n'>{_num(r.get('theta_rms_deg'))}</td><td class='n'>{_num(r.get('force_rms_N'))}</td>"
+                             f"<td class='n'>{_num(r.get('wall_over_deck'))}</td><td>{r.get('stable', '')}</td></tr>"
+                             for r in st["rows"]) + "</table>")
+    elif st.get("note"):
+        out.append(f"<p>Library-loop hinge stability: {html.escape(st['note'])}.</p>")
     if metrics["ladder"] == "reversal":
         out.append(f"<p>Errors against the finest DEM ({html.escape(metrics['finest_dem'])}, mean over "
                    f"{metrics['finest_dem_pours']} pours): the reversal window is {_num(metrics['window_mm'])} mm after "

@@ -270,6 +270,62 @@ def _dem_points(summary: dict, archive: Path, finest: pd.DataFrame, pours: list,
     return points
 
 
+#: The library-loop hinge counts as stable at a coupling interval when its angle stays within this many
+#: times the finest DEM's seed scatter of the angle of the deck hinge's run at the same grain (choice of
+#: this project: a coupling error the size of a second pour's difference is no error).
+STABILITY_SCATTER_FACTOR = 2.0
+
+
+def hinge_stability(summary: dict, archive: Path, floor_theta_deg: float | None) -> dict:
+    """The library-loop hinge at each coupling interval of the ladder against the deck hinge at the same
+    grain (issue 13, item 4): RMS differences of angle and resistance, its wall time as a ratio, and whether
+    it stays within the tolerance; the default interval's margin to the largest stable one."""
+    from .dem import reference as R
+    from .dem.scene import FootScene
+    planned = {c.name: c for c in R.plan("all")}
+    lib = [c for c in planned.values() if c.study == "ladder" and c.scene.hinge != "deck"]
+    if not lib:
+        return {}
+    grain = lib[0].bed.grain_d_m
+    deck = next((c for c in planned.values() if c.study == "grain" and abs(c.bed.grain_d_m - grain) < 1e-12), None)
+    cases = {c["name"]: c for c in summary["cases"]}
+    tol = STABILITY_SCATTER_FACTOR * floor_theta_deg if floor_theta_deg else None
+    out = {"deck_case": deck.name if deck else None, "tolerance_theta_rms_deg": tol, "rows": [],
+           "default_steps_per_call": FootScene.steps_per_call}
+    if deck is None or deck.name not in cases:
+        out["note"] = "the deck hinge's run at this grain is not archived yet"
+        return out
+
+    def mean_curve(case):
+        c = cases[case.name]
+        curves = [drag_curve(R.read_archived_table(R.run_dir(archive, case, r["seed"])), case.scene.first_dir)
+                  for r in c["runs"]]
+        hi = min(x["s_mm"].max() for x in curves)
+        grid = np.arange(0.0, hi + 1e-9, GRID_STEP_MM)
+        g = [on_grid(x, grid) for x in curves]
+        return pd.DataFrame({"s_mm": grid, **{k: np.mean([x[k] for x in g], axis=0)
+                                              for k in ("theta_deg", "resistance_N")}})
+    ref = mean_curve(deck)
+    rev = deck.scene.legs[0] * 1e3
+    for case in sorted(lib, key=lambda c: c.scene.steps_per_call):
+        row = {"case": case.name, "steps_per_call": case.scene.steps_per_call}
+        if case.name not in cases:
+            row["status"] = "not archived"
+        else:
+            e = curve_errors(mean_curve(case), ref, rev)
+            row.update(status="archived", theta_rms_deg=e["theta_rms_deg"]["all"], force_rms_N=e["force_rms_N"]["all"],
+                       wall_over_deck=cases[case.name]["wall_s"]["mean"] / cases[deck.name]["wall_s"]["mean"],
+                       stable=(e["theta_rms_deg"]["all"] <= tol) if tol else None)
+        out["rows"].append(row)
+    stable = [r["steps_per_call"] for r in out["rows"] if r.get("stable")]
+    unstable = [r["steps_per_call"] for r in out["rows"] if r.get("stable") is False]
+    out["largest_stable_steps"] = max(stable) if stable else None
+    out["smallest_unstable_steps"] = min(unstable) if unstable else None
+    if stable:
+        out["default_margin"] = max(stable) / out["default_steps_per_call"]
+    return out
+
+
 def reversal_ladder(archive: Path | None = None) -> dict:
     from .dem import reference as R
     archive = Path(archive or R.ARCHIVE_DIR)
@@ -287,13 +343,16 @@ def reversal_ladder(archive: Path | None = None) -> dict:
                        "peak_rss_mb": r["peak_rss_mb"], "error": err, "fresh": True, "stale": False,
                        "note": "rft_model's kinematics are the paper's fits to the experiment's opening and closing "
                                "(Sec. 3.3.1): its angle facts meet the published points by construction"})
+    floor_theta = None
     if finest is not None:
         points += _dem_points(summary, archive, finest, pours, reversal_mm)
+        floor_theta = float(np.mean([curve_errors(p, finest, reversal_mm)["theta_rms_deg"]["all"] for p in pours]))
     return {"ladder": "reversal", "points": points, "finest_dem": FINEST_DEM_CASE,
             "finest_dem_pours": len(pours), "reversal_mm": reversal_mm, "window_mm": REVERSAL_WINDOW_MM,
             "front": pareto_front(points, scalar_reversal),
             "front_vs_published": pareto_front(points, scalar_published),
             "cost_effects_closing_drag": summary.get("cost_study", []),
+            "library_hinge_stability": hinge_stability(summary, archive, floor_theta),
             "convergence": summary.get("grain_study", {})}
 
 
