@@ -83,10 +83,13 @@ def _fig_grain(study: dict) -> str | None:
     if len(sizes) < 2:
         return None
     keys = [("opening_distance_mm", "opening distance, mm"), ("closing_distance_mm", "closing distance, mm"),
-            ("theta_min_deg", "theta_min, deg")]
-    fig, axes = plt.subplots(1, 3, figsize=(11, 3.3))
+            ("theta_min_deg", "theta_min, deg"), ("force_before_reversal_N", "anchoring force at the reversal, N"),
+            ("force_x_total_end_N", "x-force at the end (penetrating), N")]
+    fig, axes = plt.subplots(1, len(keys), figsize=(17, 3.3))
     for ax, (key, label) in zip(axes, keys):
-        e = study["facts"][key]
+        e = study["facts"].get(key)
+        if e is None:
+            continue
         pts = [(s, v, sd) for s, v, sd in zip(sizes, e["values"], e["sd"]) if v is not None]
         if pts:
             ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[p[2] or 0.0 for p in pts], fmt="o-",
@@ -157,8 +160,8 @@ def section(summary: dict, archive: Path = ARCHIVE) -> str:
     for fig, alt in ((_fig_theta(archive, summary), "theta(x) of every pour of the reference cases"),
                      (_fig_gap(summary.get("gap_study", []), summary),
                       "closed angle and closing distance against the ratio of joint gap to grain size"),
-                     (_fig_grain(summary.get("grain_study", {})), "opening, closing and closed angle against "
-                      "grain size")):
+                     (_fig_grain(summary.get("grain_study", {})), "opening, closing, closed angle and the "
+                      "steady forces against grain size")):
         if fig:
             out.append(f"<p><img src='{fig}' alt='{html.escape(alt)}' style='max-width:100%'></p>")
     g = summary.get("grain_study", {}).get("facts", {})

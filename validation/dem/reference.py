@@ -671,14 +671,16 @@ def gap_study(summary: dict) -> list[dict]:
 
 
 def grain_study(summary: dict) -> dict:
-    """The reference 45-FJ drag at three or more grain sizes; observed order and GCI where the trend is
-    monotone (validation.convergence)."""
+    """The reference 45-FJ drag at three or more grain sizes: the angle facts and the steady forces of both
+    branches (the anchoring force before the reversal, the penetrating force at the end); observed order and
+    GCI where the trend is monotone (validation.convergence)."""
     from validation.convergence import convergence
     cases = [c for c in summary["cases"] if c["design"] == "45-FJ" and c["drag"] == "reversal"
              and c["depth"] == "buried" and c["study"] in ("grain", "reference")]
     cases.sort(key=lambda c: c["grain_d_mm"])
     out = {"sizes_mm": [c["grain_d_mm"] for c in cases], "facts": {}}
-    for key in ("opening_distance_mm", "closing_distance_mm", "theta_min_deg"):
+    for key in ("opening_distance_mm", "closing_distance_mm", "theta_min_deg", "force_before_reversal_N",
+                "force_x_total_end_N"):
         vals = [c["facts"].get(key, {}).get("mean") for c in cases]
         entry = {"values": vals, "sd": [c["facts"].get(key, {}).get("sd") for c in cases]}
         if len(cases) >= 3 and all(v is not None for v in vals[:3]):
