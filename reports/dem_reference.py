@@ -127,20 +127,23 @@ def _fig_theta(archive: Path, summary: dict) -> str | None:
 def section(summary: dict, archive: Path = ARCHIVE) -> str:
     """The HTML section (figures embedded)."""
     out = ["<section id='dem-reference'><h2>DEM reference set (LIGGGHTS)</h2>",
-           "<p>Archived runs of <code>make dem-reference</code> (validation/reference-data/dem). u_num is the seed "
-           "scatter of the DEM mean (its standard error); u_D the published point's stated tolerance; E = S − D "
-           "(ASME V&amp;V 20).</p>"]
+           "<p>Archived runs of <code>make dem-reference</code> (validation/reference-data/dem). u_num is the DEM's "
+           "numerical uncertainty: the seed scatter of its mean (its standard error), combined with the grain-size "
+           "study's GCI / 1.25 where that study's trend is monotone; u_D the published point's stated tolerance; "
+           "E = S − D (ASME V&amp;V 20).</p>"]
     stale = sum(c["stale_runs"] for c in summary["cases"])
     if stale:
         out.append(f"<p class='warn'><b>{stale} archived run(s) are STALE</b>: the decks or the run parameters "
                    "changed since they ran (<code>python -m validation.dem reference --rerun-stale</code>).</p>")
     out.append("<h3>Reference configuration against the experiment</h3><table><tr><th>check</th><th>DEM S</th>"
-               "<th>seed sd</th><th>n</th><th>published D ± u_D</th><th>E = S − D</th><th>verdict</th></tr>")
+               "<th>seed sd</th><th>n</th><th>u_num (seed ⊕ grid)</th><th>published D ± u_D</th><th>E = S − D</th>"
+               "<th>verdict</th></tr>")
     for r in summary.get("experiment_comparison", []):
         d = "" if r.get("D") is None else f"{_num(r['D'])}" + (f" ± {_num(r['u_D'])}" if r.get("u_D") else "")
         verdict = r["verdict"] + (f" (by {_num(r['missed_by'], 2)} {r['unit']})" if r.get("missed_by") else "")
         out.append(f"<tr><td>{html.escape(r['check'])}</td><td>{_num(r.get('S'))} {html.escape(r['unit'])}</td>"
-                   f"<td>{_num(r.get('sd'), 2)}</td><td>{r.get('n') or ''}</td><td>{d}</td>"
+                   f"<td>{_num(r.get('sd'), 2)}</td><td>{r.get('n') or ''}</td>"
+                   f"<td>{_num(r.get('u_num'), 2)}{' (grid ' + _num(r['u_num_grid'], 2) + ')' if r.get('u_num_grid') else ''}</td><td>{d}</td>"
                    f"<td>{_num(r.get('E'))}</td><td>{html.escape(verdict)}</td></tr>")
     out.append("</table>")
     out.append("<h3>Every case</h3><table><tr><th>case</th><th>seeds</th><th>grain, mm</th><th>gap / grain</th>"
@@ -235,14 +238,17 @@ def readme_tables(summary: dict) -> str:
     out += _md_table(["case", "pours", "opening distance, mm", "closing distance, mm", "theta_min, deg",
                       "O1, deg/mm²", "packing", "spheres (active)", "wall s per run (load)"], rows)
     out += ["", "The reference configuration against the experiment (E = S - D; u_num the standard error over "
-            "the pours, u_D the published point's tolerance; the `dem_reference` scene gates these):", ""]
+            "the pours combined with the grain-size study's GCI / 1.25 where its trend is monotone, u_D the "
+            "published point's tolerance; within when |E| <= sqrt(u_num² + u_D²); the `dem_reference` scene "
+            "gates these):", ""]
     rows = []
     for r in summary.get("experiment_comparison", []):
         d = "" if r.get("D") is None else _num(r["D"]) + (f" ± {_num(r['u_D'])}" if r.get("u_D") else "")
         verdict = r["verdict"] + (f" by {_num(r['missed_by'], 2)}" if r.get("missed_by") else "")
-        rows.append([r["check"], _num(r.get("S")), _num(r.get("sd"), 2), str(r.get("n") or ""), d, _num(r.get("E")),
-                     verdict])
-    out += _md_table(["check", "DEM S", "seed sd", "n", "published D ± u_D", "E", "verdict"], rows)
+        rows.append([r["check"], _num(r.get("S")), _num(r.get("sd"), 2), str(r.get("n") or ""),
+                     _num(r.get("u_num"), 2) + (" (grid " + _num(r["u_num_grid"], 2) + ")" if r.get("u_num_grid") else ""),
+                     d, _num(r.get("E")), verdict])
+    out += _md_table(["check", "DEM S", "seed sd", "n", "u_num", "published D ± u_D", "E", "verdict"], rows)
     cost = summary.get("cost_study", [])
     if cost:
         out += ["", "Cost of each trick against the full bed (45-FJ closing 80 mm, buried, one seed; errors against "

@@ -512,9 +512,9 @@ def summarise(archive: Path, cases: list[Case] | None = None, deck_dir: Path | N
         })
     summary = {"schema_version": SCHEMA_VERSION, "deck_hash": deck_hash(deck_dir),
                "analysis_hash": analysis_hash(), "cases": out_cases}
-    summary["experiment_comparison"] = experiment_comparison(summary)
     summary["gap_study"] = gap_study(summary)
     summary["grain_study"] = grain_study(summary)
+    summary["experiment_comparison"] = experiment_comparison(summary)     # reads the grain study's GCI
     summary["cost_study"] = cost_study(summary)
     return json_safe(summary)
 
@@ -596,18 +596,21 @@ def _case(summary: dict, name: str) -> dict | None:
 
 
 def _row(check: str, fact: dict | None, ref_id: str | None, published: float | None, tol: float | None,
-         kind: str = "band", unit: str = "") -> dict:
-    """One comparison: E = S - D (ASME V&V 20) with u_num the seed scatter of the DEM mean (its standard
-    error) and u_D the published point's tolerance; "within" when |E| <= sqrt(u_num^2 + u_D^2)."""
+         kind: str = "band", unit: str = "", u_grid: float | None = None) -> dict:
+    """One comparison: E = S - D (ASME V&V 20) with u_num the DEM's numerical uncertainty, the seed scatter
+    of its mean (its standard error) combined with the resolution's (u_grid, from the grain-size study's GCI
+    where its trend is monotone), and u_D the published point's tolerance; "within" when
+    |E| <= sqrt(u_num^2 + u_D^2)."""
     row = {"check": check, "reference_id": ref_id, "D": published, "u_D": tol, "unit": unit, "kind": kind}
     if not fact or fact.get("mean") is None:
         row.update(S=None, verdict="no data", reason="no finished run of this case (or the fact was not reached)")
         return row
     S, se, sd = fact["mean"], fact.get("se"), fact.get("sd")
-    row.update(S=S, sd=sd, u_num=se, n=fact.get("n"))
+    u_num = math.hypot(se or 0.0, u_grid or 0.0) if (se is not None or u_grid is not None) else None
+    row.update(S=S, sd=sd, u_num=u_num, u_num_seed=se, u_num_grid=u_grid, n=fact.get("n"))
     if kind == "band":
         E = S - published
-        u_val = math.hypot(se or 0.0, tol or 0.0)
+        u_val = math.hypot(u_num or 0.0, tol or 0.0)
         row.update(E=E, u_val=u_val, verdict="within" if abs(E) <= u_val else "missed",
                    missed_by=max(0.0, abs(E) - u_val))
     elif kind == "at-least":
@@ -616,6 +619,15 @@ def _row(check: str, fact: dict | None, ref_id: str | None, published: float | N
     elif kind == "negative":
         row.update(verdict="within" if S < 0 else "missed", missed_by=None)
     return row
+
+
+def grid_uncertainty(summary: dict, key: str) -> float | None:
+    """The resolution's standard uncertainty of a 45-FJ reference fact: the grain-size study's GCI_fine over
+    its safety factor (ASME V&V 20 turns the GCI, a 95 % band, into a standard uncertainty so), None where
+    the study has no monotone trend."""
+    from validation.convergence import SAFETY_FACTOR
+    cv = (((summary.get("grain_study") or {}).get("facts") or {}).get(key) or {}).get("convergence") or {}
+    return cv["gci_fine_abs"] / SAFETY_FACTOR if cv.get("gci_fine_abs") is not None else None
 
 
 def experiment_comparison(summary: dict) -> list[dict]:
@@ -635,7 +647,8 @@ def experiment_comparison(summary: dict) -> list[dict]:
             ("theta_min_45noFJ", "45-noFJ theta_min", "theta_min_deg", "theta_min_45noFJ_deg")):
         ref = published(rid)
         facts = nf if "noFJ" in check else ff
-        rows.append({"id": key_id, **_row(check, facts.get(key), rid, ref.value, ref.tolerance, unit=ref.unit)})
+        rows.append({"id": key_id, **_row(check, facts.get(key), rid, ref.value, ref.tolerance, unit=ref.unit,
+                                          u_grid=None if "noFJ" in check else grid_uncertainty(summary, key))})
     floor = published("theta_min_30noFJ_deg")
     rows.append({"id": "theta_min_45noFJ_floor", **_row("45-noFJ theta_min at least the smallest no-FJ closed "
                  "angle", nf.get("theta_min_deg"), floor.id, floor.value, None, kind="at-least", unit="deg")})
