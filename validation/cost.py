@@ -3,8 +3,8 @@ and the Pareto front (issue 13).
 
 Two ladders, each a scene of kind "cost":
 
-* ``reversal``: the DEM reference drag of 45-FJ (opened from 10 deg over 70 mm, then closed over 110 mm
-  through the loading reversal, buried at the single-foot experiments' depth, Sec. 3.1, 3.3.2):
+* ``reversal``: the DEM reference drag of 45-FJ (opened, then closed through the loading reversal over
+  validation.dem.reference.REFERENCE_LEGS_M, buried at the single-foot experiments' depth, Sec. 3.1, 3.3.2):
   rft_model with the paper's law and with one mobilisation length (fresh runs), and every archived DEM
   setting of that drag (validation.dem.reference: the grain sizes and the cost ladder's settings).
   Error against the finest DEM (the reference set's mean over its pours) as the RMS of E = S - D of the

@@ -250,31 +250,34 @@ CALIBRATION_LOCKED_DEG = (10.0, 20.0, 30.0, 45.0)
 #: branch (the paper's forces converge within about 20 mm, Sec. 4.2).
 CALIBRATION_LOCKED_LEGS_M = (0.040, 0.080)
 #: The reversal matrix's legs (m), for a run that starts anchoring and one that starts penetrating.  Each
-#: reversal's pre-travel is the leg before it and its window the leg after it (every window at least 20 mm):
-#: anchoring first gives anchoring->penetrating after 10 and 40 mm and penetrating->anchoring after 70 and
-#: 20 mm; penetrating first gives the other kind at each.  Together: both kinds after 10, 20, 40 and 70 mm,
-#: each in the wake the foot made, as a reciprocating robot's feet reverse (choice of this project, a quarter
-#: of the cost of one fresh bed per reversal).
+#: reversal's pre-travel is the leg before it and its window the leg after it (every window at least 20 mm).
+#: The legs alternate direction, so the run that starts anchoring reverses from anchoring to penetrating
+#: after legs 0 and 2 and the other way after legs 1 and 3; the run that starts penetrating gives the other
+#: kind after each.  Together: both kinds after each of the four pre-travels, each in the wake the foot made,
+#: as a reciprocating robot's feet reverse (choice of this project, a quarter of the cost of one fresh bed
+#: per reversal).
 CALIBRATION_MATRIX_LEGS_M = (0.010, 0.070, 0.040, 0.020, 0.040)
 
 
 def calibration_cases(ref_bed: BedSpec, grain_d_m: float = 0.004) -> list[Case]:
     """The reversal-physics calibration runs (issue 10) in the reference configuration, four seeds each."""
     tag = f"45-FJ-buried-d{grain_d_m * 1e3:g}"
+    legs_txt = "/".join(f"{x * 1e3:g}" for x in CALIBRATION_MATRIX_LEGS_M)
     locked = [Case(f"cal-locked-{a:g}deg-{tag}",
                    reference_scene("45-FJ", grain_d_m, drive="opening", legs_m=CALIBRATION_LOCKED_LEGS_M,
                                    hinge_locked=True, theta_start_deg=a),
                    ref_bed, "buried", "calibration", seeds=SEEDS[:4],
-                   note=f"hinge locked at {a:g} deg: anchoring 40 mm, then penetrating 80 mm")
+                   note=f"hinge locked at {a:g} deg: anchoring, then penetrating "
+                        f"({', '.join(f'{x * 1e3:g}' for x in CALIBRATION_LOCKED_LEGS_M)} mm)")
               for a in CALIBRATION_LOCKED_DEG]
     matrix = [Case(f"cal-matrix-anchor-first-{tag}",
                    reference_scene("45-FJ", grain_d_m, drive="opening", legs_m=CALIBRATION_MATRIX_LEGS_M),
                    ref_bed, "buried", "calibration", seeds=SEEDS[:4],
-                   note="free hinge from 10 deg; legs 10/70/40/20/40 mm, anchoring first"),
+                   note=f"free hinge, anchoring first; legs {legs_txt} mm"),
               Case(f"cal-matrix-penetrate-first-{tag}",
                    reference_scene("45-FJ", grain_d_m, drive="closing", legs_m=CALIBRATION_MATRIX_LEGS_M),
                    ref_bed, "buried", "calibration", seeds=SEEDS[:4],
-                   note="free hinge from 45 deg; legs 10/70/40/20/40 mm, penetrating first")]
+                   note=f"free hinge, penetrating first (from theta_max); legs {legs_txt} mm")]
     return locked + matrix
 
 
