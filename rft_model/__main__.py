@@ -12,7 +12,10 @@ import sys
 import numpy as np
 
 from .designs import DESIGNS, SCALING_ASSUMPTION, design
+from .dem_law import predict
 from .locomotion import burrow
+
+LAWS = ("paper", "dem-calibrated")
 from .workmap import PAPER_OPTIMUM_60MM_DEG, optimum_theta_max
 from .references import published, value
 
@@ -50,6 +53,11 @@ def _parser() -> argparse.ArgumentParser:
                    help=f"drive period, s (default {_PERIOD_S:g}, the paper's run, Sec. 4.3)")
     b.add_argument("--mobilisation-mm", type=_finite, default=0.0,
                    help="force mobilisation length after a reversal, mm (default 0 = off)")
+    b.add_argument("--law", choices=LAWS, default="paper",
+                   help="pair force law: paper (the paper's RFT, Eq. 2-5; default) or dem-calibrated (fitted to the "
+                        "archived DEM calibration runs, rft_model/calibration/dem_calibrated.json)")
+    b.add_argument("--compliance-n-per-m", type=_finite, default=None,
+                   help="series stiffness behind each foot pair, N/m (default: rigid)")
     b.add_argument("--json", action="store_true", help="print JSON")
     return p
 
@@ -81,8 +89,20 @@ def _burrow(a) -> dict:
         raise ValueError(f"--stroke-mm must be > 0 mm, got {a.stroke_mm:g}")
     if a.mobilisation_mm < 0:
         raise ValueError(f"--mobilisation-mm must be >= 0 mm (0 = off), got {a.mobilisation_mm:g}")
-    r = burrow(design(a.design), a.stroke_mm * 1e-3, a.period_s, mobilisation_m=a.mobilisation_mm * 1e-3)
+    if a.compliance_n_per_m is not None and not 0 < a.compliance_n_per_m <= 1e9:
+        raise ValueError(f"--compliance-n-per-m must be in (0, 1e9] N/m, got {a.compliance_n_per_m:g}")
+    d = design(a.design)
+    extra = {"translation_ratio_u": None}
+    if a.law == "dem-calibrated":
+        if a.mobilisation_mm != 0:
+            raise ValueError("--mobilisation-mm belongs to --law paper (the DEM-calibrated law has its own "
+                             "mobilisation); drop it or use --law paper")
+        r, extra = predict(d, a.stroke_mm * 1e-3, a.period_s, a.compliance_n_per_m)
+    else:
+        r = burrow(d, a.stroke_mm * 1e-3, a.period_s, mobilisation_m=a.mobilisation_mm * 1e-3,
+                   compliance_n_per_m=a.compliance_n_per_m)
     out = r.summary()
+    out.update(extra)
     out["periodic"] = r.cycles_to_periodic is not None
     if a.design != "45-FJ" or a.stroke_mm not in (30, 100):
         out["assumption"] = SCALING_ASSUMPTION

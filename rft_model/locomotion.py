@@ -215,6 +215,72 @@ def split(hf, hr, u: float):
     return sf, sr, force
 
 
+def split_compliant(hf, hr, u: float, k_s: float, F_start: float = 0.0):
+    """Exact split of an actuator travel u >= 0 with a series spring k_s (N/m) between the pairs.
+
+    Each pair sits behind its own series compliance k (mounts, actuator); in series the two are one
+    spring k_s = k / 2 that takes F / k_s of the travel at an actuator force F.  F_start is the spring's
+    force at the start of the half-stroke, signed in this half-stroke's sense (negative: still loaded from
+    the previous half-stroke, which takes -F_start / k_s of travel to unload, no pair moving).  Returns
+    (s_front, s_rear, actuator_force_N); the force is signed (negative while the spring unloads).
+    Same envelopes as ``split``; every case is one bracketed monotone root, so sampling never changes
+    the answer.
+    """
+    ue = u + F_start / k_s                       # travel beyond the spring's unloaded state
+    c = min(hf.cap, hr.cap)
+    tie = abs(hf.cap - hr.cap) <= TIE_RTOL * max(abs(hf.cap), abs(hr.cap))
+    sf_c = hf.s_cap if (tie or hf.cap <= hr.cap) else hf.s_of_force(c)
+    sr_c = hr.s_cap if (tie or hr.cap <= hf.cap) else hr.s_of_force(c)
+    r0f, r0r = hf.envelope(0.0), hr.envelope(0.0)
+    if ue <= 0.0 or k_s * ue <= min(r0f, r0r):  # nobody moves: the spring takes it all
+        return 0.0, 0.0, k_s * ue
+    if ue >= sf_c + sr_c + c / k_s:              # a pair runs away at the cap: its force may fall after it
+        rest = ue - sf_c - sr_c
+        if tie:
+            x = brentq(lambda x: 2.0 * x + hf.force(sf_c + x) / k_s - rest, 0.0, rest, xtol=_XTOL, rtol=_RTOL,
+                       maxiter=200) if rest > 0.0 else 0.0
+            return sf_c + x, sr_c + x, hf.force(sf_c + x)
+        run = hf if hf.cap < hr.cap else hr
+        s_c = run.s_cap
+        g = lambda x: x + run.force(s_c + x) / k_s - rest
+        x = brentq(g, 0.0, rest, xtol=_XTOL, rtol=_RTOL, maxiter=200) if g(0.0) < 0.0 < g(rest) else (
+            0.0 if g(0.0) >= 0.0 else rest)
+        if run is hf:
+            return s_c + x, sr_c, hf.force(s_c + x)
+        return sf_c, s_c + x, hr.force(s_c + x)
+
+    def alone(h, s_c, r_other):
+        """The one pair that moves while the other stays stuck: s + env(s)/k_s = ue, or None if the force
+        would pass the stuck pair's resistance (then both move)."""
+        q = lambda s: s + h.envelope(s) / k_s - ue
+        if q(s_c) < 0.0:
+            return None
+        s = 0.0 if q(0.0) >= 0.0 else brentq(q, 0.0, s_c, xtol=_XTOL, rtol=_RTOL, maxiter=200)
+        F = h.envelope(s)
+        return (s, F) if F <= r_other else None
+
+    if r0f >= r0r:                               # the rear gives first
+        a = alone(hr, sr_c, r0f)
+        if a is not None:
+            return 0.0, a[0], a[1]
+    else:
+        a = alone(hf, sf_c, r0r)
+        if a is not None:
+            return a[0], 0.0, a[1]
+    # both move: the front's share solves env_f(s) = env_r(ue - s - env_f(s)/k_s), monotone in s
+    def g(s):
+        Ff = hf.envelope(s)
+        return Ff - hr.envelope(min(sr_c, max(0.0, ue - s - Ff / k_s)))
+    if g(0.0) >= 0.0:
+        sf = 0.0
+    elif g(sf_c) <= 0.0:
+        sf = sf_c
+    else:
+        sf = brentq(g, 0.0, sf_c, xtol=_XTOL, rtol=_RTOL, maxiter=200)
+    F = hf.envelope(sf)
+    return sf, max(0.0, ue - sf - F / k_s), F
+
+
 class ExternalForceHalfStroke:
     """A pair whose resistance comes from outside (the FMU's coupling input, e.g. a DEM force): along one
     half-stroke its resistance is the constant |force_N| whatever the displacement, so cap = |force_N|,
@@ -293,12 +359,18 @@ class Burrower:
     This is the reference the FMU's C core reproduces.
     """
 
-    def __init__(self, design: FootDesign, mobilisation_m: float = 0.0, orientation: int = +1, law=None):
+    def __init__(self, design: FootDesign, mobilisation_m: float = 0.0, orientation: int = +1, law=None,
+                 compliance_n_per_m: float | None = None):
         if not (isinstance(mobilisation_m, (int, float)) and math.isfinite(mobilisation_m) and 0 <= mobilisation_m <= 10):
             raise ValueError(f"mobilisation_m must be in [0, 10] m, got {mobilisation_m!r}")
         if orientation not in (1, -1):
             raise ValueError(f"orientation must be +1 or -1, got {orientation!r}")
+        check_compliance(compliance_n_per_m)
         self.design, self.orientation = design, orientation
+        #: series stiffness of each pair's mounting, N/m (None: rigid, the paper's model)
+        self.compliance_n_per_m = compliance_n_per_m
+        self.k_s = None if compliance_n_per_m is None else 0.5 * float(compliance_n_per_m)
+        self.F_start = 0.0              # spring force at the start of the half-stroke (its sense), N
         self.law = law or RftPairLaw(design, mobilisation_m)
         self.front = PairState(design.theta_min_rad)
         self.rear = PairState(design.theta_min_rad)
@@ -347,6 +419,10 @@ class Burrower:
             return self.work0
         return self.work0 + self.hf.work(self.sf) + self.hr.work(self.sr)
 
+    def _spring_force(self) -> float:
+        """The series spring's force now, signed in the running half-stroke's sense, N."""
+        return self.force if self.u > 0.0 else self.F_start
+
     # driving ------------------------------------------------------------------------------------
     def begin_half(self, sign: int):
         """Start a half-stroke in direction sign (+1 extension) at the current extension."""
@@ -362,6 +438,9 @@ class Burrower:
                 self.cycles.append({"displacement_m": body - x0, "stroke_m": hi - lo,
                                     "work_J": self.work0 - w0})
             self._cyc = (body, self.work0, self.ext, self.ext)
+        if self.k_s is not None:
+            F_now = self._spring_force()
+            self.F_start = -F_now if self.sign != sign else F_now
         self.sign = sign
         self.hf = self.law.start(self.front, +sign, self.orientation)
         self.hr = self.law.start(self.rear, -sign, self.orientation)
@@ -382,7 +461,10 @@ class Burrower:
             x0, w0, lo, hi = self._cyc
             self._cyc = (x0, w0, min(lo, ext_m), max(hi, ext_m))
         self.u += abs(du)
-        self.sf, self.sr, self.force = split(self.hf, self.hr, self.u)
+        if self.k_s is None:
+            self.sf, self.sr, self.force = split(self.hf, self.hr, self.u)
+        else:
+            self.sf, self.sr, self.force = split_compliant(self.hf, self.hr, self.u, self.k_s, self.F_start)
 
     def set_external_force(self, pair: str, force_N: float):
         """Change the external force of pair "front" or "rear" (law: a PerPairLaw where that pair is
@@ -401,6 +483,8 @@ class Burrower:
             self.rear = self.hr.end_state(self.rear, self.sr)
             self.xf0, self.xr0 = self.x_front, self.x_rear
         law.forces[i] = abs(force_N)
+        if self.k_s is not None:
+            self.F_start = self._spring_force()
         if self.hf is not None:
             self.hf = law.start(self.front, +self.sign, self.orientation)
             self.hr = law.start(self.rear, -self.sign, self.orientation)
@@ -441,6 +525,13 @@ class BurrowResult:
     cycle_count: np.ndarray | None = None
     last_cycle_translation_ratio: np.ndarray | None = None
     waveform: str = "triangle"
+    compliance_n_per_m: float | None = None
+    law: str = "paper"
+
+    @property
+    def translation_ratio_paper_window(self) -> float:
+        """R_T as the experiment reports it: the mean over its cycle window from rest (``paper_window``)."""
+        return paper_window(self.cycles, self.cycles_to_periodic)
 
     @property
     def x_body_m(self):
@@ -458,13 +549,43 @@ class BurrowResult:
             "stroke_mm": self.stroke_m * 1e3,
             "period_s": self.period_s,
             "mobilisation_mm": self.mobilisation_m * 1e3,
+            "law": self.law,
+            "compliance_n_per_m": self.compliance_n_per_m,
             "translation_ratio": self.translation_ratio,
+            "translation_ratio_paper_window": self.translation_ratio_paper_window,
+            "paper_window_cycles": PAPER_WINDOW_CYCLES,
             "cycles_to_periodic": self.cycles_to_periodic,
             "cycles_run": len(self.cycles),
             "net_displacement_per_cycle_mm": last["displacement_m"] * 1e3,
             "actuator_work_per_cycle_J": last["work_J"],
             "mean_power_W": self.mean_power_W,
         }
+
+
+#: The experiment's cycle window from rest: the 8 cycles of the 100 mm run (Sec. 4.3).  The paper gives no
+#: count for the 30 mm run; the same window is used there (choice of this project).
+PAPER_WINDOW_CYCLES = int(value("cycles_45FJ_100mm"))
+
+
+def paper_window(cycles: list, cycles_to_periodic: int | None, n: int = PAPER_WINDOW_CYCLES) -> float:
+    """Mean R_T of cycles 1..n from rest: total body displacement over n strokes.  A run that turned periodic
+    before n cycles repeats its last cycle (it is periodic); NaN if it stopped short without being periodic."""
+    if not cycles:
+        return math.nan
+    if len(cycles) < n and cycles_to_periodic is None:
+        return math.nan
+    cyc = list(cycles[:n]) + [cycles[-1]] * max(0, n - len(cycles))
+    stroke = sum(c["stroke_m"] for c in cyc)
+    return sum(c["displacement_m"] for c in cyc) / stroke if stroke > 0 else math.nan
+
+
+def check_compliance(compliance_n_per_m):
+    """None (rigid) or a series stiffness per pair in (0, 1e9] N/m."""
+    if compliance_n_per_m is None:
+        return
+    if not (isinstance(compliance_n_per_m, (int, float)) and math.isfinite(compliance_n_per_m)
+            and 0.0 < compliance_n_per_m <= 1e9):
+        raise ValueError(f"compliance_n_per_m must be in (0, 1e9] N/m (or None: rigid), got {compliance_n_per_m!r}")
 
 
 def _check_positive(name, value, hi, unit):
@@ -475,7 +596,8 @@ def _check_positive(name, value, hi, unit):
 def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_45FJ_100mm_s"), mobilisation_m: float = 0.0,
            n_cycles: int | None = None, max_cycles: int = 500, periodic_tol: float = 1e-10,
            samples_per_half: int = 50, orientation: int = +1, law=None, waveform: str = "triangle",
-           front_force_N: float | None = None, rear_force_N: float | None = None) -> BurrowResult:
+           front_force_N: float | None = None, rear_force_N: float | None = None,
+           compliance_n_per_m: float | None = None) -> BurrowResult:
     """Run the quasi-static burrower with the paper's triangle drive until its cycle repeats.
 
     The actuator follows a triangle wave (the switched DC actuator of Sec. 2.2): extension by the
@@ -485,7 +607,9 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
     (theta_min).  orientation = -1 turns both pairs' feet around.  The cycle is periodic once the
     per-cycle net displacement (relative) and both pairs' end angles (rad) change by less than
     periodic_tol from one cycle to the next; R_T is then net forward displacement per cycle / stroke
-    (Eq. 1).  With n_cycles set, exactly that many cycles are run.
+    (Eq. 1).  With n_cycles set, exactly that many cycles are run.  compliance_n_per_m (N/m, optional)
+    puts a series spring behind each pair (``split_compliant``); law picks the pair law (default: the
+    paper's RFT, ``RftPairLaw``; e.g. ``rft_model.dem_law.DemCalibratedLaw``).
     Samples are taken at samples_per_half equal fractions of each half period (t = k T / (2 n)).
     """
     _check_positive("stroke_m", stroke_m, 10.0, "m")
@@ -498,7 +622,7 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
         if law is not None:
             raise ValueError("give either law or front_force_N / rear_force_N, not both")
         law = PerPairLaw(design, mobilisation_m, front_force_N, rear_force_N)
-    b = Burrower(design, mobilisation_m, orientation, law)
+    b = Burrower(design, mobilisation_m, orientation, law, compliance_n_per_m)
     rows = [(0.0, 0.0, 0.0, 0.0, b.theta_front, b.theta_rear, 0.0, 0.0, 0.0, 0.0)]
     counts, ratios = [0], [math.nan]
     limit = n_cycles if n_cycles is not None else max_cycles
@@ -533,7 +657,8 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
     res = BurrowResult(design.name, stroke_m, period_s, mobilisation_m, *a.T, cycles=b.cycles,
                        cycles_to_periodic=periodic_at, translation_ratio=b.translation_ratio,
                        cycle_count=np.array(counts), last_cycle_translation_ratio=np.array(ratios),
-                       waveform=waveform)
+                       waveform=waveform, compliance_n_per_m=compliance_n_per_m,
+                       law=getattr(b.law, "name", "paper"))
     return res
 
 

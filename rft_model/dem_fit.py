@@ -1,0 +1,270 @@
+"""Fit the DEM-calibrated force law (rft_model.dem_law) to the archived DEM calibration runs (issue 10).
+
+Inputs: only the DEM archive, ``validation/reference-data/dem/runs/<case>/<seed>/{table.csv.gz,run.json}``
+(tests/test_dem_law.py guards that nothing else is read: no published translation ratio, no other file).
+This module imports nothing from the project for that reason.
+
+* Steady curves: feet locked at 10, 20, 30, 45 deg; the anchoring force is the mean over the second half
+  of the fresh 40 mm anchoring leg, the penetrating force the mean over the last 30 mm of the 80 mm
+  penetrating leg (its last 40 mm run through fresh bed); c0 + c1 sin(theta) by linear least squares.
+* Mobilisation: every leg of every calibration run (and of the reference reversal runs) gives one point
+  (side, previous travel s_prev, d): d minimises the squared misfit of min(K s, R(theta(s))), K =
+  R(theta at the reversal) / d, over the leg's first MOBILISATION_WINDOW_M, with the measured angle; the first leg of a
+  run is a start from rest (s_prev = 0).  Per side, (d_0, d_inf, lambda) of d_0 + (d_inf - d_0)
+  (1 - exp(-s_prev / lambda)) by bounded least squares: the hypothesis the fit tests (its residuals are
+  written beside it).
+* Uncertainty: the same fit for each seed alone; the parameters' standard uncertainty is the seeds'
+  standard deviation over sqrt(n); the central parameters are the fit to all seeds pooled.
+
+    python -m rft_model.dem_fit            # print the fit (JSON), write nothing
+    python -m rft_model.dem_fit --write    # write rft_model/calibration/dem_calibrated.json (make dem-calibration)
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import gzip
+import hashlib
+import io
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import least_squares, minimize_scalar
+
+REPO = Path(__file__).resolve().parents[1]
+ARCHIVE_RUNS = REPO / "validation" / "reference-data" / "dem" / "runs"
+OUT_FILE = Path(__file__).resolve().parent / "calibration" / "dem_calibrated.json"
+
+LOCKED_ANGLES_DEG = (10, 20, 30, 45)
+LOCKED_CASES = {f"cal-locked-{a}deg-45-FJ-buried-d4": a for a in LOCKED_ANGLES_DEG}
+MATRIX_CASES = ("cal-matrix-anchor-first-45-FJ-buried-d4", "cal-matrix-penetrate-first-45-FJ-buried-d4")
+#: Required for a fit: the locked feet and the reversal matrix.
+CALIBRATION_CASES = tuple(LOCKED_CASES) + MATRIX_CASES
+#: Used as further mobilisation points when archived (anchoring -> penetrating after 70 mm, fresh bed).
+EXTRA_REVERSAL_CASES = ("ref-45-FJ-reversal-buried-d4",)
+PLANNED_SEEDS = 4
+#: Seeds needed for a fit with an uncertainty.
+MIN_SEEDS = 2
+#: In the decks the foot points +x: moving -x it anchors (opens), +x it penetrates (closes).
+ANCHOR_DIR = -1
+ANCHOR, PENETRATE = "anchor", "penetrate"
+#: Steady windows of the locked runs (displacement within the leg, m); see the module docstring.
+STEADY_ANCHOR_WINDOW_M = (0.020, 0.040)
+STEADY_PENETRATE_WINDOW_M = (0.050, 0.080)
+#: Part of each leg after its start that the mobilisation fit sees, m.
+MOBILISATION_WINDOW_M = 0.040
+D_BOUNDS_M = (0.0, 0.3)
+LAMBDA_BOUNDS_M = (1e-3, 1.0)
+
+
+# --- reading the archive ---------------------------------------------------------------------------
+def _seeds(runs: Path, case: str) -> list[int]:
+    folder = Path(runs) / case
+    if not folder.is_dir():
+        return []
+    return sorted(int(p.name) for p in folder.iterdir()
+                  if p.name.isdigit() and (p / "run.json").exists() and (p / "table.csv.gz").exists())
+
+
+def missing_cases(runs: Path = ARCHIVE_RUNS) -> list[tuple[str, int, int]]:
+    """(case, seeds archived, seeds planned) of every calibration case with fewer than MIN_SEEDS seeds."""
+    return [(c, len(_seeds(runs, c)), PLANNED_SEEDS) for c in CALIBRATION_CASES if len(_seeds(runs, c)) < MIN_SEEDS]
+
+
+def read_run(folder: Path) -> dict:
+    """One archived run: its scene and its table as float arrays (SI: m, rad, N)."""
+    meta = json.loads((folder / "run.json").read_text())
+    with gzip.open(folder / "table.csv.gz", "rt") as f:
+        rows = list(csv.reader(io.StringIO(f.read())))
+    head, body = rows[0], np.array(rows[1:], dtype=float)
+    col = {h: body[:, i] for i, h in enumerate(head)}
+    return {"scene": meta["case_spec"]["scene"], "s_m": col["displacement_mm"] * 1e-3, "x_m": col["x_mm"] * 1e-3,
+            "theta_rad": np.radians(0.5 * (col["theta_left_deg"] + col["theta_right_deg"])),
+            "force_N": col["force_x_total_N"], "leg": col["leg"].astype(int)}
+
+
+def legs(run: dict) -> list[dict]:
+    """The run cut into its legs: mode, previous travel (m), and per row s since the leg's start (m),
+    angle (rad) and resistance (N, positive against the motion)."""
+    out, prev_len, s_start = [], 0.0, 0.0
+    th_rev = math.radians(float(run["scene"]["theta_start_deg"]))
+    for k in np.unique(run["leg"]):
+        m = run["leg"] == k
+        x = run["x_m"][m]
+        direction = 1 if x[-1] > x[0] else -1
+        s = run["s_m"][m] - s_start
+        out.append({"leg": int(k), "mode": ANCHOR if direction == ANCHOR_DIR else PENETRATE, "s_prev_m": prev_len,
+                    "theta_rev_rad": th_rev, "s_m": s, "theta_rad": run["theta_rad"][m],
+                    "r_N": -direction * run["force_N"][m]})
+        th_rev = float(run["theta_rad"][m][-1])
+        s_start = float(run["s_m"][m][-1])
+        prev_len = float(s[-1])
+    return out
+
+
+def _inputs(runs: Path, cases_seeds: dict) -> tuple[str, list[dict]]:
+    h, listing = hashlib.sha256(), []
+    for case in sorted(cases_seeds):
+        for seed in sorted(cases_seeds[case]):
+            for name in ("run.json", "table.csv.gz"):
+                p = Path(runs) / case / str(seed) / name
+                data = p.read_bytes()
+                rel = f"runs/{case}/{seed}/{name}"
+                h.update(rel.encode())
+                h.update(data)
+                listing.append({"path": rel, "sha256": hashlib.sha256(data).hexdigest()[:16]})
+    return h.hexdigest()[:16], listing
+
+
+# --- the fits --------------------------------------------------------------------------------------
+def steady_points(runs: Path, seed: int) -> dict:
+    """{mode: [(theta_rad, force_N)]} of the locked runs of one seed."""
+    pts = {ANCHOR: [], PENETRATE: []}
+    for case in LOCKED_CASES:
+        for lg in legs(read_run(Path(runs) / case / str(seed))):
+            lo, hi = STEADY_ANCHOR_WINDOW_M if lg["mode"] == ANCHOR else STEADY_PENETRATE_WINDOW_M
+            w = (lg["s_m"] >= lo) & (lg["s_m"] <= hi)
+            if lg["leg"] <= 1 and w.sum() >= 3:
+                pts[lg["mode"]].append((float(np.mean(lg["theta_rad"][w])), float(np.mean(lg["r_N"][w]))))
+    return pts
+
+
+def fit_curve(points) -> tuple[tuple, float]:
+    """(c0, c1) of c0 + c1 sin(theta) by linear least squares, and the rms residual (N)."""
+    th, F = np.array(points).T
+    A = np.column_stack([np.ones_like(th), np.sin(th)])
+    c, *_ = np.linalg.lstsq(A, F, rcond=None)
+    return (float(c[0]), float(c[1])), float(np.sqrt(np.mean((A @ c - F) ** 2)))
+
+
+def fit_leg_d(leg: dict, curve: tuple) -> tuple[float, float]:
+    """The mobilisation length d (m) that best fits one leg, and the rms misfit (N)."""
+    w = leg["s_m"] <= MOBILISATION_WINDOW_M
+    s, th, r = leg["s_m"][w], leg["theta_rad"][w], leg["r_N"][w]
+    R = np.maximum(0.0, curve[0] + curve[1] * np.sin(th))
+    R0 = max(float(curve[0] + curve[1] * math.sin(leg["theta_rev_rad"])), 1e-12)
+    model = lambda d: R if d <= 0.0 else np.minimum(R, R0 / d * s)
+    sse = lambda d: float(np.sum((model(d) - r) ** 2))
+    res = minimize_scalar(sse, bounds=D_BOUNDS_M, method="bounded", options={"xatol": 1e-8})
+    d = float(res.x) if sse(res.x) < sse(0.0) else 0.0
+    return d, math.sqrt(sse(d) / len(s))
+
+
+def mobilisation_points(runs: Path, seed: int, curves: dict, cases) -> list[dict]:
+    pts = []
+    for case in cases:
+        folder = Path(runs) / case / str(seed)
+        if not (folder / "run.json").exists():
+            continue
+        for lg in legs(read_run(folder)):
+            d, rms = fit_leg_d(lg, curves[lg["mode"]])
+            pts.append({"case": case, "seed": seed, "leg": lg["leg"], "mode": lg["mode"],
+                        "s_prev_mm": lg["s_prev_m"] * 1e3, "d_mm": d * 1e3, "rms_N": rms})
+    return pts
+
+
+def d_law(s_prev, d0, dinf, lam):
+    return d0 + (dinf - d0) * (1.0 - np.exp(-np.asarray(s_prev) / lam))
+
+
+def fit_mobilisation(points: list[dict], mode: str) -> tuple[tuple, float]:
+    """(d_0, d_inf, lambda) in m for one side, and the rms residual (m)."""
+    p = [q for q in points if q["mode"] == mode]
+    if len(p) < 3:
+        raise ValueError(f"the {mode} mobilisation needs 3 or more legs, got {len(p)}")
+    s = np.array([q["s_prev_mm"] for q in p]) * 1e-3
+    d = np.array([q["d_mm"] for q in p]) * 1e-3
+    fresh = d[s == 0.0].mean() if np.any(s == 0.0) else d.min()
+    x0 = (min(max(fresh, 0.0), D_BOUNDS_M[1]), min(max(d.max(), 1e-4), D_BOUNDS_M[1]), 0.02)
+    res = least_squares(lambda x: d_law(s, *x) - d, x0, bounds=([D_BOUNDS_M[0], D_BOUNDS_M[0], LAMBDA_BOUNDS_M[0]],
+                                                               [D_BOUNDS_M[1], D_BOUNDS_M[1], LAMBDA_BOUNDS_M[1]]),
+                        xtol=1e-14, ftol=1e-14, gtol=1e-14)
+    return tuple(float(v) for v in res.x), float(np.sqrt(np.mean(res.fun ** 2)))
+
+
+def _fit(runs: Path, seeds: list[int], extra: list[str]) -> tuple[dict, dict]:
+    steady = {ANCHOR: [], PENETRATE: []}
+    for seed in seeds:
+        for k, v in steady_points(runs, seed).items():
+            steady[k] += v
+    curves, rms = {}, {}
+    for mode in (ANCHOR, PENETRATE):
+        curves[mode], rms[f"{mode}_steady_rms_N"] = fit_curve(steady[mode])
+    pts = []
+    for seed in seeds:
+        pts += mobilisation_points(runs, seed, curves, list(CALIBRATION_CASES) + extra)
+    mob = {}
+    for mode in (ANCHOR, PENETRATE):
+        mob[mode], rms[f"{mode}_mobilisation_rms_mm"] = fit_mobilisation(pts, mode)
+        rms[f"{mode}_mobilisation_rms_mm"] *= 1e3
+    params = {"anchor_N": list(curves[ANCHOR]), "penetrate_N": list(curves[PENETRATE]),
+              "anchor_mobilisation_m": list(mob[ANCHOR]), "penetrate_mobilisation_m": list(mob[PENETRATE])}
+    quality = dict(rms, steady_points={k: [[math.degrees(t), f] for t, f in v] for k, v in steady.items()},
+                   mobilisation_points=pts)
+    return params, quality
+
+
+def calibrate(runs: Path = ARCHIVE_RUNS) -> dict:
+    """The fitted law with its uncertainty and provenance (the content of the generated file)."""
+    runs = Path(runs)
+    missing = missing_cases(runs)
+    if missing:
+        raise ValueError("the DEM calibration runs are not archived yet: missing "
+                         + ", ".join(f"{c} ({n} of {need} seeds)" for c, n, need in missing)
+                         + "; build them with `make dem-reference`")
+    seeds = sorted(set.intersection(*(set(_seeds(runs, c)) for c in CALIBRATION_CASES)))
+    if len(seeds) < MIN_SEEDS:
+        raise ValueError(f"the DEM calibration needs {MIN_SEEDS} or more seeds with every calibration case, "
+                         f"found {len(seeds)}; build them with `make dem-reference`")
+    extra = [c for c in EXTRA_REVERSAL_CASES if set(seeds) & set(_seeds(runs, c))]
+    used = {c: [s for s in seeds if s in _seeds(runs, c)] for c in list(CALIBRATION_CASES) + extra}
+    digest, inputs = _inputs(runs, used)
+    central, quality = _fit(runs, seeds, extra)
+    per_seed = {str(s): _fit(runs, [s], extra)[0] for s in seeds}
+    n = len(seeds)
+    u = {k: [float(np.std([per_seed[str(s)][k][i] for s in seeds], ddof=1) / math.sqrt(n))
+             for i in range(len(central[k]))] for k in central}
+    return {
+        "about": "Generated by python -m rft_model.dem_fit --write (make dem-calibration) from the DEM archive "
+                 "only; do not edit. The one source of the DEM-calibrated law's constants (rft_model.dem_law).",
+        "law": "dem-calibrated", "design": "45-FJ",
+        "forms": {"steady": "R(theta) = c0 + c1 sin(theta), N (per side, the pair with its intruder)",
+                  "mobilisation": "d(s_prev) = d_0 + (d_inf - d_0) (1 - exp(-s_prev / lambda)), m; "
+                                  "r = min(R(theta_rev) / d * s, R(theta(s)))"},
+        "archive_digest": digest, "inputs": inputs, "seeds": seeds, "n_seeds": n,
+        "parameters": central, "u": u, "per_seed": per_seed, "fit_quality": quality,
+    }
+
+
+def write(cal: dict, path: Path = OUT_FILE) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(cal, indent=1) + "\n")
+    tmp.replace(path)
+    return path
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m rft_model.dem_fit", description=__doc__.splitlines()[0])
+    p.add_argument("--archive", type=Path, default=ARCHIVE_RUNS, help="the archive's runs/ folder")
+    p.add_argument("--write", action="store_true", help="write the generated calibration file")
+    p.add_argument("--out", type=Path, default=OUT_FILE, help="where --write writes it")
+    a = p.parse_args(argv)
+    try:
+        cal = calibrate(a.archive)
+    except ValueError as e:
+        print(f"python -m rft_model.dem_fit: error: {e}", file=sys.stderr)
+        return 2
+    if a.write:
+        print(f"wrote {write(cal, a.out)} (archive digest {cal['archive_digest']}, {cal['n_seeds']} seeds)")
+    else:
+        print(json.dumps({k: cal[k] for k in ("archive_digest", "seeds", "parameters", "u")}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
