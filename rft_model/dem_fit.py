@@ -4,9 +4,10 @@ Inputs: only the DEM archive, ``validation/reference-data/dem/runs/<case>/<seed>
 (tests/test_dem_law.py guards that nothing else is read: no published translation ratio, no other file).
 This module imports nothing from the project for that reason.
 
-* Steady curves: feet locked at 10, 20, 30, 45 deg; the anchoring force is the mean over the second half
-  of the fresh 40 mm anchoring leg, the penetrating force the mean over the last 30 mm of the 80 mm
-  penetrating leg (its last 40 mm run through fresh bed); c0 + c1 sin(theta) by linear least squares.
+* Steady curves: feet locked at fixed angles (LOCKED_ANGLES_DEG); the anchoring force is the mean over
+  the second half of the fresh anchoring leg (STEADY_ANCHOR_WINDOW_M), the penetrating force the mean
+  over the end of the penetrating leg (STEADY_PENETRATE_WINDOW_M: its second half runs through fresh bed);
+  c0 + c1 sin(theta) by linear least squares.
 * Mobilisation: every leg of every calibration run (and of the reference reversal runs) gives one point
   (side, previous travel s_prev, d): d minimises the squared misfit of min(K s, R(theta(s))), K =
   R(theta at the reversal) / d, over the leg's first MOBILISATION_WINDOW_M, with the measured angle; the first leg of a
@@ -43,7 +44,7 @@ LOCKED_CASES = {f"cal-locked-{a}deg-45-FJ-buried-d4": a for a in LOCKED_ANGLES_D
 MATRIX_CASES = ("cal-matrix-anchor-first-45-FJ-buried-d4", "cal-matrix-penetrate-first-45-FJ-buried-d4")
 #: Required for a fit: the locked feet and the reversal matrix.
 CALIBRATION_CASES = tuple(LOCKED_CASES) + MATRIX_CASES
-#: Used as further mobilisation points when archived (anchoring -> penetrating after 70 mm, fresh bed).
+#: Used as further mobilisation points when archived (one reversal anchoring -> penetrating, fresh bed).
 EXTRA_REVERSAL_CASES = ("ref-45-FJ-reversal-buried-d4",)
 PLANNED_SEEDS = 4
 #: Seeds needed for a fit with an uncertainty.

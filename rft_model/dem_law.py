@@ -88,13 +88,13 @@ class DemLawParameters:
         return d0 + (dinf - d0) * (1.0 - math.exp(-max(0.0, s_prev_m) / lam))
 
 
-def load_calibration(path: Path | None = None) -> dict:
+def load_calibration(path: Path | None = None, archive: Path | None = None) -> dict:
     """The generated calibration file as a dict; CalibrationMissing (one line: what is missing, which
-    command builds it) if it is not there."""
+    command builds it) if it is not there.  archive: the DEM archive's runs/ folder (default the repo's)."""
     path = Path(path or CALIBRATION_FILE)
     if not path.exists():
         from .dem_fit import ARCHIVE_RUNS, missing_cases
-        missing = missing_cases(ARCHIVE_RUNS)
+        missing = missing_cases(archive or ARCHIVE_RUNS)
         if missing:
             raise CalibrationMissing(
                 "the DEM calibration runs are not archived yet: missing "
