@@ -240,6 +240,40 @@ def calibrate(runs: Path = ARCHIVE_RUNS) -> dict:
     }
 
 
+#: The partial fit's steady window on the reference reversal's penetrating leg (s since the reversal, m):
+#: past its mobilisation, before the end of the drag.
+PARTIAL_STEADY_WINDOW_M = (0.020, 0.090)
+
+
+def partial_reversal_fit(runs: Path = ARCHIVE_RUNS, case: str = EXTRA_REVERSAL_CASES[0]) -> dict:
+    """PARTIAL: what the archived reference reversal runs alone say (one kind of reversal, anchoring ->
+    penetrating, after one pre-travel): the penetrating steady curve from the leg's own later part
+    (PARTIAL_STEADY_WINDOW_M, a narrow range of angles) and per seed the mobilisation length after the
+    reversal against it.  Never written to the calibration file."""
+    seeds = _seeds(runs, case)
+    if not seeds:
+        raise ValueError(f"no archived run of {case}; build it with `make dem-reference`")
+    pen = {seed: [lg for lg in legs(read_run(Path(runs) / case / str(seed))) if lg["mode"] == PENETRATE][0]
+           for seed in seeds}
+    pts = []
+    for lg in pen.values():
+        w = (lg["s_m"] >= PARTIAL_STEADY_WINDOW_M[0]) & (lg["s_m"] <= PARTIAL_STEADY_WINDOW_M[1])
+        pts += list(zip(lg["theta_rad"][w], lg["r_N"][w]))
+    curve, rms = fit_curve(pts)
+    th = np.array([p[0] for p in pts])
+    per = {}
+    for seed, lg in pen.items():
+        d, r = fit_leg_d(lg, curve)
+        per[str(seed)] = {"s_prev_mm": lg["s_prev_m"] * 1e3, "theta_rev_deg": math.degrees(lg["theta_rev_rad"]),
+                          "d_mm": d * 1e3, "rms_N": r}
+    ds = np.array([v["d_mm"] for v in per.values()])
+    return {"partial": True, "case": case, "seeds": seeds, "kind": "anchoring -> penetrating",
+            "penetrate_steady_N": list(curve), "penetrate_steady_rms_N": rms,
+            "steady_theta_range_deg": [math.degrees(th.min()), math.degrees(th.max())],
+            "per_seed": per, "d_mm_mean": float(ds.mean()),
+            "d_mm_u": float(ds.std(ddof=1) / math.sqrt(len(ds))) if len(ds) > 1 else math.nan}
+
+
 def write(cal: dict, path: Path = OUT_FILE) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -254,8 +288,13 @@ def main(argv=None) -> int:
     p.add_argument("--archive", type=Path, default=ARCHIVE_RUNS, help="the archive's runs/ folder")
     p.add_argument("--write", action="store_true", help="write the generated calibration file")
     p.add_argument("--out", type=Path, default=OUT_FILE, help="where --write writes it")
+    p.add_argument("--partial", action="store_true",
+                   help="print the PARTIAL fit of the reference reversal runs alone (writes nothing)")
     a = p.parse_args(argv)
     try:
+        if a.partial:
+            print(json.dumps(partial_reversal_fit(a.archive), indent=1))
+            return 0
         cal = calibrate(a.archive)
     except ValueError as e:
         print(f"python -m rft_model.dem_fit: error: {e}", file=sys.stderr)

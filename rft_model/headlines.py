@@ -4,7 +4,9 @@
   which theta_max 60 deg gives more net work than 45 deg;
 * the translation ratio R_T of the quasi-static burrower (Sec. 4.3): the six designs at 100 mm and 45-FJ
   at 30 mm, mobilisation off and d_m = 5, 10, 20 mm;
-* the mobilisation calibration: the d_m that reproduces each published R_T of 45-FJ.
+* the mobilisation calibration: the d_m that reproduces each published R_T of 45-FJ;
+* the optional effects of issue 10 on the paper law (45-FJ, 100 and 30 mm): R_T over the paper's cycle
+  window from rest, and the periodic and window R_T with a series compliance at each end of the stated band.
 
 ``tests/test_rft_headlines.py`` holds the model to ``golden/headlines.json`` within TOLERANCES.  The file
 changes only by the deliberate command
@@ -32,7 +34,11 @@ RT_CASES = [(name, 100.0) for name in ("30-FJ", "30-noFJ", "45-FJ", "45-noFJ", "
 MOBILISATION_MM = (0.0, 5.0, 10.0, 20.0)
 
 
-GROUPS = ("work_map", "translation_ratio", "mobilisation_calibration")
+#: The series-compliance band of issue 10 (N/m per pair): the paper gives no stiffness, so a stated band
+#: (choice of this project), never a fit.
+COMPLIANCE_BAND_N_PER_M = (2_000.0, 10_000.0)
+
+GROUPS = ("work_map", "translation_ratio", "mobilisation_calibration", "effects")
 
 
 def headline_figures(groups=GROUPS) -> dict:
@@ -55,6 +61,14 @@ def headline_figures(groups=GROUPS) -> dict:
         for dm in MOBILISATION_MM:
             r = burrow(design(name), s * 1e-3, paper_period_s(s), mobilisation_m=dm * 1e-3)
             out["translation_ratio"][f"{name}_{s:.0f}mm_dm{dm:g}mm"] = {"value": r.translation_ratio, "unit": "fraction"}
+    for s in sorted(BURROWER_RUNS) if "effects" in groups else ():
+        for k in (None,) + COMPLIANCE_BAND_N_PER_M:
+            r = burrow(design("45-FJ"), s * 1e-3, paper_period_s(s), compliance_n_per_m=k)
+            ks = "rigid" if k is None else f"k{k:g}N_per_m"
+            if k is not None:
+                out["effects"][f"45-FJ_{s:.0f}mm_{ks}"] = {"value": r.translation_ratio, "unit": "fraction"}
+            out["effects"][f"45-FJ_{s:.0f}mm_{ks}_paper_window"] = {"value": r.translation_ratio_paper_window,
+                                                                     "unit": "fraction"}
     for s, (rt_id, _) in sorted(BURROWER_RUNS.items()) if "mobilisation_calibration" in groups else ():
         dm = mobilisation_for_ratio(design("45-FJ"), s * 1e-3, value(rt_id), paper_period_s(s))
         out["mobilisation_calibration"][f"d_m_reproducing_{rt_id}"] = {

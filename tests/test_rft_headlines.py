@@ -45,6 +45,7 @@ def test_the_golden_file_holds_every_readme_figure():
     g = H.read_golden()
     assert len(g["work_map"]) == len(H.WORKMAP_STROKES_MM) + 1
     assert len(g["translation_ratio"]) == len(H.RT_CASES) * len(H.MOBILISATION_MM)
+    assert len(g["effects"]) == 2 * (1 + 2 * len(H.COMPLIANCE_BAND_N_PER_M))
     assert all(v["value"] is not None for v in g["mobilisation_calibration"].values())
 
 
@@ -61,3 +62,13 @@ def test_a_30_percent_stronger_penetration_moves_the_work_map_out_of_tolerance(m
 def test_only_the_deliberate_command_writes_the_golden_file():
     p = subprocess.run(["git", "-C", str(ROOT), "grep", "-l", "write_golden("], capture_output=True, text=True)
     assert set(p.stdout.split()) == {"rft_model/headlines.py", "tests/test_rft_headlines.py"}
+
+
+def test_the_effects_of_issue_10_match_the_golden_file():
+    """The paper law's R_T over the paper's cycle window and with the stated compliance band (README)."""
+    now = H.headline_figures(("effects",))
+    bad = H.compare(now, {"effects": H.read_golden()["effects"]})
+    assert not bad, "headline figures moved:\n" + "\n".join(bad)
+    e = now["effects"]
+    # the band lowers R_T, the stiffer end less: 2,000 < 10,000 N/m < rigid (the rigid value is pinned above)
+    assert e["45-FJ_30mm_k2000N_per_m"]["value"] < e["45-FJ_30mm_k10000N_per_m"]["value"]
