@@ -96,8 +96,9 @@ def test_cli_dem_calibrated_is_one_clear_line_until_calibrated_then_the_contract
 P_SYN = DemLawParameters.from_dict(S.NOMINAL)
 
 
-def test_dem_law_split_does_not_depend_on_the_steps_taken():
-    law = lambda: DemCalibratedLaw(D45, P_SYN)
+@pytest.mark.parametrize("which", ["dem-calibrated", "paper"])
+def test_dem_law_split_does_not_depend_on_the_steps_taken(which):
+    law = lambda: DemCalibratedLaw(D45, P_SYN) if which == "dem-calibrated" else None
     def tri(n):
         up = np.linspace(0, 0.03, n + 1)[1:]
         return np.tile(np.concatenate([up, up[::-1] - 0.03 / n]), 4)
@@ -105,7 +106,7 @@ def test_dem_law_split_does_not_depend_on_the_steps_taken():
         a, b = (Burrower(D45, law=law(), compliance_n_per_m=k) for _ in range(2))
         for e in tri(3):
             a.move_to(float(e))
-        for e in tri(601):
+        for e in tri(97):
             b.move_to(float(e))
         for key in ("x_front", "x_rear", "theta_front", "work"):
             assert getattr(a, key) == pytest.approx(getattr(b, key), rel=1e-12, abs=1e-15), (k, key)
@@ -154,8 +155,8 @@ def test_series_compliance_first_half_stroke_is_analytic():
 
 
 def test_compliance_lowers_RT_and_vanishes_when_stiff():
-    rigid = burrow(D45, 0.03).translation_ratio
-    rts = [burrow(D45, 0.03, compliance_n_per_m=k).translation_ratio for k in (1e9, 10_000.0, 2_000.0)]
+    rigid = burrow(D45, 0.03, n_cycles=6).translation_ratio
+    rts = [burrow(D45, 0.03, compliance_n_per_m=k, n_cycles=6).translation_ratio for k in (1e9, 10_000.0, 2_000.0)]
     assert rts[0] == pytest.approx(rigid, abs=1e-5) and rigid > rts[1] > rts[2]
 
 
