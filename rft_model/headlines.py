@@ -37,6 +37,9 @@ MOBILISATION_MM = (0.0, 5.0, 10.0, 20.0)
 #: The series-compliance band of issue 10 (N/m per pair): the paper gives no stiffness, so a stated band
 #: (choice of this project), never a fit.
 COMPLIANCE_BAND_N_PER_M = (2_000.0, 10_000.0)
+#: The effects are shown on the rigid-plastic paper law and with one mobilisation length (the nearest
+#: MOBILISATION_MM column to the DEM reversal's fit, README).
+EFFECTS_MOBILISATION_MM = (0.0, 20.0)
 
 GROUPS = ("work_map", "translation_ratio", "mobilisation_calibration", "effects")
 
@@ -62,13 +65,15 @@ def headline_figures(groups=GROUPS) -> dict:
             r = burrow(design(name), s * 1e-3, paper_period_s(s), mobilisation_m=dm * 1e-3)
             out["translation_ratio"][f"{name}_{s:.0f}mm_dm{dm:g}mm"] = {"value": r.translation_ratio, "unit": "fraction"}
     for s in sorted(BURROWER_RUNS) if "effects" in groups else ():
-        for k in (None,) + COMPLIANCE_BAND_N_PER_M:
-            r = burrow(design("45-FJ"), s * 1e-3, paper_period_s(s), compliance_n_per_m=k)
-            ks = "rigid" if k is None else f"k{k:g}N_per_m"
-            if k is not None:
-                out["effects"][f"45-FJ_{s:.0f}mm_{ks}"] = {"value": r.translation_ratio, "unit": "fraction"}
-            out["effects"][f"45-FJ_{s:.0f}mm_{ks}_paper_window"] = {"value": r.translation_ratio_paper_window,
-                                                                     "unit": "fraction"}
+        for dm in EFFECTS_MOBILISATION_MM:
+            for k in (None,) + COMPLIANCE_BAND_N_PER_M:
+                r = burrow(design("45-FJ"), s * 1e-3, paper_period_s(s), mobilisation_m=dm * 1e-3,
+                           compliance_n_per_m=k)
+                tag = f"45-FJ_{s:.0f}mm_dm{dm:g}mm_" + ("rigid" if k is None else f"k{k:g}N_per_m")
+                if k is not None:
+                    out["effects"][tag] = {"value": r.translation_ratio, "unit": "fraction"}
+                out["effects"][tag + "_paper_window"] = {"value": r.translation_ratio_paper_window,
+                                                         "unit": "fraction"}
     for s, (rt_id, _) in sorted(BURROWER_RUNS.items()) if "mobilisation_calibration" in groups else ():
         dm = mobilisation_for_ratio(design("45-FJ"), s * 1e-3, value(rt_id), paper_period_s(s))
         out["mobilisation_calibration"][f"d_m_reproducing_{rt_id}"] = {

@@ -45,7 +45,7 @@ def test_the_golden_file_holds_every_readme_figure():
     g = H.read_golden()
     assert len(g["work_map"]) == len(H.WORKMAP_STROKES_MM) + 1
     assert len(g["translation_ratio"]) == len(H.RT_CASES) * len(H.MOBILISATION_MM)
-    assert len(g["effects"]) == 2 * (1 + 2 * len(H.COMPLIANCE_BAND_N_PER_M))
+    assert len(g["effects"]) == 2 * len(H.EFFECTS_MOBILISATION_MM) * (1 + 2 * len(H.COMPLIANCE_BAND_N_PER_M))
     assert all(v["value"] is not None for v in g["mobilisation_calibration"].values())
 
 
@@ -71,4 +71,4 @@ def test_the_effects_of_issue_10_match_the_golden_file():
     assert not bad, "headline figures moved:\n" + "\n".join(bad)
     e = now["effects"]
     # the band lowers R_T, the stiffer end less: 2,000 < 10,000 N/m < rigid (the rigid value is pinned above)
-    assert e["45-FJ_30mm_k2000N_per_m"]["value"] < e["45-FJ_30mm_k10000N_per_m"]["value"]
+    assert e["45-FJ_30mm_dm0mm_k2000N_per_m"]["value"] < e["45-FJ_30mm_dm0mm_k10000N_per_m"]["value"]
