@@ -382,7 +382,29 @@ def _rft_section(folder: Path, m: dict) -> str:
             + "<h4>R_T of the quasi-static burrower</h4>" + rt_table
             + "<h4>The mobilisation length that reproduces each published R_T</h4>"
             + _table(["stroke", "robot's R_T", "d_m reproducing it"], cal_rows)
+            + _effects_table(folder)
             + _img(folder / "trajectory.png", "The paper's 8-cycle run in the RFT burrower (cf. Fig. 13 A)"))
+
+
+def _effects_table(folder: Path) -> str:
+    """R_T of 45-FJ with the optional effects (compliance band, the paper's window from rest) and the
+    DEM-calibrated law, as validation.rft_predictions.effects_table wrote it."""
+    path = folder / "effects_45FJ.csv"
+    if not path.exists():
+        return ""
+    rows = []
+    for r in pd.read_csv(path, keep_default_na=True).itertuples():
+        note = r.note if isinstance(r.note, str) else ""
+        law = r.law + ("" if r.law != "paper" else (" rigid-plastic" if r.mobilisation_mm == 0 else f", d_m = {r.mobilisation_mm:g} mm"))
+        rows.append("<tr>" + text_cell(law) + cell(r.stroke_mm, 3, "mm")
+                    + cell(r.compliance_n_per_m, 5, "N/m", "rigid") + cell(100 * r.translation_ratio, 3, "%", note or "not computed")
+                    + cell(100 * r.translation_ratio_paper_window, 3, "%", note or "not computed")
+                    + cell(100 * r.translation_ratio_u, 2, "%", "no seeds" if not note else "not computed")
+                    + cell(100 * r.paper_translation_ratio, 3, "%") + "</tr>")
+    return ("<h4>R_T of 45-FJ with the optional effects (issue 10): series compliance (a stated band, the paper "
+            "gives no stiffness), the paper's cycle window from rest, the DEM-calibrated law</h4>"
+            + _table(["law", "stroke", "compliance per pair", "R_T periodic", "R_T cycles 1-8 from rest",
+                      "u (seeds)", "robot (Sec. 4.3)"], rows))
 
 
 def _scene_section(root: Path, name: str, e: dict) -> str:

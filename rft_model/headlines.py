@@ -23,6 +23,8 @@ import math
 import sys
 from pathlib import Path
 
+from .locomotion import COMPLIANCE_BAND_N_PER_M      # the stated band of issue 10 (one home)
+
 GOLDEN = Path(__file__).resolve().parent / "golden" / "headlines.json"
 
 #: Tolerances of the golden comparison, per unit: far below any change worth a decision (the work map's
@@ -34,9 +36,6 @@ RT_CASES = [(name, 100.0) for name in ("30-FJ", "30-noFJ", "45-FJ", "45-noFJ", "
 MOBILISATION_MM = (0.0, 5.0, 10.0, 20.0)
 
 
-#: The series-compliance band of issue 10 (N/m per pair): the paper gives no stiffness, so a stated band
-#: (choice of this project), never a fit.
-COMPLIANCE_BAND_N_PER_M = (2_000.0, 10_000.0)
 #: The effects are shown on the rigid-plastic paper law and with one mobilisation length (the nearest
 #: MOBILISATION_MM column to the DEM reversal's fit, README).
 EFFECTS_MOBILISATION_MM = (0.0, 20.0)

@@ -579,6 +579,11 @@ def paper_window(cycles: list, cycles_to_periodic: int | None, n: int = PAPER_WI
     return sum(c["displacement_m"] for c in cyc) / stroke if stroke > 0 else math.nan
 
 
+#: The series-compliance band of issue 10 (N/m per pair, mounts and actuator): the paper gives no
+#: stiffness, so R_T is shown at both ends of a stated band (choice of this project), never fitted.
+COMPLIANCE_BAND_N_PER_M = (2_000.0, 10_000.0)
+
+
 def check_compliance(compliance_n_per_m):
     """None (rigid) or a series stiffness per pair in (0, 1e9] N/m."""
     if compliance_n_per_m is None:

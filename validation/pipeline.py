@@ -137,6 +137,7 @@ def rft_predictions(out_dir: Path) -> dict:
     tables["workmap_grid"], tables["workmap_optimum"] = grid, opt
     tables["stage_forces"] = rp.stage_force_table()
     tables["translation_ratios"] = rt = rp.translation_ratio_table()
+    tables["effects_45FJ"] = rp.effects_table(rt)
     tables["mobilisation_calibration"] = cal = rp.mobilisation_calibration()
     tables["trajectory_45FJ_100mm"] = rp.trajectory_table()
     kin, kin_meta = rp.kinematics_check()

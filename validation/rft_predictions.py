@@ -11,7 +11,9 @@ from rft_model.calibrate import PAPER_RT_45FJ, mobilisation_for_ratio
 from rft_model.designs import (CLOSE_DISTANCE_45FJ_M, DESIGNS, OPEN_DISTANCE_45FJ_M, SCALING_ASSUMPTION,
                                design)
 from rft_model.forces import StageForces, stage_path
-from rft_model.locomotion import burrow
+from rft_model.dem_law import CalibrationMissing, predict
+from rft_model.headlines import EFFECTS_MOBILISATION_MM
+from rft_model.locomotion import COMPLIANCE_BAND_N_PER_M, burrow
 from rft_model.references import as_records, paper_period_s, published
 from rft_model.workmap import PAPER_OPTIMUM_60MM_DEG, crossover_stroke_mm, optimum_at, optimum_theta_max
 
@@ -63,9 +65,49 @@ def translation_ratio_table():
                 r = burrow(d, s * 1e-3, PERIOD_S[s], mobilisation_m=dm * 1e-3)
                 paper = PAPER_RT_45FJ.get(s * 1e-3) if name == "45-FJ" else None
                 rows.append({"design": name, "stroke_mm": s, "mobilisation_mm": dm,
-                             "translation_ratio": r.translation_ratio, "cycles_to_periodic": r.cycles_to_periodic,
+                             "translation_ratio": r.translation_ratio,
+                             "translation_ratio_paper_window": r.translation_ratio_paper_window,
+                             "cycles_to_periodic": r.cycles_to_periodic,
                              "mean_power_W": r.mean_power_W,
                              "paper_translation_ratio": paper if paper is not None else math.nan})
+    return pd.DataFrame(rows)
+
+
+def effects_table(rt: pd.DataFrame) -> pd.DataFrame:
+    """R_T of 45-FJ at 30 and 100 mm with the optional effects of issue 10 (periodic and over the paper's
+    cycle window from rest): the paper law rigid-plastic and with one d_m, each rigid and at both ends of
+    the stated compliance band; the DEM-calibrated law when its calibration is archived (a row saying it
+    is not, otherwise).  rt: translation_ratio_table() (its rigid rows are reused)."""
+    rows = []
+    for s in STROKES_MM:
+        paper = PAPER_RT_45FJ.get(s * 1e-3)
+        for dm in EFFECTS_MOBILISATION_MM:
+            g = rt[(rt.design == "45-FJ") & (rt.stroke_mm == s) & (rt.mobilisation_mm == dm)]
+            if len(g):
+                rows.append({"law": "paper", "stroke_mm": s, "mobilisation_mm": dm, "compliance_n_per_m": math.nan,
+                             "translation_ratio": float(g.translation_ratio.iloc[0]),
+                             "translation_ratio_paper_window": float(g.translation_ratio_paper_window.iloc[0]),
+                             "translation_ratio_u": math.nan, "paper_translation_ratio": paper, "note": ""})
+            for k in COMPLIANCE_BAND_N_PER_M:
+                r = burrow(design("45-FJ"), s * 1e-3, PERIOD_S[s], mobilisation_m=dm * 1e-3, compliance_n_per_m=k)
+                rows.append({"law": "paper", "stroke_mm": s, "mobilisation_mm": dm, "compliance_n_per_m": k,
+                             "translation_ratio": r.translation_ratio,
+                             "translation_ratio_paper_window": r.translation_ratio_paper_window,
+                             "translation_ratio_u": math.nan, "paper_translation_ratio": paper, "note": ""})
+        for k in (None,) + COMPLIANCE_BAND_N_PER_M:
+            row = {"law": "dem-calibrated", "stroke_mm": s, "mobilisation_mm": math.nan,
+                   "compliance_n_per_m": math.nan if k is None else k, "paper_translation_ratio": paper}
+            try:
+                r, u = predict(design("45-FJ"), s * 1e-3, PERIOD_S[s], compliance_n_per_m=k)
+                row.update(translation_ratio=r.translation_ratio,
+                           translation_ratio_paper_window=r.translation_ratio_paper_window,
+                           translation_ratio_u=u["translation_ratio_u"], note="")
+            except CalibrationMissing as e:
+                row.update(translation_ratio=math.nan, translation_ratio_paper_window=math.nan,
+                           translation_ratio_u=math.nan, note=str(e))
+                rows.append(row)
+                break
+            rows.append(row)
     return pd.DataFrame(rows)
 
 
