@@ -136,7 +136,7 @@ def test_dem_law_is_refused_for_a_design_it_was_not_calibrated_for():
 
 def test_predict_gives_the_seeds_uncertainty(synthetic):
     _, cal = synthetic
-    res, u = predict(D45, 0.03, 3.5, calibration=cal)
+    res, u = predict(D45, 0.03, 2.0, calibration=cal)     # quasi-static: the period does not enter R_T
     assert 0 < u["translation_ratio_u"] < 0.2 and len(u["translation_ratio_per_seed"]) == 3
     assert math.isfinite(res.translation_ratio_paper_window)
 
