@@ -12,8 +12,8 @@ This module imports nothing from the project for that reason.
   (side, previous travel s_prev, d): d minimises the squared misfit of min(K s, R(theta(s))), K =
   R(theta at the reversal) / d, over the leg's first MOBILISATION_WINDOW_M, with the measured angle; the first leg of a
   run is a start from rest (s_prev = 0).  Per side, (d_0, d_inf, lambda) of d_0 + (d_inf - d_0)
-  (1 - exp(-s_prev / lambda)) by bounded least squares: the hypothesis the fit tests (its residuals are
-  written beside it).
+  (1 - exp(-s_prev / lambda)) by bounded least squares: the hypothesis the fit tests (its rms residual is
+  written beside the rms of its null, one d whatever s_prev).
 * Uncertainty: the same fit for each seed alone; the parameters' standard uncertainty is the seeds'
   standard deviation over sqrt(n); the central parameters are the fit to all seeds pooled.
 
@@ -201,6 +201,9 @@ def _fit(runs: Path, seeds: list[int], extra: list[str]) -> tuple[dict, dict]:
     for mode in (ANCHOR, PENETRATE):
         mob[mode], rms[f"{mode}_mobilisation_rms_mm"] = fit_mobilisation(pts, mode)
         rms[f"{mode}_mobilisation_rms_mm"] *= 1e3
+        # the hypothesis against its null: one d whatever the previous travel (the rms about the mean)
+        d = np.array([q["d_mm"] for q in pts if q["mode"] == mode])
+        rms[f"{mode}_constant_d_rms_mm"] = float(np.sqrt(np.mean((d - d.mean()) ** 2)))
     params = {"anchor_N": list(curves[ANCHOR]), "penetrate_N": list(curves[PENETRATE]),
               "anchor_mobilisation_m": list(mob[ANCHOR]), "penetrate_mobilisation_m": list(mob[PENETRATE])}
     quality = dict(rms, steady_points={k: [[math.degrees(t), f] for t, f in v] for k, v in steady.items()},

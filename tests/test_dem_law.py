@@ -96,9 +96,14 @@ def test_cli_dem_calibrated_is_one_clear_line_until_calibrated_then_the_contract
 P_SYN = DemLawParameters.from_dict(S.NOMINAL)
 
 
-@pytest.mark.parametrize("which", ["dem-calibrated", "paper"])
+#: a penetrating force that grows as the foot closes (c1 < 0, the shape the partial DEM fit shows): the
+#: envelope is the force itself, not a ramp-then-plateau
+P_RISING = DemLawParameters.from_dict({**S.NOMINAL, "penetrate_N": [2.2, -1.1]})
+
+
+@pytest.mark.parametrize("which", ["dem-calibrated", "dem-calibrated-rising", "paper"])
 def test_dem_law_split_does_not_depend_on_the_steps_taken(which):
-    law = lambda: DemCalibratedLaw(D45, P_SYN) if which == "dem-calibrated" else None
+    law = lambda: (None if which == "paper" else DemCalibratedLaw(D45, P_RISING if "rising" in which else P_SYN))
     def tri(n):
         up = np.linspace(0, 0.03, n + 1)[1:]
         return np.tile(np.concatenate([up, up[::-1] - 0.03 / n]), 4)
@@ -158,6 +163,8 @@ def test_compliance_lowers_RT_and_vanishes_when_stiff():
     rigid = burrow(D45, 0.03, n_cycles=6).translation_ratio
     rts = [burrow(D45, 0.03, compliance_n_per_m=k, n_cycles=6).translation_ratio for k in (1e9, 10_000.0, 2_000.0)]
     assert rts[0] == pytest.approx(rigid, abs=1e-5) and rigid > rts[1] > rts[2]
+    back = burrow(D45, 0.03, compliance_n_per_m=2_000.0, n_cycles=6, orientation=-1)
+    assert back.translation_ratio == pytest.approx(-rts[2], rel=1e-12)     # feet turned round: mirrored
 
 
 def test_paper_window_is_the_mean_of_the_first_cycles_from_rest():
