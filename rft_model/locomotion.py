@@ -414,7 +414,8 @@ class Burrower:
 
     @property
     def work(self) -> float:
-        """Actuator work since the start, J (= the work against both pairs' resistance)."""
+        """Actuator work since the start, J (= the work against both pairs' resistance; a series spring's
+        elastic energy is not counted: it is returned as the spring unloads)."""
         if self.hf is None:
             return self.work0
         return self.work0 + self.hf.work(self.sf) + self.hr.work(self.sr)
@@ -667,10 +668,11 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
     return res
 
 
-def drive(design: FootDesign, extension_m, mobilisation_m: float = 0.0, orientation: int = +1) -> dict:
+def drive(design: FootDesign, extension_m, mobilisation_m: float = 0.0, orientation: int = +1, law=None,
+          compliance_n_per_m: float | None = None) -> dict:
     """Follow an arbitrary actuator extension path (the FMU's external drive); returns arrays of the
     state after each sample."""
-    b = Burrower(design, mobilisation_m, orientation)
+    b = Burrower(design, mobilisation_m, orientation, law, compliance_n_per_m)
     keys = ("x_front_m", "x_rear_m", "theta_front_rad", "theta_rear_rad", "force_front_N", "force_rear_N",
             "actuator_force_N", "work_J")
     out = {k: [] for k in keys}
