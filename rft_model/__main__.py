@@ -1,4 +1,4 @@
-"""Command line of the RFT model: ``python -m rft_model {work-map,burrow} ... [--json]``.
+"""Command line of the RFT model: ``python -m rft_model {work-map,burrow,pair-motion} ... [--json]``.
 
 Bad input gets one line on stderr and exit status 2.
 """
@@ -13,7 +13,7 @@ import numpy as np
 
 from .designs import DESIGNS, SCALING_ASSUMPTION, design
 from .dem_law import predict
-from .locomotion import burrow
+from .locomotion import burrow, pair_motion
 
 LAWS = ("paper", "dem-calibrated")
 from .workmap import PAPER_OPTIMUM_60MM_DEG, optimum_theta_max
@@ -37,16 +37,8 @@ def _finite(text: str) -> float:
     return v
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="python -m rft_model", description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
-    w = sub.add_parser("work-map", help="net work per cycle of one foot; optimum theta_max (paper Fig. 11)")
-    w.add_argument("--stroke-mm", type=_finite, required=True, help="stroke, mm (> 0)")
-    w.add_argument("--theta-max-from-deg", type=_finite, default=20.0, help="grid start, deg (default 20)")
-    w.add_argument("--theta-max-to-deg", type=_finite, default=80.0, help="grid end, deg (default 80)")
-    w.add_argument("--n", type=int, default=121, help="grid points in theta_max (default 121)")
-    w.add_argument("--json", action="store_true", help="print JSON")
-    b = sub.add_parser("burrow", help="quasi-static free locomotion; translation ratio R_T")
+def _burrow_arguments(b):
+    """The burrower's options, shared by burrow and pair-motion."""
     b.add_argument("--design", default="45-FJ", help=f"one of {', '.join(DESIGNS)} (default 45-FJ)")
     b.add_argument("--stroke-mm", type=_finite, required=True, help="actuator stroke, mm (> 0)")
     b.add_argument("--period-s", type=_finite, default=_PERIOD_S,
@@ -58,7 +50,26 @@ def _parser() -> argparse.ArgumentParser:
                         "archived DEM calibration runs, rft_model/calibration/dem_calibrated.json)")
     b.add_argument("--compliance-n-per-m", type=_finite, default=None,
                    help="series stiffness behind each foot pair, N/m (default: rigid)")
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="python -m rft_model", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
+    w = sub.add_parser("work-map", help="net work per cycle of one foot; optimum theta_max (paper Fig. 11)")
+    w.add_argument("--stroke-mm", type=_finite, required=True, help="stroke, mm (> 0)")
+    w.add_argument("--theta-max-from-deg", type=_finite, default=20.0, help="grid start, deg (default 20)")
+    w.add_argument("--theta-max-to-deg", type=_finite, default=80.0, help="grid end, deg (default 80)")
+    w.add_argument("--n", type=int, default=121, help="grid points in theta_max (default 121)")
+    w.add_argument("--json", action="store_true", help="print JSON")
+    b = sub.add_parser("burrow", help="quasi-static free locomotion; translation ratio R_T")
+    _burrow_arguments(b)
     b.add_argument("--json", action="store_true", help="print JSON")
+    m = sub.add_parser("pair-motion", help="one pair's legs over the last cycles of a burrow run (for driving "
+                       "a DEM foot pair through the motion the model predicts)")
+    _burrow_arguments(m)
+    m.add_argument("--pair", choices=("front", "rear"), default="front", help="which pair (default front)")
+    m.add_argument("--cycles", type=int, default=3, help="cycles of legs, from the end of the run (default 3)")
+    m.add_argument("--json", action="store_true", help="print JSON")
     return p
 
 
@@ -84,7 +95,7 @@ def _work_map(a) -> dict:
     return out
 
 
-def _burrow(a) -> dict:
+def _burrow(a, keep_result: bool = False):
     if a.stroke_mm <= 0:
         raise ValueError(f"--stroke-mm must be > 0 mm, got {a.stroke_mm:g}")
     if a.mobilisation_mm < 0:
@@ -101,6 +112,8 @@ def _burrow(a) -> dict:
     else:
         r = burrow(d, a.stroke_mm * 1e-3, a.period_s, mobilisation_m=a.mobilisation_mm * 1e-3,
                    compliance_n_per_m=a.compliance_n_per_m)
+    if keep_result:
+        return r
     out = r.summary()
     out.update(extra)
     out["periodic"] = r.cycles_to_periodic is not None
@@ -109,10 +122,20 @@ def _burrow(a) -> dict:
     return out
 
 
+def _pair_motion(a) -> dict:
+    if not 1 <= a.cycles <= 4:
+        raise ValueError(f"--cycles must be in [1, 4] (a DEM deck takes up to 8 legs), got {a.cycles}")
+    r = _burrow(a, keep_result=True)
+    out = pair_motion(r, a.pair, a.cycles)
+    out.update(design=a.design, stroke_mm=a.stroke_mm, law=a.law, compliance_n_per_m=a.compliance_n_per_m,
+               translation_ratio=r.translation_ratio, periodic=r.cycles_to_periodic is not None)
+    return out
+
+
 def main(argv=None) -> int:
     a = _parser().parse_args(argv)
     try:
-        out = _work_map(a) if a.cmd == "work-map" else _burrow(a)
+        out = {"work-map": _work_map, "burrow": _burrow, "pair-motion": _pair_motion}[a.cmd](a)
     except ValueError as e:
         print(f"python -m rft_model {a.cmd}: error: {e}", file=sys.stderr)
         return 2

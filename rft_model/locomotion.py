@@ -668,6 +668,38 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
     return res
 
 
+def pair_motion(result: BurrowResult, pair: str = "front", cycles: int = 3) -> dict:
+    """The motion of one pair over the last ``cycles`` cycles of a run, as legs for a DEM drag of one foot
+    pair (issue 10, item 4: drive DEM through the motion the model predicts): per half-stroke the pair's
+    displacement (it moves one way only within a half-stroke), the legs' lengths (m, a leg of zero length
+    merges its neighbours), the first leg's direction in the pair's own frame (+1 with its feet, i.e.
+    penetrating; -1 anchoring), each leg's mode, and the pair's angle where the legs start.  Samples at the
+    turning points are exact (t = k T / 2)."""
+    if pair not in ("front", "rear"):
+        raise ValueError(f"pair must be front or rear, got {pair!r}")
+    n_half = 2 * cycles
+    if not (isinstance(cycles, int) and cycles >= 1) or len(result.cycles) < cycles:
+        raise ValueError(f"cycles must be an integer in [1, {len(result.cycles)}] (the run's cycles), got {cycles!r}")
+    x = result.x_front_m if pair == "front" else result.x_rear_m
+    th = result.theta_front_rad if pair == "front" else result.theta_rear_rad
+    per_half = (len(x) - 1) // (2 * len(result.cycles))
+    turns = np.arange(len(x))[::per_half][-(n_half + 1):]
+    steps = np.diff(x[turns])
+    legs, dirs = [], []
+    for d in steps:
+        if d == 0.0:
+            continue
+        sgn = 1 if d > 0 else -1
+        if dirs and dirs[-1] == sgn:
+            legs[-1] += abs(float(d))
+        else:
+            legs.append(abs(float(d)))
+            dirs.append(sgn)
+    return {"pair": pair, "cycles": cycles, "legs_m": legs, "first_dir": dirs[0] if dirs else 0,
+            "modes": [PENETRATE if s > 0 else ANCHOR for s in dirs],
+            "theta_start_deg": math.degrees(float(th[turns[0]])), "half_stroke_displacements_m": steps.tolist()}
+
+
 def drive(design: FootDesign, extension_m, mobilisation_m: float = 0.0, orientation: int = +1, law=None,
           compliance_n_per_m: float | None = None) -> dict:
     """Follow an arbitrary actuator extension path (the FMU's external drive); returns arrays of the

@@ -182,3 +182,16 @@ def test_cli_bad_new_options_are_one_line_and_status_2(args):
                        capture_output=True, text=True, cwd=REPO, timeout=120)
     assert p.returncode == 2 and p.stdout == "" and len(p.stderr.strip().splitlines()) == 1
     assert "Traceback" not in p.stderr
+
+
+def test_pair_motion_is_the_predicted_slip_and_push_of_one_pair():
+    from rft_model.locomotion import pair_motion
+    r = burrow(D45, 0.03, mobilisation_m=0.0144)
+    m = pair_motion(r, "front", 3)
+    assert m["first_dir"] == 1 and m["modes"] == ["penetrate", "anchor"] * 3     # the front pushes, then slips back
+    net = sum(m["half_stroke_displacements_m"]) / 3
+    assert net == pytest.approx(r.translation_ratio * 0.03, rel=1e-9)              # periodic: the body's advance
+    rear = pair_motion(r, "rear", 2)
+    assert rear["modes"] == ["anchor", "penetrate"] * 2 and len(rear["legs_m"]) == 4
+    with pytest.raises(ValueError, match="cycles must be"):
+        pair_motion(burrow(D45, 0.03, n_cycles=2), "front", 3)
