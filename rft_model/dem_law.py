@@ -73,6 +73,10 @@ class DemLawParameters:
         vals = self.anchor_N + self.penetrate_N + self.anchor_mobilisation_m + self.penetrate_mobilisation_m
         if len(vals) != 10 or not all(math.isfinite(v) for v in vals):
             raise ValueError("DEM law parameters must be 2 + 2 force and 3 + 3 mobilisation values, all finite")
+        for name, (c0, c1) in (("anchor", self.anchor_N), ("penetrate", self.penetrate_N)):
+            if c0 <= 0 or c0 + c1 <= 0:
+                raise ValueError(f"the {name} steady force c0 + c1 sin(theta) must be > 0 N over 0-90 deg "
+                                 f"(c0 > 0, c0 + c1 > 0), got c0 = {c0!r}, c1 = {c1!r}")
         for name, (d0, dinf, lam) in (("anchor", self.anchor_mobilisation_m), ("penetrate", self.penetrate_mobilisation_m)):
             if d0 < 0 or dinf < 0 or lam <= 0:
                 raise ValueError(f"{name} mobilisation needs d_0 >= 0, d_inf >= 0, lambda > 0 (m), got "
@@ -227,6 +231,8 @@ def predict(design, stroke_m: float, period_s: float, compliance_n_per_m: float 
     calibration's archive digest).  u = the sample standard deviation of the runs with each seed's
     parameters over sqrt(n)."""
     from .locomotion import burrow
+    if design.name != CALIBRATED_DESIGN:       # before the calibration: the more useful line
+        DemCalibratedLaw(design, None)
     cal = calibration if calibration is not None else load_calibration()
     central, per_seed = law_sets(cal, design)
     run = lambda law: burrow(design, stroke_m, period_s, law=law, compliance_n_per_m=compliance_n_per_m)

@@ -6,7 +6,8 @@
   at 30 mm, mobilisation off and d_m = 5, 10, 20 mm;
 * the mobilisation calibration: the d_m that reproduces each published R_T of 45-FJ;
 * the optional effects of issue 10 on the paper law (45-FJ, 100 and 30 mm): R_T over the paper's cycle
-  window from rest, and the periodic and window R_T with a series compliance at each end of the stated band.
+  window from rest (d_m 0 and 20 mm), and the periodic and window R_T of the rigid-plastic law with a
+  series compliance at each end of the stated band.
 
 ``tests/test_rft_headlines.py`` holds the model to ``golden/headlines.json`` within TOLERANCES.  The file
 changes only by the deliberate command
@@ -36,8 +37,8 @@ RT_CASES = [(name, 100.0) for name in ("30-FJ", "30-noFJ", "45-FJ", "45-noFJ", "
 MOBILISATION_MM = (0.0, 5.0, 10.0, 20.0)
 
 
-#: The effects are shown on the rigid-plastic paper law and with one mobilisation length (the nearest
-#: MOBILISATION_MM column to the DEM reversal's fit, README).
+#: The paper's window is shown for the rigid-plastic paper law and with one mobilisation length (the
+#: MOBILISATION_MM column nearest the DEM reversal's fit, README); the compliance band on the former.
 EFFECTS_MOBILISATION_MM = (0.0, 20.0)
 
 GROUPS = ("work_map", "translation_ratio", "mobilisation_calibration", "effects")
@@ -59,20 +60,22 @@ def headline_figures(groups=GROUPS) -> dict:
         out["work_map"][f"optimum_theta_max_at_{s:.0f}mm"] = {"value": optimum_at(s), "unit": "deg"}
     if "work_map" in groups:
         out["work_map"]["stroke_where_60_beats_45"] = {"value": crossover_stroke_mm(45.0, 60.0), "unit": "mm"}
+    runs = {}                          # the rigid runs, shared by the two groups
     for name, s in RT_CASES if "translation_ratio" in groups else ():
         for dm in MOBILISATION_MM:
-            r = burrow(design(name), s * 1e-3, paper_period_s(s), mobilisation_m=dm * 1e-3)
+            runs[name, s, dm] = r = burrow(design(name), s * 1e-3, paper_period_s(s), mobilisation_m=dm * 1e-3)
             out["translation_ratio"][f"{name}_{s:.0f}mm_dm{dm:g}mm"] = {"value": r.translation_ratio, "unit": "fraction"}
     for s in sorted(BURROWER_RUNS) if "effects" in groups else ():
-        for dm in EFFECTS_MOBILISATION_MM:
-            for k in (None,) + COMPLIANCE_BAND_N_PER_M:
-                r = burrow(design("45-FJ"), s * 1e-3, paper_period_s(s), mobilisation_m=dm * 1e-3,
-                           compliance_n_per_m=k)
-                tag = f"45-FJ_{s:.0f}mm_dm{dm:g}mm_" + ("rigid" if k is None else f"k{k:g}N_per_m")
-                if k is not None:
-                    out["effects"][tag] = {"value": r.translation_ratio, "unit": "fraction"}
-                out["effects"][tag + "_paper_window"] = {"value": r.translation_ratio_paper_window,
-                                                         "unit": "fraction"}
+        for dm in EFFECTS_MOBILISATION_MM:        # the paper's window, rigid
+            r = runs.get(("45-FJ", s, dm)) or burrow(design("45-FJ"), s * 1e-3, paper_period_s(s),
+                                                     mobilisation_m=dm * 1e-3)
+            out["effects"][f"45-FJ_{s:.0f}mm_dm{dm:g}mm_rigid_paper_window"] = {
+                "value": r.translation_ratio_paper_window, "unit": "fraction"}
+        for k in COMPLIANCE_BAND_N_PER_M:         # the compliance band, on the rigid-plastic paper law
+            r = burrow(design("45-FJ"), s * 1e-3, paper_period_s(s), compliance_n_per_m=k)
+            tag = f"45-FJ_{s:.0f}mm_dm0mm_k{k:g}N_per_m"
+            out["effects"][tag] = {"value": r.translation_ratio, "unit": "fraction"}
+            out["effects"][tag + "_paper_window"] = {"value": r.translation_ratio_paper_window, "unit": "fraction"}
     for s, (rt_id, _) in sorted(BURROWER_RUNS.items()) if "mobilisation_calibration" in groups else ():
         dm = mobilisation_for_ratio(design("45-FJ"), s * 1e-3, value(rt_id), paper_period_s(s))
         out["mobilisation_calibration"][f"d_m_reproducing_{rt_id}"] = {

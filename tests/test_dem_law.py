@@ -134,9 +134,13 @@ def test_dem_law_first_half_stroke_is_the_analytic_ratchet():
     assert b.sf == pytest.approx(0.1 - s_rear, rel=1e-7) and b.force == pytest.approx(F_pen, rel=1e-12)
 
 
-def test_dem_law_is_refused_for_a_design_it_was_not_calibrated_for():
+def test_dem_law_is_refused_for_a_design_it_was_not_calibrated_for_and_for_bad_constants():
     with pytest.raises(ValueError, match="calibrated for 45-FJ only"):
         DemCalibratedLaw(design("60-FJ"), P_SYN)
+    with pytest.raises(ValueError, match="calibrated for 45-FJ only"):
+        predict(design("60-FJ"), 0.1, 2.0)
+    with pytest.raises(ValueError, match="penetrate steady force"):
+        DemLawParameters.from_dict({**S.NOMINAL, "penetrate_N": [1.0, -1.5]})
 
 
 def test_predict_gives_the_seeds_uncertainty(synthetic):

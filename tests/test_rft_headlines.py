@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.fixture(scope="module")
 def now():
-    return H.headline_figures(("work_map", "translation_ratio"))
+    return H.headline_figures(("work_map", "translation_ratio", "effects"))
 
 
 def test_headline_figures_match_the_golden_file(now):
@@ -45,7 +45,7 @@ def test_the_golden_file_holds_every_readme_figure():
     g = H.read_golden()
     assert len(g["work_map"]) == len(H.WORKMAP_STROKES_MM) + 1
     assert len(g["translation_ratio"]) == len(H.RT_CASES) * len(H.MOBILISATION_MM)
-    assert len(g["effects"]) == 2 * len(H.EFFECTS_MOBILISATION_MM) * (1 + 2 * len(H.COMPLIANCE_BAND_N_PER_M))
+    assert len(g["effects"]) == 2 * (len(H.EFFECTS_MOBILISATION_MM) + 2 * len(H.COMPLIANCE_BAND_N_PER_M))
     assert all(v["value"] is not None for v in g["mobilisation_calibration"].values())
 
 
@@ -64,11 +64,10 @@ def test_only_the_deliberate_command_writes_the_golden_file():
     assert set(p.stdout.split()) == {"rft_model/headlines.py", "tests/test_rft_headlines.py"}
 
 
-def test_the_effects_of_issue_10_match_the_golden_file():
-    """The paper law's R_T over the paper's cycle window and with the stated compliance band (README)."""
-    now = H.headline_figures(("effects",))
-    bad = H.compare(now, {"effects": H.read_golden()["effects"]})
-    assert not bad, "headline figures moved:\n" + "\n".join(bad)
+def test_the_effects_of_issue_10_are_pinned_and_ordered(now):
+    """The paper law's R_T over the paper's cycle window and with the stated compliance band (README; the
+    golden comparison above holds them)."""
     e = now["effects"]
-    # the band lowers R_T, the stiffer end less: 2,000 < 10,000 N/m < rigid (the rigid value is pinned above)
-    assert e["45-FJ_30mm_dm0mm_k2000N_per_m"]["value"] < e["45-FJ_30mm_dm0mm_k10000N_per_m"]["value"]
+    # the band lowers R_T, the stiffer end less: 2,000 < 10,000 N/m < rigid
+    rigid = now["translation_ratio"]["45-FJ_30mm_dm0mm"]["value"]
+    assert e["45-FJ_30mm_dm0mm_k2000N_per_m"]["value"] < e["45-FJ_30mm_dm0mm_k10000N_per_m"]["value"] < rigid

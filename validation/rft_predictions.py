@@ -75,8 +75,8 @@ def translation_ratio_table():
 
 def effects_table(rt: pd.DataFrame) -> pd.DataFrame:
     """R_T of 45-FJ at 30 and 100 mm with the optional effects of issue 10 (periodic and over the paper's
-    cycle window from rest): the paper law rigid-plastic and with one d_m, each rigid and at both ends of
-    the stated compliance band; the DEM-calibrated law when its calibration is archived (a row saying it
+    cycle window from rest): the paper law rigid-plastic (rigid and at both ends of the stated compliance
+    band) and with one d_m; the DEM-calibrated law when its calibration is archived (a row saying it
     is not, otherwise).  rt: translation_ratio_table() (its rigid rows are reused)."""
     rows = []
     for s in STROKES_MM:
@@ -88,8 +88,8 @@ def effects_table(rt: pd.DataFrame) -> pd.DataFrame:
                              "translation_ratio": float(g.translation_ratio.iloc[0]),
                              "translation_ratio_paper_window": float(g.translation_ratio_paper_window.iloc[0]),
                              "translation_ratio_u": math.nan, "paper_translation_ratio": paper, "note": ""})
-            for k in COMPLIANCE_BAND_N_PER_M:
-                r = burrow(design("45-FJ"), s * 1e-3, PERIOD_S[s], mobilisation_m=dm * 1e-3, compliance_n_per_m=k)
+            for k in COMPLIANCE_BAND_N_PER_M if dm == 0 else ():     # the band on the rigid-plastic law
+                r = burrow(design("45-FJ"), s * 1e-3, PERIOD_S[s], compliance_n_per_m=k)
                 rows.append({"law": "paper", "stroke_mm": s, "mobilisation_mm": dm, "compliance_n_per_m": k,
                              "translation_ratio": r.translation_ratio,
                              "translation_ratio_paper_window": r.translation_ratio_paper_window,
