@@ -104,8 +104,9 @@ def test_no_published_number_is_typed_outside_the_references_module():
     for f in _tracked():
         if _is_doc(f) or not re.search(r"\.(py|c|h|json|mk|sh)$|(^|/)Makefile$|(^|/)in\.\w+$", f):
             continue
-        if f.startswith(("fmu/golden/", "validation/reference-data/")):
-            continue      # generated outputs: the archive records the published value it was compared with
+        if f.startswith(("fmu/golden/", "validation/reference-data/", "rft_model/calibration/")):
+            continue      # generated outputs: the archive records the published value it was compared with;
+                          # the DEM calibration (rft_model.dem_fit) holds the archive's own legs and angles
         text = (ROOT / f).read_text(errors="replace")
         hits = _hits_python(f, text) if f.endswith(".py") else _hits_text(f, text)
         for line_no, line, rid in hits:
