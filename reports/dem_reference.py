@@ -179,16 +179,18 @@ def section(summary: dict, archive: Path = ARCHIVE) -> str:
     cost = summary.get("cost_study", [])
     if cost:
         out.append("<h3>Cost of each trick against the full bed (one seed, one build)</h3><table><tr><th>run</th>"
-                   "<th>spheres (active)</th><th>ranks</th><th>wall s</th><th>wall / full</th><th>core-s / full</th>"
+                   "<th>spheres (active)</th><th>ranks</th><th>wall s</th><th>wall / full</th><th>CPU s</th><th>CPU / full</th>"
                    "<th>theta_min error vs full, deg</th><th>seed sd</th><th>closing distance error vs full, mm</th>"
-                   "<th>seed sd</th></tr>")
+                   "<th>seed sd</th><th>end force error vs full, N</th><th>seed sd</th></tr>")
         for r in cost:
             out.append(f"<tr><td>{html.escape(r['note'])}</td><td>{r['n_spheres']} ({r['n_active']})</td>"
                        f"<td>{r['ranks']}</td><td>{_num(r['wall_s'])}</td><td>{_num(r['wall_ratio_to_full'], 2)}</td>"
-                       f"<td>{_num(r['core_s_ratio_to_full'], 2)}</td><td>{_num(r['theta_min_deg_error_vs_full'], 2)}</td>"
+                       f"<td>{_num(r.get('cpu_s'))}</td><td>{_num(r.get('cpu_ratio_to_full'), 2)}</td><td>{_num(r['theta_min_deg_error_vs_full'], 2)}</td>"
                        f"<td>{_num(r['theta_min_deg_seed_sd'], 2)}</td>"
                        f"<td>{_num(r['closing_distance_mm_error_vs_full'], 2)}</td>"
-                       f"<td>{_num(r['closing_distance_mm_seed_sd'], 2)}</td></tr>")
+                       f"<td>{_num(r['closing_distance_mm_seed_sd'], 2)}</td>"
+                       f"<td>{_num(r.get('force_x_total_end_N_error_vs_full'), 2)}</td>"
+                       f"<td>{_num(r.get('force_x_total_end_N_seed_sd'), 2)}</td></tr>")
         out.append("</table>")
     cal = [c for c in summary["cases"] if c["study"] == "calibration"]
     if cal:
@@ -254,12 +256,12 @@ def readme_tables(summary: dict) -> str:
         out += ["", "Cost of each trick against the full bed (45-FJ closing 80 mm, buried, one seed; errors against "
                 "the full bed beside the reference set's seed sd):", ""]
         rows = [[r["note"], f"{r['n_spheres']} ({r['n_active']})", str(r["ranks"]), _num(r["wall_s"], 4),
-                 _num(r["wall_ratio_to_full"], 2), _num(r["core_s_ratio_to_full"], 2),
+                 _num(r["wall_ratio_to_full"], 2), _num(r.get("cpu_s"), 4), _num(r.get("cpu_ratio_to_full"), 2),
                  _num(r.get("theta_min_deg_error_vs_full"), 2), _num(r.get("theta_min_deg_seed_sd"), 2),
                  _num(r.get("closing_distance_mm_error_vs_full"), 2), _num(r.get("closing_distance_mm_seed_sd"), 2),
                  _num(r.get("force_x_total_end_N_error_vs_full"), 2), _num(r.get("force_x_total_end_N_seed_sd"), 2)]
                 for r in cost]
-        out += _md_table(["run", "spheres (active)", "ranks", "wall s", "wall / full", "core-s / full",
+        out += _md_table(["run", "spheres (active)", "ranks", "wall s", "wall / full", "CPU s (all ranks)", "CPU / full",
                           "theta_min error, deg", "seed sd", "closing distance error, mm", "seed sd",
                           "end force error, N", "seed sd"], rows)
     cal = [c for c in summary["cases"] if c["study"] == "calibration"]

@@ -705,9 +705,15 @@ def grain_study(summary: dict) -> dict:
     return out
 
 
+def _mean_prov(case: dict, key: str) -> float | None:
+    vals = [r["provenance"].get(key) for r in case["runs"]]
+    return float(np.mean(vals)) if vals and all(v is not None for v in vals) else None
+
+
 def cost_study(summary: dict) -> list[dict]:
-    """Each cost-cutting effect beside the full bed, on one seed, in one build: wall time as a ratio to the
-    full bed, and its theta_min / closing-distance error against the full bed beside the reference set's
+    """Each cost-cutting effect beside the full bed, on one seed, in one build: wall time and CPU time (the
+    LIGGGHTS child's, all ranks; the machine's load shares the cores, so CPU time is the figure that does not
+    depend on it) as ratios to the full bed, and its theta_min / closing-distance error against the full bed beside the reference set's
     seed scatter (the sd over its pours; the end force is the steady penetrating force after the closing in
     both)."""
     full = _case(summary, "cost-full-45-FJ-closing-buried-d4")
@@ -718,10 +724,13 @@ def cost_study(summary: dict) -> list[dict]:
     for c in summary["cases"]:
         if c["study"] != "cost":
             continue
+        cpu, cpu_full = _mean_prov(c, "cpu_s"), _mean_prov(full, "cpu_s")
         row = {"name": c["name"], "note": c["note"], "ranks": c["ranks"], "n_spheres": c["n_spheres"],
                "n_active": c["n_active"], "wall_s": c["wall_s"]["mean"],
                "wall_ratio_to_full": c["wall_s"]["mean"] / full["wall_s"]["mean"],
-               "core_s_ratio_to_full": c["wall_s"]["mean"] * c["ranks"] / full["wall_s"]["mean"]}
+               "core_s_ratio_to_full": c["wall_s"]["mean"] * c["ranks"] / full["wall_s"]["mean"],
+               "cpu_s": cpu, "cpu_ratio_to_full": cpu / cpu_full if cpu and cpu_full else None,
+               "load_average_1min_start_end": [r["provenance"].get("load_average_1min_start_end") for r in c["runs"]]}
         for key in ("theta_min_deg", "closing_distance_mm", "force_x_total_end_N"):
             a, b = c["facts"].get(key, {}).get("mean"), full["facts"].get(key, {}).get("mean")
             row[f"{key}_error_vs_full"] = (a - b) if a is not None and b is not None else None
