@@ -259,23 +259,33 @@ CALIBRATION_LOCKED_LEGS_M = (0.040, 0.080)
 CALIBRATION_MATRIX_LEGS_M = (0.010, 0.070, 0.040, 0.020, 0.040)
 
 
+#: The calibration runs integrate every grain: in the cost study (summary.json, "cost_study") the active
+#: zone's frozen grains three diameters out nearly double the steady penetrating force of the closing drag,
+#: many times the reference set's seed scatter of that force, while its angle facts stay near that
+#: scatter; forces are what the calibration measures (choice of this project, at a third more CPU time).
+CALIBRATION_ACTIVE_ZONE = False
+
+
 def calibration_cases(ref_bed: BedSpec, grain_d_m: float = 0.004) -> list[Case]:
-    """The reversal-physics calibration runs (issue 10) in the reference configuration, four seeds each."""
+    """The reversal-physics calibration runs (issue 10) in the reference configuration (its bed, gap, depth,
+    speed and pours), four seeds each, on the full bed (CALIBRATION_ACTIVE_ZONE)."""
     tag = f"45-FJ-buried-d{grain_d_m * 1e3:g}"
     legs_txt = "/".join(f"{x * 1e3:g}" for x in CALIBRATION_MATRIX_LEGS_M)
     locked = [Case(f"cal-locked-{a:g}deg-{tag}",
                    reference_scene("45-FJ", grain_d_m, drive="opening", legs_m=CALIBRATION_LOCKED_LEGS_M,
-                                   hinge_locked=True, theta_start_deg=a),
+                                   hinge_locked=True, theta_start_deg=a, active=CALIBRATION_ACTIVE_ZONE),
                    ref_bed, "buried", "calibration", seeds=SEEDS[:4],
                    note=f"hinge locked at {a:g} deg: anchoring, then penetrating "
                         f"({', '.join(f'{x * 1e3:g}' for x in CALIBRATION_LOCKED_LEGS_M)} mm)")
               for a in CALIBRATION_LOCKED_DEG]
     matrix = [Case(f"cal-matrix-anchor-first-{tag}",
-                   reference_scene("45-FJ", grain_d_m, drive="opening", legs_m=CALIBRATION_MATRIX_LEGS_M),
+                   reference_scene("45-FJ", grain_d_m, drive="opening", legs_m=CALIBRATION_MATRIX_LEGS_M,
+                                   active=CALIBRATION_ACTIVE_ZONE),
                    ref_bed, "buried", "calibration", seeds=SEEDS[:4],
                    note=f"free hinge, anchoring first; legs {legs_txt} mm"),
               Case(f"cal-matrix-penetrate-first-{tag}",
-                   reference_scene("45-FJ", grain_d_m, drive="closing", legs_m=CALIBRATION_MATRIX_LEGS_M),
+                   reference_scene("45-FJ", grain_d_m, drive="closing", legs_m=CALIBRATION_MATRIX_LEGS_M,
+                                   active=CALIBRATION_ACTIVE_ZONE),
                    ref_bed, "buried", "calibration", seeds=SEEDS[:4],
                    note=f"free hinge, penetrating first (from theta_max); legs {legs_txt} mm")]
     return locked + matrix
