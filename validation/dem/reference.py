@@ -760,7 +760,33 @@ def harness_metrics(summary: dict) -> dict:
             "stale_runs": sum(c["stale_runs"] for c in summary["cases"]), "cases": cases,
             "experiment": {r["id"]: {k: r.get(k) for k in ("S", "E", "u_num", "u_D", "D", "n", "missed_by")}
                            for r in summary.get("experiment_comparison", [])},
-            "within_band": within}
+            "within_band": within, "cost_within_scatter": cost_within_scatter(summary)}
+
+
+#: A cost-cutting effect's error against the full bed counts as inside the seed scatter when it is at most
+#: this many seed standard deviations (the full bed is one run of its own: about a 95 % band of one run
+#: about the mean; choice of this project).
+COST_SCATTER_FACTOR = 2.0
+_COST_TRICKS = {"cost-active-45-FJ-closing-buried-d4": "active_zone", "cost-cut-45-FJ-closing-buried-d4": "domain_cut",
+                "cost-mpi2-45-FJ-closing-buried-d4": "mpi2"}
+
+
+def cost_within_scatter(summary: dict) -> dict:
+    """Per cost-cutting effect: 1 when each fact's error against the full bed is inside COST_SCATTER_FACTOR
+    seed sd, else 0, with the worst ratio |error| / sd (None until its run is archived)."""
+    out = {}
+    for r in summary.get("cost_study", []):
+        trick = _COST_TRICKS.get(r["name"])
+        if trick is None:
+            continue
+        ratios = {k: abs(r[f"{k}_error_vs_full"]) / r[f"{k}_seed_sd"]
+                  for k in ("theta_min_deg", "closing_distance_mm", "force_x_total_end_N")
+                  if r.get(f"{k}_error_vs_full") is not None and r.get(f"{k}_seed_sd")}
+        if ratios:
+            worst = max(ratios, key=ratios.get)
+            out[trick] = {"within": 1.0 if ratios[worst] <= COST_SCATTER_FACTOR else 0.0,
+                          "worst_fact": worst, "worst_error_over_sd": ratios[worst], "error_over_sd": ratios}
+    return out
 
 
 def archive_digest(archive: Path | None = None) -> str:
