@@ -56,6 +56,16 @@ WAVEFORMS = [("triangle", "constant-speed extension and contraction: the paper's
 #: GLIBC_2.2.5, the x86_64 baseline.  tests/test_fmu_binaries.py measures it again on every build.
 GLIBC_FLOOR = "2.29"
 GLIBC_FLOOR_SYMBOLS = ("exp", "log")
+COUPLING_MODES = [("quasi_static", "no inertia: the exact split of the actuator travel (the default; rft_model.locomotion)"),
+                  ("dynamic", "each pair a body of mass pair_mass_kg, the actuator a stiff PD element tracking the "
+                   "commanded extension; force in, motion out, for coupling (one semi-implicit Euler step per substep)")]
+#: Defaults of the dynamic mode (choices of this project; the paper gives no masses): a pair, with its half
+#: of the actuator and body, 0.1 kg; an actuator stiffness that leaves 0.05 mm of lost travel at 5 N (about
+#: the open pair's anchoring force, docs/references.md) and a damping ratio of about 0.5, where the scheme's
+#: stable step h omega < 2 (sqrt(1 + zeta^2) - zeta) is 1.24 / omega.
+DYN_PAIR_MASS_KG = 0.1
+DYN_STIFFNESS_N_PER_M = 1e5
+DYN_DAMPING_N_S_PER_M = 70.0
 #: LogCategories (the model descriptions and the C header's LOG_CATEGORY_NAMES come from here)
 LOG_CATEGORIES = [("logEvents", "what the FMU did: the design and drive in use at initialisation"),
                   ("logStatusWarning", "a call that succeeded but did something the caller may not expect "
@@ -68,6 +78,7 @@ ENUMS = {
                         "values are the 45-FJ design's")],
     "DriveMode": DRIVE_MODES,
     "Waveform": WAVEFORMS,
+    "CouplingMode": COUPLING_MODES,
 }
 
 
@@ -189,6 +200,36 @@ def variables() -> list[Var]:
         Var("actuator_work_J", "Real", "output", "Cumulative actuator work against the medium", "J"),
         Var("cycle_work_J", "Real", "output", "Actuator work of the last complete cycle", "J"),
         Var("mean_power_W", "Real", "output", "Mean actuator power of the last complete cycle", "W"),
+        # the dynamic coupling mode (appended: the value references above are unchanged)
+        Var("coupling_mode", "Enumeration", "parameter", "quasi_static (default): no inertia, the exact stroke "
+            "split; dynamic: pairs with mass, the actuator a PD element, for coupling (force in, motion out)",
+            start=1, declared="CouplingMode"),
+        Var("pair_mass_kg", "Real", "parameter", "Dynamic mode: mass of each pair (with its share of actuator "
+            "and body); choice of this project, the paper gives none", "kg", start=DYN_PAIR_MASS_KG, min=1e-6,
+            max=1e3),
+        Var("actuator_stiffness_N_per_m", "Real", "parameter", "Dynamic mode: actuator stiffness k of "
+            "F = k (e - (x_front - x_rear)) + c (de/dt - (v_front - v_rear))", "N/m", start=DYN_STIFFNESS_N_PER_M,
+            min=1e-3, max=1e12),
+        Var("actuator_damping_N_s_per_m", "Real", "parameter", "Dynamic mode: actuator damping c of the PD law",
+            "N.s/m", start=DYN_DAMPING_N_S_PER_M, min=0.0, max=1e9),
+        Var("substeps", "Integer", "parameter", "Dynamic mode: integration steps per communication step (1 for "
+            "coupling: the velocity output is then the velocity over the step just taken)", start=1, min=1,
+            max=1000000),
+        Var("v_front_m_per_s", "Real", "output", "Dynamic mode: front pair velocity (over the last substep: "
+            "x(t) = x(t - h) + h v(t)); 0 in the quasi-static mode", "m/s"),
+        Var("v_rear_m_per_s", "Real", "output", "Dynamic mode: rear pair velocity; 0 in the quasi-static mode",
+            "m/s"),
+        Var("medium_force_front_N", "Real", "output", "Force of the medium on the front pair along +x over the last "
+            "(sub)step, signed (RFT or the input)", "N"),
+        Var("medium_force_rear_N", "Real", "output", "Force of the medium on the rear pair along +x, signed", "N"),
+        Var("kinetic_energy_J", "Real", "output", "Dynamic mode: kinetic energy of the two pairs", "J"),
+        Var("medium_work_J", "Real", "output", "Cumulative work absorbed by the media of both pairs (dynamic: "
+            "-sum F_medium dx; quasi-static: actuator_work_J)", "J"),
+        Var("lost_travel_m", "Real", "output", "Dynamic mode: commanded extension - (x_front - x_rear), the "
+            "actuator's lost travel", "m"),
+        Var("stable_step_s", "Real", "output", "Dynamic mode: the largest stable communication step, substeps x "
+            "2 (sqrt(1 + zeta^2) - zeta) / omega with omega = sqrt(2 k / m), zeta = c / (2 sqrt(k m / 2)); "
+            "0 in the quasi-static mode (no limit)", "s"),
     ]
     for i, v in enumerate(V, start=1):
         v.vr = i
@@ -198,7 +239,8 @@ def variables() -> list[Var]:
 
 
 #: FMI `quantity` of the variables of each unit (physical variables only)
-QUANTITY = {"m": "Length", "rad": "Angle", "N": "Force", "J": "Energy", "W": "Power", "s": "Time",
+QUANTITY = {"kg": "Mass", "N/m": "TranslationalSpringConstant", "N.s/m": "TranslationalDampingConstant",
+            "m/s": "Velocity", "m": "Length", "rad": "Angle", "N": "Force", "J": "Energy", "W": "Power", "s": "Time",
             "rad/m": "AngularWavenumber", "rad/m2": "AngleCurvature", "1/m": "Wavenumber"}
 
 
@@ -250,7 +292,8 @@ def signal_variables() -> list[Var]:
 UNITS = {  # name -> (SI base unit exponents, display units {name: factor})
     "m": ({"m": 1}, {"mm": 1000.0}), "rad": ({"rad": 1}, {"deg": 180.0 / math.pi}), "N": ({"kg": 1, "m": 1, "s": -2}, {}),
     "J": ({"kg": 1, "m": 2, "s": -2}, {}), "W": ({"kg": 1, "m": 2, "s": -3}, {}), "s": ({"s": 1}, {}),
-    "1": ({}, {}), "rad/m": ({"rad": 1, "m": -1}, {}), "rad/m2": ({"rad": 1, "m": -2}, {}), "1/m": ({"m": -1}, {}),
+    "1": ({}, {}), "kg": ({"kg": 1}, {}), "N/m": ({"kg": 1, "s": -2}, {}), "N.s/m": ({"kg": 1, "s": -1}, {}),
+    "m/s": ({"m": 1, "s": -1}, {}), "rad/m": ({"rad": 1, "m": -1}, {}), "rad/m2": ({"rad": 1, "m": -2}, {}), "1/m": ({"m": -1}, {}),
 }
 
 
@@ -525,7 +568,7 @@ def model_vars_h(V, guid, name: str = MODEL_NAME, enums: dict | None = None, bur
            f"#define N_VARS {len(V)}", "", "enum {"]
     out += [f"    VR_{v.name} = {v.vr}," for v in V]
     out += ["};", "", "/* enumeration items, 1-based as in the model description */"]
-    prefix = {"DesignPreset": "DESIGN", "DriveMode": "DRIVE", "Waveform": "WAVEFORM"}
+    prefix = {"DesignPreset": "DESIGN", "DriveMode": "DRIVE", "Waveform": "WAVEFORM", "CouplingMode": "COUPLING"}
     for tname, items in enums.items():
         out.append("enum { " + ", ".join(f"{prefix[tname]}_{_c_ident(n)} = {i}" for i, (n, _) in
                                        enumerate(items, start=1)) + " };")
@@ -601,6 +644,13 @@ def _range_text(v: Var) -> str:
     return f"[{lo}, {hi}]"
 
 
+def dyn_stable_step_s(k=DYN_STIFFNESS_N_PER_M, m=DYN_PAIR_MASS_KG, c=DYN_DAMPING_N_S_PER_M) -> float:
+    """The dynamic mode's stable step (the C core's bur_dyn_stable_step, for the documentation page)."""
+    omega = math.sqrt(2.0 * k / m)
+    zeta = c / (2.0 * math.sqrt(k * m / 2.0))
+    return 2.0 * (math.sqrt(1.0 + zeta * zeta) - zeta) / omega
+
+
 def index_html(V, readme: str) -> str:
     rows = []
     for v in V:
@@ -625,7 +675,7 @@ def index_html(V, readme: str) -> str:
         model=MODEL_NAME, rows="\n".join(rows), preset_head="".join(f"<th>{c}</th>" for c in cols),
         presets="\n".join(presets), scaling=html.escape(D.SCALING_ASSUMPTION), readme=html.escape(readme),
         stop=PAPER_CYCLES * PAPER_PERIOD_S, step=PAPER_PERIOD_S / SAMPLES_PER_PERIOD,
-        period=PAPER_PERIOD_S, cycles=PAPER_CYCLES)
+        period=PAPER_PERIOD_S, cycles=PAPER_CYCLES, dyn_stable_ms=1e3 * dyn_stable_step_s())
     return body
 
 
@@ -672,6 +722,44 @@ reached. Its foot angle is not modelled (it keeps its last value). When the inpu
 steps, the current half-stroke is closed and a new one opened at the current state (positions, angles and
 mobilisation carry over), so the new force applies from that step on. The outputs have no direct dependency
 on the inputs (the inputs act through doStep), so there is no algebraic loop in a coupled co-simulation.</p>
+
+<h2>Dynamic coupling mode (coupling_mode = dynamic)</h2>
+<p>For coupling with a granular code that takes motion and returns force (DEM), the FMU has a second mode; the
+quasi-static mode stays the default and is unchanged. Each pair is a body of mass <code>pair_mass_kg</code>
+(the same for both; the paper gives no mass, 0.1 kg is this project's choice); the actuator is a PD element
+between them that tracks the commanded extension e(t) (the internal drive, or the input
+<code>actuator_extension_m</code>, ramped linearly over each step):</p>
+<pre>F_a = k (e - (x_front - x_rear)) + c (de/dt - (v_front - v_rear))      k = actuator_stiffness_N_per_m, c = actuator_damping_N_s_per_m
+m dv_front/dt = +F_a + F_medium,front        m dv_rear/dt = -F_a + F_medium,rear</pre>
+<p>F_medium of an external pair is its force input, the medium's force on the pair along +x, <b>signed</b>
+(in this mode the input is not a magnitude), held over the step. F_medium of an RFT pair is rigid-plastic, as
+in the quasi-static mode: the pair sticks while the push stays below its resistance R (Eq. 2-5 at its angle,
+anchoring or penetrating by the direction it would move, with the hysteretic angle laws and mobilisation
+of the quasi-static mode along each pair's own motion) and slips against R otherwise. Each substep
+(<code>substeps</code> per communication step, default 1) is one semi-implicit Euler step: v' = v + h (F_a +
+F_medium) / m with the forces at the step's start (the stick test projects the velocity to 0 when R can stop
+the pair within the step), then x' = x + h v'. So with substeps = 1 the pair moves over the step at exactly
+the velocity output at its end (<code>v_front_m_per_s</code>): a master that moves a DEM foot at that velocity
+over the same step keeps DEM and FMU positions identical. Outputs: positions, velocities, the medium forces
+over the last step (<code>medium_force_front_N</code>, signed), the actuator force over the last step, the
+actuator's work on the pairs (<code>actuator_work_J</code>), <code>kinetic_energy_J</code>,
+<code>medium_work_J</code> (work absorbed by the media), <code>lost_travel_m</code> (e - (x_front - x_rear)).
+Each step satisfies m (v' - v) / h = F exactly, and actuator work = kinetic energy + medium work + the scheme's
+sum of m dv^2 / 2 (tests/test_fmu_dynamic.py).</p>
+<p><b>Stable step.</b> The stiffest motion is the two pairs oscillating against each other on the actuator:
+omega = sqrt(k (1/m + 1/m)) = sqrt(2 k / m), damping ratio zeta = c / (2 sqrt(k m / 2)). The scheme is stable
+for h omega &lt; 2 (sqrt(1 + zeta^2) - zeta) (the damping is explicit), so the largest stable communication step is
+<code>stable_step_s</code> = substeps x 2 (sqrt(1 + zeta^2) - zeta) / omega (defaults: omega = 1414 rad/s, zeta = 0.49,
+{dyn_stable_ms:.3g} ms). doStep <b>refuses</b> (error, logged sentence with the limit, nothing changed) a step past it,
+and returns a <b>warning</b> (once per instance) for a step above half of it. A coupled partner that adds
+stiffness k_g to a pair (grains in contact, about 1e4 N/m) raises omega to about sqrt(omega^2 + k_g / m): keep a
+margin below stable_step_s (the project's measured study: <code>validation/reference-data/hybrid/</code>).</p>
+<p><b>Quasi-static limit.</b> With internal RFT pairs the dynamic R_T converges to rft_model's quasi-static R_T in
+two measured limits (tests/test_fmu_dynamic.py, 45-FJ, 30 mm, 3.5 s, 2 cycles): first order in 1/k at a fixed mass,
+and as sqrt(m) in the pair mass (a pair slipping at the drive speed overshoots the force balance by the
+distance over which the rising anchoring force absorbs its kinetic energy). At the default 0.1 kg the
+rigid-actuator R_T lies about 7 points below the quasi-static one at 30 mm: inertia matters to the
+rigid-plastic model even at 17 mm/s.</p>
 
 <h2>Designs: parameter sets, and the design selector</h2>
 <p>The design parameters (theta_max_rad .. C4_per_m) are plain parameters: the value in use is the value
@@ -727,8 +815,9 @@ actuator travel is solved exactly within each half-stroke (no time integration),
 does not depend on the steps taken to reach it: different step sizes give the same values at common
 communication points to roundoff (stated tolerance 1e-9 relative; the tests measure below 1e-15 for steps
 from 1e-6 s to 100 s). Choose the step for the output resolution you want, e.g. period / 100. A step that
-would cross more than 10^6 turning points is refused (before anything changes). A step must be &gt; 0. The FMU
-has no inertia: it is quasi-static, so there is no stability limit on the step.</p>
+would cross more than 10^6 turning points is refused (before anything changes). A step must be &gt; 0. In the
+quasi-static mode the FMU has no inertia, so there is no stability limit on the step; in the dynamic mode
+the step is limited by <code>stable_step_s</code> (above).</p>
 
 <h2>Numerically hard cases (each has a test through fmpy)</h2>
 <ul>

@@ -531,8 +531,175 @@ BUR_API void bur_set_external_force(Burrower *b, int pair, double force_N)
     if (b->started) reopen(b, b->sign);
 }
 
+/* ---- the dynamic coupling mode (BurDyn in burrower.h) ----------------------------------------- */
+BUR_API void bur_dyn_init(Burrower *b, double pair_mass_kg, double stiffness_N_per_m, double damping_N_s_per_m)
+{
+    BurDyn *y = &b->dyn;
+    memset(y, 0, sizeof *y);
+    y->on = 1;
+    y->m_kg = pair_mass_kg;
+    y->k_N_per_m = stiffness_N_per_m;
+    y->c_N_s_per_m = damping_N_s_per_m;
+}
+
+BUR_API double bur_dyn_omega(const Burrower *b)
+{
+    return sqrt(b->dyn.k_N_per_m * 2.0 / b->dyn.m_kg);
+}
+
+BUR_API double bur_dyn_zeta(const Burrower *b)
+{
+    /* relative coordinate of two equal masses: reduced mass m/2, c / (2 sqrt(k m/2)) */
+    return b->dyn.c_N_s_per_m / (2.0 * sqrt(b->dyn.k_N_per_m * 0.5 * b->dyn.m_kg));
+}
+
+BUR_API double bur_dyn_stable_step(const Burrower *b)
+{
+    double z = bur_dyn_zeta(b);
+    return 2.0 * (sqrt(1.0 + z * z) - z) / bur_dyn_omega(b);
+}
+
+static BurHalf *dyn_half(Burrower *b, int i) { return i == 0 ? &b->hf : &b->hr; }
+static BurPair *dyn_pair(Burrower *b, int i) { return i == 0 ? &b->front : &b->rear; }
+
+/* the pair's state as if its open law were closed now */
+static BurPair dyn_state(const Burrower *b, int i)
+{
+    const BurDyn *y = &b->dyn;
+    const BurPair *st = i == 0 ? &b->front : &b->rear;
+    if (!y->dir[i]) return *st;
+    return end_state(b, i == 0 ? &b->hf : &b->hr, *st, y->s[i]);
+}
+
+static double dyn_theta(const Burrower *b, int i)
+{
+    const BurDyn *y = &b->dyn;
+    if (!y->dir[i]) return (i == 0 ? &b->front : &b->rear)->theta;
+    return theta_at(b, i == 0 ? &b->hf : &b->hr, y->s[i]);
+}
+
+/* resistance (magnitude) an RFT pair offers to motion in direction d from its current state */
+static double dyn_resistance(const Burrower *b, int i, int d)
+{
+    const BurDyn *y = &b->dyn;
+    if (y->dir[i] == d) return half_force(b, i == 0 ? &b->hf : &b->hr, y->s[i]);
+    BurPair st = dyn_state(b, i);      /* a new half-stroke in direction d would start from here */
+    double R0 = d * b->orientation > 0 ? bur_pair_penetrate(&b->F, st.theta) : bur_pair_anchor(&b->F, st.theta);
+    if (b->d_m > 0.0) return st.last_dir == d ? py_min(R0, st.K * st.s_since_rev) : 0.0;
+    return R0;
+}
+
+/* an RFT pair moves in direction d: open the law of that direction if it is not the open one */
+static void dyn_open(Burrower *b, int i, int d)
+{
+    BurDyn *y = &b->dyn;
+    if (y->dir[i] == d) return;
+    *dyn_pair(b, i) = dyn_state(b, i);
+    half_start(b, dyn_half(b, i), dyn_pair(b, i), d, i);
+    y->dir[i] = d;
+    y->s[i] = 0.0;
+}
+
+static double dyn_body(const BurDyn *y) { return 0.5 * (y->x[0] + y->x[1]); }
+
+BUR_API void bur_dyn_cycle_start(Burrower *b)
+{
+    BurDyn *y = &b->dyn;
+    double body = dyn_body(y);
+    if (b->has_cyc) {
+        b->n_cycles++;
+        b->last_disp_m = body - b->cyc_x0;
+        b->last_stroke_m = b->cyc_hi - b->cyc_lo;
+        b->last_work_J = y->W_act - b->cyc_w0;
+    }
+    b->has_cyc = 1;
+    b->cyc_x0 = body; b->cyc_w0 = y->W_act; b->cyc_lo = y->e; b->cyc_hi = y->e;
+    y->cmd_sign = 1;
+}
+
+BUR_API void bur_dyn_step(Burrower *b, double h, double e_next, const double F_ext[2])
+{
+    BurDyn *y = &b->dyn;
+    const double m = y->m_kg;
+    double de = e_next - y->e;
+    int cs = de > 0.0 ? 1 : (de < 0.0 ? -1 : 0);
+    if (cs > 0 && y->cmd_sign <= 0) bur_dyn_cycle_start(b);
+    if (cs != 0) y->cmd_sign = cs;
+    double Fa = y->k_N_per_m * (y->e - (y->x[0] - y->x[1])) + y->c_N_s_per_m * (de / h - (y->v[0] - y->v[1]));
+    double xn[2], vn[2];
+    for (int i = 0; i < 2; i++) {
+        double P = i == 0 ? Fa : -Fa;        /* the actuator's push on this pair */
+        double Fm;
+        if (b->external[i]) {
+            Fm = F_ext[i];
+            vn[i] = y->v[i] + h * (P + Fm) / m;
+        } else {                             /* rigid-plastic: stick, or slip against the resistance */
+            double vs = y->v[i] + h * P / m;
+            int d = vs > 0.0 ? 1 : (vs < 0.0 ? -1 : 0);
+            double R = d ? dyn_resistance(b, i, d) : 0.0;
+            if (!d || m * fabs(vs) / h <= R) {
+                Fm = -m * vs / h;
+                vn[i] = 0.0;
+            } else {
+                Fm = -d * R;
+                vn[i] = vs - d * h * R / m;
+            }
+        }
+        y->Fm[i] = Fm;
+        xn[i] = y->x[i] + h * vn[i];
+    }
+    y->W_act += Fa * ((xn[0] - y->x[0]) - (xn[1] - y->x[1]));
+    for (int i = 0; i < 2; i++) {
+        double dx = xn[i] - y->x[i];
+        y->W_med[i] -= y->Fm[i] * dx;
+        if (!b->external[i] && dx != 0.0) {
+            dyn_open(b, i, dx > 0.0 ? 1 : -1);
+            y->s[i] += fabs(dx);
+        }
+        y->x[i] = xn[i];
+        y->v[i] = vn[i];
+    }
+    y->Fa = Fa;
+    y->e = e_next;
+    if (b->has_cyc) {
+        b->cyc_lo = py_min(b->cyc_lo, e_next);
+        b->cyc_hi = py_max(b->cyc_hi, e_next);
+    }
+    b->ext = e_next;
+}
+
+static void dyn_outputs(const Burrower *b, BurOutputs *o)
+{
+    const BurDyn *y = &b->dyn;
+    o->x_front = y->x[0];
+    o->x_rear = y->x[1];
+    o->x_body = dyn_body(y);
+    o->theta_front = dyn_theta(b, 0);
+    o->theta_rear = dyn_theta(b, 1);
+    o->medium_front = y->Fm[0];
+    o->medium_rear = y->Fm[1];
+    o->force_front = fabs(y->Fm[0]);
+    o->force_rear = fabs(y->Fm[1]);
+    o->actuator_force = y->Fa;
+    o->ext = y->e;
+    o->work = y->W_act;
+    o->v_front = y->v[0];
+    o->v_rear = y->v[1];
+    o->kinetic = 0.5 * y->m_kg * (y->v[0] * y->v[0] + y->v[1] * y->v[1]);
+    o->medium_work = y->W_med[0] + y->W_med[1];
+    o->lost_travel = y->e - (y->x[0] - y->x[1]);
+}
+
 BUR_API void bur_outputs(const Burrower *b, BurOutputs *o)
 {
+    o->cycles = b->n_cycles;
+    o->translation_ratio = (b->n_cycles > 0 && b->last_stroke_m > 0.0) ? b->last_disp_m / b->last_stroke_m : 0.0;
+    o->cycle_work = b->n_cycles > 0 ? b->last_work_J : 0.0;
+    if (b->dyn.on) {
+        dyn_outputs(b, o);
+        return;
+    }
+    o->v_front = o->v_rear = o->kinetic = o->lost_travel = 0.0;
     o->x_front = x_front(b);
     o->x_rear = x_rear(b);
     o->x_body = 0.5 * (o->x_front + o->x_rear);
@@ -543,7 +710,7 @@ BUR_API void bur_outputs(const Burrower *b, BurOutputs *o)
     o->actuator_force = b->force;
     o->ext = b->ext;
     o->work = work_total(b);
-    o->cycles = b->n_cycles;
-    o->translation_ratio = (b->n_cycles > 0 && b->last_stroke_m > 0.0) ? b->last_disp_m / b->last_stroke_m : 0.0;
-    o->cycle_work = b->n_cycles > 0 ? b->last_work_J : 0.0;
+    o->medium_work = o->work;                /* quasi-static: all the actuator's work goes into the media */
+    o->medium_front = -b->sign * o->force_front;   /* extending, the front moves +x and the rear -x */
+    o->medium_rear = b->sign * o->force_rear;
 }

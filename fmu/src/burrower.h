@@ -69,6 +69,24 @@ typedef struct {
     double kinks[3];
 } BurHalf;
 
+/* The dynamic coupling mode (bur_dyn_init / bur_dyn_step): each pair a body of mass m, the actuator a
+ * PD element F_a = k (e - (x_f - x_r)) + c (de/dt - (v_f - v_r)) between them tracking the commanded
+ * extension e; each pair's medium force is the external input (signed, +x) or its RFT resistance as a
+ * rigid-plastic (Coulomb-like) force with the half-stroke laws above.  One semi-implicit (symplectic)
+ * Euler step per call: v' = v + h (F_a,pair + F_medium) / m, x' = x + h v'. */
+typedef struct {
+    int on;
+    double m_kg, k_N_per_m, c_N_s_per_m;
+    double x[2], v[2];      /* pair positions (0 at the start) and velocities, m, m/s (0 front, 1 rear) */
+    double e;               /* commanded extension now, m */
+    double Fa;              /* actuator force over the last step, N (pushes the front +x, the rear -x) */
+    double Fm[2];           /* medium force on each pair over the last step, N, signed along +x */
+    int dir[2];             /* direction of the open half-stroke law of an RFT pair (0: none open) */
+    double s[2];            /* its displacement along that law, m */
+    double W_act, W_med[2]; /* work of the actuator on the pairs; work absorbed by each pair's medium, J */
+    int cmd_sign;           /* sign of the last change of the commanded extension */
+} BurDyn;
+
 typedef struct {
     /* fixed by bur_init */
     BurKin kin;
@@ -91,12 +109,15 @@ typedef struct {
     int has_cyc;
     double cyc_x0, cyc_w0, cyc_lo, cyc_hi;
     int error;              /* a root finder failed (should not happen); outputs are then invalid */
+    BurDyn dyn;             /* the dynamic coupling mode (bur_dyn_*); unused in the quasi-static mode */
 } Burrower;
 
 typedef struct {
     double x_front, x_rear, x_body, theta_front, theta_rear, force_front, force_rear, actuator_force;
     double ext, work, translation_ratio, cycle_work;
     long cycles;
+    /* signed medium forces (+x) and velocities; the dynamic mode's energies and lost travel */
+    double medium_front, medium_rear, v_front, v_rear, kinetic, medium_work, lost_travel;
 } BurOutputs;
 
 /* Checks a design; returns NULL if usable, else a sentence naming the offending quantity (into buf). */
@@ -109,6 +130,20 @@ BUR_API void bur_move_to(Burrower *b, double ext_m);
 /* Changes an external force (pair 0 front, 1 rear); a running half-stroke is closed and reopened. */
 BUR_API void bur_set_external_force(Burrower *b, int pair, double force_N);
 BUR_API void bur_outputs(const Burrower *b, BurOutputs *o);
+
+/* The dynamic mode: call after bur_init (with the same external flags); masses and PD law of BurDyn. */
+BUR_API void bur_dyn_init(Burrower *b, double pair_mass_kg, double stiffness_N_per_m, double damping_N_s_per_m);
+/* One step of h seconds to the commanded extension e_next; F_ext: each external pair's medium force, N,
+ * signed along +x (ignored for RFT pairs). */
+BUR_API void bur_dyn_step(Burrower *b, double h, double e_next, const double F_ext[2]);
+/* A cycle begins here (cycles run from one start of extension to the next): closes the running one.  Called
+ * by bur_dyn_step when the command turns to extension, or by the drive at its turning point t0 + k period. */
+BUR_API void bur_dyn_cycle_start(Burrower *b);
+/* omega = sqrt(k (1/m_f + 1/m_r)) of the actuator between two free pairs, its damping ratio, and the
+ * largest stable step of the scheme, h omega < 2 (sqrt(1 + zeta^2) - zeta) */
+BUR_API double bur_dyn_omega(const Burrower *b);
+BUR_API double bur_dyn_zeta(const Burrower *b);
+BUR_API double bur_dyn_stable_step(const Burrower *b);
 
 /* pieces exposed for tests of the stage forces */
 BUR_API double bur_pair_anchor(const BurForces *F, double theta);

@@ -14,6 +14,9 @@
 #define MAX_TURNS_PER_STEP 1000000L
 /* A communication point this close to a turning point (in half-periods) is on it. */
 #define TURN_SNAP 1e-9
+/* Dynamic mode: above this fraction of the stable step the step is accepted with a warning (the measured
+ * error of R_T there: documentation page, validation/reference-data/hybrid/). */
+#define DYN_WARN_FRACTION 0.5
 
 /* ---- outputs ------------------------------------------------------------------------------------ */
 static void write_outputs(CsData *d, const BurOutputs *o)
@@ -29,6 +32,13 @@ static void write_outputs(CsData *d, const BurOutputs *o)
     d->v[VR_extension_m] = o->ext;
     d->v[VR_net_displacement_m] = o->x_body;
     d->v[VR_actuator_work_J] = o->work;
+    d->v[VR_v_front_m_per_s] = o->v_front;
+    d->v[VR_v_rear_m_per_s] = o->v_rear;
+    d->v[VR_medium_force_front_N] = o->medium_front;
+    d->v[VR_medium_force_rear_N] = o->medium_rear;
+    d->v[VR_kinetic_energy_J] = o->kinetic;
+    d->v[VR_medium_work_J] = o->medium_work;
+    d->v[VR_lost_travel_m] = o->lost_travel;
 }
 
 static void write_cycle_outputs(CsData *d, const BurOutputs *o)
@@ -79,6 +89,17 @@ BUR_API CsStatus model_exit_init(Cosim *c, const char *fn)
             status = CS_WARNING;
         }
     }
+    int dynamic = (int)v[VR_coupling_mode] == COUPLING_DYNAMIC;
+    static const unsigned DYN_PARAMS[] = {VR_pair_mass_kg, VR_actuator_stiffness_N_per_m,
+                                          VR_actuator_damping_N_s_per_m, VR_substeps};
+    for (size_t i = 0; !dynamic && i < sizeof DYN_PARAMS / sizeof DYN_PARAMS[0]; i++) {
+        unsigned vr = DYN_PARAMS[i];
+        if (d->user_set[vr] && v[vr] != VARS[vr].start) {
+            cs_log(c, CS_WARNING, "%s: %s = %g is not used: coupling_mode is quasi_static (set coupling_mode = "
+                   "dynamic to use it).", fn, VARS[vr].name, v[vr]);
+            status = CS_WARNING;
+        }
+    }
     static const unsigned INPUTS[] = {VR_actuator_extension_m, VR_front_force_input_N, VR_rear_force_input_N};
     for (size_t i = 0; i < sizeof INPUTS / sizeof INPUTS[0]; i++) {
         unsigned vr = INPUTS[i];
@@ -105,15 +126,25 @@ BUR_API CsStatus model_exit_init(Cosim *c, const char *fn)
     bur_init(&m->bur, &des, v[VR_mobilisation_length_m], (int)v[VR_orientation],
              v[VR_front_force_external] != 0.0, v[VR_front_force_input_N],
              v[VR_rear_force_external] != 0.0, v[VR_rear_force_input_N]);
+    if (dynamic)
+        bur_dyn_init(&m->bur, v[VR_pair_mass_kg], v[VR_actuator_stiffness_N_per_m],
+                     v[VR_actuator_damping_N_s_per_m]);
     m->half = 0;
+    m->warned_step = 0;
     m->cycles_seen = 0;
     m->had_cyc = 0;
     m->last_cycle_s = 0.0;
+    d->v[VR_stable_step_s] = dynamic ? bur_dyn_stable_step(&m->bur) * v[VR_substeps] : 0.0;
     refresh(d);                          /* t0: at rest, no force yet (rft_model.burrow's first row) */
-    if ((int)v[VR_drive_mode] == DRIVE_INTERNAL) {  /* the first half-stroke starts at t0, as burrow() */
+    if (!dynamic && (int)v[VR_drive_mode] == DRIVE_INTERNAL) {  /* the first half-stroke starts at t0, as burrow() */
         bur_begin_half(&m->bur, +1);
         m->had_cyc = 1;
     }
+    if (dynamic)
+        cs_log(c, CS_OK, "%s: dynamic coupling mode: pair mass %g kg, actuator k = %g N/m, c = %g N s/m "
+               "(omega = %g rad/s, zeta = %g), stable communication step %g s.", fn, v[VR_pair_mass_kg],
+               v[VR_actuator_stiffness_N_per_m], v[VR_actuator_damping_N_s_per_m], bur_dyn_omega(&m->bur),
+               bur_dyn_zeta(&m->bur), d->v[VR_stable_step_s]);
     cs_log(c, CS_OK, "%s: design %s (theta %.4g..%.4g deg), %s drive%s, front pair %s, rear pair %s.", fn,
            design == DESIGN_PARAMETERS ? "from the design parameters" : PRESET_NAMES[design - 1],
            des.theta_min_rad * 180.0 / M_PI, des.theta_max_rad * 180.0 / M_PI,
@@ -199,10 +230,78 @@ static CsStatus advance_external(Cosim *c, double t_cp)
 }
 
 
+/* internal drive: the commanded extension at tau = t - t0 */
+static double drive_at(const CsData *d, double tau)
+{
+    double half_T = 0.5 * d->v[VR_period_s];
+    double q = tau / half_T;
+    long k = (long)floor(q + TURN_SNAP);
+    if (k < 0) k = 0;
+    return drive_extension(d, k, q - (double)k);
+}
+
+/* Dynamic mode: substeps semi-implicit Euler steps over [t, t + h]; the force inputs held over the step, the
+ * internal drive sampled at every substep, the external extension ramped linearly from its last value. */
+static CsStatus advance_dynamic(Cosim *c, const char *fn, double t, double h)
+{
+    CsData *d = &c->d;
+    ModelState *m = &d->m;
+    Burrower *b = &m->bur;
+    int n = (int)d->v[VR_substeps];
+    double hs = h / n, stable = bur_dyn_stable_step(b);
+    if (hs > stable) {                                    /* refused before any change */
+        cs_log(c, CS_ERROR, "%s: the step h = %g s (%d substeps of %g s) is past the stable step of the dynamic "
+               "mode, %g s per substep (h omega < 2 (sqrt(1 + zeta^2) - zeta), omega = sqrt(2 k / m) = %g rad/s, "
+               "zeta = %g): use h <= %g s, more substeps, or a softer actuator.", fn, h, n, hs, stable,
+               bur_dyn_omega(b), bur_dyn_zeta(b), stable * n);
+        return CS_ERROR;
+    }
+    CsStatus status = CS_OK;
+    if (hs > DYN_WARN_FRACTION * stable && !m->warned_step) {
+        cs_log(c, CS_WARNING, "%s: the step h = %g s (%d substeps) is above %g of the stable step %g s of the "
+               "dynamic mode: stable, but its error grows (see the documentation's step-size advice).", fn, h, n,
+               DYN_WARN_FRACTION, stable * n);
+        m->warned_step = 1;
+        status = CS_WARNING;
+    }
+    double F_ext[2] = {d->v[VR_front_force_input_N], d->v[VR_rear_force_input_N]};
+    int internal = (int)d->v[VR_drive_mode] == DRIVE_INTERNAL;
+    double e0 = b->dyn.e, e1 = d->v[VR_actuator_extension_m];
+    for (int j = 1; j <= n; j++) {
+        double e = internal ? drive_at(d, t + j * hs - d->t0) : e0 + (e1 - e0) * (double)j / n;
+        bur_dyn_step(b, hs, e, F_ext);
+    }
+    if (internal) {                     /* a step ending on a start of extension closes the cycle there */
+        double q = (t + h - d->t0) / d->v[VR_period_s];
+        if (q >= 1.0 - TURN_SNAP && fabs(q - floor(q + 0.5)) <= TURN_SNAP) bur_dyn_cycle_start(b);
+    }
+    if (!internal) {
+        if (b->has_cyc && !m->had_cyc) {
+            m->had_cyc = 1;
+            m->cyc_t_start = t;
+        }
+        if (b->n_cycles != m->cycles_seen) {
+            m->cycles_seen = b->n_cycles;
+            m->last_cycle_s = t - m->cyc_t_start;
+            m->cyc_t_start = t;
+        }
+    }
+    refresh(d);
+    return status;
+}
+
 BUR_API CsStatus model_do_step(Cosim *c, const char *fn, double t, double h)
 {
     CsData *d = &c->d;
     Burrower *b = &d->m.bur;
+    if (b->dyn.on) {
+        CsStatus s = advance_dynamic(c, fn, t, h);
+        if (s != CS_ERROR && b->error) {
+            cs_log(c, CS_ERROR, "%s: a root finder of the half-stroke laws did not converge at t = %g s.", fn, t + h);
+            return CS_ERROR;
+        }
+        return s;
+    }
     if (b->external[0]) bur_set_external_force(b, 0, d->v[VR_front_force_input_N]);
     if (b->external[1]) bur_set_external_force(b, 1, d->v[VR_rear_force_input_N]);
     int internal = (int)d->v[VR_drive_mode] == DRIVE_INTERNAL;

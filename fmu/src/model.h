@@ -10,6 +10,7 @@ typedef struct {
     double cyc_t_start, last_cycle_s;     /* external drive: start time / duration of the cycles */
     long cycles_seen;
     int had_cyc;
+    int warned_step;                      /* dynamic mode: the step-size warning was given */
 } ModelState;
 
 #endif
