@@ -210,6 +210,48 @@ def _fig_burrow(folder: Path, dfs: dict, m: dict):
     fig.suptitle(m.get("scene", "")); fig.tight_layout(); fig.savefig(folder / "figure.png", dpi=90); plt.close(fig)
 
 
+def _fig_hybrid(folder: Path, df: pd.DataFrame, m: dict):
+    """The coupled burrower: the pairs' positions and the forces on them through the cycles."""
+    fig, (a, b) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
+    a.plot(df.time_s, df.x_front_m * 1e3, color="C3", label="front pair (DEM foot)")
+    a.plot(df.time_s, df.x_rear_m * 1e3, color="C0", ls="--", label="rear pair (RFT)")
+    a.plot(df.time_s, 0.5 * (df.x_front_m + df.x_rear_m) * 1e3, color="k", lw=1.5, label="body")
+    a.set_ylabel("position, mm")
+    b.plot(df.time_s, df.force_dem_mean_N, color="C3", lw=0.8, label="grains on the front pair (step mean)")
+    b.plot(df.time_s, df.force_rear_N, color="C0", ls="--", lw=0.8, label="RFT on the rear pair")
+    b.plot(df.time_s, df.actuator_force_N, color="0.4", lw=0.8, label="actuator (on the front pair)")
+    b.set_ylabel("force along +x, N"); b.set_xlabel("time, s")
+    for ax in (a, b):
+        ax.grid(alpha=0.3); ax.legend(fontsize=8)
+    fig.suptitle(f"{m.get('scene', '')}: R_T = {num(m.get('translation_ratio'), 3)}")
+    fig.tight_layout(); fig.savefig(folder / "figure.png", dpi=90); plt.close(fig)
+
+
+def _hybrid_tables(m: dict) -> str:
+    bes = m.get("beside") or {}
+    rows = [f"<tr><td>{html.escape(k)}</td>{cell(v, 4)}</tr>" for k, v in (
+        ("coupled (DEM front, RFT rear)", m.get("translation_ratio")),
+        ("RFT only, same FMU (dynamic mode, same step)", bes.get("rft_dynamic_translation_ratio")),
+        ("RFT only, quasi-static (rft_model)", bes.get("rft_quasi_static_translation_ratio")),
+        ("paper (experiment, Sec. 4.3)", bes.get("paper_translation_ratio")))]
+    out = "<h4>R_T of the last complete cycle</h4>" + _table(["model", "R_T"], rows)
+    per = m.get("translation_ratio_per_cycle") or []
+    if per:
+        out += "<p>R_T per cycle: " + html.escape(", ".join(num(x, 3) for x in per)) + "</p>"
+    slips = m.get("slip_at_reversals") or []
+    if slips:
+        out += "<h4>Slip of the anchoring pair in each half-stroke</h4>" + _table(
+            ["half-stroke", "anchoring pair", "slip, mm"],
+            [f"<tr><td>{s['half_stroke']}</td><td>{html.escape(s['anchoring_pair'])}</td>{cell(s['slip_mm'], 3)}</tr>"
+             for s in slips])
+    c = m.get("cost") or {}
+    out += (f"<p>Cost: {html.escape(num(c.get('wall_s'), 3, 's'))} wall, {c.get('exchanges', '')} communication "
+            f"steps of {html.escape(num(m.get('comm_step_s'), 3, 's'))} ({html.escape(num(m.get('comm_step_over_stable'), 2))} "
+            f"of the FMU's stable step), {c.get('dem_steps', '')} DEM steps of {c.get('n_spheres', '')} spheres, "
+            f"{html.escape(num(c.get('liggghts_run_s'), 3, 's'))} inside LIGGGHTS.</p>")
+    return out
+
+
 def write_figures(root: Path, summary: dict):
     """The figures of every scene that ran (from its CSVs), as PNGs in scenes/<name>/."""
     from . import rft_report as R
@@ -230,6 +272,9 @@ def write_figures(root: Path, summary: dict):
             R._fig_stage(folder, t["stage_forces"])
             R._fig_rt(folder, t["translation_ratios"])
             R._fig_traj(folder, t["trajectory_45FJ_100mm"])
+            continue
+        if e["kind"] == "hybrid-burrow":
+            _fig_hybrid(folder, pd.read_csv(folder / "hybrid.csv"), m)
             continue
         dfs = {f: pd.read_csv(folder / f"{f}.csv") for f in e["fidelities"]}
         (_fig_drag if e["kind"] == "foot-drag" else _fig_burrow)(folder, dfs, m)
@@ -437,6 +482,8 @@ def _scene_section(root: Path, name: str, e: dict) -> str:
         out.append(section(folder, m, _img))
     else:
         out.append(_img(folder / "figure.png", f"{name}: every fidelity and every reference"))
+    if e["kind"] == "hybrid-burrow":
+        out.append(_hybrid_tables(m))
     c = m.get("comparison") or {}
     if e["kind"] == "foot-drag" and c.get("per_leg"):
         out.append("<h4>E = S - D per leg (S RFT, D DEM)</h4>" + _per_leg_table(c))

@@ -46,6 +46,8 @@ KEY_FIGURES = {
                       "experiment.theta_min_45FJ.S", "experiment.theta_min_45noFJ.S"),
     "burrow": ("translation_ratio_rft", "comparison.translation_ratio.fmu", "comparison.worst"),
     "cost": ("n_points", "stale_points"),
+    "hybrid-burrow": ("translation_ratio", "force_balance.residual_max_N", "energy.residual",
+                      "lost_travel.max_fraction_of_stroke"),
     "foot-drag": ("comparison.reversal.E_at_reversal", "comparison.reversal.mean_E_in_window",
                   "comparison.reversal.mobilisation_length_mm.dem.95pct",
                   "comparison.reversal.dem_mobilisation_fit.d_m_mm", "comparison.opening_distance_mm.dem",

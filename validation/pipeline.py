@@ -211,6 +211,11 @@ def run(scene: Scene, out_dir: Path, progress: bool = True) -> dict:
         summary = cost_ladder(scene, out_dir)
         (out_dir / "comparison.json").write_text(json.dumps(json_safe(summary), indent=1))
         return summary
+    if scene.kind == "hybrid-burrow":
+        from . import hybrid
+        summary = hybrid.scene_metrics(scene, out_dir, progress=progress)
+        (out_dir / "comparison.json").write_text(json.dumps(json_safe(summary), indent=1))
+        return summary
     if scene.kind == "rft-predictions":
         summary = rft_predictions(out_dir)
         (out_dir / "comparison.json").write_text(json.dumps(summary, indent=1, default=float))

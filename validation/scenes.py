@@ -22,10 +22,10 @@ from rft_model.references import BURROWER_RUNS, REFERENCES, paper_period_s, publ
 
 SCENE_DIR = Path(__file__).resolve().parent / "scenes"
 SUITES_FILE = Path(__file__).resolve().parent / "suites.json"
-KINDS = ("foot-drag", "burrow", "rft-predictions", "dem-reference", "cost")
+KINDS = ("foot-drag", "burrow", "rft-predictions", "dem-reference", "cost", "hybrid-burrow")
 DRAGS = ("opening", "closing", "reversal")
 FIDELITIES = {"foot-drag": ("rft", "dem"), "burrow": ("rft", "fmu"), "rft-predictions": ("rft",),
-              "dem-reference": ("dem",), "cost": ("rft", "fmu", "dem")}
+              "dem-reference": ("dem",), "cost": ("rft", "fmu", "dem"), "hybrid-burrow": ("hybrid",)}
 DEM_BEDS = ("tiny", "paper", "paper-reading")
 DEM_HINGES = ("deck", "library-overdamped", "library-inertial")
 WAVEFORMS = ("triangle", "sine")
@@ -41,6 +41,8 @@ _KEYS = {
     "dem-reference": {"name", "kind", "fidelities", "description", "heavy", "gates"},
     # a cost ladder (validation.cost): fresh RFT and FMU points, archived DEM points, each with its error
     "cost": {"name", "kind", "fidelities", "description", "heavy", "gates", "ladder"},
+    # the coupled burrower (validation.hybrid): the front pair in LIGGGHTS, the FMU's dynamic mode as master
+    "hybrid-burrow": _COMMON | {"stroke_mm", "period_s", "n_cycles", "dem", "coupling"},
 }
 #: The effects a scene may call for: the one declared set.  Each: its key under "effects", its unit, the
 #: fidelities that simulate it, and the range of the key.  (The DEM and hybrid issues add more.)
@@ -52,6 +54,10 @@ EFFECTS = {
 }
 _EFFECT_KEYS = {e["key"]: name for name, e in EFFECTS.items()}
 _DEM_KEYS = {"bed", "hinge", "ranks", "timeout_s", "theta_start_deg"}
+_HYBRID_DEM_KEYS = {"bed", "timeout_s", "theta_start_deg"}
+_COUPLING_KEYS = {"dem_pairs", "steps_per_exchange", "pair_mass_kg", "actuator_stiffness_N_per_m", "damping_ratio"}
+#: dem_pairs: which pairs are DEM; only the front pair is offered (validation/hybrid.py says why)
+DEM_PAIRS = ("front",)
 GATE_OPS = ("<", "<=", ">", ">=", "|x| <=", "within")
 _GATE_KEYS = {"metric", "op", "value", "why", "reference", "tolerance", "known_failure"}
 
@@ -113,6 +119,7 @@ class Scene:
     vtk_every_mm: float = 0.0
     ladder: str = ""                   # cost: which ladder (validation.cost.LADDERS)
     dem: dict = field(default_factory=dict)
+    coupling: dict = field(default_factory=dict)   # hybrid-burrow: the coupling (validation.hybrid)
     heavy: bool = False
     description: str = ""
     gates: tuple = ()
@@ -287,6 +294,8 @@ def parse_scene(data, source: str = "") -> Scene:
         if kw[key] > 0 and not set(e["fidelities"]) & set(kw["fidelities"]):
             raise SceneError(f"effects.{key} ({ename}) is simulated by {', '.join(e['fidelities'])} only; "
                              f"this scene's fidelities are {', '.join(kw['fidelities'])}")
+    if kind == "hybrid-burrow":
+        return _parse_hybrid(data, kw)
     if kind == "foot-drag":
         kw["drag"] = _choice("drag", data.get("drag", "reversal"), DRAGS)
         kw["stroke_mm"] = _num("stroke_mm", data.get("stroke_mm", 100.0), 0.0, 150.0, " mm", lo_open=True)
@@ -341,6 +350,56 @@ def parse_scene(data, source: str = "") -> Scene:
             raise SceneError("waveform 'sine' is driven by fidelity fmu only (rft_model's burrower drives a "
                              "triangle wave); drop rft from fidelities or use waveform 'triangle'")
     return Scene(**kw)
+
+
+def _parse_hybrid(data: dict, kw: dict) -> Scene:
+    """The coupled burrower's scene: the burrower's drive, the front pair's DEM bed, the coupling; checked
+    against the bed (the front pair's path) and the FMU's stable step before anything runs."""
+    kw["stroke_mm"] = _num("stroke_mm", data.get("stroke_mm", 30.0), 0.0, 150.0, " mm", lo_open=True)
+    paper_T = paper_period_s(kw["stroke_mm"]) if kw["stroke_mm"] in BURROWER_RUNS else value("period_45FJ_100mm_s")
+    kw["period_s"] = _num("period_s", data.get("period_s", paper_T), 0.01, 1e4, " s")
+    n = data.get("n_cycles", 2)
+    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 100:
+        raise SceneError(f"n_cycles must be an integer in [1, 100], got {n!r}")
+    kw["n_cycles"] = n
+    dem = data.get("dem", {})
+    _keys("dem", dem, _HYBRID_DEM_KEYS)
+    checked = {"bed": _choice("dem.bed", dem.get("bed", "tiny"), DEM_BEDS),
+               "timeout_s": _num("dem.timeout_s", dem.get("timeout_s", 900.0), 1.0, 86400.0, " s")}
+    if "theta_start_deg" in dem:
+        checked["theta_start_deg"] = _num("dem.theta_start_deg", dem["theta_start_deg"], 0.0,
+                                          DESIGNS[kw["design"]].theta_max_deg, f" deg (at most theta_max of {kw['design']})")
+    kw["dem"] = checked
+    c = data.get("coupling", {})
+    _keys("coupling", c, _COUPLING_KEYS)
+    if c.get("dem_pairs", "front") not in DEM_PAIRS:
+        raise SceneError(f"coupling.dem_pairs must be one of {', '.join(DEM_PAIRS)} (both pairs in DEM is not "
+                         f"offered: validation/hybrid.py says why), got {c.get('dem_pairs')!r}")
+    steps = c.get("steps_per_exchange", 10)
+    if isinstance(steps, bool) or not isinstance(steps, int) or not 1 <= steps <= 1000:
+        raise SceneError(f"coupling.steps_per_exchange must be an integer in [1, 1000] (DEM steps per "
+                         f"communication step), got {steps!r}")
+    from fmu.generate import DYN_PAIR_MASS_KG
+    kw["coupling"] = {
+        "dem_pairs": "front", "steps_per_exchange": steps,
+        "pair_mass_kg": _num("coupling.pair_mass_kg", c.get("pair_mass_kg", DYN_PAIR_MASS_KG), 1e-6, 1e3, " kg"),
+        "actuator_stiffness_N_per_m": _num("coupling.actuator_stiffness_N_per_m",
+                                           c.get("actuator_stiffness_N_per_m", 2e4), 1.0, 1e9, " N/m"),
+        "damping_ratio": _num("coupling.damping_ratio", c.get("damping_ratio", 0.5), 0.0, 10.0)}
+    sc = Scene(**kw)
+    from .hybrid import comm_step_s, spec_of_scene
+    spec = spec_of_scene(sc)
+    try:
+        spec.validate()
+    except ValueError as e:
+        raise SceneError(f"dem: the front pair's path does not fit the bed {checked['bed']!r}: {e}") from None
+    from fmu.generate import dyn_stable_step_s
+    H, stable = comm_step_s(spec), dyn_stable_step_s(spec.stiffness_N_per_m, spec.pair_mass_kg, spec.damping_N_s_per_m)
+    if H > stable:
+        raise SceneError(f"coupling.steps_per_exchange must give a communication step below the FMU's stable "
+                         f"step {stable:.3g} s (at most {int(stable / spec.bed.dt_s)} DEM steps of {spec.bed.dt_s:.3g} s), "
+                         f"got {steps} ({H:.3g} s)")
+    return sc
 
 
 def load_scene(path) -> Scene:
@@ -461,6 +520,11 @@ def rough_cost_s(sc: Scene) -> float:
         return 15.0
     if sc.kind == "burrow":
         return 1.0 + 0.1 * sc.n_cycles
+    if sc.kind == "hybrid-burrow":
+        from .hybrid import spec_of_scene
+        spec = spec_of_scene(sc)
+        steps = sc.n_cycles * sc.period_s / spec.bed.dt_s
+        return 10.0 + spec.bed.n_spheres * steps / 2.0e6 + spec.bed.n_spheres / 200.0
     cost = 1.0
     if "dem" in sc.fidelities:
         from .runners import _dem_specs
