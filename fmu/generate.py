@@ -519,12 +519,39 @@ def burrower_connectors(extra=()) -> list:
     return [*extra, *((n, "output", types.get(n, "Real")) for n in SSP_OUTPUTS)]
 
 
+#: The coupled burrower's structure (validation/hybrid.py), written beside the RFT-only system in
+#: OrigamiBurrower.ssp (resources/coupled_system.md) and on the documentation page: which signals cross,
+#: at what step.  The DEM side is not an FMU, so this is text, not an SSD connection.
+COUPLED_SYSTEM = """# The coupled burrower: the structure of validation/hybrid.py
+
+Components: `burrower` (this FMU, coupling_mode = dynamic, substeps = 1, front_force_external = true; the
+rear pair internal RFT) and `dem` (one LIGGGHTS foot pair, validation/dem/hybrid_child.py, a child process
+stepped through the library interface).  The master is the harness (fmpy).
+
+Communication step H = n DEM steps (hybrid-test: n = 6 of the tiny bed's 53 us; H below the FMU's output
+stable_step_s, validation/reference-data/hybrid/study.json measures the margin).  Each step, in order:
+
+| # | from | signal | to | held over |
+| --- | --- | --- | --- | --- |
+| 1 | master | doStep(t, H), input front_force_input_N = F_k (N, signed, +x) | burrower | [t, t + H] |
+| 2 | burrower | v_front_m_per_s = v_k+1 (the front pair's velocity over that step) | master | |
+| 3 | master | the foot's x-velocity v_k+1 | dem | the same n DEM steps |
+| 4 | dem | the grains' mean x-force on the foot over those steps, F_k+1 | master | next step |
+
+Also read each step for the checks: x_front_m (= the DEM foot's displacement, to roundoff), v_rear_m_per_s,
+actuator_force_N, medium_force_rear_N, kinetic_energy_J, medium_work_J, actuator_work_J, lost_travel_m.
+Explicit and staggered: the burrower leads, the DEM force lags one step; nothing is iterated.
+The rear pair never crosses: its RFT resistance is inside the burrower.
+"""
+
+
 def write_ssp_files(out: Path, V):
     """The files of both SSPs besides the FMUs: OUT/ssp/<ssp name>/{SystemStructure.ssd, resources/*.ssv}."""
     base = out / "ssp" / SSP_BURROWER
     (base / "resources").mkdir(parents=True, exist_ok=True)
     for name in DESIGN_NAMES:
         (base / "resources" / f"{name}.ssv").write_text(parameter_set_ssv(V, name, prefix="burrower."))
+    (base / "resources" / "coupled_system.md").write_text(COUPLED_SYSTEM)
     (base / "SystemStructure.ssd").write_text(ssd_xml(
         MODEL_NAME, "The RFT-only burrower (FMI 2.0); the design by one of resources/<design>.ssv (45-FJ bound by "
         "default; fmpy.ssp.simulate_ssp takes the set as parameter_set)",
@@ -675,7 +702,8 @@ def index_html(V, readme: str) -> str:
         model=MODEL_NAME, rows="\n".join(rows), preset_head="".join(f"<th>{c}</th>" for c in cols),
         presets="\n".join(presets), scaling=html.escape(D.SCALING_ASSUMPTION), readme=html.escape(readme),
         stop=PAPER_CYCLES * PAPER_PERIOD_S, step=PAPER_PERIOD_S / SAMPLES_PER_PERIOD,
-        period=PAPER_PERIOD_S, cycles=PAPER_CYCLES, dyn_stable_ms=1e3 * dyn_stable_step_s())
+        period=PAPER_PERIOD_S, cycles=PAPER_CYCLES, dyn_stable_ms=1e3 * dyn_stable_step_s(),
+        coupled=html.escape(COUPLED_SYSTEM))
     return body
 
 
@@ -876,6 +904,11 @@ layer as this FMU), is connected to <code>rear_force_input_N</code>; <code>resou
 step (the external-force law above); the project's test checks every step of it against rft_model's
 external-force law (<code>PerPairLaw</code>, <code>Burrower.set_external_force</code>) to 1e-9.</li>
 </ul>
+
+<h2>The coupled system (validation/hybrid.py)</h2>
+<p>The project couples this FMU's dynamic mode to a LIGGGHTS foot pair; its structure travels in
+<code>OrigamiBurrower.ssp</code> as <code>resources/coupled_system.md</code>:</p>
+<pre>{coupled}</pre>
 
 <h2>Instances and state</h2>
 <p>Any number of instances in one process; there is no global state. canGetAndSetFMUstate and

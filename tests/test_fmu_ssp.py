@@ -95,3 +95,16 @@ def test_coupling_example_matches_rft_model_external_force_law():
     assert r["burrower.translation_ratio"][-1] == pytest.approx(rt, rel=1e-9)
     # the coupling changes the result: RFT at the rear gives another R_T
     assert abs(rt - L.burrow(D.DESIGNS["45-FJ"], 0.1, PERIOD_S, n_cycles=N_CYCLES).translation_ratio) > 0.01
+
+
+def test_the_coupled_systems_structure_travels_beside_the_rft_only_system():
+    """Issue 11, item 7: the coupled burrower's structure (which signals cross, at what step) is documented
+    in the SSP beside the RFT-only system fmpy simulates (test_simulate_ssp_runs_each_design)."""
+    with zipfile.ZipFile(SSP) as z:
+        text = z.read("resources/coupled_system.md").decode()
+    assert text == G.COUPLED_SYSTEM
+    md = H.unzipped(2)[1]
+    names = {v.name: v for v in md.modelVariables}
+    for signal in ("front_force_input_N", "v_front_m_per_s", "x_front_m", "stable_step_s", "coupling_mode"):
+        assert signal in text and signal in names, signal
+    assert names["front_force_input_N"].causality == "input" and names["v_front_m_per_s"].causality == "output"

@@ -60,11 +60,20 @@ REPO = Path(__file__).resolve().parents[1]
 #: part by more than POSITION_TOL_M, or the foot leaves its planned path.
 SPEED_LIMIT_FACTOR = 10.0
 POSITION_TOL_M = 1e-9              # DEM foot against the FMU's front pair
-#: Room the DEM foot's path gets in the box beyond the drive's forward travel, in strokes (the front pair
-#: moves forward by at most one stroke per cycle and may slip back): the planned path is
-#: [-BACK_STROKES stroke, (n_cycles + FORWARD_MARGIN_STROKES) stroke].
-BACK_STROKES = 1.0
-FORWARD_MARGIN_STROKES = 0.25
+#: The DEM foot's planned path (the box is placed around it): forward (n_cycles + FORWARD_MARGIN_STROKES)
+#: strokes (the front pair moves forward by at most one stroke per cycle); backward whatever room the bed
+#: leaves, at most n_cycles strokes and at least MIN_BACK_STROKES (a burrower that walks backwards).  A run
+#: that leaves the path is stopped as diverged.
+FORWARD_MARGIN_STROKES = 0.1
+MIN_BACK_STROKES = 0.1
+
+
+#: The beds a coupled run may use.  "long-4mm" (the heavy scenes): the paper-reading bed's grains and depth
+#: (4 mm spheres, about 31 mm deep, validation.dem.scene.BedSpec.paper_reading) in a box 30 cm long, 15,000
+#: spheres, so that the front pair's path of two 100 mm cycles fits with three grains to each wall; the
+#: time step at the decks' 20 % limit, as the buried reference beds use (validation.dem.reference).
+BEDS = {"tiny": TINY_BED, "paper-reading": BedSpec.paper_reading(),
+        "long-4mm": BedSpec.paper_reading(box_x_m=0.30, n_spheres=15_000, dt_fraction=0.2)}
 
 
 @dataclass(frozen=True)
@@ -83,6 +92,7 @@ class HybridSpec:
     fmi_version: int = 2
     timeout_s: float = 900.0
     theta_start_deg: float | None = None       # the DEM foot's start angle; None: the design's theta_min
+    active_margin_m: float = 0.0               # > 0: grains farther than this from the foot's path frozen
     hinge_damping_Nms: float = 1e-3            # the foot's overdamped hinge (in.foot's default law)
     omega_cap_rad_s: float = 5.0
 
@@ -99,13 +109,21 @@ class HybridSpec:
         """The front pair's DEM foot: closed at the design's theta_min, first moved forward (+x, the
         penetrating direction), top edges level with the surface (Sec. 3.3.2); legs give its planned path."""
         d = design(self.design_name)
-        fwd = (self.n_cycles + FORWARD_MARGIN_STROKES) * self.stroke_m
-        back = BACK_STROKES * self.stroke_m
+        fwd, back = self.planned_path_m
         th0 = d.theta_min_deg if self.theta_start_deg is None else self.theta_start_deg
         return FootScene(design_name=self.design_name, drive="closing", theta_start_deg=th0,
                          legs_m=(fwd, fwd + back), speed_m_s=self.drive_speed_m_s, hinge="library-overdamped",
                          hinge_damping_Nms=self.hinge_damping_Nms, omega_cap_rad_s=self.omega_cap_rad_s,
-                         out_every_m=0.5e-3)
+                         out_every_m=0.5e-3, active_margin_m=self.active_margin_m)
+
+    @property
+    def planned_path_m(self) -> tuple[float, float]:
+        """(forward, backward) extent of the DEM foot's planned path from its start, m."""
+        from .dem.scene import WALL_CLEARANCE_GRAINS
+        room = self.bed.box_x_m - design(self.design_name).l_m - 2 * WALL_CLEARANCE_GRAINS * self.bed.grain_d_m
+        fwd = (self.n_cycles + FORWARD_MARGIN_STROKES) * self.stroke_m
+        back = min(self.n_cycles * self.stroke_m, room - fwd - 1e-6)      # 1 um: roundoff at the walls
+        return fwd, max(back, MIN_BACK_STROKES * self.stroke_m)
 
     def validate(self) -> "HybridSpec":
         foot = self.foot_scene()
@@ -256,8 +274,7 @@ def run_hybrid(spec: HybridSpec, out_dir: Path, progress: bool = True) -> tuple[
     depth = d.h_m / 2                    # the DEM foot's centroid depth (top edges level with the surface)
     H = comm_step_s(spec)
     n_steps = round(spec.n_cycles * spec.period_s / H)
-    fwd = (spec.n_cycles + FORWARD_MARGIN_STROKES) * spec.stroke_m
-    back = BACK_STROKES * spec.stroke_m
+    fwd, back = spec.planned_path_m
     m = spec.pair_mass_kg
     v_limit = SPEED_LIMIT_FACTOR * spec.drive_speed_m_s
     dem = _DemPair(spec, out_dir / "dem", progress)
@@ -381,14 +398,14 @@ def hybrid_metrics(spec: HybridSpec, df: pd.DataFrame, stable: float, H: float) 
 
 # ---- the harness's scene kind ------------------------------------------------------------------------
 def spec_of_scene(scene) -> HybridSpec:
-    from .dem.scene import BedSpec as _B
-    bed = {"tiny": TINY_BED, "paper": _B(), "paper-reading": _B.paper_reading()}[scene.dem["bed"]]
+    bed = BEDS[scene.dem["bed"]]
     c = scene.coupling
     return HybridSpec(design_name=scene.design, stroke_m=scene.stroke_mm * 1e-3, period_s=scene.period_s,
                       n_cycles=scene.n_cycles, bed=bed, steps_per_exchange=c["steps_per_exchange"],
                       pair_mass_kg=c["pair_mass_kg"], stiffness_N_per_m=c["actuator_stiffness_N_per_m"],
                       damping_ratio=c["damping_ratio"], timeout_s=scene.dem["timeout_s"],
-                      theta_start_deg=scene.dem.get("theta_start_deg"))
+                      theta_start_deg=scene.dem.get("theta_start_deg"),
+                      active_margin_m=scene.dem.get("active_margin_grains", 0.0) * bed.grain_d_m)
 
 
 def scene_metrics(scene, out_dir: Path, progress: bool = True) -> dict:
