@@ -244,6 +244,10 @@ def _hybrid_tables(m: dict) -> str:
             ["half-stroke", "anchoring pair", "slip, mm"],
             [f"<tr><td>{s['half_stroke']}</td><td>{html.escape(s['anchoring_pair'])}</td>{cell(s['slip_mm'], 3)}</tr>"
              for s in slips])
+    from .hybrid_study import html_tables, load
+    study = load()
+    if study is not None:
+        out += html_tables(study)
     c = m.get("cost") or {}
     out += (f"<p>Cost: {html.escape(num(c.get('wall_s'), 3, 's'))} wall, {c.get('exchanges', '')} communication "
             f"steps of {html.escape(num(m.get('comm_step_s'), 3, 's'))} ({html.escape(num(m.get('comm_step_over_stable'), 2))} "

@@ -47,6 +47,9 @@ REF_FRACTION = 0.002
 #: DEM steps per communication step in the coupled study (the tiny bed's step: 53 us; 36 is the largest
 #: below the FMU's stable step at hybrid-test's actuator; 6 is hybrid-test's)
 DEM_STEPS = (3, 6, 12, 24, 36)
+#: Other pours of the tiny bed (the next primes after its seed) at the default step and its half: the
+#: grains' own scatter of R_T, against which the coupled halving change is read.
+SCATTER_POURS = (1, 2)
 
 
 def provenance() -> dict:
@@ -93,7 +96,8 @@ def fmu_rft_study(spec) -> dict:
     t0 = time.perf_counter()
     H_ref, rt_ref = _rft_rt(spec, REF_FRACTION * stable)
     rows = []
-    for f in FMU_FRACTIONS:
+    H0 = spec.steps_per_exchange * spec.bed.dt_s          # hybrid-test's step, studied too
+    for f in sorted(FMU_FRACTIONS + (H0 / stable,)):
         H, rt = _rft_rt(spec, f * stable)
         H2, rt2 = _rft_rt(spec, H / 2 * (1 + 1e-12))
         rows.append({"fraction_of_stable": H / stable, "comm_step_s": H, "translation_ratio": rt,
@@ -152,7 +156,32 @@ def dem_study(spec, work: Path, progress: bool) -> dict:
         if 2 * n in by_n and by_n[n].get("translation_ratio") is not None \
                 and by_n[2 * n].get("translation_ratio") is not None:
             halving.append({"steps": [2 * n, n], "change": abs(by_n[2 * n]["translation_ratio"] - by_n[n]["translation_ratio"])})
+    # the grains' own scatter: the default step and its half on other pours of the same bed
+    from .dem.scene import _is_prime
+    seeds, cand = [], spec.bed.seed + 2
+    while len(seeds) < len(SCATTER_POURS):
+        if _is_prime(cand):
+            seeds.append(cand)
+        cand += 2
+    scatter = {"seeds": [spec.bed.seed] + seeds, "runs": []}
+    for n in (spec.steps_per_exchange, spec.steps_per_exchange // 2):
+        rts = [by_n[n]["translation_ratio"]] if n in by_n and by_n[n].get("translation_ratio") is not None else []
+        for seed in seeds:
+            sp = replace(spec, steps_per_exchange=n, bed=replace(spec.bed, seed=seed))
+            t0 = time.perf_counter()
+            try:
+                _, m = run_hybrid(sp, work / f"n{n}-seed{seed}", progress=progress)
+                rt = m["translation_ratio"]
+            except Diverged:
+                rt = None
+            scatter["runs"].append({"steps_per_exchange": n, "seed": seed, "translation_ratio": rt,
+                                    "wall_s": time.perf_counter() - t0})
+            if rt is not None:
+                rts.append(rt)
+        key = "range_at_default" if n == spec.steps_per_exchange else "range_at_half"
+        scatter[key] = max(rts) - min(rts) if len(rts) > 1 else None
     return {"what": "the coupled run (front pair in the tiny bed, rear pair RFT), hybrid-test's burrower",
+            "seed_scatter": scatter,
             "halving_tolerance": DEM_HALVING_TOL, "energy_tolerance": energy_tol, "force_balance_tolerance": force_tol,
             "runs": rows, "halving": halving}
 
@@ -173,8 +202,9 @@ def summarise(study: dict, default_steps: int, dt_s: float) -> dict:
             "margin": limit / H0, "largest_step_studied_s": largest,
             "fmu_first_step_past_error_tolerance_s": bad_fmu, "dem_first_step_past_tolerance_s": bad_dem,
             "dem_margin": bad_dem / H0 if bad_dem else None,
-            "fmu_halving_change_at_default": next((r["halved_change"] for r in f["runs"]
-                                                   if abs(r["fraction_of_stable"] - H0 / f["stable_step_s"]) < 0.05), None),
+            "fmu_halving_change_at_default": min(f["runs"], key=lambda r: abs(r["comm_step_s"] - H0))["halved_change"],
+            "dem_seed_scatter_at_default": (d.get("seed_scatter") or {}).get("range_at_default"),
+            "dem_seed_scatter_at_half": (d.get("seed_scatter") or {}).get("range_at_half"),
             "dem_halving_change_at_default": default_halving}
 
 
