@@ -135,6 +135,8 @@ class Scene:
         d = asdict(self)
         for k in ("name", "description", "gates", "heavy", "source", "references"):   # data: by references_digest
             d.pop(k)
+        if not self.coupling:                     # only a hybrid scene has one (older scenes keep their hashes)
+            d.pop("coupling")
         if not self.ladder:                       # only a cost scene has one (older scenes keep their hashes)
             d.pop("ladder")
         if self.kind == "dem-reference" or (self.kind == "cost" and self.ladder == "reversal"):
