@@ -157,10 +157,10 @@ def dem_study(spec, work: Path, progress: bool) -> dict:
                 and by_n[2 * n].get("translation_ratio") is not None:
             halving.append({"steps": [2 * n, n], "change": abs(by_n[2 * n]["translation_ratio"] - by_n[n]["translation_ratio"])})
     # the grains' own scatter: the default step and its half on other pours of the same bed
-    from .dem.scene import _is_prime
+    from .dem.scene import DECK_TEMPLATE_SEEDS, _is_prime
     seeds, cand = [], spec.bed.seed + 2
     while len(seeds) < len(SCATTER_POURS):
-        if _is_prime(cand):
+        if _is_prime(cand) and cand not in DECK_TEMPLATE_SEEDS:
             seeds.append(cand)
         cand += 2
     scatter = {"seeds": [spec.bed.seed] + seeds, "runs": []}

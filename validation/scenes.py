@@ -55,8 +55,6 @@ EFFECTS = {
 _EFFECT_KEYS = {e["key"]: name for name, e in EFFECTS.items()}
 _DEM_KEYS = {"bed", "hinge", "ranks", "timeout_s", "theta_start_deg"}
 _HYBRID_DEM_KEYS = {"bed", "timeout_s", "theta_start_deg", "active_margin_grains"}
-#: the coupled burrower's beds (validation.hybrid.BEDS)
-HYBRID_BEDS = ("tiny", "paper-reading", "long-4mm")
 _COUPLING_KEYS = {"dem_pairs", "steps_per_exchange", "pair_mass_kg", "actuator_stiffness_N_per_m", "damping_ratio"}
 #: dem_pairs: which pairs are DEM; only the front pair is offered (validation/hybrid.py says why)
 DEM_PAIRS = ("front",)
@@ -368,7 +366,8 @@ def _parse_hybrid(data: dict, kw: dict) -> Scene:
     kw["n_cycles"] = n
     dem = data.get("dem", {})
     _keys("dem", dem, _HYBRID_DEM_KEYS)
-    checked = {"bed": _choice("dem.bed", dem.get("bed", "tiny"), HYBRID_BEDS),
+    from .hybrid import BEDS                  # the coupled burrower's beds
+    checked = {"bed": _choice("dem.bed", dem.get("bed", "tiny"), tuple(BEDS)),
                "timeout_s": _num("dem.timeout_s", dem.get("timeout_s", 900.0), 1.0, 86400.0, " s")}
     if "active_margin_grains" in dem:
         checked["active_margin_grains"] = _num("dem.active_margin_grains", dem["active_margin_grains"], 2.0, 50.0,
