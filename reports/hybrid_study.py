@@ -47,7 +47,10 @@ def tables(study: dict) -> dict:
                f"Halving the default step changes R_T by {_g(s['fmu_halving_change_at_default'], 2)} (FMU alone, tolerance "
                f"{_g(f['halving_tolerance'])}) and {_g(s['dem_halving_change_at_default'], 2)} (coupled, tolerance "
                f"{_g(d.get('halving_tolerance'))}); coupled halvings: {halving}. Three pours of the bed at the default step "
-               f"span {_g(s.get('dem_seed_scatter_at_default'), 2)} in R_T, at its half {_g(s.get('dem_seed_scatter_at_half'), 2)}. FMU stable step "
+               f"span {_g(s.get('dem_seed_scatter_at_default'), 2)} in R_T, at its half {_g(s.get('dem_seed_scatter_at_half'), 2)}; "
+               f"the pours' means differ by {_g(s.get('dem_halving_change_of_pour_means'), 2)} (means "
+               + ", ".join(f"{k} DEM steps {_g(v['mean'], 3)} +- {_g(v['standard_error'], 2)} (standard error, {v['pours']} pours)"
+                           for k, v in (s.get("dem_pour_means") or {}).items()) + "). FMU stable step "
                f"{_g(f['stable_step_s'] * 1e3)} ms; a step of 1.01 times it: refused. Provenance: commit "
                f"{p['commit'][:10]}{' (dirty)' if p['dirty'] else ''}, {p['date_utc']}, {p['machine']}, load "
                f"{_g(p['load_1min_start'], 2)}-{_g(p.get('load_1min_end'), 2)} (the machine was shared).")

@@ -195,7 +195,24 @@ def summarise(study: dict, default_steps: int, dt_s: float) -> dict:
     largest = max([r["comm_step_s"] for r in d["runs"]] + [r["comm_step_s"] for r in f["runs"]])
     limit = min([x for x in (bad_fmu, bad_dem, f["stable_step_s"]) if x is not None])
     default_halving = next((h["change"] for h in d.get("halving", []) if h["steps"] == [default_steps, default_steps // 2]), None)
+    sc = d.get("seed_scatter") or {}
+    by_n = {r["steps_per_exchange"]: r for r in d["runs"]}
+    means = {}
+    for n in (default_steps, default_steps // 2):
+        rts = [r["translation_ratio"] for r in sc.get("runs", []) if r["steps_per_exchange"] == n
+               and r["translation_ratio"] is not None]
+        if n in by_n and by_n[n].get("translation_ratio") is not None:
+            rts.append(by_n[n]["translation_ratio"])
+        if rts:
+            mean = sum(rts) / len(rts)
+            sd = math.sqrt(sum((x - mean) ** 2 for x in rts) / (len(rts) - 1)) if len(rts) > 1 else None
+            means[n] = {"pours": len(rts), "mean": mean, "sd": sd,
+                        "standard_error": sd / math.sqrt(len(rts)) if sd is not None else None}
+    pour_mean_change = (abs(means[default_steps]["mean"] - means[default_steps // 2]["mean"])
+                        if default_steps in means and default_steps // 2 in means else None)
     return {"default_steps_per_exchange": default_steps, "default_comm_step_s": H0,
+            "dem_pour_means": {str(k): v for k, v in means.items()},
+            "dem_halving_change_of_pour_means": pour_mean_change,
             "limit_step_s": limit, "limit_is": ("the FMU's R_T error passes its tolerance" if limit == bad_fmu else
                                                 "a coupled run diverged or passed its energy / force-balance tolerance" if limit == bad_dem else
                                                 "the FMU's stable step (refused past it)"),
@@ -213,8 +230,18 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(ARCHIVE), help="the study's JSON (default: %(default)s)")
     ap.add_argument("--skip-dem", action="store_true", help="the FMU-only study only (seconds)")
     ap.add_argument("--work", default=str(REPO / "build" / "hybrid-study"), help="the DEM runs' folders")
+    ap.add_argument("--resummarise", action="store_true",
+                    help="recompute the summary of the archived study from its runs (nothing is rerun)")
     a = ap.parse_args(argv)
     spec = _spec()
+    if a.resummarise:
+        out = Path(a.out)
+        study = json.loads(out.read_text())
+        study["summary"] = summarise(study, spec.steps_per_exchange, spec.bed.dt_s)
+        study["summary"]["recomputed_at_commit"] = provenance()["commit"]
+        out.write_text(json.dumps(study, indent=1) + "\n")
+        print(json.dumps(study["summary"], indent=1))
+        return 0
     study = {"schema_version": 1, "provenance": provenance(), "spec": spec.as_dict(),
              "scheme": "explicit, staggered (FMU first, DEM force lagged one step): validation/hybrid.py"}
     study["fmu_rft"] = fmu_rft_study(spec)
