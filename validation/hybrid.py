@@ -210,7 +210,9 @@ class _DemPair:
             self._fail("did not finish (in.finish)")
         self.proc.wait(60)
         self.err.close()
-        return json.loads(self.timing_file.read_text())
+        timing = json.loads(self.timing_file.read_text())
+        timing.update(child_cpu_s=getattr(self.proc, "cpu_s", None), child_peak_rss_mb=getattr(self.proc, "peak_rss_mb", None))
+        return timing
 
     def kill(self):
         self.proc.kill()
