@@ -783,7 +783,7 @@ and returns a <b>warning</b> (once per instance) for a step above half of it. A 
 stiffness k_g to a pair (grains in contact, about 1e4 N/m) raises omega to about sqrt(omega^2 + k_g / m): keep a
 margin below stable_step_s (the project's measured study: <code>validation/reference-data/hybrid/</code>).</p>
 <p><b>Quasi-static limit.</b> With internal RFT pairs the dynamic R_T converges to rft_model's quasi-static R_T in
-two measured limits (tests/test_fmu_dynamic.py, 45-FJ, 30 mm, 3.5 s, 2 cycles): first order in 1/k at a fixed mass,
+two measured limits (tests/test_fmu_dynamic.py, 45-FJ, 30 mm at the paper's period for it, 2 cycles): first order in 1/k at a fixed mass,
 and as sqrt(m) in the pair mass (a pair slipping at the drive speed overshoots the force balance by the
 distance over which the rising anchoring force absorbs its kinetic energy). At the default 0.1 kg the
 rigid-actuator R_T lies about 7 points below the quasi-static one at 30 mm: inertia matters to the

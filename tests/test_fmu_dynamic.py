@@ -10,11 +10,12 @@ import pytest
 from fmu import harness as H
 from rft_model import designs as D
 from rft_model import locomotion as L
+from rft_model.references import value
 
 pytestmark = pytest.mark.fmu
 DESIGN = D.DESIGNS["45-FJ"]
 STROKE_M = 0.030
-PERIOD_S = 3.5                 # the paper's 30 mm run (Sec. 4.3)
+PERIOD_S = value("period_45FJ_30mm_s")   # the paper's 30 mm run (Sec. 4.3)
 N_CYCLES = 2
 COMM_STEP_S = PERIOD_S / 200   # divides the half period: the turning points are communication points
 #: internal step as a fraction of the stable step in the convergence runs (accuracy, not stability)
