@@ -2,7 +2,8 @@
 # make hybrid-test  : the tiny-bed scene through the harness -> build/hybrid-test/ (under a minute; also in make test)
 # make hybrid-study : the stability and step-convergence studies -> validation/reference-data/hybrid/study.json
 #                     (the FMU-only study in seconds, the coupled runs a few minutes)
-# make hybrid-heavy : hybrid-45fj-30mm and hybrid-45fj-100mm (heavy: each designed for at most 60 min on one core)
+# make hybrid-heavy : hybrid-45fj-30mm and hybrid-45fj-100mm (heavy: each designed for at most 60 min on one core),
+#                     archived in validation/reference-data/hybrid/runs/ (python -m validation.hybrid_archive)
 .PHONY: hybrid-test hybrid-study hybrid-heavy
 
 hybrid-test: setup fmu
@@ -12,4 +13,5 @@ hybrid-study: setup fmu
 	$(VPY) -m validation.hybrid_study
 
 hybrid-heavy: setup fmu
-	$(VPY) -m validation run hybrid-heavy --out build/hybrid-heavy --jobs 1
+	$(VPY) -m validation run hybrid-heavy --out build/hybrid-heavy --jobs $(DEM_JOBS); st=$$?; \
+	  $(VPY) -m validation.hybrid_archive add build/hybrid-heavy; exit $$st

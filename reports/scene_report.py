@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import base64
 import html
+import json
 import math
 from pathlib import Path
 
@@ -517,6 +518,30 @@ def _scene_section(root: Path, name: str, e: dict) -> str:
     return "".join(out) + "</section>"
 
 
+def _hybrid_archive_section() -> str:
+    """The archived heavy coupled-burrower runs (validation/reference-data/hybrid/runs), read, not rerun."""
+    from validation.hybrid_archive import load
+    runs = load()
+    if not runs:
+        return ""
+    rows = []
+    for r in runs:
+        m, prov = r["metrics"], r["provenance"]
+        b = m.get("beside") or {}
+        slips = m.get("slip_at_reversals")
+        rows.append(f"<tr class=\"{'fail' if r['freshness'] == 'stale' else ''}\"><td>{html.escape(r['scene'])}</td>"
+                    f"<td>{html.escape(r['freshness'])}</td>" + cell(m.get("translation_ratio"), 3)
+                    + cell(b.get("rft_dynamic_translation_ratio"), 3) + cell(b.get("rft_quasi_static_translation_ratio"), 3)
+                    + cell(b.get("paper_translation_ratio"), 3) + cell(prov.get("wall_s"), 4, "s")
+                    + f"<td>{html.escape(json.dumps(slips)[:300]) if slips is not None else ''}</td>"
+                    f"<td><code>{html.escape(str(prov.get('commit', ''))[:10])}</code></td></tr>")
+    return ("<section id=\"hybrid-archive\" class=\"scene\"><h2>Coupled burrower: archived heavy runs</h2>"
+            "<p>Run by <code>make hybrid-heavy</code>, archived in validation/reference-data/hybrid/runs (read, not "
+            "rerun here; stale when the scene or the code that shapes it changed since).</p>"
+            + _table(["scene", "archive", "R_T coupled", "R_T RFT-only (same FMU)", "R_T rft_model quasi-static",
+                      "R_T paper", "wall time", "slip at each reversal", "commit"], rows) + "</section>")
+
+
 def _dem_reference_section() -> str:
     """The archived DEM reference set (validation/reference-data/dem), when it holds cases: read, not rerun."""
     import json
@@ -604,7 +629,8 @@ def write_index(root: Path, summary: dict):
             f"{html.escape(EXIT_TEXT.get(exit_status, ''))}.</b> "
             + ", ".join(f"{n} {STATUS_TEXT.get(s, s)}" for s, n in sorted(counts.items())) + " of "
             f"{len(scenes)} scenes; {html.escape(num(summary.get('wall_s'), 3, 's'))}.</p>")
-    sections = "".join(_scene_section(root, n, e) for n, e in scenes.items()) + _dem_reference_section()
+    sections = ("".join(_scene_section(root, n, e) for n, e in scenes.items()) + _dem_reference_section()
+                + _hybrid_archive_section())
     page = f"""<!doctype html><html lang="en"><head><meta charset="utf-8">
 <title>Burrower validation report: {html.escape(str(summary.get('suite', '')))}</title><style>{CSS}</style></head><body>
 <h1>Burrower validation report: suite {html.escape(str(summary.get('suite', '')))}</h1>

@@ -1,0 +1,131 @@
+"""The heavy coupled-burrower runs as archived data (issue 11): each finished heavy hybrid scene's metrics and
+its table, with provenance, in validation/reference-data/hybrid/runs/<scene>/, so that the report shows them
+without rerunning; an archived run whose scene content or code no longer matches is flagged stale.
+
+  python -m validation.hybrid_archive add DIR        # archive the heavy hybrid scenes of a harness output DIR
+  python -m validation.hybrid_archive status         # fresh / stale / missing per heavy hybrid scene
+
+``make hybrid-heavy`` runs the heavy scenes and archives them.
+"""
+from __future__ import annotations
+
+import argparse
+import gzip
+import hashlib
+import json
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from .output import json_safe
+
+REPO = Path(__file__).resolve().parents[1]
+ARCHIVE = REPO / "validation" / "reference-data" / "hybrid" / "runs"
+#: Every file that shapes a coupled run besides its scene: the decks, the foot meshes, the LIGGGHTS child,
+#: the master, the FMU's C sources.
+CODE = ("liggghts_inputs/in.bed", "liggghts_inputs/in.foot", "liggghts_inputs/in.finish", "validation/dem/meshes.py",
+        "validation/dem/hybrid_child.py", "validation/hybrid.py", "fmu/src/burrower.c", "fmu/src/burrower.h",
+        "fmu/src/model.c", "fmu/src/cosim.c")
+
+
+def code_hash() -> str:
+    h = hashlib.sha256()
+    for rel in CODE:
+        h.update(rel.encode())
+        h.update((REPO / rel).read_bytes())
+    return h.hexdigest()[:16]
+
+
+def heavy_scenes() -> dict:
+    from .scenes import shipped_scenes
+    return {n: s for n, s in shipped_scenes().items() if s.kind == "hybrid-burrow" and s.heavy}
+
+
+def _git(*args) -> str:
+    try:
+        return subprocess.run(["git", "-C", str(REPO), *args], capture_output=True, text=True, timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return ""
+
+
+def add(out_dir: Path) -> list[str]:
+    """Archive every heavy hybrid scene that finished (status not error) in the harness output out_dir."""
+    from .environment import liggghts_version
+    summary = json.loads((out_dir / "summary.json").read_text())
+    done = []
+    for name, scene in heavy_scenes().items():
+        e = summary["scenes"].get(name)
+        if not e or e["status"] == "error":
+            continue
+        table = out_dir / "scenes" / name / "hybrid.csv"
+        record = {"scene": name, "status": e["status"], "gates": e["gates"], "metrics": e["metrics"],
+                  "provenance": {"scene_hash": scene.content_hash, "code_hash": code_hash(),
+                                 "commit": _git("rev-parse", "HEAD"), "dirty": bool(_git("status", "--porcelain")),
+                                 "liggghts": liggghts_version(), "wall_s": e.get("wall_s"),
+                                 "archived_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+                                 "command": "python -m validation run hybrid-heavy"}}
+        dest = ARCHIVE / name
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{name}-", dir=dest.parent))
+        (tmp / "run.json").write_text(json.dumps(json_safe(record), indent=1))
+        if table.exists():
+            with open(table, "rb") as src, gzip.open(tmp / "hybrid.csv.gz", "wb", mtime=0) as dst:
+                shutil.copyfileobj(src, dst)
+        if dest.exists():
+            shutil.rmtree(dest)
+        tmp.replace(dest)
+        done.append(name)
+    return done
+
+
+def status() -> dict:
+    """Per heavy hybrid scene: missing, fresh or stale (its scene or code changed since it ran)."""
+    out = {}
+    for name, scene in heavy_scenes().items():
+        path = ARCHIVE / name / "run.json"
+        if not path.exists():
+            out[name] = "missing"
+            continue
+        prov = json.loads(path.read_text())["provenance"]
+        out[name] = "fresh" if (prov["scene_hash"], prov["code_hash"]) == (scene.content_hash, code_hash()) else "stale"
+    return out
+
+
+def load() -> list[dict]:
+    """The archived heavy runs with their freshness."""
+    st = status()
+    runs = []
+    for name, s in st.items():
+        if s != "missing":
+            rec = json.loads((ARCHIVE / name / "run.json").read_text())
+            rec["freshness"] = s
+            runs.append(rec)
+    return runs
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m validation.hybrid_archive", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    a = sub.add_parser("add")
+    a.add_argument("out_dir")
+    sub.add_parser("status")
+    args = p.parse_args(argv)
+    if args.cmd == "status":
+        for name, s in status().items():
+            print(f"{s:8s} {name}")
+        return 0
+    out = Path(args.out_dir)
+    if not (out / "summary.json").exists():
+        print(f"error: {out} holds no summary.json of a harness run (run: python -m validation run hybrid-heavy "
+              f"--out {out})", file=sys.stderr)
+        return 2
+    names = add(out)
+    print(f"archived: {', '.join(names) or 'nothing (no heavy hybrid scene finished there)'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
