@@ -544,7 +544,6 @@ def _hybrid_archive_section() -> str:
 
 def _dem_reference_section() -> str:
     """The archived DEM reference set (validation/reference-data/dem), when it holds cases: read, not rerun."""
-    import json
     from .dem_reference import ARCHIVE, section
     try:
         summary = json.loads((ARCHIVE / "summary.json").read_text())
