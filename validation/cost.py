@@ -47,6 +47,8 @@ REVERSAL_FACTS = (("opening_distance_mm", "open_distance_45FJ_mm"), ("closing_di
                   ("theta_min_deg", "theta_min_FJ_deg"))
 #: The burrower ladder's published point.
 BURROW_RT_ID = "RT_45FJ_30mm_pct"
+#: The archived heavy coupled scene on the burrower ladder (validation.hybrid_archive).
+COUPLED_SCENE = "hybrid-45fj-30mm"
 #: The FMU's communication steps on the burrower ladder, as fractions of the drive period.
 FMU_STEPS_PER_PERIOD = (20, 100, 1000)
 #: The mobilisation length of the ladders' second RFT rung: the shipped mobilised burrower scene's (one source).
@@ -148,6 +150,10 @@ def _work(spec: dict) -> dict:
     from rft_model.designs import design
     from rft_model.references import value
     period = value("period_45FJ_30mm_s")
+    if spec["fidelity"] == "rft" and spec.get("law") == "dem-calibrated":
+        from rft_model.dem_law import predict
+        r, extra = predict(design("45-FJ"), 0.030, period)
+        return {"translation_ratio": r.translation_ratio, "translation_ratio_u": extra["translation_ratio_u"]}
     if spec["fidelity"] == "rft":
         from rft_model.locomotion import burrow
         r = burrow(design("45-FJ"), 0.030, period, mobilisation_m=spec["mobilisation_mm"] * 1e-3, n_cycles=8)
@@ -365,12 +371,35 @@ def burrow_ladder() -> dict:
     for k in FMU_STEPS_PER_PERIOD:
         r = run_fresh({"ladder": "burrow-30mm", "fidelity": "fmu", "steps_per_period": k})
         points.append(_burrow_point("fmu", f"FMI 2.0 through fmpy, communication step T/{k}", r, ref))
+    missing = []
+    from rft_model.dem_law import CalibrationMissing, load_calibration
+    try:
+        load_calibration()
+        r = run_fresh({"ladder": "burrow-30mm", "fidelity": "rft", "law": "dem-calibrated"})
+        points.append({**_burrow_point("rft", "DEM-calibrated law", r, ref),
+                       "error_bar": {"translation_ratio_pct": 100.0 * r["translation_ratio_u"]}})
+    except CalibrationMissing:
+        missing.append("rft_model's DEM-calibrated law (its calibration runs are not all archived: make dem-reference, "
+                       "then make dem-calibration)")
+    from .hybrid_archive import load
+    coupled = [rec for rec in load() if rec["scene"] == COUPLED_SCENE]
+    for rec in coupled:
+        m, prov = rec["metrics"], rec["provenance"]
+        cost = m.get("cost") or {}
+        points.append({**_burrow_point("hybrid", f"coupled, front pair in DEM, {m.get('steps_per_exchange', '?')} "
+                                       "DEM steps per exchange", {"wall_s": cost.get("wall_s") or prov.get("wall_s"),
+                                                                 "cpu_s": cost.get("cpu_s"),
+                                                                 "peak_rss_mb": cost.get("peak_rss_mb"),
+                                                                 "translation_ratio": m["translation_ratio"]}, ref),
+                       "fresh": False, "stale": rec["freshness"] == "stale",
+                       "note": f"archived run of {COUPLED_SCENE} (make hybrid-heavy)"})
+    if not coupled:
+        missing.append(f"the coupled burrower ({COUPLED_SCENE} is not archived: make hybrid-heavy)")
+    missing.append("the coupled burrower at a second communication step (one archived run so far)")
     fmu = [p["translation_ratio"] for p in points if p["fidelity"] == "fmu"]
     return {"ladder": "burrow-30mm", "points": points,
             "fmu_translation_ratio_spread": float(max(fmu) - min(fmu)),
-            "front": pareto_front(points, scalar_burrow),
-            "not_on_the_ladder_yet": ["rft_model's DEM-calibrated law (issue 10)",
-                                      "the coupled burrower with DEM foot pairs (issue 11)"]}
+            "front": pareto_front(points, scalar_burrow), "not_on_the_ladder_yet": missing}
 
 
 def _burrow_point(fid: str, label: str, r: dict, ref) -> dict:
