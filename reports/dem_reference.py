@@ -62,6 +62,14 @@ def _fig_gap(rows: list[dict], summary: dict) -> str | None:
               label=f"experiment with FJ ({fj.value:g} ± {fj.tolerance:g} deg)")
     a.axhspan(nofj.value - nofj.tolerance, nofj.value + nofj.tolerance, color="C1", alpha=0.2,
               label=f"experiment without FJ, 45 ({nofj.value:g} ± {nofj.tolerance:g} deg)")
+    buried = sorted((c["gap_to_grain"], c["facts"]["theta_min_deg"]["mean"], c["facts"]["theta_min_deg"].get("sd"),
+                     c["grain_d_mm"]) for c in summary["cases"]
+                    if c["design"] == "45-FJ" and c["drag"] == "reversal" and c["study"] in ("grain", "reference")
+                    and (c["facts"].get("theta_min_deg") or {}).get("mean") is not None)
+    if buried:
+        a.errorbar([r[0] for r in buried], [r[1] for r in buried], yerr=[r[2] or 0.0 for r in buried], fmt="^--",
+                   color="C2", capsize=3, label="DEM, buried, real 5 mm gap, grains "
+                   + "/".join(f"{r[3]:g}" for r in buried) + " mm")
     a.axvline(1.0, color="k", lw=0.8, ls=":")
     a.set_xlabel("joint gap / grain diameter"); a.set_ylabel("closed angle theta_min, deg"); a.legend(fontsize=7)
     cd = [r.get("closing_distance_mm") for r in rows]
@@ -73,7 +81,7 @@ def _fig_gap(rows: list[dict], summary: dict) -> str | None:
     b.set_xlabel("joint gap / grain diameter"); b.set_ylabel("closing distance, mm"); b.legend(fontsize=7)
     for ax in (a, b):
         ax.grid(alpha=0.3)
-    fig.suptitle("Gap-to-grain study: 45-FJ closing from 45 deg at the surface, 4 mm grains")
+    fig.suptitle("Gap-to-grain: 45-FJ closing from 45 deg at the surface (4 mm grains), and the buried grain-size study")
     fig.tight_layout()
     return _png(fig)
 
