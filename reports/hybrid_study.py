@@ -42,7 +42,7 @@ def tables(study: dict) -> dict:
     halving = ", ".join(f"{h['steps'][0]} -> {h['steps'][1]} DEM steps: {_g(h['change'], 2)}" for h in d.get("halving", []))
     summary = (f"Default: {s['default_steps_per_exchange']} DEM steps per communication step, "
                f"{_g(s['default_comm_step_s'] * 1e3)} ms. Limit: {_g(s['limit_step_s'] * 1e3)} ms ({s['limit_is']}), "
-               f"margin {_g(s['margin'], 3)}; the coupled runs first pass their tolerances at "
+               f"margin {_g(s['margin'], 3)}; the coupled runs first go past a tolerance at "
                f"{_g((s.get('dem_first_step_past_tolerance_s') or float('nan')) * 1e3)} ms (margin {_g(s.get('dem_margin'), 3)}). "
                f"Halving the default step changes R_T by {_g(s['fmu_halving_change_at_default'], 2)} (FMU alone, tolerance "
                f"{_g(f['halving_tolerance'])}) and {_g(s['dem_halving_change_at_default'], 2)} (coupled, tolerance "
