@@ -70,15 +70,23 @@ def add(out_dir: Path) -> list[str]:
         dest = ARCHIVE / name
         dest.parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{name}-", dir=dest.parent))
-        (tmp / "run.json").write_text(json.dumps(json_safe(record), indent=1))
-        if table.exists():
-            with open(table, "rb") as src, gzip.open(tmp / "hybrid.csv.gz", "wb", mtime=0) as dst:
-                shutil.copyfileobj(src, dst)
+        try:
+            _write(tmp, record, table)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)          # nothing half written stays
+            raise
         if dest.exists():
             shutil.rmtree(dest)
         tmp.replace(dest)
         done.append(name)
     return done
+
+
+def _write(tmp: Path, record: dict, table: Path):
+    (tmp / "run.json").write_text(json.dumps(json_safe(record), indent=1))
+    if table.exists():
+        with open(table, "rb") as src, gzip.GzipFile(tmp / "hybrid.csv.gz", "wb", mtime=0) as dst:
+            shutil.copyfileobj(src, dst)
 
 
 def status() -> dict:
