@@ -21,7 +21,7 @@ def test_every_archived_heavy_run_is_fresh_and_carries_its_provenance():
         assert m["beside"]["paper_translation_ratio"] is not None
         # R_T is the body's travel over the actuator's: a burrower that neither flies nor is dragged back
         # further than it pushes stays within [-1, 1]
-        assert m["diverged"] is False and -1.0 <= m["translation_ratio"] <= 1.0
+        assert not m["diverged"] and -1.0 <= m["translation_ratio"] <= 1.0
         with gzip.open(hybrid_archive.ARCHIVE / r["scene"] / "hybrid.csv.gz", "rt") as f:
             table = pd.read_csv(f)
         assert len(table) == m["cost"]["exchanges"]
