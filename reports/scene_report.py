@@ -533,13 +533,13 @@ def _hybrid_archive_section() -> str:
                     f"<td>{html.escape(r['freshness'])}</td>" + cell(m.get("translation_ratio"), 3)
                     + cell(b.get("rft_dynamic_translation_ratio"), 3) + cell(b.get("rft_quasi_static_translation_ratio"), 3)
                     + cell(b.get("paper_translation_ratio"), 3) + cell(prov.get("wall_s"), 4, "s")
-                    + f"<td>{html.escape(json.dumps(slips)[:300]) if slips is not None else ''}</td>"
+                    + f"<td>{html.escape(', '.join(num(x['slip_mm'], 3) for x in slips)) + ' mm' if slips else ''}</td>"
                     f"<td><code>{html.escape(str(prov.get('commit', ''))[:10])}</code></td></tr>")
     return ("<section id=\"hybrid-archive\" class=\"scene\"><h2>Coupled burrower: archived heavy runs</h2>"
             "<p>Run by <code>make hybrid-heavy</code>, archived in validation/reference-data/hybrid/runs (read, not "
             "rerun here; stale when the scene or the code that shapes it changed since).</p>"
             + _table(["scene", "archive", "R_T coupled", "R_T RFT-only (same FMU)", "R_T rft_model quasi-static",
-                      "R_T paper", "wall time", "slip at each reversal", "commit"], rows) + "</section>")
+                      "R_T paper", "wall time", "slip of the anchoring pair, each half-stroke", "commit"], rows) + "</section>")
 
 
 def _dem_reference_section() -> str:
