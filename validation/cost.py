@@ -388,8 +388,8 @@ def burrow_ladder() -> dict:
         cost = m.get("cost") or {}
         points.append({**_burrow_point("hybrid", f"coupled, front pair in DEM, {m.get('steps_per_exchange', '?')} "
                                        "DEM steps per exchange", {"wall_s": cost.get("wall_s") or prov.get("wall_s"),
-                                                                 "cpu_s": cost.get("cpu_s"),
-                                                                 "peak_rss_mb": cost.get("peak_rss_mb"),
+                                                                 "cpu_s": cost.get("child_cpu_s"),
+                                                                 "peak_rss_mb": cost.get("child_peak_rss_mb"),
                                                                  "translation_ratio": m["translation_ratio"]}, ref),
                        "fresh": False, "stale": rec["freshness"] == "stale",
                        "note": f"archived run of {COUPLED_SCENE} (make hybrid-heavy)"})
