@@ -487,26 +487,21 @@ static void commit(Burrower *b)
     b->xr0 = x_rear(b);
 }
 
-/* A cycle starts (cycles run from one start of extension to the next): close the running one when
-   close is set, then open the next at this body position, actuator work and extension. */
-static void cycle_start(Burrower *b, int close, double body, double work_J, double ext)
-{
-    if (close) {
-        b->n_cycles++;
-        b->last_disp_m = body - b->cyc_x0;
-        b->last_stroke_m = b->cyc_hi - b->cyc_lo;
-        b->last_work_J = work_J - b->cyc_w0;
-    }
-    b->has_cyc = 1;
-    b->cyc_x0 = body; b->cyc_w0 = work_J; b->cyc_lo = ext; b->cyc_hi = ext;
-}
-
 /* Start a half-stroke in direction sign (+1 extension) at the current extension. */
 BUR_API void bur_begin_half(Burrower *b, int sign)
 {
     if (b->started) commit(b);
     double body = 0.5 * (b->xf0 + b->xr0);
-    if (sign > 0) cycle_start(b, b->has_cyc && b->sign < 0, body, b->work0, b->ext);
+    if (sign > 0) {
+        if (b->has_cyc && b->sign < 0) {     /* cycles run from one start of extension to the next */
+            b->n_cycles++;
+            b->last_disp_m = body - b->cyc_x0;
+            b->last_stroke_m = b->cyc_hi - b->cyc_lo;
+            b->last_work_J = b->work0 - b->cyc_w0;
+        }
+        b->has_cyc = 1;
+        b->cyc_x0 = body; b->cyc_w0 = b->work0; b->cyc_lo = b->ext; b->cyc_hi = b->ext;
+    }
     b->sign = sign;
     reopen(b, sign);
 }
@@ -610,7 +605,15 @@ static double dyn_body(const BurDyn *y) { return 0.5 * (y->x[0] + y->x[1]); }
 BUR_API void bur_dyn_cycle_start(Burrower *b)
 {
     BurDyn *y = &b->dyn;
-    cycle_start(b, b->has_cyc, dyn_body(y), y->W_act, y->e);
+    double body = dyn_body(y);
+    if (b->has_cyc) {
+        b->n_cycles++;
+        b->last_disp_m = body - b->cyc_x0;
+        b->last_stroke_m = b->cyc_hi - b->cyc_lo;
+        b->last_work_J = y->W_act - b->cyc_w0;
+    }
+    b->has_cyc = 1;
+    b->cyc_x0 = body; b->cyc_w0 = y->W_act; b->cyc_lo = y->e; b->cyc_hi = y->e;
     y->cmd_sign = 1;
 }
 

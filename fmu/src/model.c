@@ -169,21 +169,6 @@ static double drive_extension(const CsData *d, long k, double x)
     return k % 2 == 0 ? stroke * x : stroke * (1.0 - x);
 }
 
-/* The cycle bookkeeping of the outputs at communication point t: the start of the first cycle, and the
-   duration of each cycle the burrower completed since the last point. */
-static void track_cycles(ModelState *m, const Burrower *b, double t)
-{
-    if (b->has_cyc && !m->had_cyc) {
-        m->had_cyc = 1;
-        m->cyc_t_start = t;
-    }
-    if (b->n_cycles != m->cycles_seen) {
-        m->cycles_seen = b->n_cycles;
-        m->last_cycle_s = t - m->cyc_t_start;
-        m->cyc_t_start = t;
-    }
-}
-
 /* Advance the internal drive to t_end; every turning point t0 + k T/2 in the step begins a new
  * half-stroke exactly as rft_model.burrow does (move to the end extension, then begin_half). */
 static CsStatus advance_internal(Cosim *c, const char *fn, double t_end)
@@ -231,7 +216,15 @@ static CsStatus advance_external(Cosim *c, double t_cp)
     ModelState *m = &d->m;
     Burrower *b = &m->bur;
     bur_move_to(b, d->v[VR_actuator_extension_m]);  /* zero-order hold: the input set before the step */
-    track_cycles(m, b, t_cp);
+    if (b->has_cyc && !m->had_cyc) {
+        m->had_cyc = 1;
+        m->cyc_t_start = t_cp;
+    }
+    if (b->n_cycles != m->cycles_seen) {
+        m->cycles_seen = b->n_cycles;
+        m->last_cycle_s = t_cp - m->cyc_t_start;
+        m->cyc_t_start = t_cp;
+    }
     refresh(d);
     return CS_OK;
 }
@@ -282,7 +275,17 @@ static CsStatus advance_dynamic(Cosim *c, const char *fn, double t, double h)
         double q = (t + h - d->t0) / d->v[VR_period_s];
         if (q >= 1.0 - TURN_SNAP && fabs(q - floor(q + 0.5)) <= TURN_SNAP) bur_dyn_cycle_start(b);
     }
-    if (!internal) track_cycles(m, b, t);
+    if (!internal) {
+        if (b->has_cyc && !m->had_cyc) {
+            m->had_cyc = 1;
+            m->cyc_t_start = t;
+        }
+        if (b->n_cycles != m->cycles_seen) {
+            m->cycles_seen = b->n_cycles;
+            m->last_cycle_s = t - m->cyc_t_start;
+            m->cyc_t_start = t;
+        }
+    }
     refresh(d);
     return status;
 }
