@@ -4,6 +4,7 @@ without rerunning; an archived run whose scene content or code no longer matches
 
   python -m validation.hybrid_archive add DIR        # archive the heavy hybrid scenes of a harness output DIR
   python -m validation.hybrid_archive status         # fresh / stale / missing per heavy hybrid scene
+  python -m validation.hybrid_archive readme         # rewrite README.md's generated table of the archived runs
 
 ``make hybrid-heavy`` runs the heavy scenes and archives them.
 """
@@ -114,13 +115,52 @@ def load() -> list[dict]:
     return runs
 
 
+README = REPO / "README.md"
+README_BEGIN, README_END = "<!-- hybrid-archive-table -->", "<!-- /hybrid-archive-table -->"
+
+
+def readme_table(runs: list[dict] | None = None) -> str:
+    """README.md's generated table of the archived heavy runs (the archive is its one source; a test holds
+    the README to it): R_T of the last cycle beside the RFT-only run of the same FMU, rft_model's
+    quasi-static R_T and the paper's, the wall time and the commit it ran at (its freshness is the report's and
+    ``status``'s: a README line must not change when code does)."""
+    runs = load() if runs is None else runs
+    pct = lambda x: "" if x is None else f"{100.0 * x:.1f} %"
+    rows = ["| scene | R_T coupled | RFT-only, same FMU (dynamic) | rft_model quasi-static | paper | wall | commit |",
+            "| --- | --- | --- | --- | --- | --- | --- |"]
+    for r in runs:
+        m, prov = r["metrics"], r["provenance"]
+        b = m.get("beside") or {}
+        rows.append(f"| `{r['scene']}` ({m.get('cycle_count', '?')} cycles) | "
+                    f"{pct(m.get('translation_ratio'))} | {pct(b.get('rft_dynamic_translation_ratio'))} | "
+                    f"{pct(b.get('rft_quasi_static_translation_ratio'))} | {pct(b.get('paper_translation_ratio'))} | "
+                    f"{prov.get('wall_s', 0.0):.0f} s | `{str(prov.get('commit', ''))[:10]}` |")
+    if not runs:
+        rows.append("| (none archived yet: make hybrid-heavy) | | | | | | |")
+    return "\n".join([README_BEGIN, *rows, README_END])
+
+
+def update_readme(readme: Path = README) -> bool:
+    """Replace README's generated block; True when it changed."""
+    text = readme.read_text()
+    i, j = text.index(README_BEGIN), text.index(README_END) + len(README_END)
+    new = text[:i] + readme_table() + text[j:]
+    if new != text:
+        readme.write_text(new)
+    return new != text
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m validation.hybrid_archive", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
     a = sub.add_parser("add")
     a.add_argument("out_dir")
     sub.add_parser("status")
+    sub.add_parser("readme")
     args = p.parse_args(argv)
+    if args.cmd == "readme":
+        print("README.md " + ("rewritten" if update_readme() else "already up to date"))
+        return 0
     if args.cmd == "status":
         for name, s in status().items():
             print(f"{s:8s} {name}")
