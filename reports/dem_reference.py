@@ -143,6 +143,12 @@ def section(summary: dict, archive: Path = ARCHIVE) -> str:
     if stale:
         out.append(f"<p class='warn'><b>{stale} archived run(s) are STALE</b>: the decks or the run parameters "
                    "changed since they ran (<code>python -m validation.dem reference --rerun-stale</code>).</p>")
+    failed = summary.get("failed_runs") or []
+    if failed:
+        out.append("<p class='warn'><b>Failed with today's decks</b> (archived as data, not rerun by the build; "
+                   "<code>--retry-failed</code> reruns them): "
+                   + "; ".join(f"{html.escape(f['case'])} seed {f['seed']}: {html.escape(f['error'])}" for f in failed)
+                   + ".</p>")
     out.append("<h3>Reference configuration against the experiment</h3><table><tr><th>check</th><th>DEM S</th>"
                "<th>seed sd</th><th>n</th><th>u_num (seed ⊕ grid)</th><th>published D ± u_D</th><th>E = S − D</th>"
                "<th>verdict</th></tr>")
@@ -280,6 +286,11 @@ def readme_tables(summary: dict) -> str:
                  _md_mean_sd(c["facts"].get("force_penetrating_steady_N")), _md_mean_sd(c["wall_s"], 4)]
                 for c in cal]
         out += _md_table(["case", "pours", "theta, deg", "anchoring, N", "penetrating, N", "wall s per run"], rows)
+    failed = summary.get("failed_runs") or []
+    if failed:
+        out += ["", "Runs that failed by themselves with today's decks (archived as `failed.json`, skipped by the build "
+                "while their provenance matches; `--retry-failed` reruns them):", ""]
+        out += _md_table(["case", "seed", "what the run said"], [[f["case"], str(f["seed"]), f["error"]] for f in failed])
     return "\n".join(out)
 
 

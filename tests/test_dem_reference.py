@@ -165,3 +165,42 @@ def test_a_dense_pour_packs_tighter_and_every_bed_reports_its_packing(tmp_path):
     assert 0.45 < out["plain"] < out["dense"] - 0.02 < 0.66      # random loose < dense < random close packing
     with pytest.raises(ValueError, match="pour_friction"):
         dc_replace(TINY_BED, pour_friction=0.9).validate()      # above the grain friction
+
+
+def test_a_reproducible_failure_is_data_until_its_inputs_change(tiny_archive, tmp_path):
+    """A run that failed by itself (an ERROR line, spheres lost) is archived as failed.json: the build skips
+    it while its provenance matches, the summary lists it, --retry-failed reruns it, and a changed deck makes
+    it say nothing (missing again)."""
+    archive = tmp_path / "archive"
+    shutil.copytree(tiny_archive[0], archive)
+    case = reference.plan("tiny")[0]
+    seed = case.seeds[0]
+    shutil.rmtree(reference.run_dir(archive, case, seed))
+    reference.record_failure(archive, case, seed, "2 spheres left the box during the foot run", 12.0)
+    assert reference.archived_status(reference.run_dir(archive, case, seed), case, seed) == "failed"
+    with pytest.raises(ValueError, match="finished run"):             # never over a finished run
+        reference.record_failure(archive, case, case.seeds[1], "x", 1.0)
+    import io
+    log = io.StringIO()
+    summary = reference.build("tiny", archive, jobs=1, log=log, progress=False)
+    assert "0 run(s) to do" in log.getvalue() and "--retry-failed" in log.getvalue()
+    assert [(f["case"], f["seed"]) for f in summary["failed_runs"]] == [(case.name, seed)]
+    log = io.StringIO()
+    reference.build("tiny", archive, jobs=1, log=log, progress=False, max_runs=0, retry_failed=True)
+    assert "FAILED before" not in log.getvalue()                      # queued again (max_runs 0: not run)
+    decks = tmp_path / "decks"
+    shutil.copytree(REPO / "liggghts_inputs", decks)
+    with open(decks / "in.foot", "a") as f:
+        f.write("# a changed deck\n")
+    assert reference.archived_status(reference.run_dir(archive, case, seed), case, seed, deck_dir=decks) == "missing"
+
+
+def test_a_time_limit_is_not_archived_as_a_failure(tmp_path):
+    """A run stopped by its time limit (the machine, not the run) leaves nothing in the archive."""
+    from validation.dem.runner import LiggghtsError
+    case = reference.plan("tiny")[0]
+    seed = case.seeds[0]
+    with pytest.raises(LiggghtsError) as err:
+        reference.build_one(case, seed, tmp_path / "archive", tmp_path / "work", timeout_s=2.0, progress=False)
+    assert not err.value.reproducible and "time limit" in err.value.error_line
+    assert reference.archived_status(reference.run_dir(tmp_path / "archive", case, seed), case, seed) == "missing"

@@ -313,9 +313,14 @@ def hinge_stability(summary: dict, archive: Path, floor_theta_deg: float | None)
                                               for k in ("theta_deg", "resistance_N")}})
     ref = mean_curve(deck)
     rev = deck.scene.legs[0] * 1e3
+    failed = {f["case"]: f for f in summary.get("failed_runs") or []}
     for case in sorted(lib, key=lambda c: c.scene.steps_per_call):
         row = {"case": case.name, "steps_per_call": case.scene.steps_per_call}
-        if case.name not in cases:
+        if case.name not in cases and case.name in failed:
+            # a run that stopped itself (e.g. grains left the box) says nothing about the angle's coupling error:
+            # neither stable nor unstable
+            row.update(status=f"failed: {failed[case.name]['error']}", stable=None)
+        elif case.name not in cases:
             row["status"] = "not archived"
         else:
             e = curve_errors(mean_curve(case), ref, rev)

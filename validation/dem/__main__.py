@@ -7,7 +7,7 @@
   python -m validation.dem run    --design 45-FJ --drive opening [--stroke-mm ...] ...   one scene
   python -m validation.dem meshes DIR                        the foot's STL files, for running decks by hand
   python -m validation.dem reference [--plan all|reference|studies|calibration|tiny] [--jobs 2] [--max-runs N]
-                                  [--rerun-stale] [--status] [--archive DIR]
+                                  [--rerun-stale] [--retry-failed] [--status] [--archive DIR]
                                   build or resume the archived DEM reference set (make dem-reference)
 
 Bad input is one line on stderr and exit status 2; a failed LIGGGHTS run is one line and exit status 1.
@@ -247,13 +247,16 @@ def cmd_reference(args) -> int:
             print(f"{st:8s} {case.name} seed {seed}")
         return 0
     summary = reference.build(args.plan, archive, jobs=args.jobs, max_runs=args.max_runs,
-                              rerun_stale=args.rerun_stale, timeout_s=args.timeout)
+                              rerun_stale=args.rerun_stale, timeout_s=args.timeout,
+                              retry_failed=args.retry_failed)
     for c in summary["cases"]:
         f = c["facts"]
         txt = ", ".join(f"{k} {v['mean']:.3g}" + (f" +- {v['sd']:.2g}" if v.get("sd") is not None else "")
                         for k, v in f.items() if v.get("mean") is not None and k in reference.FACT_KEYS[:6])
         print(f"{c['name']}: {c['n_seeds']}/{c['n_seeds_planned']} seeds"
               + (f" ({c['stale_runs']} stale)" if c["stale_runs"] else "") + f": {txt}")
+    for f in summary.get("failed_runs", []):
+        print(f"{f['case']}: seed {f['seed']} FAILED with today's decks: {f['error']}")
     print(f"summary: {archive / 'summary.json'}")
     return 1 if summary.get("errors") else 0
 
@@ -300,7 +303,9 @@ def main(argv=None) -> int:
     s.add_argument("--jobs", type=int, default=2)
     s.add_argument("--max-runs", type=int, default=None)
     s.add_argument("--rerun-stale", action="store_true")
-    s.add_argument("--status", action="store_true", help="list each planned run as missing / fresh / stale")
+    s.add_argument("--retry-failed", action="store_true",
+                   help="rerun the runs archived as failed with today's decks (a failure the run reported itself)")
+    s.add_argument("--status", action="store_true", help="list each planned run as missing / fresh / stale / failed")
     s.add_argument("--timeout", type=float, default=3 * 3600.0)
     s = sub.add_parser("meshes")
     s.add_argument("dir")

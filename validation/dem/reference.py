@@ -409,11 +409,46 @@ def read_archived_table(folder: Path) -> pd.DataFrame:
         return pd.read_csv(f)
 
 
+FAILED_FILE = "failed.json"
+
+
+def archived_failure(folder: Path, case: "Case", seed: int, deck_dir: Path | None = None) -> dict | None:
+    """The archived failure of (case, seed) when it was made with today's decks and code (its provenance
+    hash matches), else None: a failure recorded for other inputs says nothing about these."""
+    try:
+        rec = json.loads((folder / FAILED_FILE).read_text())
+    except (OSError, ValueError):
+        return None
+    return rec if rec.get("provenance", {}).get("run_code_hash") == run_code_hash(case, seed, deck_dir) else None
+
+
+def record_failure(archive: Path, case: "Case", seed: int, error_line: str, wall_s: float | None,
+                   cpu_s: float | None = None) -> Path:
+    """Archive a reproducible failure of (case, seed) as data (failed.json beside where its run would be):
+    the build skips it while its provenance matches (``--retry-failed`` reruns it) and the summary lists it.
+    Never over a finished run."""
+    dest = run_dir(archive, case, seed)
+    if (dest / "run.json").exists():
+        raise ValueError(f"{dest} holds a finished run; a failure is not recorded over it")
+    dest.mkdir(parents=True, exist_ok=True)
+    rec = {"case": case.name, "seed": seed, "error": error_line,
+           "provenance": {"run_code_hash": run_code_hash(case, seed), "deck_hash": deck_hash(), "seed": seed,
+                          "ranks": case.ranks, "wall_s": wall_s, "cpu_s": cpu_s,
+                          "recorded_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+                          "host_cpus": os.cpu_count(), "machine": platform.machine()},
+           "case_spec": case.as_dict()}
+    tmp = dest / (FAILED_FILE + ".tmp")
+    tmp.write_text(json.dumps(json_safe(rec), indent=1))
+    tmp.replace(dest / FAILED_FILE)
+    return dest / FAILED_FILE
+
+
 def archived_status(folder: Path, case: "Case", seed: int, deck_dir: Path | None = None) -> str:
-    """"missing", "fresh" or "stale" (its provenance hash differs from the current decks and code)."""
+    """"missing", "fresh", "stale" (its provenance hash differs from the current decks and code) or
+    "failed" (no run, but a reproducible failure archived with today's provenance)."""
     meta = folder / "run.json"
     if not (meta.exists() and (folder / "table.csv.gz").exists()):
-        return "missing"
+        return "failed" if archived_failure(folder, case, seed, deck_dir) else "missing"
     try:
         prov = json.loads(meta.read_text())["provenance"]
     except (OSError, ValueError, KeyError):
@@ -432,7 +467,12 @@ def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float
     if out.exists():
         shutil.rmtree(out)
     t0 = time.monotonic()
-    df = run_scene(case.scene, bed, out, ranks=case.ranks, timeout_s=timeout_s, progress=progress)
+    try:
+        df = run_scene(case.scene, bed, out, ranks=case.ranks, timeout_s=timeout_s, progress=progress)
+    except LiggghtsError as exc:
+        if exc.reproducible:
+            record_failure(archive, case, seed, exc.error_line, time.monotonic() - t0)
+        raise
     wall = time.monotonic() - t0
     load1 = os.getloadavg()[0]
     packing = packing_fraction(cached.folder / "bed_atoms.txt", bed.box_x_m, bed.box_y_m, cached.surface_z_m)
@@ -502,7 +542,7 @@ def summarise(archive: Path, cases: list[Case] | None = None, deck_dir: Path | N
         for seed in case.seeds:
             folder = run_dir(archive, case, seed)
             status = archived_status(folder, case, seed, deck_dir)
-            if status == "missing":
+            if status in ("missing", "failed"):
                 continue
             rec = json.loads((folder / "run.json").read_text())
             df = read_archived_table(folder)
@@ -523,8 +563,16 @@ def summarise(archive: Path, cases: list[Case] | None = None, deck_dir: Path | N
             "facts": facts, "wall_s": _stats(walls), "runs": runs, "ranks": case.ranks,
             "n_spheres": runs[0]["provenance"]["n_spheres"], "n_active": runs[0]["provenance"]["n_active"],
         })
+    failed = []
+    for case in cases:
+        for seed in case.seeds:
+            folder = run_dir(archive, case, seed)
+            if archived_status(folder, case, seed, deck_dir) == "failed":
+                rec = archived_failure(folder, case, seed, deck_dir)
+                failed.append({"case": case.name, "seed": seed, "error": rec["error"],
+                               "wall_s": rec["provenance"].get("wall_s"), "study": case.study})
     summary = {"schema_version": SCHEMA_VERSION, "deck_hash": deck_hash(deck_dir),
-               "analysis_hash": analysis_hash(), "cases": out_cases}
+               "analysis_hash": analysis_hash(), "cases": out_cases, "failed_runs": failed}
     summary["gap_study"] = gap_study(summary)
     summary["grain_study"] = grain_study(summary)
     summary["experiment_comparison"] = experiment_comparison(summary)     # reads the grain study's GCI
@@ -544,10 +592,11 @@ def write_summary(archive: Path, cases: list[Case] | None = None) -> dict:
 
 def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_runs: int | None = None,
           rerun_stale: bool = False, timeout_s: float | None = None, progress: bool = True,
-          log=sys.stderr) -> dict:
+          log=sys.stderr, retry_failed: bool = False) -> dict:
     """Build (or resume) the set ``which``: run every planned (case, seed) that the archive lacks (or holds
-    stale, with ``rerun_stale``), at most ``max_runs`` of them, ``jobs`` runs at a time (a run on 2 MPI ranks
-    counts twice); the summary is rewritten after every finished run."""
+    stale, with ``rerun_stale``; or as a reproducible failure, with ``retry_failed``), at most ``max_runs`` of
+    them, ``jobs`` runs at a time (a run on 2 MPI ranks counts twice); the summary is rewritten after every
+    finished run."""
     from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
     archive = Path(archive or ARCHIVE_DIR)
     cases = plan(which)
@@ -555,10 +604,14 @@ def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_ru
     todo, stale = [], []
     for case, seed in plan_runs(cases):
         st = archived_status(run_dir(archive, case, seed), case, seed)
-        if st == "missing" or (st == "stale" and rerun_stale):
+        if st == "missing" or (st == "stale" and rerun_stale) or (st == "failed" and retry_failed):
             todo.append((case, seed))
         elif st == "stale":
             stale.append((case, seed))
+        elif st == "failed":
+            print(f"dem-reference: {case.name} seed {seed} FAILED before with today's decks ("
+                  f"{archived_failure(run_dir(archive, case, seed), case, seed)['error']}); not rerun "
+                  f"(--retry-failed reruns it)", file=log)
     for case, seed in stale:
         print(f"dem-reference: {case.name} seed {seed} is STALE (decks or runner changed); kept, not rerun "
               f"(--rerun-stale reruns it)", file=log)

@@ -52,10 +52,13 @@ TABLE_COLUMNS = {
 
 
 class LiggghtsError(RuntimeError):
-    """A LIGGGHTS run failed: ``error_line`` is its ERROR line (or what went wrong), ``log_path`` its log."""
+    """A LIGGGHTS run failed: ``error_line`` is its ERROR line (or what went wrong), ``log_path`` its log.
+    ``reproducible``: the run itself said it failed (an ERROR line, spheres lost, a bed that did not settle),
+    so the same inputs fail again; False for a time limit or an exit by a signal (the machine, not the run)."""
 
-    def __init__(self, error_line: str, log_path: Path | str | None = None):
+    def __init__(self, error_line: str, log_path: Path | str | None = None, reproducible: bool = True):
         self.error_line = error_line
+        self.reproducible = reproducible
         self.log_path = Path(log_path) if log_path else None
         super().__init__(f"{error_line}" + (f" (log: {self.log_path})" if self.log_path else ""))
 
@@ -166,7 +169,7 @@ def run_child(cmd: list[str], workdir: Path, log: Path, timeout_s: float | None 
                 elapsed = time.monotonic() - t0
                 if timeout_s is not None and elapsed > timeout_s:
                     proc.kill()
-                    raise LiggghtsError(f"time limit of {timeout_s:g} s exceeded ({label})", log)
+                    raise LiggghtsError(f"time limit of {timeout_s:g} s exceeded ({label})", log, reproducible=False)
                 if progress and table is not None and elapsed - last_print >= 5.0:
                     last_print = elapsed
                     print(_progress_line(label, _last_path_mm(table), total_mm, elapsed), file=sys.stderr, flush=True)
@@ -182,7 +185,7 @@ def run_child(cmd: list[str], workdir: Path, log: Path, timeout_s: float | None 
         raise LiggghtsError(err, log)
     if rc != 0:
         tail = screen.read_text(errors="replace").strip().splitlines()[-1:] or [""]
-        raise LiggghtsError(f"LIGGGHTS exited with status {rc}: {tail[0]}", log)
+        raise LiggghtsError(f"LIGGGHTS exited with status {rc}: {tail[0]}", log, reproducible=False)
     return wall
 
 
@@ -305,7 +308,7 @@ def ensure_bed(spec: BedSpec, cache_dir: Path | None = None, ranks: int = 1, tim
         wall = run_child(cmd, tmp, log, timeout_s, label="bed", progress=False)
         status = _read_status(tmp / "bed_status.txt")
         if "BED DONE" not in status:
-            raise LiggghtsError("in.bed did not finish (no BED DONE in bed_status.txt)", log)
+            raise LiggghtsError("in.bed did not finish (no BED DONE in bed_status.txt)", log, reproducible=False)
         if int(status["n_inserted"]) != spec.n_spheres:
             raise LiggghtsError(f"in.bed inserted {int(status['n_inserted'])} of {spec.n_spheres} spheres "
                                 "(the box is too small for the pour)", log)
@@ -415,7 +418,7 @@ def load_run(out_dir: Path) -> pd.DataFrame:
     scene = FootScene(**{k: v for k, v in info["scene"].items() if k in names})
     status = _read_status(out_dir / "foot_status.txt")
     if "FOOT DONE" not in status:
-        raise LiggghtsError("in.foot did not finish (no FOOT DONE in foot_status.txt)", log)
+        raise LiggghtsError("in.foot did not finish (no FOOT DONE in foot_status.txt)", log, reproducible=False)
     if status.get("n_lost", 0) > 0:
         raise LiggghtsError(f"{int(status['n_lost'])} spheres left the box during the foot run", log)
     run_info = out_dir / "run.json"
