@@ -449,7 +449,7 @@ def _effects_table(folder: Path) -> str:
         rows.append("<tr>" + text_cell(law) + cell(r.stroke_mm, 3, "mm")
                     + cell(r.compliance_n_per_m, 5, "N/m", "rigid") + cell(100 * r.translation_ratio, 3, "%", note or "not computed")
                     + cell(100 * r.translation_ratio_paper_window, 3, "%", note or "not computed")
-                    + cell(100 * r.translation_ratio_u, 2, "%", "no seeds" if not note else "not computed")
+                    + cell(100 * r.translation_ratio_u, 2, "%", note or "no seeds")
                     + cell(100 * r.paper_translation_ratio, 3, "%") + "</tr>")
     return ("<h4>R_T of 45-FJ with the optional effects (issue 10): series compliance (a stated band, the paper "
             "gives no stiffness), the paper's cycle window from rest, the DEM-calibrated law</h4>"

@@ -241,7 +241,7 @@ def predict(design, stroke_m: float, period_s: float, compliance_n_per_m: float 
     rt = np.array([r.translation_ratio for r in seeds])
     pw = np.array([r.translation_ratio_paper_window for r in seeds])
     n = len(seeds)
-    u = lambda a: float(np.std(a, ddof=1) / math.sqrt(n)) if n >= 2 else math.nan
+    u = lambda a: float(np.std(a, ddof=1) / math.sqrt(n)) if n >= 2 else None     # one seed: no uncertainty
     return res, {"translation_ratio_u": u(rt), "translation_ratio_paper_window_u": u(pw),
                  "translation_ratio_per_seed": rt.tolist(), "calibration_archive_digest": cal["archive_digest"],
-                 "calibration_seeds": cal["seeds"]}
+                 "calibration_seeds": cal["seeds"], "calibration_provisional": bool(cal.get("provisional", False))}

@@ -21,6 +21,7 @@ from rft_model import dem_fit
 from rft_model.dem_law import (CALIBRATION_FILE, CalibrationMissing, DemCalibratedLaw, DemLawParameters,
                                load_calibration, predict)
 from rft_model.forces import StageForces
+from rft_model.references import paper_period_s
 from rft_model.locomotion import Burrower, burrow, drive, paper_window
 
 REPO = Path(__file__).resolve().parents[1]
@@ -199,3 +200,16 @@ def test_pair_motion_is_the_predicted_slip_and_push_of_one_pair():
     assert rear["modes"] == ["anchor", "penetrate"] * 2 and len(rear["legs_m"]) == 4
     with pytest.raises(ValueError, match="cycles must be"):
         pair_motion(burrow(D45, 0.03, n_cycles=2), "front", 3)
+
+
+def test_one_seed_gives_only_a_provisional_fit_without_uncertainty(tmp_path):
+    """With one seed of every case the fit is refused unless asked for as provisional; then it carries the
+    central values, no uncertainty, and says so to the law's users."""
+    runs = S.write_archive(tmp_path / "runs", seeds=(11,))
+    with pytest.raises(ValueError, match=r"\(1 of 4 seeds\)"):
+        dem_fit.calibrate(runs)
+    cal = dem_fit.calibrate(runs, provisional=True)
+    assert cal["provisional"] and cal["n_seeds"] == 1 and cal["u"] is None
+    res, u = predict(D45, 0.03, paper_period_s(30), calibration=cal)
+    assert u["calibration_provisional"] and u["translation_ratio_u"] is None
+    assert math.isfinite(res.translation_ratio)

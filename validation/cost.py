@@ -382,7 +382,8 @@ def burrow_ladder() -> dict:
         load_calibration()
         r = run_fresh({"ladder": "burrow-30mm", "fidelity": "rft", "law": "dem-calibrated"})
         points.append({**_burrow_point("rft", "DEM-calibrated law", r, ref),
-                       "error_bar": {"translation_ratio_pct": 100.0 * r["translation_ratio_u"]}})
+                       "error_bar": ({"translation_ratio_pct": 100.0 * r["translation_ratio_u"]}
+                                     if r["translation_ratio_u"] is not None else None)})
     except CalibrationMissing:
         missing.append("rft_model's DEM-calibrated law (its calibration runs are not all archived: make dem-reference, "
                        "then make dem-calibration)")

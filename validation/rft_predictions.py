@@ -101,7 +101,9 @@ def effects_table(rt: pd.DataFrame) -> pd.DataFrame:
                 r, u = predict(design("45-FJ"), s * 1e-3, PERIOD_S[s], compliance_n_per_m=k)
                 row.update(translation_ratio=r.translation_ratio,
                            translation_ratio_paper_window=r.translation_ratio_paper_window,
-                           translation_ratio_u=u["translation_ratio_u"], note="")
+                           translation_ratio_u=(math.nan if u["translation_ratio_u"] is None
+                                                else u["translation_ratio_u"]),
+                           note="provisional: one seed, no uncertainty" if u["calibration_provisional"] else "")
             except CalibrationMissing as e:
                 row.update(translation_ratio=math.nan, translation_ratio_paper_window=math.nan,
                            translation_ratio_u=math.nan, note=str(e))
