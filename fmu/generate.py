@@ -21,6 +21,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from rft_model import designs as D
+from rft_model import dem_law as DL
 from rft_model import locomotion as L
 from rft_model import media as M
 from rft_model.references import value
@@ -71,6 +72,38 @@ LOG_CATEGORIES = [("logEvents", "what the FMU did: the design and drive in use a
                   ("logStatusWarning", "a call that succeeded but did something the caller may not expect "
                    "(an input or a design parameter set that the current mode ignores)"),
                   ("logStatusError", "a call that was refused, with the variable or argument and what is allowed")]
+FORCE_LAWS = [("paper", "the paper's RFT law (Eq. 2-5) with the optional mobilisation_length_m (the default)"),
+              ("dem_calibrated", "the DEM-calibrated law (rft_model.dem_law): steady c0 + c1 sin(theta) per side and a "
+               "mobilisation length d(s_prev) per side, from the dem_* parameters; quasi-static mode only")]
+#: The DEM-calibrated law's ten constants as FMU parameters: (name, unit, key of the calibration's
+#: "parameters", index, description).  Their start values come from the archived calibration
+#: (rft_model/calibration/dem_calibrated.json) when it exists: one source, nothing typed here.
+DEM_PARAMETERS = [
+    ("dem_anchor_c0_N", "N", "anchor_N", 0, "DEM law, anchoring: c0 of R = c0 + c1 sin(theta) (> 0)"),
+    ("dem_anchor_c1_N", "N", "anchor_N", 1, "DEM law, anchoring: c1 of R = c0 + c1 sin(theta) (c0 + c1 > 0)"),
+    ("dem_penetrate_c0_N", "N", "penetrate_N", 0, "DEM law, penetrating: c0 of R = c0 + c1 sin(theta) (> 0)"),
+    ("dem_penetrate_c1_N", "N", "penetrate_N", 1, "DEM law, penetrating: c1 (c0 + c1 > 0)"),
+    ("dem_anchor_d0_m", "m", "anchor_mobilisation_m", 0, "DEM law, after a reversal into anchoring: mobilisation "
+     "length d_0 of d(s_prev) = d_0 + (d_inf - d_0) (1 - exp(-s_prev / lambda)) (>= 0; 0 with d_inf 0: no ramp)"),
+    ("dem_anchor_d_inf_m", "m", "anchor_mobilisation_m", 1, "DEM law, anchoring: d_inf (>= 0)"),
+    ("dem_anchor_lambda_m", "m", "anchor_mobilisation_m", 2, "DEM law, anchoring: lambda (> 0)"),
+    ("dem_penetrate_d0_m", "m", "penetrate_mobilisation_m", 0, "DEM law, after a reversal into penetrating: d_0 (>= 0)"),
+    ("dem_penetrate_d_inf_m", "m", "penetrate_mobilisation_m", 1, "DEM law, penetrating: d_inf (>= 0)"),
+    ("dem_penetrate_lambda_m", "m", "penetrate_mobilisation_m", 2, "DEM law, penetrating: lambda (> 0)"),
+]
+
+
+def dem_calibration(path: Path | None = None) -> dict | None:
+    """The archived calibration's central parameters and digest, or None when it is not there (a fresh
+    machine: the FMU still builds; the law then needs its ten parameters set explicitly)."""
+    import json
+    path = Path(path or DL.CALIBRATION_FILE)
+    if not path.exists():
+        return None
+    cal = json.loads(path.read_text())
+    return {"parameters": cal["parameters"], "archive_digest": cal.get("archive_digest", "")}
+
+
 ENUMS = {
     "DesignPreset": [(n, f"the paper's design {n} (Sec. 3.1) from rft_model.designs; the design parameters are "
                          "not used") for n in DESIGN_NAMES]
@@ -79,6 +112,7 @@ ENUMS = {
     "DriveMode": DRIVE_MODES,
     "Waveform": WAVEFORMS,
     "CouplingMode": COUPLING_MODES,
+    "ForceLaw": FORCE_LAWS,
 }
 
 
@@ -230,6 +264,23 @@ def variables() -> list[Var]:
         Var("stable_step_s", "Real", "output", "Dynamic mode: the largest stable communication step, substeps x "
             "2 (sqrt(1 + zeta^2) - zeta) / omega with omega = sqrt(2 k / m), zeta = c / (2 sqrt(k m / 2)); "
             "0 in the quasi-static mode (no limit)", "s"),
+        # the DEM-calibrated law and the optional effects of issue 10 (appended: the references above stay)
+        Var("force_law", "Enumeration", "parameter", "Resistance law of the internal (non-external) pairs: paper "
+            "(default, Eq. 2-5) or dem_calibrated (the dem_* constants below)", start=1, declared="ForceLaw"),
+    ]
+    cal = dem_calibration()
+    for name, unit, key, i, desc in DEM_PARAMETERS:
+        src = (f"; start value from the archived calibration (digest {cal['archive_digest'][:12]})" if cal else
+               "; no calibration was archived when this FMU was generated (start 0): set it, or build the "
+               "calibration (make dem-calibration) and regenerate")
+        V.append(Var(name, "Real", "parameter", desc + src, unit, start=float(cal["parameters"][key][i]) if cal else 0.0))
+    V += [
+        Var("compliance_n_per_m", "Real", "parameter", "Series compliance behind each pair (mounts, actuator), "
+            "N/m; 0 = rigid (the paper's model); rft_model's compliance_n_per_m; quasi-static mode only", "N/m",
+            start=0.0, min=0.0, max=1e9),
+        Var("translation_ratio_paper_window", "Real", "output", "Mean R_T of the cycles from rest in the paper's "
+            f"window (cycles 1..{L.PAPER_WINDOW_CYCLES}, Sec. 4.3): total body displacement over total stroke of "
+            "the cycles completed so far, frozen after the window; 0 before the first", "1"),
     ]
     for i, v in enumerate(V, start=1):
         v.vr = i
@@ -595,7 +646,8 @@ def model_vars_h(V, guid, name: str = MODEL_NAME, enums: dict | None = None, bur
            f"#define N_VARS {len(V)}", "", "enum {"]
     out += [f"    VR_{v.name} = {v.vr}," for v in V]
     out += ["};", "", "/* enumeration items, 1-based as in the model description */"]
-    prefix = {"DesignPreset": "DESIGN", "DriveMode": "DRIVE", "Waveform": "WAVEFORM", "CouplingMode": "COUPLING"}
+    prefix = {"DesignPreset": "DESIGN", "DriveMode": "DRIVE", "Waveform": "WAVEFORM", "CouplingMode": "COUPLING",
+              "ForceLaw": "FORCE_LAW"}
     for tname, items in enums.items():
         out.append("enum { " + ", ".join(f"{prefix[tname]}_{_c_ident(n)} = {i}" for i, (n, _) in
                                        enumerate(items, start=1)) + " };")
@@ -634,7 +686,15 @@ def model_vars_h(V, guid, name: str = MODEL_NAME, enums: dict | None = None, bur
     for n in DESIGN_NAMES:
         dv = _design_values(D.DESIGNS[n])
         out.append("    {" + ", ".join(_c(dv[k]) for k in dcol) + f"}},  /* {n} */")
-    out += ["};", "", "#endif", ""]
+    cal = dem_calibration()
+    out += ["};", "", "/* the DEM-calibrated law's parameters (anchor c0 c1, penetrate c0 c1, anchor d_0 d_inf lambda, "
+            "penetrate ...), and", " * whether their start values come from an archived calibration "
+            "(rft_model/calibration/dem_calibrated.json) */",
+            f"#define N_DEM_PARAMETERS {len(DEM_PARAMETERS)}",
+            "static const unsigned DEM_PARAMETER_VR[N_DEM_PARAMETERS] = {"
+            + ", ".join(f"VR_{p[0]}" for p in DEM_PARAMETERS) + "};",
+            f"#define DEM_CALIBRATION_AVAILABLE {1 if cal else 0}",
+            f'#define DEM_CALIBRATION_DIGEST "{cal["archive_digest"] if cal else ""}"', "", "#endif", ""]
     return "\n".join(out)
 
 
@@ -655,7 +715,13 @@ def rft_constants_h() -> str:
            f"#define TIE_RTOL {_c(L.TIE_RTOL)}", f"#define ROOT_XTOL {_c(L._XTOL)}", f"#define ROOT_RTOL {_c(L._RTOL)}",
            "#define ROOT_MAXITER 200", f"#define GL_N {len(x)}",
            "static const double GL_X[GL_N] = {" + ", ".join(_c(v) for v in x) + "};",
-           "static const double GL_W[GL_N] = {" + ", ".join(_c(v) for v in w) + "};", "", "#endif", ""]
+           "static const double GL_W[GL_N] = {" + ", ".join(_c(v) for v in w) + "};",
+           "/* rft_model.dem_law: the half-stroke table of the DEM-calibrated law (its root tolerances are the ones",
+           " * above); rft_model.locomotion.PAPER_WINDOW_CYCLES: the paper's cycle window from rest */",
+           f"#define DEM_GRID_NODES {int(DL.GRID_NODES)}", f"#define DEM_DENSE_TO_M {_c(DL.DENSE_TO_M)}",
+           f"#define DEM_TAIL_NODES {int(DL.TAIL_NODES)}", f"#define PAPER_WINDOW_CYCLES {int(L.PAPER_WINDOW_CYCLES)}",
+           "", "#endif", ""]
+    assert (DL._XTOL, DL._RTOL) == (L._XTOL, L._RTOL), "the C core has one pair of root tolerances"
     return "\n".join(out)
 
 

@@ -29,7 +29,7 @@ def _design_parameters() -> tuple:
 #: The design parameters (the design fields of fmu/generate.py's variable table): what a parameter set sets
 DESIGN_PARAMETERS = _design_parameters()
 ENUM_VALUES = {"drive_mode": {"internal": 1, "external": 2}, "waveform": {"triangle": 1, "sine": 2},
-               "coupling_mode": {"quasi_static": 1, "dynamic": 2}}
+               "coupling_mode": {"quasi_static": 1, "dynamic": 2}, "force_law": {"paper": 1, "dem_calibrated": 2}}
 
 _unzipped: dict = {}
 

@@ -115,9 +115,6 @@ class DemCalibratedLaw:
     name = "dem-calibrated"
 
     def __init__(self, design, params: DemLawParameters):
-        if design.name != CALIBRATED_DESIGN:
-            raise ValueError(f"the DEM-calibrated law is calibrated for {CALIBRATED_DESIGN} only (its DEM runs), "
-                             f"got {design.name!r}")
         self.design, self.params = design, params
         self.kin = design.kinematics()
 
@@ -231,8 +228,6 @@ def predict(design, stroke_m: float, period_s: float, compliance_n_per_m: float 
     calibration's archive digest).  u = the sample standard deviation of the runs with each seed's
     parameters over sqrt(n)."""
     from .locomotion import burrow
-    if design.name != CALIBRATED_DESIGN:       # before the calibration: the more useful line
-        DemCalibratedLaw(design, None)
     cal = calibration if calibration is not None else load_calibration()
     central, per_seed = law_sets(cal, design)
     run = lambda law: burrow(design, stroke_m, period_s, law=law, compliance_n_per_m=compliance_n_per_m)

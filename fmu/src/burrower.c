@@ -7,6 +7,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "rft_constants.h"
@@ -168,9 +169,16 @@ static double theta_at(const Burrower *b, const BurHalf *h, double s)
     return np_min(h->theta0, theta_close(k, h->x0 + s));
 }
 
+/* the DEM law's table (below) */
+static double dem_force(const BurHalf *h, double s);
+static double dem_envelope(const BurHalf *h, double s);
+static double dem_s_of_force(const BurHalf *h, double F);
+static double dem_work(const BurHalf *h, double s);
+
 static double half_force(const Burrower *b, const BurHalf *h, double s)
 {
     if (h->kind == BUR_LAW_EXTERNAL) return h->cap;
+    if (h->kind == BUR_LAW_DEM) return dem_force(h, s);
     double r = R(b, h, theta_at(b, h, s));
     if (h->mob) r = py_min(r, h->K * (h->s0 + s));
     return r;
@@ -180,6 +188,7 @@ static double half_force(const Burrower *b, const BurHalf *h, double s)
 static double envelope(const Burrower *b, const BurHalf *h, double s)
 {
     if (h->kind == BUR_LAW_EXTERNAL) return h->cap;
+    if (h->kind == BUR_LAW_DEM) return dem_envelope(h, s);
     if (h->mode == BUR_ANCHOR) return half_force(b, h, s);   /* non-decreasing */
     return h->mob ? h->K * (h->s0 + s) : h->cap;
 }
@@ -188,6 +197,7 @@ static double envelope(const Burrower *b, const BurHalf *h, double s)
 static double s_of_force(const Burrower *b, const BurHalf *h, double F, int at_cap)
 {
     if (h->kind == BUR_LAW_EXTERNAL) return 0.0;
+    if (h->kind == BUR_LAW_DEM) return dem_s_of_force(h, F);
     if (h->mode == BUR_PENETRATE) return h->mob ? py_max(0.0, F / h->K - h->s0) : 0.0;
     double s_R;
     if (at_cap || F >= h->cap) {
@@ -214,6 +224,156 @@ static void add_kink(BurHalf *h, double k)
     while (i > 0 && h->kinks[i - 1] > k) { h->kinks[i] = h->kinks[i - 1]; i--; }
     h->kinks[i] = k;
 }
+
+/* ---- the DEM-calibrated law (rft_model.dem_law.TabulatedHalfStroke) ----------------------------- */
+/* R_side(theta) = max(0, c0 + c1 sin(theta)) (DemLawParameters.steady) */
+static double dem_steady(const Burrower *b, int mode, double theta)
+{
+    const double *c = mode == BUR_ANCHOR ? b->dem.anchor_N : b->dem.penetrate_N;
+    return np_max(0.0, c[0] + c[1] * sin(theta));
+}
+
+static double dem_R(const Burrower *b, const BurHalf *h, double s)
+{
+    return dem_steady(b, h->mode, theta_at(b, h, s));
+}
+
+/* index i of the table segment [s_i, s_i+1] holding s: searchsorted(s_n, s, "right") - 1, clipped */
+static int dem_seg(const BurHalf *h, double s)
+{
+    int lo = 0, hi = h->n_tab;                /* count of nodes <= s, by bisection */
+    while (lo < hi) {
+        int mid = lo + (hi - lo) / 2;
+        if (h->tab_s[mid] <= s) lo = mid + 1; else hi = mid;
+    }
+    int i = lo - 1;
+    if (i > h->n_tab - 2) i = h->n_tab - 2;
+    return i < 0 ? 0 : i;
+}
+
+static double dem_force(const BurHalf *h, double s)
+{
+    int n = h->n_tab;
+    if (s >= h->tab_s[n - 1]) return h->tab_r[n - 1];
+    int i = dem_seg(h, s);
+    double t = (s - h->tab_s[i]) / (h->tab_s[i + 1] - h->tab_s[i]);
+    return h->tab_r[i] + t * (h->tab_r[i + 1] - h->tab_r[i]);
+}
+
+static double dem_envelope(const BurHalf *h, double s)
+{
+    if (s >= h->tab_s[h->n_tab - 1]) return h->cap;
+    int i = dem_seg(h, s);
+    return py_max(h->tab_M[i], dem_force(h, s));
+}
+
+static double dem_s_of_force(const BurHalf *h, double F)
+{
+    F = py_min(F, h->cap);
+    int lo = 0, hi = h->n_tab;                /* searchsorted(M_n, F, "left"): count of M < F */
+    while (lo < hi) {
+        int mid = lo + (hi - lo) / 2;
+        if (h->tab_M[mid] < F) lo = mid + 1; else hi = mid;
+    }
+    int j = lo;
+    if (j == 0) return 0.0;
+    double r0 = h->tab_r[j - 1], r1 = h->tab_r[j];
+    double t = r1 > r0 ? (F - r0) / (r1 - r0) : 1.0;
+    return h->tab_s[j - 1] + py_min(1.0, py_max(0.0, t)) * (h->tab_s[j] - h->tab_s[j - 1]);
+}
+
+static double dem_work(const BurHalf *h, double s)
+{
+    int n = h->n_tab;
+    if (s <= 0.0) return 0.0;
+    if (s >= h->tab_s[n - 1]) return h->tab_W[n - 1] + h->tab_r[n - 1] * (s - h->tab_s[n - 1]);
+    int i = dem_seg(h, s);
+    return h->tab_W[i] + 0.5 * (s - h->tab_s[i]) * (h->tab_r[i] + dem_force(h, s));
+}
+
+static double dem_ramp_residual(double s, void *p)   /* K (s0 + s) - R(s) */
+{
+    const RampCtx *c = p;
+    return c->h->K * (c->h->s0 + s) - dem_R(c->b, c->h, s);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* numpy.linspace(start, stop, num) into out: start + i (stop - start) / (num - 1), the last one stop */
+static void linspace(double *out, double start, double stop, int num)
+{
+    double delta = stop - start, step = delta / (double)(num - 1);
+    for (int i = 0; i < num; i++)
+        out[i] = step == 0.0 ? ((double)i / (double)(num - 1)) * delta + start : (double)i * step + start;
+    out[num - 1] = stop;
+}
+
+/* The table of r(s) over this half-stroke: the same nodes (grid and kinks) as rft_model.dem_law. */
+static void dem_start(Burrower *b, BurHalf *h, const BurPair *st, int *err)
+{
+    const BurKin *k = &b->kin;
+    const double th0 = h->theta0;
+    double s_kin;
+    h->kind = BUR_LAW_DEM;
+    if (h->mode == BUR_ANCHOR) {
+        s_kin = th0 < k->theta_sat ? x_open(k, k->theta_sat) - x_open(k, th0) : 0.0;
+    } else {                                  /* where the closing angle has crept to its limit */
+        s_kin = 0.01;
+        while (s_kin < 10.0 && theta_at(b, h, s_kin) - theta_at(b, h, 2.0 * s_kin) > 1e-12) s_kin *= 2.0;
+    }
+    if (st->last_dir != h->direction) {       /* a reversal (or the first motion): mobilise afresh */
+        const double *m = h->mode == BUR_ANCHOR ? b->dem.anchor_m : b->dem.penetrate_m;
+        double d = m[0] + (m[1] - m[0]) * (1.0 - exp(-py_max(0.0, st->s_since_rev) / m[2]));
+        h->s0 = 0.0;
+        h->K = d > 0.0 ? dem_steady(b, h->mode, th0) / d : INFINITY;
+    } else {
+        h->s0 = st->s_since_rev;
+        h->K = st->K;
+    }
+    double kinks[2];
+    int nk = 0;
+    if (h->mode == BUR_ANCHOR && s_kin > 0.0) kinks[nk++] = s_kin;   /* saturation */
+    double s_main = py_max(s_kin, 1e-3);
+    if (isfinite(h->K) && h->K > 0.0) {
+        double r_hi = py_max(dem_R(b, h, 0.0), dem_R(b, h, s_kin));
+        double s_ramp = py_max(0.0, r_hi / h->K - h->s0);
+        RampCtx c = {b, h};
+        if (s_ramp > 0.0 && dem_ramp_residual(0.0, &c) < 0.0 && 0.0 < dem_ramp_residual(s_ramp, &c))
+            kinks[nk++] = brent(dem_ramp_residual, 0.0, s_ramp, &c, err);
+        s_main = py_max(s_main, s_ramp);
+    }
+    double kmax = 0.0;
+    for (int i = 0; i < nk; i++) kmax = py_max(kmax, kinks[i]);
+    double s_a = py_max(py_max(DEM_DENSE_TO_M, h->mode == BUR_ANCHOR ? s_main : 0.0), kmax + 0.01);
+    s_a = py_min(s_main, s_a);
+    double *s = h->tab_s;
+    linspace(s, 0.0, s_a, DEM_GRID_NODES);
+    linspace(s + DEM_GRID_NODES, s_a, s_main, DEM_TAIL_NODES);
+    int n = DEM_GRID_NODES + DEM_TAIL_NODES;
+    for (int i = 0; i < nk; i++) s[n++] = kinks[i];
+    qsort(s, (size_t)n, sizeof *s, cmp_double);      /* numpy.unique: sorted, exact duplicates dropped */
+    int m = 1;
+    for (int i = 1; i < n; i++)
+        if (s[i] != s[m - 1]) s[m++] = s[i];
+    h->n_tab = m;
+    int finite_K = isfinite(h->K);
+    for (int i = 0; i < m; i++) {
+        double r = dem_R(b, h, s[i]);
+        if (finite_K) r = np_min(r, h->K * (h->s0 + s[i]));
+        h->tab_r[i] = r;
+        h->tab_M[i] = i ? np_max(h->tab_M[i - 1], r) : r;
+        h->tab_W[i] = i ? h->tab_W[i - 1] + 0.5 * (s[i] - s[i - 1]) * (r + h->tab_r[i - 1]) : 0.0;
+    }
+    h->cap = h->tab_M[m - 1];
+    h->s_cap = dem_s_of_force(h, h->cap);
+    h->n_kinks = 0;
+    for (int i = 0; i < nk; i++) add_kink(h, kinks[i]);
+}
+
 
 /* displacements where r(s) has a kink (RftHalfStroke._kinks), so that the work integral splits there */
 static void find_kinks(Burrower *b, BurHalf *h)
@@ -256,6 +416,11 @@ static void half_start(Burrower *b, BurHalf *h, const BurPair *st, int direction
         h->x0 = x_open(k, h->theta0);       /* unused (and may be NaN) when theta0 >= theta_sat */
     else
         h->x0 = h->theta0 > k->theta_min ? x_close(k, h->theta0, &err) : INFINITY;
+    if (b->law == BUR_LAW_DEM) {
+        dem_start(b, h, st, &err);
+        if (err) b->error = 1;
+        return;
+    }
     h->mob = b->d_m > 0.0;
     if (h->mob) {
         if (st->last_dir != direction) {     /* a reversal (or the first motion): mobilise afresh */
@@ -310,6 +475,7 @@ static double half_work(const Burrower *b, const BurHalf *h, double s)
 {
     if (s <= 0.0) return 0.0;
     if (h->kind == BUR_LAW_EXTERNAL) return h->cap * s;
+    if (h->kind == BUR_LAW_DEM) return dem_work(h, s);
     double edges[5], terms[4 * GL_N];
     int ne = 0;
     edges[ne++] = 0.0;
@@ -333,7 +499,7 @@ static BurPair end_state(const Burrower *b, const BurHalf *h, BurPair st, double
 {
     if (s <= 0.0) return st;
     BurPair out = {theta_at(b, h, s), h->direction, 0.0, 0.0};
-    if (h->mob) { out.s_since_rev = h->s0 + s; out.K = h->K; }
+    if (h->mob || h->kind == BUR_LAW_DEM) { out.s_since_rev = h->s0 + s; out.K = h->K; }
     return out;
 }
 
@@ -378,6 +544,103 @@ static void split(Burrower *b, double u)
     b->sf = sf;
     b->sr = u - sf;
     b->force = sf > 0.0 ? envelope(b, hf, sf) : envelope(b, hr, b->sr);
+}
+
+/* ---- the split with a series spring (locomotion.split_compliant) ------------------------------ */
+typedef struct { const Burrower *b; const BurHalf *h; double s_c, rest, ue, k_s; } SpringCtx;
+static double tie_residual(double x, void *p)      /* both capped pairs run: 2 x + F(x) / k_s = rest */
+{
+    const SpringCtx *c = p;
+    return 2.0 * x + half_force(c->b, c->h, c->s_c + x) / c->k_s - c->rest;
+}
+static double run_residual(double x, void *p)      /* one capped pair runs: x + F(x) / k_s = rest */
+{
+    const SpringCtx *c = p;
+    return x + half_force(c->b, c->h, c->s_c + x) / c->k_s - c->rest;
+}
+static double alone_residual(double s, void *p)    /* one pair moves alone: s + env(s) / k_s = ue */
+{
+    const SpringCtx *c = p;
+    return s + envelope(c->b, c->h, s) / c->k_s - c->ue;
+}
+typedef struct { const Burrower *b; double ue, k_s, sr_c; } BothCtx;
+static double both_residual(double s, void *p)     /* env_f(s) = env_r(ue - s - env_f(s) / k_s) */
+{
+    const BothCtx *c = p;
+    double Ff = envelope(c->b, &c->b->hf, s);
+    return Ff - envelope(c->b, &c->b->hr, py_min(c->sr_c, py_max(0.0, c->ue - s - Ff / c->k_s)));
+}
+
+/* the one pair h that moves while the other (resistance r_other) stays stuck; 0 if both move */
+static int spring_alone(Burrower *b, const BurHalf *h, double s_c, double r_other, double ue, double *s_out,
+                        double *F_out)
+{
+    SpringCtx c = {b, h, 0.0, 0.0, ue, b->k_s};
+    int err = 0;
+    if (alone_residual(s_c, &c) < 0.0) return 0;
+    double s = alone_residual(0.0, &c) >= 0.0 ? 0.0 : brent(alone_residual, 0.0, s_c, &c, &err);
+    if (err) b->error = 1;
+    double F = envelope(b, h, s);
+    if (!(F <= r_other)) return 0;
+    *s_out = s;
+    *F_out = F;
+    return 1;
+}
+
+static void split_compliant(Burrower *b, double u)
+{
+    const BurHalf *hf = &b->hf, *hr = &b->hr;
+    const double k_s = b->k_s;
+    double ue = u + b->F_start / k_s;                   /* travel beyond the spring's unloaded state */
+    double c = py_min(hf->cap, hr->cap);
+    int tie = fabs(hf->cap - hr->cap) <= TIE_RTOL * py_max(fabs(hf->cap), fabs(hr->cap));
+    double sf_c = (tie || hf->cap <= hr->cap) ? hf->s_cap : s_of_force(b, hf, c, 0);
+    double sr_c = (tie || hr->cap <= hf->cap) ? hr->s_cap : s_of_force(b, hr, c, 0);
+    double r0f = envelope(b, hf, 0.0), r0r = envelope(b, hr, 0.0);
+    int err = 0;
+    if (ue <= 0.0 || k_s * ue <= py_min(r0f, r0r)) {   /* nobody moves: the spring takes it all */
+        b->sf = b->sr = 0.0;
+        b->force = k_s * ue;
+        return;
+    }
+    if (ue >= sf_c + sr_c + c / k_s) {                  /* a pair runs away at the cap */
+        double rest = ue - sf_c - sr_c;
+        if (tie) {
+            SpringCtx t = {b, hf, sf_c, rest, ue, k_s};
+            double x = rest > 0.0 ? brent(tie_residual, 0.0, rest, &t, &err) : 0.0;
+            b->sf = sf_c + x; b->sr = sr_c + x;
+            b->force = half_force(b, hf, sf_c + x);
+        } else {
+            const BurHalf *run = hf->cap < hr->cap ? hf : hr;
+            double s_c = run->s_cap;
+            SpringCtx t = {b, run, s_c, rest, ue, k_s};
+            double g0 = run_residual(0.0, &t), x;
+            if (g0 < 0.0 && 0.0 < run_residual(rest, &t)) x = brent(run_residual, 0.0, rest, &t, &err);
+            else x = g0 >= 0.0 ? 0.0 : rest;
+            if (run == hf) { b->sf = s_c + x; b->sr = sr_c; }
+            else { b->sf = sf_c; b->sr = s_c + x; }
+            b->force = half_force(b, run, s_c + x);
+        }
+        if (err) b->error = 1;
+        return;
+    }
+    double s1, F1;
+    if (r0f >= r0r) {                                   /* the rear gives first */
+        if (spring_alone(b, hr, sr_c, r0f, ue, &s1, &F1)) { b->sf = 0.0; b->sr = s1; b->force = F1; return; }
+    } else {
+        if (spring_alone(b, hf, sf_c, r0r, ue, &s1, &F1)) { b->sf = s1; b->sr = 0.0; b->force = F1; return; }
+    }
+    /* both move: the front's share solves env_f(s) = env_r(ue - s - env_f(s) / k_s), monotone in s */
+    BothCtx g = {b, ue, k_s, sr_c};
+    double sf;
+    if (both_residual(0.0, &g) >= 0.0) sf = 0.0;
+    else if (both_residual(sf_c, &g) <= 0.0) sf = sf_c;
+    else sf = brent(both_residual, 0.0, sf_c, &g, &err);
+    if (err) b->error = 1;
+    double F = envelope(b, hf, sf);
+    b->sf = sf;
+    b->sr = py_max(0.0, ue - sf - F / k_s);
+    b->force = F;
 }
 
 /* ---- the stepper (locomotion.Burrower) -------------------------------------------------------- */
@@ -487,6 +750,50 @@ static void commit(Burrower *b)
     b->xr0 = x_rear(b);
 }
 
+/* a cycle just closed: it counts towards the paper's window if it is one of its first cycles from rest */
+static void paper_window_add(Burrower *b)
+{
+    if (b->n_cycles > PAPER_WINDOW_CYCLES) return;
+    b->pw_disp_m += b->last_disp_m;
+    b->pw_stroke_m += b->last_stroke_m;
+}
+
+BUR_API const char *bur_check_dem_law(const BurDemLaw *p, char *buf, int len)
+{
+    static const char *const SIDE[2] = {"anchor", "penetrate"};
+    const double *c[2] = {p->anchor_N, p->penetrate_N}, *m[2] = {p->anchor_m, p->penetrate_m};
+    for (int i = 0; i < 2; i++) {
+        if (!(isfinite(c[i][0]) && isfinite(c[i][1]) && isfinite(m[i][0]) && isfinite(m[i][1]) && isfinite(m[i][2]))) {
+            snprintf(buf, len, "the DEM law's %s constants must be finite", SIDE[i]);
+            return buf;
+        }
+        if (!(c[i][0] > 0.0) || !(c[i][0] + c[i][1] > 0.0)) {
+            snprintf(buf, len, "dem_%s_c0_N = %g, dem_%s_c1_N = %g: the steady force c0 + c1 sin(theta) must be "
+                     "> 0 N over 0-90 deg (need c0 > 0 and c0 + c1 > 0)", SIDE[i], c[i][0], SIDE[i], c[i][1]);
+            return buf;
+        }
+        if (!(m[i][0] >= 0.0) || !(m[i][1] >= 0.0) || !(m[i][2] > 0.0)) {
+            snprintf(buf, len, "dem_%s_d0_m = %g, dem_%s_d_inf_m = %g, dem_%s_lambda_m = %g: the mobilisation "
+                     "length needs d_0 >= 0, d_inf >= 0 and lambda > 0 (m)", SIDE[i], m[i][0], SIDE[i], m[i][1],
+                     SIDE[i], m[i][2]);
+            return buf;
+        }
+    }
+    return NULL;
+}
+
+BUR_API void bur_set_dem_law(Burrower *b, const BurDemLaw *p)
+{
+    b->law = BUR_LAW_DEM;
+    b->dem = *p;
+}
+
+BUR_API void bur_set_compliance(Burrower *b, double compliance_n_per_m)
+{
+    b->k_s = compliance_n_per_m > 0.0 ? 0.5 * compliance_n_per_m : 0.0;   /* two pairs' springs in series */
+    b->F_start = 0.0;
+}
+
 /* Start a half-stroke in direction sign (+1 extension) at the current extension. */
 BUR_API void bur_begin_half(Burrower *b, int sign)
 {
@@ -498,9 +805,14 @@ BUR_API void bur_begin_half(Burrower *b, int sign)
             b->last_disp_m = body - b->cyc_x0;
             b->last_stroke_m = b->cyc_hi - b->cyc_lo;
             b->last_work_J = b->work0 - b->cyc_w0;
+            paper_window_add(b);
         }
         b->has_cyc = 1;
         b->cyc_x0 = body; b->cyc_w0 = b->work0; b->cyc_lo = b->ext; b->cyc_hi = b->ext;
+    }
+    if (b->k_s > 0.0) {                      /* the spring's force carries over, in the new half-stroke's sense */
+        double F_now = b->u > 0.0 ? b->force : b->F_start;
+        b->F_start = b->sign != sign ? -F_now : F_now;
     }
     b->sign = sign;
     reopen(b, sign);
@@ -519,7 +831,8 @@ BUR_API void bur_move_to(Burrower *b, double ext_m)
         b->cyc_hi = py_max(b->cyc_hi, ext_m);
     }
     b->u += fabs(du);
-    split(b, b->u);
+    if (b->k_s > 0.0) split_compliant(b, b->u);
+    else split(b, b->u);
 }
 
 BUR_API void bur_set_external_force(Burrower *b, int pair, double force_N)
@@ -528,6 +841,7 @@ BUR_API void bur_set_external_force(Burrower *b, int pair, double force_N)
     if (!b->external[pair] || F == b->F_ext[pair]) return;
     if (b->started) commit(b);
     b->F_ext[pair] = F;
+    if (b->k_s > 0.0) b->F_start = b->u > 0.0 ? b->force : b->F_start;
     if (b->started) reopen(b, b->sign);
 }
 
@@ -611,6 +925,7 @@ BUR_API void bur_dyn_cycle_start(Burrower *b)
         b->last_disp_m = body - b->cyc_x0;
         b->last_stroke_m = b->cyc_hi - b->cyc_lo;
         b->last_work_J = y->W_act - b->cyc_w0;
+        paper_window_add(b);
     }
     b->has_cyc = 1;
     b->cyc_x0 = body; b->cyc_w0 = y->W_act; b->cyc_lo = y->e; b->cyc_hi = y->e;
@@ -695,6 +1010,7 @@ BUR_API void bur_outputs(const Burrower *b, BurOutputs *o)
     o->cycles = b->n_cycles;
     o->translation_ratio = (b->n_cycles > 0 && b->last_stroke_m > 0.0) ? b->last_disp_m / b->last_stroke_m : 0.0;
     o->cycle_work = b->n_cycles > 0 ? b->last_work_J : 0.0;
+    o->translation_ratio_paper_window = b->pw_stroke_m > 0.0 ? b->pw_disp_m / b->pw_stroke_m : 0.0;
     if (b->dyn.on) {
         dyn_outputs(b, o);
         return;

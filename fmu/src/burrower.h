@@ -12,6 +12,8 @@
 
 #include <math.h>
 
+#include "rft_constants.h"
+
 /* Linkage of the FMU's internal functions: external by default; the one-translation-unit builds
  * (static_fmi2.c, static_fmi3.c) define it as static, so that several FMUs, each compiled with its own
  * FMI2_FUNCTION_PREFIX / FMI3_FUNCTION_PREFIX, link into one program without clashing. */
@@ -57,7 +59,18 @@ typedef struct {
 } BurPair;
 
 enum { BUR_ANCHOR = 0, BUR_PENETRATE = 1 };
-enum { BUR_LAW_RFT = 0, BUR_LAW_EXTERNAL = 1 };
+enum { BUR_LAW_RFT = 0, BUR_LAW_EXTERNAL = 1, BUR_LAW_DEM = 2 };
+
+/* The DEM-calibrated law's constants (rft_model.dem_law.DemLawParameters), SI: per side the steady force
+ * R(theta) = c0 + c1 sin(theta), N, and the mobilisation length d(s_prev) = d_0 + (d_inf - d_0)
+ * (1 - exp(-s_prev / lambda)), m. */
+typedef struct {
+    double anchor_N[2], penetrate_N[2];   /* c0, c1 */
+    double anchor_m[3], penetrate_m[3];   /* d_0, d_inf, lambda */
+} BurDemLaw;
+
+/* Nodes of the DEM law's half-stroke table: the grid of rft_model.dem_law plus at most two kinks. */
+#define BUR_TAB_MAX (DEM_GRID_NODES + DEM_TAIL_NODES + 2)
 
 /* One pair's resistance law along one half-stroke (RftHalfStroke, or the external-force law). */
 typedef struct {
@@ -67,6 +80,10 @@ typedef struct {
     double s_sat, cap, s_cap;
     int n_kinks;
     double kinks[3];
+    /* the DEM law (kind BUR_LAW_DEM): r(s) tabulated once at the half-stroke's start (TabulatedHalfStroke):
+     * nodes, values, running maximum, work integral */
+    int n_tab;
+    double tab_s[BUR_TAB_MAX], tab_r[BUR_TAB_MAX], tab_M[BUR_TAB_MAX], tab_W[BUR_TAB_MAX];
 } BurHalf;
 
 /* The dynamic coupling mode (bur_dyn_init / bur_dyn_step): each pair a body of mass m, the actuator a
@@ -95,6 +112,10 @@ typedef struct {
     int orientation;        /* +1 / -1 */
     int external[2];        /* per pair (0 front, 1 rear): 1 = resistance is the external force */
     double F_ext[2];        /* the external force magnitudes now in use, N */
+    int law;                /* BUR_LAW_RFT (the paper's, default) or BUR_LAW_DEM (bur_set_dem_law) */
+    BurDemLaw dem;
+    double k_s;             /* series spring of the two pairs' compliances, k / 2, N/m (0: rigid) */
+    double F_start;         /* the spring's force at the start of the half-stroke, in its sense, N */
     /* state */
     BurPair front, rear;
     double ext;             /* actuator extension, m */
@@ -108,6 +129,8 @@ typedef struct {
     double last_disp_m, last_stroke_m, last_work_J;
     int has_cyc;
     double cyc_x0, cyc_w0, cyc_lo, cyc_hi;
+    /* the paper's cycle window from rest (locomotion.paper_window): sums over cycles 1..PAPER_WINDOW_CYCLES */
+    double pw_disp_m, pw_stroke_m;
     int error;              /* a root finder failed (should not happen); outputs are then invalid */
     BurDyn dyn;             /* the dynamic coupling mode (bur_dyn_*); unused in the quasi-static mode */
 } Burrower;
@@ -115,6 +138,7 @@ typedef struct {
 typedef struct {
     double x_front, x_rear, x_body, theta_front, theta_rear, force_front, force_rear, actuator_force;
     double ext, work, translation_ratio, cycle_work;
+    double translation_ratio_paper_window;  /* mean R_T of the cycles from rest in the paper's window so far */
     long cycles;
     /* signed medium forces (+x) and velocities; the dynamic mode's energies and lost travel */
     double medium_front, medium_rear, v_front, v_rear, kinetic, medium_work, lost_travel;
@@ -125,6 +149,11 @@ BUR_API const char *bur_check_design(const BurDesign *d, double mobilisation_m, 
 /* Sets up a burrower at rest (both pairs closed at theta_min, extension 0). Call bur_check_design first. */
 BUR_API void bur_init(Burrower *b, const BurDesign *d, double mobilisation_m, int orientation,
               int front_external, double front_force_N, int rear_external, double rear_force_N);
+/* The DEM-calibrated law for both pairs' internal resistance (after bur_init; bur_check_dem_law first). */
+BUR_API const char *bur_check_dem_law(const BurDemLaw *p, char *buf, int len);
+BUR_API void bur_set_dem_law(Burrower *b, const BurDemLaw *p);
+/* A series compliance of compliance_n_per_m (N/m) behind each pair (after bur_init; 0: rigid). */
+BUR_API void bur_set_compliance(Burrower *b, double compliance_n_per_m);
 BUR_API void bur_begin_half(Burrower *b, int sign);
 BUR_API void bur_move_to(Burrower *b, double ext_m);
 /* Changes an external force (pair 0 front, 1 rear); a running half-stroke is closed and reopened. */

@@ -47,6 +47,7 @@ static void write_cycle_outputs(CsData *d, const BurOutputs *o)
     d->v[VR_translation_ratio] = o->translation_ratio;
     d->v[VR_cycle_count] = (double)o->cycles;
     d->v[VR_cycle_work_J] = o->cycle_work;
+    d->v[VR_translation_ratio_paper_window] = o->translation_ratio_paper_window;
     double T = (int)d->v[VR_drive_mode] == DRIVE_INTERNAL ? d->v[VR_period_s] : m->last_cycle_s;
     d->v[VR_mean_power_W] = (o->cycles > 0 && T > 0.0) ? o->cycle_work / T : 0.0;
 }
@@ -118,14 +119,67 @@ BUR_API CsStatus model_exit_init(Cosim *c, const char *fn)
         .C = {v[VR_C1_rad], v[VR_C2_per_m], v[VR_C3_rad], v[VR_C4_per_m]},
     };
     char buf[512];
-    const char *err = bur_check_design(&des, v[VR_mobilisation_length_m], buf, sizeof buf);
+    int dem = (int)v[VR_force_law] == FORCE_LAW_DEM_CALIBRATED;
+    BurDemLaw law = {{v[VR_dem_anchor_c0_N], v[VR_dem_anchor_c1_N]}, {v[VR_dem_penetrate_c0_N], v[VR_dem_penetrate_c1_N]},
+                     {v[VR_dem_anchor_d0_m], v[VR_dem_anchor_d_inf_m], v[VR_dem_anchor_lambda_m]},
+                     {v[VR_dem_penetrate_d0_m], v[VR_dem_penetrate_d_inf_m], v[VR_dem_penetrate_lambda_m]}};
+    if (dem) {
+        if (dynamic) {
+            cs_log(c, CS_ERROR, "%s: force_law = dem_calibrated is available in the quasi-static coupling mode only "
+                   "(set coupling_mode = quasi_static, or force_law = paper for the dynamic mode).", fn);
+            return CS_ERROR;
+        }
+        char unset[512] = "";
+        size_t len = 0;
+        for (int j = 0; j < N_DEM_PARAMETERS; j++)
+            if (!d->user_set[DEM_PARAMETER_VR[j]] && len + 40 < sizeof unset)
+                len += (size_t)snprintf(unset + len, sizeof unset - len, "%s%s", len ? ", " : "",
+                                        VARS[DEM_PARAMETER_VR[j]].name);
+        if (!DEM_CALIBRATION_AVAILABLE && len) {
+            cs_log(c, CS_ERROR, "%s: force_law = dem_calibrated needs the DEM calibration, which was not archived "
+                   "when this FMU was generated (rft_model/calibration/dem_calibrated.json is missing: build it "
+                   "with `make dem-calibration`, then `make fmu`), or all ten dem_* parameters set explicitly "
+                   "(not set: %s).", fn, unset);
+            return CS_ERROR;
+        }
+        const char *bad = bur_check_dem_law(&law, buf, sizeof buf);
+        if (bad) {
+            cs_log(c, CS_ERROR, "%s: %s.", fn, bad);
+            return CS_ERROR;
+        }
+        if (d->user_set[VR_mobilisation_length_m] && v[VR_mobilisation_length_m] != VARS[VR_mobilisation_length_m].start) {
+            cs_log(c, CS_WARNING, "%s: mobilisation_length_m = %g is not used: force_law is dem_calibrated (its "
+                   "mobilisation is the dem_*_d0_m, d_inf_m, lambda_m parameters).", fn, v[VR_mobilisation_length_m]);
+            status = CS_WARNING;
+        }
+    } else {
+        for (int j = 0; j < N_DEM_PARAMETERS; j++) {
+            unsigned vr = DEM_PARAMETER_VR[j];
+            if (d->user_set[vr] && v[vr] != VARS[vr].start) {
+                cs_log(c, CS_WARNING, "%s: %s = %g is not used: force_law is paper (set force_law = dem_calibrated "
+                       "to use it).", fn, VARS[vr].name, v[vr]);
+                status = CS_WARNING;
+            }
+        }
+    }
+    double compliance = v[VR_compliance_n_per_m];
+    if (dynamic && compliance != 0.0) {
+        cs_log(c, CS_WARNING, "%s: compliance_n_per_m = %g is not used: coupling_mode is dynamic (its actuator "
+               "stiffness actuator_stiffness_N_per_m is the series element there).", fn, compliance);
+        status = CS_WARNING;
+        compliance = 0.0;
+    }
+    double mobilisation = dem ? 0.0 : v[VR_mobilisation_length_m];
+    const char *err = bur_check_design(&des, mobilisation, buf, sizeof buf);
     if (err) {
         cs_log(c, CS_ERROR, "%s: %s.", fn, err);
         return CS_ERROR;
     }
-    bur_init(&m->bur, &des, v[VR_mobilisation_length_m], (int)v[VR_orientation],
+    bur_init(&m->bur, &des, mobilisation, (int)v[VR_orientation],
              v[VR_front_force_external] != 0.0, v[VR_front_force_input_N],
              v[VR_rear_force_external] != 0.0, v[VR_rear_force_input_N]);
+    if (dem) bur_set_dem_law(&m->bur, &law);
+    bur_set_compliance(&m->bur, compliance);
     if (dynamic)
         bur_dyn_init(&m->bur, v[VR_pair_mass_kg], v[VR_actuator_stiffness_N_per_m],
                      v[VR_actuator_damping_N_s_per_m]);
@@ -145,6 +199,10 @@ BUR_API CsStatus model_exit_init(Cosim *c, const char *fn)
                "(omega = %g rad/s, zeta = %g), stable communication step %g s.", fn, v[VR_pair_mass_kg],
                v[VR_actuator_stiffness_N_per_m], v[VR_actuator_damping_N_s_per_m], bur_dyn_omega(&m->bur),
                bur_dyn_zeta(&m->bur), d->v[VR_stable_step_s]);
+    cs_log(c, CS_OK, "%s: force law %s%s%s, series compliance %s%g N/m per pair.", fn,
+           dem ? "dem_calibrated" : "paper", dem && DEM_CALIBRATION_AVAILABLE ? ", calibration archive digest " : "",
+           dem && DEM_CALIBRATION_AVAILABLE ? DEM_CALIBRATION_DIGEST : "", compliance > 0.0 ? "" : "none (rigid), ",
+           compliance);
     cs_log(c, CS_OK, "%s: design %s (theta %.4g..%.4g deg), %s drive%s, front pair %s, rear pair %s.", fn,
            design == DESIGN_PARAMETERS ? "from the design parameters" : PRESET_NAMES[design - 1],
            des.theta_min_rad * 180.0 / M_PI, des.theta_max_rad * 180.0 / M_PI,
