@@ -232,3 +232,10 @@ def cleanup():
     for d, _ in _unzipped.values():
         shutil.rmtree(d, ignore_errors=True)
     _unzipped.clear()
+
+
+def dem_start_values(parameters: dict) -> dict:
+    """The FMU's ten dem_* parameters from a calibration's "parameters" (rft_model.dem_law.DemLawParameters
+    .as_dict form), by fmu/generate.py's table of them."""
+    from .generate import DEM_PARAMETERS
+    return {name: float(parameters[key][i]) for name, _, key, i, _ in DEM_PARAMETERS}

@@ -199,3 +199,113 @@ def test_external_drive_through_simulate_fmu_input_signal():
     for fk, pk in [("x_front_m", "x_front_m"), ("x_rear_m", "x_rear_m"), ("force_front_N", "force_front_N"),
                    ("actuator_work_J", "work_J")]:
         assert H.rel_err(r[fk][1:], py[pk]) <= RTOL, fk
+
+
+# ---- the DEM-calibrated law, the series compliance and the paper-window R_T (issue 10) --------------------
+from rft_model.dem_law import CALIBRATION_FILE, DemCalibratedLaw, DemLawParameters  # noqa: E402
+
+#: A SYNTHETIC calibration (tests/fixtures/dem_calibrated_synthetic.json says so), set through the FMU's
+#: dem_* parameters; when the archived calibration exists, its central values are checked too.
+SYNTHETIC_CALIBRATION = Path(__file__).parent / "fixtures" / "dem_calibrated_synthetic.json"
+CALIBRATIONS = ["synthetic"] + (["archived"] if CALIBRATION_FILE.exists() else [])
+DEM_STROKES_M = (0.020, 0.030, 0.050, 0.070, 0.100)
+#: compliant runs: both ends of rft_model's compliance band, at the paper's two strokes
+DEM_COMPLIANT = {0.030: L.COMPLIANCE_BAND_N_PER_M[0], 0.100: L.COMPLIANCE_BAND_N_PER_M[1]}
+DEM_SAMPLES_PER_HALF = 10
+
+
+def dem_parameters(which: str) -> dict:
+    import json
+    path = SYNTHETIC_CALIBRATION if which == "synthetic" else CALIBRATION_FILE
+    return json.loads(path.read_text())["parameters"]
+
+
+def compare_dem_run(design, stroke, which="synthetic", k=None, version=2, n_cycles=N_CYCLES):
+    """One FMU run with force_law = dem_calibrated against rft_model.burrow with DemCalibratedLaw: every
+    communication point, R_T and the paper-window R_T."""
+    p = dem_parameters(which)
+    d = D.DESIGNS[design]
+    n = DEM_SAMPLES_PER_HALF
+    py = L.burrow(d, stroke, PERIOD, n_cycles=n_cycles, samples_per_half=n,
+                  law=DemCalibratedLaw(d, DemLawParameters.from_dict(p)), compliance_n_per_m=k)
+    r = H.simulate(version, output_interval=PERIOD / (2 * n), stop_time=n_cycles * PERIOD,
+                   start_values={"design": design, "stroke_m": stroke, "period_s": PERIOD, "force_law": "dem_calibrated",
+                                 "compliance_n_per_m": k or 0.0, **H.dem_start_values(p)})
+    assert len(r) == len(py.t_s)
+    errs = {fk: H.rel_err(r[fk], getattr(py, pk)) for fk, pk in PAIRS}
+    errs["translation_ratio"] = abs(r["translation_ratio"][-1] - py.translation_ratio) / abs(py.translation_ratio)
+    errs["translation_ratio_paper_window"] = (abs(r["translation_ratio_paper_window"][-1] - py.translation_ratio_paper_window)
+                                              / abs(py.translation_ratio_paper_window))
+    assert r["cycle_count"][-1] == n_cycles == len(py.cycles)
+    return errs, r, py
+
+
+@pytest.mark.parametrize("which", CALIBRATIONS)
+@pytest.mark.parametrize("design", list(D.DESIGNS))
+def test_dem_law_matches_rft_model(design, which):
+    """Six designs x five strokes, rigid, and with the compliance band's ends at 30 and 100 mm: positions,
+    angles, forces and work at every communication point of 8 cycles, R_T and the paper-window R_T, 1e-9."""
+    if which == "archived" and design != "45-FJ":
+        pytest.skip("the archived calibration is checked on the design its DEM runs used (45-FJ)")
+    worst = 0.0
+    for stroke in DEM_STROKES_M:
+        for k in (None, DEM_COMPLIANT.get(stroke)) if stroke in DEM_COMPLIANT else (None,):
+            errs, r, py = compare_dem_run(design, stroke, which, k)
+            bad = {key: v for key, v in errs.items() if not v <= RTOL}
+            assert not bad, f"{design} {stroke} m, k {k}: {bad}"
+            worst = max(worst, max(errs.values()))
+    WORST[("dem", design, which)] = ("max", worst)
+
+
+def test_dem_law_fmi3_matches_and_fmi2_fmi3_are_bitwise_equal():
+    errs, r3, _ = compare_dem_run("60-noFJ", 0.030, k=L.COMPLIANCE_BAND_N_PER_M[0], version=3, n_cycles=3)
+    assert max(errs.values()) <= RTOL, errs
+    _, r2, _ = compare_dem_run("60-noFJ", 0.030, k=L.COMPLIANCE_BAND_N_PER_M[0], version=2, n_cycles=3)
+    for k in H.OUTPUTS + ("translation_ratio_paper_window",):
+        assert np.array_equal(r2[k], r3[k]), k
+
+
+@pytest.mark.parametrize("law", ["paper", "dem_calibrated"])
+def test_external_drive_with_compliance_matches_drive(law):
+    """Partial strokes, reversals at any extension, a pause, the spring unloading after each reversal:
+    against locomotion.drive() with the same law and compliance."""
+    d = D.DESIGNS["45-FJ"]
+    t = np.linspace(0.0, 20.0, 801)
+    ext = 0.04 * np.sin(2 * np.pi * t / 6.0) ** 2 + 0.015 * np.sin(2 * np.pi * t / 1.7)
+    ext[300:340] = ext[300]
+    ext[0] = 0.0
+    p = dem_parameters("synthetic")
+    k = 4000.0
+    law_py = DemCalibratedLaw(d, DemLawParameters.from_dict(p)) if law == "dem_calibrated" else None
+    py = L.drive(d, ext, mobilisation_m=0.01 if law == "paper" else 0.0, law=law_py, compliance_n_per_m=k)
+    s = H.Slave(2).init(drive_mode="external", compliance_n_per_m=k, force_law=law,
+                        **({"mobilisation_length_m": 0.01} if law == "paper" else H.dem_start_values(p)))
+    rows = []
+    for e in ext:
+        s.set(actuator_extension_m=float(e))
+        s.step(0.025)
+        rows.append(s.outputs())
+    s.free()
+    for fk, pk in [("x_front_m", "x_front_m"), ("x_rear_m", "x_rear_m"), ("theta_front_rad", "theta_front_rad"),
+                   ("theta_rear_rad", "theta_rear_rad"), ("force_front_N", "force_front_N"),
+                   ("force_rear_N", "force_rear_N"), ("actuator_force_N", "actuator_force_N"),
+                   ("actuator_work_J", "work_J")]:
+        assert H.rel_err([r[fk] for r in rows], py[pk]) <= RTOL, fk
+    assert min(py["actuator_force_N"]) < 0.0          # the spring unloads after the reversals
+    assert rows[-1]["cycle_count"] == len(py["cycles"]) > 1
+
+
+@pytest.mark.parametrize("design,stroke,mob,k", [("45-FJ", 0.030, 0.0, 2000.0), ("60-noFJ", 0.100, 0.010, 10000.0)])
+def test_paper_law_with_compliance_matches_rft_model(design, stroke, mob, k):
+    """The compliance and the paper-window R_T with the paper's law (default force_law)."""
+    n = DEM_SAMPLES_PER_HALF
+    py = L.burrow(D.DESIGNS[design], stroke, PERIOD, mob, n_cycles=N_CYCLES, samples_per_half=n, compliance_n_per_m=k)
+    r = H.simulate(2, output_interval=PERIOD / (2 * n), stop_time=N_CYCLES * PERIOD,
+                   start_values={"design": design, "stroke_m": stroke, "mobilisation_length_m": mob,
+                                 "compliance_n_per_m": k})
+    for fk, pk in PAIRS:
+        assert H.rel_err(r[fk], getattr(py, pk)) <= RTOL, fk
+    assert r["translation_ratio"][-1] == pytest.approx(py.translation_ratio, rel=RTOL)
+    assert r["translation_ratio_paper_window"][-1] == pytest.approx(py.translation_ratio_paper_window, rel=RTOL)
+    rigid = L.burrow(D.DESIGNS[design], stroke, PERIOD, mob, n_cycles=N_CYCLES, samples_per_half=n)
+    assert py.translation_ratio < rigid.translation_ratio - 1e-3     # the compliance costs stroke
