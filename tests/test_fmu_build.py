@@ -124,3 +124,53 @@ def test_model_description_metadata(version):
     assert len(physical) >= 30
     assert all(v.quantity for v in physical), [v.name for v in physical if not v.quantity]
     assert {v.name: v.quantity for v in physical}["force_front_N"] == "Force"
+
+
+def test_dem_law_start_values_are_generated_from_the_archived_calibration(tmp_path, monkeypatch):
+    """One source: the generator reads the ten dem_* start values from rft_model/calibration/dem_calibrated.json
+    when it exists (with its digest into the header and the GUID), and still generates the FMU without it."""
+    import json
+    from fmu import generate as G
+    from rft_model import dem_law as DL
+    fixture = json.loads((ROOT / "tests" / "fixtures" / "dem_calibrated_synthetic.json").read_text())
+    cal = tmp_path / "dem_calibrated.json"
+    cal.write_text(json.dumps({**fixture, "archive_digest": "f00dfeed" * 8}))
+    monkeypatch.setattr(DL, "CALIBRATION_FILE", cal)
+    V = G.variables()
+    starts = {v.name: v.start for v in V if v.name.startswith("dem_")}
+    assert starts == H.dem_start_values(fixture["parameters"]) and len(starts) == 10
+    hdr = G.model_vars_h(V, G._guid(V))
+    assert "#define DEM_CALIBRATION_AVAILABLE 1" in hdr and '"' + "f00dfeed" * 8 + '"' in hdr
+    monkeypatch.setattr(DL, "CALIBRATION_FILE", tmp_path / "absent.json")
+    V0 = G.variables()
+    assert all(v.start == 0.0 for v in V0 if v.name.startswith("dem_"))
+    assert "#define DEM_CALIBRATION_AVAILABLE 0" in G.model_vars_h(V0, G._guid(V0)) and G._guid(V0) != G._guid(V)
+
+
+def test_built_fmu_carries_the_calibration_or_says_how_to_build_it():
+    """The built FMU's dem_* start values are the archived calibration's; without one, initialising with
+    force_law = dem_calibrated fails with one logged line naming the file and `make dem-calibration`,
+    unless all ten parameters are set."""
+    import json
+    from rft_model.dem_law import CALIBRATION_FILE
+    _, md = H.unzipped(2)
+    starts = {v.name: float(v.start) for v in md.modelVariables if v.name.startswith("dem_")}
+    if CALIBRATION_FILE.exists():
+        assert starts == H.dem_start_values(json.loads(CALIBRATION_FILE.read_text())["parameters"])
+        s = H.Slave(2).init(force_law="dem_calibrated")
+        s.step(T_PAPER)
+        assert s.get("cycle_count") == 1
+        s.free()
+        return
+    assert set(starts.values()) == {0.0}
+    s = H.Slave(2)
+    s.set(force_law="dem_calibrated", dem_anchor_c0_N=2.0)
+    s._call(s.fmu.setupExperiment, None, 0.0)
+    s._call(s.fmu.enterInitializationMode)
+    n = len(s.messages)
+    with pytest.raises(H.FmiCallError):
+        s._call(s.fmu.exitInitializationMode)
+    new = s.messages[n:]
+    assert len(new) == 1 and "dem_calibrated.json is missing" in new[0] and "make dem-calibration" in new[0]
+    assert "dem_anchor_c1_N" in new[0] and "dem_anchor_c0_N," not in new[0]
+    s.free()
