@@ -936,6 +936,27 @@ If a computed output would not be finite, doStep returns an error instead.</li>
 <li><b>Calls out of order</b> (doStep before initialisation or after terminate, setting a fixed parameter
 after initialisation, ...): error status and a logged sentence, never a crash.</li>
 </ul>
+<p>With the DEM-calibrated law (<code>force_law = dem_calibrated</code>) and the series compliance
+(<code>compliance_n_per_m</code>), each against rft_model to 1e-9 relative:</p>
+<ul>
+<li><b>d = 0</b> (d_0 = d_inf = 0: no mobilisation ramp, the steady curve from the first millimetre), on
+both sides or one.</li>
+<li><b>Very long strokes</b> (1 m, 10 m, the largest allowed): beyond the half-stroke's table (which ends where
+the angle has settled) the force is constant; R_T tends to 1.</li>
+<li><b>Communication steps from 1e-5 s to 100 s</b>, and steps of 0.7 and 3.3 periods that hold one or more
+reversals inside them: the same values at common points (the table is fixed per half-stroke, the split
+exact).</li>
+<li><b>Compliance very stiff and very soft</b>: 1e9 N/m (the largest allowed) gives the rigid R_T to 1e-6;
+1 N/m leaves the pairs creeping along their mobilisation ramps (which start from zero force) by tens of
+micrometres while the spring takes the stroke, R_T near 0.</li>
+<li><b>Invalid constants</b>: c0 &lt;= 0 or c0 + c1 &lt;= 0, d_0 &lt; 0, d_inf &lt; 0, lambda &lt;= 0, or the
+law with coupling_mode = dynamic: initialisation returns an error with one logged line naming the values
+and what is allowed (never a crash or a NaN); the instance stays in initialisation, and a corrected value
+initialises. Without an archived calibration and without all ten dem_* parameters set: one line naming
+rft_model/calibration/dem_calibrated.json and <code>make dem-calibration</code>.</li>
+<li><b>FMU state</b>: the half-stroke's table travels in the state; a restored (or deserialised) state
+continues bitwise.</li>
+</ul>
 
 <h2>Reference scenarios (golden CSVs)</h2>
 <p>Each scenario's output (output interval period / 100) travels in this archive as

@@ -18,7 +18,7 @@ BUILD = ROOT / "build" / "fmu"
 FMU_PATHS = {2: BUILD / "OrigamiBurrower.fmu", 3: BUILD / "OrigamiBurrower_fmi3.fmu"}
 OUTPUTS = ("x_front_m", "x_rear_m", "x_body_m", "theta_front_rad", "theta_rear_rad", "force_front_N",
            "force_rear_N", "actuator_force_N", "extension_m", "net_displacement_m", "translation_ratio",
-           "actuator_work_J", "cycle_work_J", "mean_power_W")
+           "actuator_work_J", "cycle_work_J", "mean_power_W", "translation_ratio_paper_window")
 
 
 def _design_parameters() -> tuple:

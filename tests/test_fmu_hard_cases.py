@@ -353,3 +353,149 @@ def test_step_over_many_turning_points_and_too_many():
     with pytest.raises(H.FmiCallError, match="more than 1000000 turning points"):
         c.step(600.0)
     c.free()
+
+
+# ---- the DEM-calibrated law (force_law = dem_calibrated) and the series compliance (issue 10) -------------
+from rft_model.dem_law import DemCalibratedLaw, DemLawParameters  # noqa: E402
+
+#: the SYNTHETIC calibration of the parity tests (tests/fixtures/dem_calibrated_synthetic.json)
+DEM_P = __import__("json").loads((Path(__file__).parent / "fixtures" / "dem_calibrated_synthetic.json").read_text())["parameters"]
+
+
+def dem_vs_burrow(p, stroke, n_cycles=3, k=None, design="45-FJ", n=10):
+    d = D.DESIGNS[design]
+    py = L.burrow(d, stroke, T, n_cycles=n_cycles, samples_per_half=n, compliance_n_per_m=k,
+                  law=DemCalibratedLaw(d, DemLawParameters.from_dict(p)))
+    r = H.simulate(2, output_interval=T / (2 * n), stop_time=n_cycles * T,
+                   start_values={"design": design, "stroke_m": stroke, "force_law": "dem_calibrated",
+                                 "compliance_n_per_m": k or 0.0, **H.dem_start_values(p)})
+    for fk, pk in COMPARED:
+        assert np.all(np.isfinite(r[fk])), fk
+        assert H.rel_err(r[fk], getattr(py, pk)) <= RTOL, (fk, stroke, k)
+    assert r["translation_ratio"][-1] == pytest.approx(py.translation_ratio, rel=RTOL, abs=1e-15)
+    # fewer cycles than the paper's window (rft_model: NaN): the FMU gives the mean of the cycles so far
+    pw = py.translation_ratio_paper_window
+    if not math.isfinite(pw):
+        pw = sum(c["displacement_m"] for c in py.cycles) / sum(c["stroke_m"] for c in py.cycles)
+    assert r["translation_ratio_paper_window"][-1] == pytest.approx(pw, rel=RTOL, abs=1e-15)
+    return r, py
+
+
+def test_dem_law_without_a_ramp_d_equal_to_zero():
+    """d_0 = d_inf = 0: no mobilisation ramp (K infinite), the steady curve from the first millimetre; and
+    one side with, one without."""
+    flat = {**DEM_P, "anchor_mobilisation_m": [0.0, 0.0, 0.02], "penetrate_mobilisation_m": [0.0, 0.0, 0.02]}
+    _, py = dem_vs_burrow(flat, 0.030)
+    _, ramp = dem_vs_burrow(DEM_P, 0.030)
+    assert py.translation_ratio > ramp.translation_ratio        # mobilisation costs travel
+    dem_vs_burrow({**DEM_P, "penetrate_mobilisation_m": [0.0, 0.0, 0.02]}, 0.100)
+
+
+@pytest.mark.parametrize("stroke", [1.0, 10.0])
+def test_dem_law_very_long_strokes(stroke):
+    """Strokes far beyond the table (its nodes end where the angle has settled): constant force there."""
+    r, py = dem_vs_burrow(DEM_P, stroke, n_cycles=2)
+    assert 0.9 < py.translation_ratio < 1.0
+
+
+@pytest.mark.parametrize("k", [1e9, 1.0])
+def test_compliance_very_stiff_and_very_soft(k):
+    """1e9 N/m: the rigid result to 1e-6; 1 N/m: the spring takes almost all of the 30 mm stroke (its force
+    stays below k_s u = 0.015 N, the pairs' steady forces are about 2 N): the pairs only creep along their
+    mobilisation ramps, which start from zero force (s = F / K, tens of micrometres)."""
+    r, py = dem_vs_burrow(DEM_P, 0.030, k=k)
+    if k > 1.0:
+        _, rigid = dem_vs_burrow(DEM_P, 0.030)
+        assert py.translation_ratio == pytest.approx(rigid.translation_ratio, rel=1e-6)
+    else:
+        assert np.max(np.abs(r["x_front_m"])) < 1e-4 and np.max(np.abs(r["x_rear_m"])) < 1e-4
+        assert abs(r["translation_ratio"][-1]) < 1e-2
+        assert 0.0 < np.max(np.abs(r["actuator_force_N"])) <= 0.5 * k * 0.030
+
+
+def test_dem_law_with_compliance_is_independent_of_the_communication_step():
+    """Steps 1e-5 s ... 100 s, and steps that hold a reversal (a turning point) inside them, give the
+    values at common points of a reference stepped at T / 20 (exact split, the table fixed per half-stroke)."""
+    sv = {"force_law": "dem_calibrated", "compliance_n_per_m": 3000.0, "stroke_m": 0.05, **H.dem_start_values(DEM_P)}
+    ref = H.Slave(2).init(**sv)
+    s0 = ref.get_state()
+
+    def reference(t):
+        ref.set_state(s0)
+        ref.step(t, 0.0)
+        return ref.outputs()
+
+    worst = 0.0
+    for h in (1e-5, 1e-3, 0.7 * T, 3.3 * T, 100.0):
+        s = H.Slave(2).init(**sv)
+        checks = []
+        t_a = T / 2 - 5 * h                       # steps across the first turning point
+        if t_a > 0:
+            s.step_to(t_a)
+        for _ in range(10 if h < 1e-2 else 3):
+            s.step(h)
+            checks.append((s.t, s.outputs()))
+        s.free()
+        for t, o in checks:
+            r = reference(t)
+            for key in ("x_front_m", "x_rear_m", "theta_front_rad", "force_front_N", "actuator_force_N",
+                        "actuator_work_J", "translation_ratio_paper_window"):
+                err = abs(o[key] - r[key]) / max(abs(r[key]), 1e-6)
+                worst = max(worst, err)
+                assert err <= RTOL, (h, t, key, o[key], r[key])
+    ref.free()
+    print(f"DEM law, step-size independence: max relative difference {worst:.3g}")
+
+
+def test_dem_law_state_get_set_is_bitwise():
+    """The per-half-stroke table travels in the FMU state: a restored state continues bitwise."""
+    sv = {"force_law": "dem_calibrated", "compliance_n_per_m": 5000.0, "design": "30-FJ", **H.dem_start_values(DEM_P)}
+    s = H.Slave(3).init(**sv)
+    for _ in range(77):
+        s.step(0.061)
+    state, t_state = s.get_state(), s.t
+    blob = s.serialize(state)
+    ref = []
+    for _ in range(60):
+        s.step(0.061)
+        ref.append(s.outputs())
+    other = H.Slave(3, name="other").init()
+    st2 = other.deserialize(blob)
+    other.set_state(st2)
+    other.t = t_state
+    again = []
+    for _ in range(60):
+        other.step(0.061)
+        again.append(other.outputs())
+    assert again == ref
+    other.free_state(st2)
+    s.free_state(state)
+    other.free()
+    s.free()
+
+
+@pytest.mark.parametrize("bad,says", [
+    ({"dem_anchor_lambda_m": -0.02}, "dem_anchor_lambda_m = -0.02: the mobilisation length needs d_0 >= 0, d_inf >= 0 and lambda > 0"),
+    ({"dem_penetrate_c0_N": 0.0}, "dem_penetrate_c0_N = 0, dem_penetrate_c1_N = -1.3: the steady force"),
+    ({"dem_anchor_c1_N": -2.5}, "dem_anchor_c0_N = 2, dem_anchor_c1_N = -2.5: the steady force c0 + c1 sin(theta) must be > 0 N"),
+    ({"dem_penetrate_d0_m": -0.001}, "dem_penetrate_d0_m = -0.001"),
+    ({"coupling_mode": "dynamic"}, "force_law = dem_calibrated is available in the quasi-static coupling mode only"),
+])
+def test_invalid_dem_law_parameters_are_refused_at_initialisation(bad, says):
+    """Error status, one logged line naming the value and what is allowed, no crash; the instance stays in
+    initialisation, and a corrected value then initialises."""
+    s = H.Slave(2)
+    s.set(force_law="dem_calibrated", **{**H.dem_start_values(DEM_P), **bad})
+    s._call(s.fmu.setupExperiment, None, 0.0)
+    s._call(s.fmu.enterInitializationMode)
+    n = len(s.messages)
+    with pytest.raises(H.FmiCallError):
+        s._call(s.fmu.exitInitializationMode)
+    new = s.messages[n:]
+    assert len(new) == 1 and says in new[0], new
+    fix = {k: v for k, v in H.dem_start_values(DEM_P).items() if k in bad} or {"coupling_mode": "quasi_static"}
+    s.set(**fix)
+    s._call(s.fmu.exitInitializationMode)
+    s.step(T)
+    assert s.get("cycle_count") == 1 and math.isfinite(s.get("translation_ratio"))
+    s.free()

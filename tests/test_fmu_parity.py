@@ -261,7 +261,7 @@ def test_dem_law_fmi3_matches_and_fmi2_fmi3_are_bitwise_equal():
     errs, r3, _ = compare_dem_run("60-noFJ", 0.030, k=L.COMPLIANCE_BAND_N_PER_M[0], version=3, n_cycles=3)
     assert max(errs.values()) <= RTOL, errs
     _, r2, _ = compare_dem_run("60-noFJ", 0.030, k=L.COMPLIANCE_BAND_N_PER_M[0], version=2, n_cycles=3)
-    for k in H.OUTPUTS + ("translation_ratio_paper_window",):
+    for k in H.OUTPUTS:
         assert np.array_equal(r2[k], r3[k]), k
 
 
