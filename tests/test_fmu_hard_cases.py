@@ -499,3 +499,18 @@ def test_invalid_dem_law_parameters_are_refused_at_initialisation(bad, says):
     s.step(T)
     assert s.get("cycle_count") == 1 and math.isfinite(s.get("translation_ratio"))
     s.free()
+
+
+@pytest.mark.parametrize("params,says", [
+    ({"dem_anchor_c0_N": 2.5}, "dem_anchor_c0_N = 2.5 is not used: force_law is paper"),
+    ({"coupling_mode": "dynamic", "compliance_n_per_m": 5000.0}, "compliance_n_per_m = 5000 is not used: coupling_mode is dynamic"),
+    ({"force_law": "dem_calibrated", "mobilisation_length_m": 0.01, **H.dem_start_values(DEM_P)},
+     "mobilisation_length_m = 0.01 is not used: force_law is dem_calibrated"),
+])
+def test_parameters_the_chosen_law_or_mode_does_not_use_are_warned_about(params, says):
+    s = H.Slave(2, logging=True).init(**params)
+    assert s.exit_status == 1 and any(says in m for m in s.messages), s.messages
+    if params.get("coupling_mode") != "dynamic":
+        s.step(T)
+        assert s.get("cycle_count") == 1
+    s.free()

@@ -309,3 +309,43 @@ def test_paper_law_with_compliance_matches_rft_model(design, stroke, mob, k):
     assert r["translation_ratio_paper_window"][-1] == pytest.approx(py.translation_ratio_paper_window, rel=RTOL)
     rigid = L.burrow(D.DESIGNS[design], stroke, PERIOD, mob, n_cycles=N_CYCLES, samples_per_half=n)
     assert py.translation_ratio < rigid.translation_ratio - 1e-3     # the compliance costs stroke
+
+
+class _DemWithExternal:
+    """rft_model's pieces for one external pair beside a DEM-law pair: Burrower starts the front's
+    half-stroke first, then the rear's (as PerPairLaw), so the calls alternate front, rear."""
+
+    def __init__(self, dem, forces):
+        self.dem, self.forces, self._next = dem, forces, 0
+
+    def start(self, state, direction, orientation):
+        F = self.forces[self._next]
+        self._next = 1 - self._next
+        return self.dem.start(state, direction, orientation) if F is None else \
+            L.ExternalForceHalfStroke(F, state, direction)
+
+
+@pytest.mark.parametrize("k", [None, 3000.0])
+def test_dem_law_beside_an_external_pair(k):
+    """The rear pair's resistance an external force (e.g. DEM), the front's the DEM-calibrated law."""
+    d = D.DESIGNS["45-FJ"]
+    p = dem_parameters("synthetic")
+    law = _DemWithExternal(DemCalibratedLaw(d, DemLawParameters.from_dict(p)), [None, 3.0])
+    b = L.Burrower(d, law=law, compliance_n_per_m=k)
+    stroke, n = 0.05, 20
+    s = H.Slave(2).init(force_law="dem_calibrated", rear_force_external=True, rear_force_input_N=3.0,
+                        compliance_n_per_m=k or 0.0, stroke_m=stroke, period_s=PERIOD, **H.dem_start_values(p))
+    for c in range(3):
+        for half, sign in ((0, +1), (1, -1)):
+            b.begin_half(sign)
+            for j in range(1, n + 1):
+                b.move_to(stroke * j / n if sign > 0 else stroke * (n - j) / n)
+                s.step_to(PERIOD * (2 * c + half + j / n) / 2)
+                o = s.outputs()
+                for fk, pv in (("x_front_m", b.x_front), ("x_rear_m", b.x_rear), ("force_front_N", b.force_front),
+                               ("force_rear_N", b.force_rear), ("actuator_force_N", b.force),
+                               ("theta_front_rad", b.theta_front), ("actuator_work_J", b.work)):
+                    assert o[fk] == pytest.approx(pv, rel=RTOL, abs=1e-12), (fk, c, half, j)
+    b.begin_half(+1)
+    assert s.outputs()["translation_ratio"] == pytest.approx(b.translation_ratio, rel=RTOL, abs=1e-15)
+    s.free()
