@@ -240,13 +240,12 @@ def compare_dem_run(design, stroke, which="synthetic", k=None, version=2, n_cycl
     return errs, r, py
 
 
-@pytest.mark.parametrize("which", CALIBRATIONS)
-@pytest.mark.parametrize("design", list(D.DESIGNS))
+@pytest.mark.parametrize("design,which", [(d, "synthetic") for d in D.DESIGNS]
+                         + [("45-FJ", w) for w in CALIBRATIONS if w != "synthetic"])
 def test_dem_law_matches_rft_model(design, which):
     """Six designs x five strokes, rigid, and with the compliance band's ends at 30 and 100 mm: positions,
-    angles, forces and work at every communication point of 8 cycles, R_T and the paper-window R_T, 1e-9."""
-    if which == "archived" and design != "45-FJ":
-        pytest.skip("the archived calibration is checked on the design its DEM runs used (45-FJ)")
+    angles, forces and work at every communication point of 8 cycles, R_T and the paper-window R_T, 1e-9
+    (the archived calibration, once it exists, on the design its DEM runs used)."""
     worst = 0.0
     for stroke in DEM_STROKES_M:
         for k in (None, DEM_COMPLIANT.get(stroke)) if stroke in DEM_COMPLIANT else (None,):
