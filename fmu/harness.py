@@ -18,7 +18,7 @@ BUILD = ROOT / "build" / "fmu"
 FMU_PATHS = {2: BUILD / "OrigamiBurrower.fmu", 3: BUILD / "OrigamiBurrower_fmi3.fmu"}
 OUTPUTS = ("x_front_m", "x_rear_m", "x_body_m", "theta_front_rad", "theta_rear_rad", "force_front_N",
            "force_rear_N", "actuator_force_N", "extension_m", "net_displacement_m", "translation_ratio",
-           "actuator_work_J", "cycle_work_J", "mean_power_W")
+           "actuator_work_J", "cycle_work_J", "mean_power_W", "translation_ratio_paper_window")
 
 
 def _design_parameters() -> tuple:
@@ -29,7 +29,7 @@ def _design_parameters() -> tuple:
 #: The design parameters (the design fields of fmu/generate.py's variable table): what a parameter set sets
 DESIGN_PARAMETERS = _design_parameters()
 ENUM_VALUES = {"drive_mode": {"internal": 1, "external": 2}, "waveform": {"triangle": 1, "sine": 2},
-               "coupling_mode": {"quasi_static": 1, "dynamic": 2}}
+               "coupling_mode": {"quasi_static": 1, "dynamic": 2}, "force_law": {"paper": 1, "dem_calibrated": 2}}
 
 _unzipped: dict = {}
 
@@ -232,3 +232,10 @@ def cleanup():
     for d, _ in _unzipped.values():
         shutil.rmtree(d, ignore_errors=True)
     _unzipped.clear()
+
+
+def dem_start_values(parameters: dict) -> dict:
+    """The FMU's ten dem_* parameters from a calibration's "parameters" (rft_model.dem_law.DemLawParameters
+    .as_dict form), by fmu/generate.py's table of them."""
+    from .generate import DEM_PARAMETERS
+    return {name: float(parameters[key][i]) for name, _, key, i, _ in DEM_PARAMETERS}
