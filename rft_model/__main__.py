@@ -12,7 +12,7 @@ import sys
 import numpy as np
 
 from .designs import DESIGNS, SCALING_ASSUMPTION, design
-from .dem_law import predict
+from .dem_law import DESIGN_TRANSFER_ASSUMPTION, predict
 from .locomotion import burrow, pair_motion
 
 LAWS = ("paper", "dem-calibrated")
@@ -109,6 +109,8 @@ def _burrow(a, keep_result: bool = False):
             raise ValueError("--mobilisation-mm belongs to --law paper (the DEM-calibrated law has its own "
                              "mobilisation); drop it or use --law paper")
         r, extra = predict(d, a.stroke_mm * 1e-3, a.period_s, a.compliance_n_per_m)
+        if a.design != "45-FJ":
+            extra["law_assumption"] = DESIGN_TRANSFER_ASSUMPTION
     else:
         r = burrow(d, a.stroke_mm * 1e-3, a.period_s, mobilisation_m=a.mobilisation_mm * 1e-3,
                    compliance_n_per_m=a.compliance_n_per_m)

@@ -11,7 +11,8 @@ the law has two parts, both fitted to the archived DEM calibration runs by ``rft
   The first motion from rest counts as a reversal after s_prev = 0 (a bed without a wake).
 
 The foot angle theta(s) is the design's kinematics (rft_model.kinematics, calibrated to the paper's
-experiment), as in the paper's law.  The stroke split stays exact: along one half-stroke r(s) is
+experiment), as in the paper's law.  The calibration runs are made with 45-FJ feet; the law serves every
+design under DESIGN_TRANSFER_ASSUMPTION (its one wording; the README quotes it).  The stroke split stays exact: along one half-stroke r(s) is
 tabulated once, at the half-stroke's start, on a fixed grid of displacements that depends only on the
 pair's state (never on the drive's sampling), with the kinks as nodes; the law is the linear interpolant
 of that table, and its running-maximum envelope, the envelope's inverse and the work integral are exact
@@ -33,6 +34,13 @@ from .locomotion import ANCHOR, PENETRATE, PairState
 CALIBRATION_FILE = Path(__file__).resolve().parent / "calibration" / "dem_calibrated.json"
 #: The one design the DEM calibration runs are made with (validation/reference-data/dem, 45-FJ geometry).
 CALIBRATED_DESIGN = "45-FJ"
+#: ASSUMPTION (the one wording; README "rft_model" section): why the 45-FJ calibration serves all designs.
+DESIGN_TRANSFER_ASSUMPTION = (
+    f"the calibrated force curves and mobilisation are fitted on {CALIBRATED_DESIGN} DEM runs and used with "
+    "each design's own kinematics: in the paper's law the force against the angle (Eq. 2, hinges on the "
+    "intruder edges) does not depend on the design, the designs differ only in their kinematics; this is "
+    "an assumption of this project, not a DEM result for the other designs"
+)
 #: Nodes of the per-half-stroke table of r(s) (plus the kinks).
 GRID_NODES = 4001
 #: ... dense up to this displacement (or the last kink) and TAIL_NODES more beyond, where the closing
@@ -115,9 +123,6 @@ class DemCalibratedLaw:
     name = "dem-calibrated"
 
     def __init__(self, design, params: DemLawParameters):
-        if design.name != CALIBRATED_DESIGN:
-            raise ValueError(f"the DEM-calibrated law is calibrated for {CALIBRATED_DESIGN} only (its DEM runs), "
-                             f"got {design.name!r}")
         self.design, self.params = design, params
         self.kin = design.kinematics()
 
@@ -231,8 +236,6 @@ def predict(design, stroke_m: float, period_s: float, compliance_n_per_m: float 
     calibration's archive digest).  u = the sample standard deviation of the runs with each seed's
     parameters over sqrt(n)."""
     from .locomotion import burrow
-    if design.name != CALIBRATED_DESIGN:       # before the calibration: the more useful line
-        DemCalibratedLaw(design, None)
     cal = calibration if calibration is not None else load_calibration()
     central, per_seed = law_sets(cal, design)
     run = lambda law: burrow(design, stroke_m, period_s, law=law, compliance_n_per_m=compliance_n_per_m)

@@ -18,8 +18,8 @@ import pytest
 import synthetic_dem as S
 from rft_model import design
 from rft_model import dem_fit
-from rft_model.dem_law import (CALIBRATION_FILE, CalibrationMissing, DemCalibratedLaw, DemLawParameters,
-                               load_calibration, predict)
+from rft_model.dem_law import (CALIBRATION_FILE, DESIGN_TRANSFER_ASSUMPTION, CalibrationMissing, DemCalibratedLaw,
+                               DemLawParameters, load_calibration, predict)
 from rft_model.forces import StageForces
 from rft_model.locomotion import Burrower, burrow, drive, paper_window
 
@@ -134,11 +134,13 @@ def test_dem_law_first_half_stroke_is_the_analytic_ratchet():
     assert b.sf == pytest.approx(0.1 - s_rear, rel=1e-7) and b.force == pytest.approx(F_pen, rel=1e-12)
 
 
-def test_dem_law_is_refused_for_a_design_it_was_not_calibrated_for_and_for_bad_constants():
-    with pytest.raises(ValueError, match="calibrated for 45-FJ only"):
-        DemCalibratedLaw(design("60-FJ"), P_SYN)
-    with pytest.raises(ValueError, match="calibrated for 45-FJ only"):
-        predict(design("60-FJ"), 0.1, 2.0)
+def test_dem_law_serves_every_design_under_its_stated_assumption_and_refuses_bad_constants(synthetic):
+    # the 45-FJ calibration with each design's kinematics (DESIGN_TRANSFER_ASSUMPTION, quoted in the README)
+    _, cal = synthetic
+    rt = {n: predict(design(n), 0.1, 2.0, calibration=cal)[0].translation_ratio for n in ("45-FJ", "60-noFJ")}
+    assert rt["45-FJ"] != pytest.approx(rt["60-noFJ"], abs=1e-3)      # the kinematics differ, so does R_T
+    readme = " ".join((REPO / "README.md").read_text().split())
+    assert " ".join(DESIGN_TRANSFER_ASSUMPTION.split()) in readme
     with pytest.raises(ValueError, match="penetrate steady force"):
         DemLawParameters.from_dict({**S.NOMINAL, "penetrate_N": [1.0, -1.5]})
 
