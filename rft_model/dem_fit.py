@@ -75,6 +75,11 @@ def missing_cases(runs: Path = ARCHIVE_RUNS) -> list[tuple[str, int, int]]:
     return [(c, len(_seeds(runs, c)), PLANNED_SEEDS) for c in CALIBRATION_CASES if len(_seeds(runs, c)) < MIN_SEEDS]
 
 
+def complete_seeds(runs: Path = ARCHIVE_RUNS) -> list[int]:
+    """The seeds archived for every calibration case (those a fit can use)."""
+    return sorted(set.intersection(*(set(_seeds(runs, c)) for c in CALIBRATION_CASES)))
+
+
 def read_run(folder: Path) -> dict:
     """One archived run: its scene and its table as float arrays (SI: m, rad, N)."""
     meta = json.loads((folder / "run.json").read_text())
@@ -219,7 +224,7 @@ def calibrate(runs: Path = ARCHIVE_RUNS) -> dict:
         raise ValueError("the DEM calibration runs are not archived yet: missing "
                          + ", ".join(f"{c} ({n} of {need} seeds)" for c, n, need in missing)
                          + "; build them with `make dem-reference`")
-    seeds = sorted(set.intersection(*(set(_seeds(runs, c)) for c in CALIBRATION_CASES)))
+    seeds = complete_seeds(runs)
     if len(seeds) < MIN_SEEDS:
         raise ValueError(f"the DEM calibration needs {MIN_SEEDS} or more seeds with every calibration case, "
                          f"found {len(seeds)}; build them with `make dem-reference`")

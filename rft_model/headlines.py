@@ -37,9 +37,14 @@ RT_CASES = [(name, 100.0) for name in ("30-FJ", "30-noFJ", "45-FJ", "45-noFJ", "
 MOBILISATION_MM = (0.0, 5.0, 10.0, 20.0)
 
 
-#: The paper's window is shown for the rigid-plastic paper law and with one mobilisation length (the
-#: MOBILISATION_MM column nearest the DEM reversal's fit, README); the compliance band on the former.
-EFFECTS_MOBILISATION_MM = (0.0, 20.0)
+#: Today's one DEM-fitted mobilisation length of the paper law, mm: the MOBILISATION_MM column nearest the
+#: fit to the paper-scale DEM reversal (20.5 mm, README "DEM"; the 45FJ_reversal_paper scene's
+#: comparison.reversal.dem_mobilisation_fit).  Fitted to DEM, never to a published R_T.  The one home of
+#: this length: the effects below and the prediction table (rft_model.prediction) read it here.
+DEM_REVERSAL_MOBILISATION_MM = 20.0
+#: The paper's window is shown for the rigid-plastic paper law and with that mobilisation length; the
+#: compliance band on the former.
+EFFECTS_MOBILISATION_MM = (0.0, DEM_REVERSAL_MOBILISATION_MM)
 
 GROUPS = ("work_map", "translation_ratio", "mobilisation_calibration", "effects")
 

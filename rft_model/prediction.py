@@ -1,0 +1,290 @@
+"""The prediction table of issue 10 (item 5): R_T of the quasi-static burrower beside the paper (Sec. 4.3,
+Table 1, Fig. 12), from every force law, generated here and only here.
+
+Rows: 45-FJ at 100 and 30 mm (the paper's runs), then the other five designs at 100 mm (Fig. 12).
+Columns (LAWS), each periodic / over the paper's cycle window from rest (``translation_ratio_paper_window``):
+
+* the paper law, rigid-plastic (Eq. 2-5, no mobilisation);
+* the paper law with today's one DEM-fitted mobilisation length (headlines.DEM_REVERSAL_MOBILISATION_MM);
+* the DEM-calibrated law (rft_model.dem_law), rigid and at both ends of the stated compliance band
+  (locomotion.COMPLIANCE_BAND_N_PER_M), each with its standard uncertainty over the calibration's seeds
+  (dem_law.predict).  The calibration runs are made with 45-FJ feet; the other designs use them under
+  dem_law.DESIGN_TRANSFER_ASSUMPTION.
+
+No column has a parameter fitted to a published R_T.  Beside them the paper's R_T (references.py) and the
+Fig. 12 orderings (45-FJ first; FJ above no-FJ at each theta_max, at 100 mm) as pass/fail per law, on the
+periodic values.  Until the calibration is fitted the calibrated columns say so in one cell, never a number.
+
+    python -m rft_model.prediction                 # print the Markdown table
+    python -m rft_model.prediction --readme        # rewrite README.md's generated block (the test holds it)
+    python -m rft_model.prediction --json          # the table as JSON
+    python -m rft_model.prediction --calibration FILE   # another calibration file (never with --readme)
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from .designs import DESIGNS, design
+from .dem_law import CALIBRATION_FILE, CalibrationMissing, load_calibration, predict
+from .headlines import DEM_REVERSAL_MOBILISATION_MM
+from .locomotion import COMPLIANCE_BAND_N_PER_M, burrow
+from .references import BURROWER_RUNS, paper_period_s, published, value
+
+REPO = Path(__file__).resolve().parents[1]
+README = REPO / "README.md"
+README_BEGIN, README_END = "<!-- prediction-table -->", "<!-- /prediction-table -->"
+
+#: (design, stroke mm): the paper's two 45-FJ runs, then the other designs at 100 mm
+ROWS = [("45-FJ", 100.0), ("45-FJ", 30.0)] + [(n, 100.0) for n in DESIGNS if n != "45-FJ"]
+#: The stroke of Fig. 12's comparison of the six designs, mm
+ORDERING_STROKE_MM = 100.0
+THETA_MAX_DEG = (30, 45, 60)
+#: The compliance band, stiff end first (as the README's effects table)
+BAND = tuple(sorted(COMPLIANCE_BAND_N_PER_M, reverse=True))
+#: Goal of issue 10 for the calibrated law: within this many points of each published R_T of 45-FJ
+GOAL_POINTS = 5.0
+
+
+def _law_key_k(k: float) -> str:
+    return f"dem_calibrated_k{k:g}N_per_m"
+
+
+#: key -> (column title, law, mobilisation m, compliance N/m)
+LAWS = {"paper": ("paper law (rigid-plastic)", "paper", 0.0, None),
+        f"paper_dm{DEM_REVERSAL_MOBILISATION_MM:g}mm": (
+            f"paper law, d_m = {DEM_REVERSAL_MOBILISATION_MM:g} mm (DEM-fitted)", "paper",
+            DEM_REVERSAL_MOBILISATION_MM * 1e-3, None),
+        "dem_calibrated": ("calibrated law, rigid", "dem-calibrated", None, None)}
+LAWS.update({_law_key_k(k): (f"calibrated law, k = {k:,.0f} N/m", "dem-calibrated", None, k) for k in BAND})
+PAPER_LAWS = tuple(k for k, v in LAWS.items() if v[1] == "paper")
+CALIBRATED_LAWS = tuple(k for k, v in LAWS.items() if v[1] == "dem-calibrated")
+
+
+def calibration_status(path: Path | None = None, archive: Path | None = None) -> tuple[dict | None, str]:
+    """(the calibration, "") when fitted, else (None, one short cell: what is missing)."""
+    from .dem_fit import ARCHIVE_RUNS, MIN_SEEDS, complete_seeds
+    try:
+        return load_calibration(path or CALIBRATION_FILE, archive=archive), ""
+    except CalibrationMissing:
+        n = len(complete_seeds(archive or ARCHIVE_RUNS))
+        if n < MIN_SEEDS:
+            return None, f"calibration not archived: {n} of {MIN_SEEDS} seeds"
+        return None, "calibration archived, not fitted: make dem-calibration"
+
+
+def _paper_rt(name: str, stroke_mm: float):
+    """The paper's R_T (fraction) of this row, or None (the paper gives the other designs' order only)."""
+    if name != "45-FJ" or stroke_mm not in BURROWER_RUNS:
+        return None
+    return value(BURROWER_RUNS[stroke_mm][0])
+
+
+def prediction_table(calibration: dict | None = None, status: str = "", laws=None, rows=None,
+                     calibrated_rows=None) -> dict:
+    """The table (SI fractions) as a dict: rows, orderings, the calibration's provenance.
+
+    calibration: a calibration dict (dem_fit's format), or None with ``status`` saying why (see
+    calibration_status; the calibrated cells then carry that note, never a number).  laws / rows /
+    calibrated_rows: subsets of LAWS, ROWS and of the rows where the calibrated laws are computed (default
+    all; a cell not computed is absent, and the orderings need all six designs)."""
+    laws = list(LAWS) if laws is None else list(laws)
+    rows_wanted = ROWS if rows is None else [r for r in ROWS if r in set(rows)]
+    out_rows = []
+    for name, s_mm in rows_wanted:
+        d, s_m = design(name), s_mm * 1e-3
+        period = paper_period_s(s_mm)
+        cells = {}
+        for key in laws:
+            title, law, dm, k = LAWS[key]
+            if law != "paper" and calibrated_rows is not None and (name, s_mm) not in set(calibrated_rows):
+                continue
+            if law == "paper":
+                r = burrow(d, s_m, period, mobilisation_m=dm, compliance_n_per_m=k)
+                cells[key] = {"translation_ratio": r.translation_ratio,
+                              "translation_ratio_paper_window": r.translation_ratio_paper_window,
+                              "translation_ratio_u": None, "translation_ratio_paper_window_u": None, "note": ""}
+            elif calibration is None:
+                cells[key] = {"translation_ratio": None, "translation_ratio_paper_window": None,
+                              "translation_ratio_u": None, "translation_ratio_paper_window_u": None,
+                              "note": status or "calibration not given"}
+            else:
+                r, u = predict(d, s_m, period, compliance_n_per_m=k, calibration=calibration)
+                cells[key] = {"translation_ratio": r.translation_ratio,
+                              "translation_ratio_paper_window": r.translation_ratio_paper_window,
+                              "translation_ratio_u": u["translation_ratio_u"],
+                              "translation_ratio_paper_window_u": u["translation_ratio_paper_window_u"], "note": ""}
+        out_rows.append({"design": name, "stroke_mm": s_mm, "paper_translation_ratio": _paper_rt(name, s_mm),
+                         "laws": cells})
+    table = {"rows": out_rows, "laws": {k: LAWS[k][0] for k in laws},
+             "mobilisation_mm": DEM_REVERSAL_MOBILISATION_MM, "compliance_band_n_per_m": list(BAND),
+             "calibration": ({"fitted": True, "archive_digest": calibration.get("archive_digest"),
+                              "seeds": calibration.get("seeds"), "synthetic": bool(calibration.get("synthetic"))}
+                             if calibration is not None else {"fitted": False, "note": status})}
+    table["orderings"] = orderings(table)
+    table["minus_published_points"] = minus_published(table)
+    return table
+
+
+def _rt(table: dict, name: str, s_mm: float, key: str):
+    for r in table["rows"]:
+        if r["design"] == name and r["stroke_mm"] == s_mm:
+            c = r["laws"].get(key)
+            return None if c is None else c["translation_ratio"]
+    return None
+
+
+def orderings(table: dict) -> dict:
+    """Fig. 12 per law (periodic R_T at ORDERING_STROKE_MM): {law: {check: {"margin_points", "holds"}}};
+    margin > 0 holds; None where a value is missing (not computed, or the calibration is absent)."""
+    out = {}
+    for key in table["laws"]:
+        rt = {n: _rt(table, n, ORDERING_STROKE_MM, key) for n in DESIGNS}
+        checks = {}
+        ok = all(v is not None and math.isfinite(v) for v in rt.values())
+        best = rt["45-FJ"] - max(v for n, v in rt.items() if n != "45-FJ") if ok else None
+        checks["order_45FJ_best"] = best
+        for a in THETA_MAX_DEG:
+            f, nf = rt[f"{a}-FJ"], rt[f"{a}-noFJ"]
+            checks[f"order_FJ_beats_noFJ_{a}deg"] = (f - nf) if ok else None
+        out[key] = {c: {"margin_points": None if m is None else 100.0 * m,
+                        "holds": None if m is None else bool(m > 0)} for c, m in checks.items()}
+    return out
+
+
+def minus_published(table: dict) -> dict:
+    """E = S - D in points of R_T (periodic and paper window) for each law at the paper's 45-FJ runs."""
+    out = {}
+    for key in table["laws"]:
+        e = {}
+        for s_mm, (rt_id, _) in sorted(BURROWER_RUNS.items()):
+            row = next((r for r in table["rows"] if r["design"] == "45-FJ" and r["stroke_mm"] == s_mm), None)
+            c = row["laws"].get(key) if row else None
+            D = value(rt_id)
+            for tag, field in (("", "translation_ratio"), ("_paper_window", "translation_ratio_paper_window")):
+                S = None if c is None else c[field]
+                e[f"{rt_id}{tag}"] = None if S is None or not math.isfinite(S) else 100.0 * (S - D)
+        out[key] = e
+    return out
+
+
+# --- Markdown ---------------------------------------------------------------------------------------
+def _pct(x, u=None) -> str:
+    if x is None or not math.isfinite(x):
+        return "n/a"
+    s = f"{100 * x:.1f}"
+    if u is not None and math.isfinite(u):
+        s += f" ± {100 * u:.1f}"
+    return s
+
+
+def _cell(c: dict | None) -> str:
+    if c is None:
+        return ""
+    if c["translation_ratio"] is None:
+        return ""
+    return (f"{_pct(c['translation_ratio'], c['translation_ratio_u'])} / "
+            f"{_pct(c['translation_ratio_paper_window'], c['translation_ratio_paper_window_u'])}")
+
+
+def _row_cells(table: dict, row: dict) -> list[str]:
+    cells, noted = [], False
+    for key in table["laws"]:
+        c = row["laws"].get(key)
+        if c is not None and c["translation_ratio"] is None and c["note"]:
+            cells.append("" if noted else c["note"])       # the note once per row: one short cell
+            noted = True
+        else:
+            cells.append(_cell(c))
+    p = row["paper_translation_ratio"]
+    return [row["design"], f"{row['stroke_mm']:g} mm"] + cells + ([f"**{100 * p:.1f}**"] if p is not None else [""])
+
+
+def _ordering_cell(c: dict) -> str:
+    if c["holds"] is None:
+        return "n/a"
+    return f"{'pass' if c['holds'] else 'fail'} ({c['margin_points']:+.1f})"
+
+
+def _md(head: list[str], rows: list[list[str]]) -> list[str]:
+    return ["| " + " | ".join(head) + " |", "| " + " | ".join("---" for _ in head) + " |"] + [
+        "| " + " | ".join(r) + " |" for r in rows]
+
+
+def markdown(table: dict) -> str:
+    """The README's generated block: the table and the orderings."""
+    titles = list(table["laws"].values())
+    cal = table["calibration"]
+    src = ("calibration " + ("SYNTHETIC (a test fixture, not DEM) " if cal.get("synthetic") else "")
+           + f"archive digest {cal['archive_digest']}, seeds {', '.join(map(str, cal['seeds']))}"
+           if cal["fitted"] else f"calibrated law: {cal['note']}")
+    lines = [f"Generated by `python -m rft_model.prediction --readme` (rft_model/prediction.py; a test holds this "
+             f"block to it). R_T, %, periodic / the paper's window of cycles 1-8 from rest; ± the standard "
+             f"uncertainty over the calibration's seeds (the paper law has none); {src}. No column has a "
+             f"parameter fitted to a published R_T.", ""]
+    lines += _md(["design", "stroke"] + titles + ["paper"], [_row_cells(table, r) for r in table["rows"]])
+    names = {"order_45FJ_best": published("order_45FJ_best").quantity}
+    names.update({f"order_FJ_beats_noFJ_{a}deg": f"FJ above no-FJ at theta_max {a} deg" for a in THETA_MAX_DEG})
+    lines += ["", f"The paper's ordering (Fig. 12, Sec. 4.3; {ORDERING_STROKE_MM:g} mm, periodic R_T; margin in "
+                  "points):", ""]
+    ordr = table["orderings"]
+    lines += _md(["check"] + titles, [[names[c]] + [_ordering_cell(ordr[k][c]) for k in table["laws"]]
+                                     for c in names])
+    return "\n".join(lines)
+
+
+def readme_block(readme: Path = README) -> str:
+    text = readme.read_text()
+    return text[text.index(README_BEGIN) + len(README_BEGIN):text.index(README_END)].strip()
+
+
+def update_readme(table: dict, readme: Path = README) -> bool:
+    """Replace README's generated block; True when it changed."""
+    text = readme.read_text()
+    a, b = text.index(README_BEGIN) + len(README_BEGIN), text.index(README_END)
+    new = text[:a] + "\n" + markdown(table) + "\n" + text[b:]
+    if new == text:
+        return False
+    tmp = readme.with_suffix(".tmp")
+    tmp.write_text(new)
+    tmp.replace(readme)
+    return True
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m rft_model.prediction", description=__doc__.splitlines()[0])
+    p.add_argument("--readme", action="store_true", help="rewrite README.md's generated prediction table")
+    p.add_argument("--json", action="store_true", help="print the table as JSON")
+    p.add_argument("--calibration", type=Path, default=None,
+                   help="a calibration file in dem_fit's format (default the generated one); not with --readme")
+    a = p.parse_args(argv)
+    err = lambda m: (print(f"python -m rft_model.prediction: error: {m}", file=sys.stderr), 2)[1]
+    if a.readme and a.calibration is not None:
+        return err("--readme writes the table of the project's own calibration; drop --calibration")
+    if a.calibration is not None:
+        if not a.calibration.is_file():
+            return err(f"--calibration {a.calibration}: no such file (a JSON file written by dem_fit --write)")
+        try:
+            cal, status = json.loads(a.calibration.read_text()), ""
+            table = prediction_table(cal, status)
+        except (ValueError, KeyError, TypeError) as e:
+            return err(f"--calibration {a.calibration}: not a usable calibration ({e})")
+    else:
+        cal, status = calibration_status()
+        table = prediction_table(cal, status)
+    if a.readme:
+        if README_BEGIN not in README.read_text():
+            return err(f"{README} has no {README_BEGIN} ... {README_END} block to rewrite")
+        print(f"{README}: {'rewritten' if update_readme(table) else 'unchanged'}")
+    elif a.json:
+        print(json.dumps(table, indent=1))
+    else:
+        print(markdown(table))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
