@@ -6,7 +6,10 @@
 # make bench-dem : particle-steps/s on 1 and 2 MPI ranks, library-loop vs in-deck hinge -> build/bench-dem/
 # make dem-reference : build or resume the archived DEM reference set and its studies
 #                      -> validation/reference-data/dem/ (each finished run written as it completes)
-.PHONY: dem-smoke dem-paper bench-dem dem-reference
+# make dem-check : issue 10's DEM check of the calibrated law (needs make dem-calibration first): one foot
+#                  pair driven through the calibrated model's predicted legs, four seeds, archived like the
+#                  reference set; python -m validation.dem.check prints the comparison
+.PHONY: dem-smoke dem-paper bench-dem dem-reference dem-check
 DEM_JOBS ?= 2
 
 dem-smoke: setup
@@ -21,3 +24,6 @@ BENCH_DEPS += bench-dem
 
 dem-reference: setup
 	$(VPY) -m validation.dem reference --jobs $(DEM_JOBS)
+
+dem-check: setup
+	$(VPY) -m validation.dem reference --plan check --jobs $(DEM_JOBS)

@@ -433,7 +433,24 @@ def _rft_section(folder: Path, m: dict) -> str:
             + "<h4>The mobilisation length that reproduces each published R_T</h4>"
             + _table(["stroke", "robot's R_T", "d_m reproducing it"], cal_rows)
             + _effects_table(folder)
+            + _prediction_section(m)
             + _img(folder / "trajectory.png", "The paper's 8-cycle run in the RFT burrower (cf. Fig. 13 A)"))
+
+
+def _prediction_section(m: dict) -> str:
+    """The prediction table of issue 10, item 5, as the scene's metrics hold it (rft_model.prediction made
+    it; the README shows the same cells)."""
+    block = m.get("prediction_table")
+    if not block:
+        return ""
+    from rft_model import prediction
+    table = prediction.from_metrics(block)
+    head, rows = prediction.grid(table)
+    ohead, orows = prediction.ordering_grid(table)
+    tr = lambda r: "<tr>" + "".join(text_cell(c) for c in r) + "</tr>"
+    return ("<h4>The prediction table (issue 10, item 5): R_T from every force law beside the paper</h4>"
+            f"<p>{html.escape(prediction.intro(table))}</p>" + _table(head, [tr(r) for r in rows])
+            + f"<p>{html.escape(prediction.ORDERING_INTRO)}</p>" + _table(ohead, [tr(r) for r in orows]))
 
 
 def _effects_table(folder: Path) -> str:
@@ -542,6 +559,34 @@ def _hybrid_archive_section() -> str:
                       "R_T paper", "wall time", "slip of the anchoring pair, each half-stroke", "commit"], rows) + "</section>")
 
 
+def _dem_check_section() -> str:
+    """Issue 10, item 4: the DEM check of the calibrated law (validation.dem.check), from the archive; it
+    says "not run yet" until its runs are archived."""
+    from validation.dem import check
+    res = check.analyse()
+    head = "<section id=\"dem-check\" class=\"scene\"><h3>DEM check of the calibrated law</h3>"
+    about = (f"<p>One DEM foot pair driven through the legs the DEM-calibrated model predicts for the "
+             f"{check.CHECK_PAIR} pair of {check.CHECK_DESIGN} at a {check.CHECK_STROKE_MM:g} mm stroke over "
+             f"{check.CHECK_CYCLES} cycles; E = S - D of the resistance and the angle, S the law (calibrated or "
+             f"the paper's) on the same legs from rest, D the DEM, in each window of "
+             f"{check.REVERSAL_WINDOW_MM:g} mm after a reversal (clipped to the leg).</p>")
+    if res["status"] != "done":
+        return head + about + f"<p><b>Not run yet</b>: {html.escape(res['note'])}.</p></section>"
+    rows = []
+    for r in check.as_frame(res).itertuples():
+        rows.append("<tr>" + text_cell(r.law) + text_cell(f"{r.leg} ({r.kind}, {r.mode})") + cell(r.leg_mm, 3, "mm")
+                    + cell(r.window_mm, 3, "mm") + cell(r.force_N_E_at_reversal_mean, 3, "N")
+                    + cell(r.force_N_mean_E_in_window_mean, 3, "N") + cell(r.force_N_mean_E_in_window_sd, 2, "N", "one seed")
+                    + cell(r.theta_deg_mean_E_in_window_mean, 3, "deg")
+                    + cell(r.theta_deg_mean_E_in_window_sd, 2, "deg", "one seed") + "</tr>")
+    legs = ", ".join(f"{x * 1e3:.1f}" for x in res["motion"]["legs_m"])
+    return (head + about + f"<p>Case {html.escape(res['case'])}: legs {html.escape(legs)} mm from "
+            f"{html.escape(num(res['motion']['theta_start_deg'], 3, 'deg'))}; seeds "
+            f"{len(res['seeds'])} of {res['seeds_planned']}; calibration {html.escape(str(res['calibration_archive_digest']))}.</p>"
+            + _table(["law", "leg", "leg length", "window", "E force at the reversal", "mean E force in window",
+                      "sd over seeds", "mean E angle in window", "sd over seeds"], rows) + "</section>")
+
+
 def _dem_reference_section() -> str:
     """The archived DEM reference set (validation/reference-data/dem), when it holds cases: read, not rerun."""
     from .dem_reference import ARCHIVE, section
@@ -629,7 +674,7 @@ def write_index(root: Path, summary: dict):
             + ", ".join(f"{n} {STATUS_TEXT.get(s, s)}" for s, n in sorted(counts.items())) + " of "
             f"{len(scenes)} scenes; {html.escape(num(summary.get('wall_s'), 3, 's'))}.</p>")
     sections = ("".join(_scene_section(root, n, e) for n, e in scenes.items()) + _dem_reference_section()
-                + _hybrid_archive_section())
+                + _dem_check_section() + _hybrid_archive_section())
     page = f"""<!doctype html><html lang="en"><head><meta charset="utf-8">
 <title>Burrower validation report: {html.escape(str(summary.get('suite', '')))}</title><style>{CSS}</style></head><body>
 <h1>Burrower validation report: suite {html.escape(str(summary.get('suite', '')))}</h1>

@@ -82,3 +82,24 @@ def write_archive(runs: Path, seeds=(11, 13), cases=None) -> Path:
             (folder / "run.json").write_text(json.dumps({"case": case, "seed": seed, "synthetic": True,
                                                          "case_spec": {"name": case, "scene": scene}}))
     return Path(runs)
+
+
+def write_run(folder: Path, legs: list[dict], scene: dict, seed: int) -> Path:
+    """One SYNTHETIC run in the archive's layout from given per-leg histories: each leg a dict with
+    direction (+1 = +x), s_m (displacements within the leg, from one step on), theta_rad and r_N (the
+    resistance, positive against the motion).  For the DEM check's analysis (validation.dem.check)."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    rows, x, path = [], 0.0, 0.0
+    for k, lg in enumerate(legs):
+        for si, ti, ri in zip(lg["s_m"], lg["theta_rad"], lg["r_N"]):
+            F = -lg["direction"] * ri
+            rows.append(((path + si) / 0.02, (path + si) * 1e3, (x + lg["direction"] * si) * 1e3, math.degrees(ti),
+                         math.degrees(ti), F / 3, F / 3, F / 3, F, 0.0, 0.0, k, 20000))
+        x, path = x + lg["direction"] * float(lg["s_m"][-1]), path + float(lg["s_m"][-1])
+    with gzip.open(folder / "table.csv.gz", "wt") as f:
+        f.write(",".join(COLUMNS) + "\n")
+        f.writelines(",".join(f"{v:.12g}" for v in r) + "\n" for r in rows)
+    (folder / "run.json").write_text(json.dumps({"case": folder.parent.name, "seed": seed, "synthetic": True,
+                                                 "case_spec": {"name": folder.parent.name, "scene": scene}}))
+    return folder

@@ -135,3 +135,17 @@ def test_provenance_names_commit_machine_versions_and_the_fmu_token(report):
     assert prov["commit"] in rows["commit"]
     assert rows["machine"] == prov["machine"] and rows["liggghts"] == prov["versions"]["liggghts"]
     assert prov["fmu_tokens"]["fmi2"] and rows["FMU instantiation token (fmi2)"] == prov["fmu_tokens"]["fmi2"]
+
+
+def test_the_prediction_table_of_issue_10_is_the_scenes_and_the_dem_check_section_is_there(report):
+    """The report shows the prediction table cell for cell as the scene's metrics hold it (rft_model.prediction
+    formats both), its calibrated columns a note until the calibration is fitted, and the DEM check's section."""
+    from rft_model import prediction
+    s, page, raw = report
+    block = s["scenes"]["rft_predictions"]["metrics"]["prediction_table"]
+    head, rows = prediction.grid(prediction.from_metrics(block))
+    shown = [t for t in page.tables if t and t[0] == head]
+    assert len(shown) == 1 and shown[0][1:] == rows
+    if not block["calibration"]["fitted"]:
+        assert all(r[2 + list(prediction.LAWS).index("dem_calibrated")] == block["calibration"]["note"] for r in rows)
+    assert "DEM check of the calibrated law" in raw

@@ -137,7 +137,9 @@ def rft_predictions(out_dir: Path) -> dict:
     tables["workmap_grid"], tables["workmap_optimum"] = grid, opt
     tables["stage_forces"] = rp.stage_force_table()
     tables["translation_ratios"] = rt = rp.translation_ratio_table()
-    tables["effects_45FJ"] = rp.effects_table(rt)
+    pred = rp.prediction_table(rt)
+    tables["prediction"] = rp.prediction_frame(pred)
+    tables["effects_45FJ"] = rp.effects_table(rt, pred)
     tables["mobilisation_calibration"] = cal = rp.mobilisation_calibration()
     tables["trajectory_45FJ_100mm"] = rp.trajectory_table()
     kin, kin_meta = rp.kinematics_check()
@@ -157,6 +159,9 @@ def rft_predictions(out_dir: Path) -> dict:
             "mobilisation_mm_reproducing_published": calib,
             "published_points": against.rft_predictions_block(wm, ratios),
             "published_checks": against.rft_orderings(rt, opt),
+            "prediction_table": {k: pred[k] for k in ("calibration", "orderings", "minus_published_points",
+                                                     "mobilisation_mm", "compliance_band_n_per_m", "laws")}
+                                | {"rows": {f"{r['design']}_{r['stroke_mm']:.0f}mm": r for r in pred["rows"]}},
             "per_fidelity": {"rft": {"wall_s": time.perf_counter() - t0}}}
 
 

@@ -73,11 +73,38 @@ def translation_ratio_table():
     return pd.DataFrame(rows)
 
 
-def effects_table(rt: pd.DataFrame) -> pd.DataFrame:
+def prediction_table(rt: pd.DataFrame | None = None) -> dict:
+    """The prediction table of issue 10, item 5 (rft_model.prediction, its one generator) with the
+    project's own calibration (its calibrated columns a note while the calibration is not fitted).
+    rt: translation_ratio_table(), whose paper-law runs (the same calls) are reused."""
+    from rft_model import prediction
+    runs = None if rt is None else {
+        (r.design, float(r.stroke_mm), round(float(r.mobilisation_mm), 9)):
+            (float(r.translation_ratio), float(r.translation_ratio_paper_window)) for r in rt.itertuples()}
+    return prediction.prediction_table(*prediction.calibration_status(), paper_runs=runs)
+
+
+def prediction_frame(table: dict) -> pd.DataFrame:
+    """The prediction table as one row per (design, stroke, law): the CSV the report reads."""
+    rows = []
+    for r in table["rows"]:
+        for key, c in r["laws"].items():
+            rows.append({"design": r["design"], "stroke_mm": r["stroke_mm"], "law": key,
+                         "law_title": table["laws"][key],
+                         **{k: (math.nan if c[k] is None else c[k]) for k in
+                            ("translation_ratio", "translation_ratio_u", "translation_ratio_paper_window",
+                             "translation_ratio_paper_window_u")},
+                         "note": c["note"], "paper_translation_ratio": (math.nan if r["paper_translation_ratio"] is None
+                                                                        else r["paper_translation_ratio"])})
+    return pd.DataFrame(rows)
+
+
+def effects_table(rt: pd.DataFrame, pred: dict | None = None) -> pd.DataFrame:
     """R_T of 45-FJ at 30 and 100 mm with the optional effects of issue 10 (periodic and over the paper's
     cycle window from rest): the paper law rigid-plastic (rigid and at both ends of the stated compliance
     band) and with one d_m; the DEM-calibrated law when its calibration is archived (a row saying it
-    is not, otherwise).  rt: translation_ratio_table() (its rigid rows are reused)."""
+    is not, otherwise).  rt: translation_ratio_table() (its rigid rows are reused); pred: the prediction
+    table (prediction_table()), whose calibrated 45-FJ cells are reused rather than computed again."""
     rows = []
     for s in STROKES_MM:
         paper = PAPER_RT_45FJ.get(s * 1e-3)
@@ -98,10 +125,18 @@ def effects_table(rt: pd.DataFrame) -> pd.DataFrame:
             row = {"law": "dem-calibrated", "stroke_mm": s, "mobilisation_mm": math.nan,
                    "compliance_n_per_m": math.nan if k is None else k, "paper_translation_ratio": paper}
             try:
-                r, u = predict(design("45-FJ"), s * 1e-3, PERIOD_S[s], compliance_n_per_m=k)
-                row.update(translation_ratio=r.translation_ratio,
-                           translation_ratio_paper_window=r.translation_ratio_paper_window,
-                           translation_ratio_u=u["translation_ratio_u"], note="")
+                c = _calibrated_cell(pred, s, k)
+                if c is not None:
+                    if c["translation_ratio"] is None:
+                        raise CalibrationMissing(c["note"])
+                    row.update(translation_ratio=c["translation_ratio"],
+                               translation_ratio_paper_window=c["translation_ratio_paper_window"],
+                               translation_ratio_u=c["translation_ratio_u"], note="")
+                else:
+                    r, u = predict(design("45-FJ"), s * 1e-3, PERIOD_S[s], compliance_n_per_m=k)
+                    row.update(translation_ratio=r.translation_ratio,
+                               translation_ratio_paper_window=r.translation_ratio_paper_window,
+                               translation_ratio_u=u["translation_ratio_u"], note="")
             except CalibrationMissing as e:
                 row.update(translation_ratio=math.nan, translation_ratio_paper_window=math.nan,
                            translation_ratio_u=math.nan, note=str(e))
@@ -109,6 +144,18 @@ def effects_table(rt: pd.DataFrame) -> pd.DataFrame:
                 break
             rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _calibrated_cell(pred: dict | None, stroke_mm: float, k):
+    """The prediction table's calibrated 45-FJ cell at this stroke and compliance (None: not in it)."""
+    if pred is None:
+        return None
+    from rft_model.prediction import calibrated_key
+    key = "dem_calibrated" if k is None else calibrated_key(k)
+    for r in pred["rows"]:
+        if r["design"] == "45-FJ" and r["stroke_mm"] == stroke_mm:
+            return r["laws"].get(key)
+    return None
 
 
 def mobilisation_calibration():

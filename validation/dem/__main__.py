@@ -295,7 +295,7 @@ def main(argv=None) -> int:
     s.add_argument("--timeout", type=float, default=None)
     s.add_argument("--out", default=str(REPO / "build" / "dem-run"))
     s = sub.add_parser("reference")
-    s.add_argument("--plan", default="all", choices=("all", "reference", "studies", "calibration", "tiny"))
+    s.add_argument("--plan", default="all", choices=("all", "reference", "studies", "calibration", "tiny", "check"))
     s.add_argument("--archive", default=None)
     s.add_argument("--jobs", type=int, default=2)
     s.add_argument("--max-runs", type=int, default=None)

@@ -182,7 +182,9 @@ def reference_scene(name: str, grain_d_m: float, depth: str = "buried", drive: s
 
 
 def plan(which: str = "all") -> list[Case]:
-    """The cases of ``which`` ("reference", "studies", "all" or "tiny"), in the order they should be built."""
+    """The cases of ``which`` ("reference", "studies", "calibration", "all", "tiny" or "check": issue 10's DEM
+    check of the calibrated law, validation.dem.check, in none of the others), in the order they should be
+    built."""
     if which == "tiny":
         from .scene import TINY_BED
         sc = FootScene(design_name="45-FJ", drive="reversal", stroke_m=0.030, speed_m_s=0.040,
@@ -212,11 +214,14 @@ def plan(which: str = "all") -> list[Case]:
                   "buried", "grain", note="grain-size study, reference drag") for d in (0.006, 0.005)]
     ladder = ladder_cases()
     groups = {"reference": ref, "studies": gap + cost + grain + ladder, "calibration": calibration_cases(ref_bed)}
+    if which == "check":
+        from .check import check_cases
+        return check_cases(ref_bed)
     if which == "all":
         # the gap study first (it argues the reference configuration), then the reference seeds
         return gap + ref + cost + grain + ladder + groups["calibration"]
     if which not in groups:
-        raise ValueError(f"plan must be one of all, {', '.join(groups)}, tiny; got {which!r}")
+        raise ValueError(f"plan must be one of all, {', '.join(groups)}, tiny, check; got {which!r}")
     return groups[which]
 
 

@@ -1,0 +1,82 @@
+"""Issue 10, item 4: the DEM check of the calibrated law (validation.dem.check), defined, not run here.
+
+The analysis is held to SYNTHETIC runs (tests/synthetic_dem.py; not DEM): tables made of the calibrated
+law's own history on the predicted legs (so E must vanish for it), one seed with a known offset in one
+leg (so E must show it), and the plan's one line while the calibration is missing.  The calibration is
+the SYNTHETIC fixture tests/fixtures/dem_calibrated_synthetic.json.
+"""
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import synthetic_dem as S
+from rft_model.dem_law import CALIBRATION_FILE
+from validation.dem import check as C
+from validation.dem import reference as R
+
+REPO = Path(__file__).resolve().parents[1]
+FIX = json.loads((REPO / "tests" / "fixtures" / "dem_calibrated_synthetic.json").read_text())
+OFFSET_N, OFFSET_LEG = 0.5, 2
+
+
+@pytest.fixture(scope="module")
+def synthetic_check(tmp_path_factory):
+    runs = tmp_path_factory.mktemp("check") / "runs"
+    m = C.predicted_motion(FIX)
+    law = C.laws_for(FIX)["dem-calibrated"]
+    s_at = [np.arange(1, int(round(L / S.STEP_M)) + 1) * S.STEP_M for L in m["legs_m"]]
+    s_at = [np.append(s[s < L - 1e-9], L) for s, L in zip(s_at, m["legs_m"])]
+    hist = C.law_history(law, m["legs_m"], m["first_dir"], math.radians(m["theta_start_deg"]), s_at)
+    case = f"{C.CASE_PREFIX}-45-FJ-30mm-buried-d4"
+    scene = {"legs_m": m["legs_m"], "first_dir": m["first_dir"], "theta_start_deg": m["theta_start_deg"]}
+    for j, seed in enumerate((11, 13)):
+        legs = [{"direction": m["first_dir"] * (-1) ** k, "s_m": h["s_m"], "theta_rad": h["theta_rad"],
+                 "r_N": h["r_N"] + (OFFSET_N if (j == 1 and k == OFFSET_LEG) else 0.0)} for k, h in enumerate(hist)]
+        S.write_run(runs / case / str(seed), legs, scene, seed)
+    return runs, m
+
+
+def test_the_check_drives_the_predicted_legs_in_the_calibration_configuration():
+    case = C.check_cases(R.buried_bed(0.004), calibration=FIX)[0]
+    m = C.predicted_motion(FIX)
+    assert case.study == "check" and len(case.seeds) == C.CHECK_SEEDS == 4
+    assert list(case.scene.legs) == m["legs_m"] and len(m["legs_m"]) == 2 * C.CHECK_CYCLES
+    assert case.scene.first_dir == m["first_dir"] == 1            # the front pair pushes first (+x penetrates)
+    assert case.scene.theta_start == pytest.approx(m["theta_start_deg"])
+    cal = [c for c in R.plan("calibration") if c.name.startswith("cal-matrix-anchor")][0]
+    assert case.bed == cal.bed and case.scene.active_margin_m == cal.scene.active_margin_m
+    assert case.name not in {c.name for c in R.plan("all")}        # not in the lead's plans
+
+
+def test_analysis_of_synthetic_runs_finds_zero_for_the_generating_law_and_the_known_offset(synthetic_check):
+    runs, m = synthetic_check
+    res = C.analyse(runs, calibration=FIX)
+    assert res["status"] == "done" and res["seeds"] == [11, 13]
+    a, b = res["per_seed"]["11"]["dem-calibrated"], res["per_seed"]["13"]["dem-calibrated"]
+    assert [r["kind"] for r in a] == ["from rest"] + ["reversal"] * 5
+    for ra, rb in zip(a, b):
+        assert abs(ra["force_N"]["mean_E_in_window"]) < 0.01 and abs(ra["theta_deg"]["mean_E_in_window"]) < 0.01
+        want = -OFFSET_N if ra["leg"] == OFFSET_LEG else 0.0        # E = S - D, the DEM 0.5 N higher
+        assert rb["force_N"]["mean_E_in_window"] == pytest.approx(want, abs=0.01)
+    assert a[1]["window_mm"] == pytest.approx(min(20.0, m["legs_m"][1] * 1e3), rel=1e-9)
+    # the paper law on the same legs is far from these (synthetic) forces: the check separates the laws
+    assert max(abs(r["force_N"]["mean_E_in_window"]) for r in res["per_seed"]["11"]["paper"]) > 0.3
+    leg2 = res["legs"]["dem-calibrated"][OFFSET_LEG]["force_N"]["mean_E_in_window"]
+    assert leg2["mean"] == pytest.approx(-OFFSET_N / 2, abs=0.01) and leg2["sd"] == pytest.approx(OFFSET_N / math.sqrt(2), abs=0.01)
+
+
+def test_not_run_yet_and_calibration_needed_are_one_line_each(tmp_path):
+    res = C.analyse(tmp_path / "runs", calibration=FIX)
+    assert res["status"] == "not run yet" and "make dem-check" in res["note"]
+    if not CALIBRATION_FILE.exists():
+        p = subprocess.run([sys.executable, "-m", "validation.dem", "reference", "--plan", "check", "--status"],
+                           capture_output=True, text=True, cwd=REPO, timeout=120)
+        assert p.returncode == 2 and p.stdout == "" and len(p.stderr.strip().splitlines()) == 1
+        assert "make dem-calibration" in p.stderr and "Traceback" not in p.stderr

@@ -1,0 +1,217 @@
+"""Item 4 of issue 10: the DEM check of the calibrated law.  One DEM foot pair is driven through the legs
+that the DEM-calibrated model predicts for a pair of 45-FJ at a 30 mm stroke over its last three periodic
+cycles (``python -m rft_model pair-motion --law dem-calibrated --stroke-mm 30 --cycles 3``: push forward,
+slip back), and its force and angle histories are compared with the calibrated law's and the paper law's
+on the same legs: E = S - D (S the law, D the DEM) in each reversal window (validation.compare's one
+definition: REVERSAL_WINDOW_MM after each reversal, reversal_discrepancy).
+
+* The case (``check_cases``; ``python -m validation.dem reference --plan check``, ``make dem-check``) is
+  the reference configuration of the calibration runs (its bed, gap, depth, speed, full bed), four seeds;
+  its legs are read from the calibration file when the plan is made, so a new calibration makes the
+  archived check runs stale (the legs are deck variables of the provenance hash).  Without the
+  calibration the plan refuses in one line naming `make dem-calibration`.  It is not part of the plans
+  'all' or 'calibration'.
+* Both laws start from rest, as the DEM foot does in a fresh bed (the law's first motion counts as a
+  reversal after no travel, rft_model.dem_law), at the angle where the predicted legs start.
+* The analysis (``analyse``) reads the archived tables with rft_model.dem_fit's reader (one reader for
+  the calibration and its check): per seed, leg and law, E of the resistance (N) and of the foot angle
+  (deg) at the reversal, its mean and mean |E| over the window (clipped to the leg: the slip legs of a
+  30 mm stroke are shorter than the window), then the mean and standard deviation over the seeds.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..compare import REVERSAL_WINDOW_MM, align, reversal_discrepancy
+
+#: The predicted motion the check drives (issue 10, item 4): 45-FJ, 30 mm stroke, three cycles, front pair.
+CHECK_DESIGN = "45-FJ"
+CHECK_STROKE_MM = 30.0
+CHECK_CYCLES = 3
+CHECK_PAIR = "front"
+CHECK_SEEDS = 4
+#: Leg lengths (m) are rounded to this many decimals (1 um) before they become deck variables: the plan is
+#: reproducible to the digit whatever the platform's last bits.
+LEG_ROUND_DIGITS = 6
+#: Points per leg of the law's history (its table is exact; this only samples it for the alignment).
+LAW_POINTS_PER_LEG = 401
+ALIGN_POINTS = 201
+CASE_PREFIX = "check-calibrated"
+LAWS = ("dem-calibrated", "paper")
+
+
+def predicted_motion(calibration: dict | None = None) -> dict:
+    """rft_model's pair_motion of the check (CHECK_*) with the central calibrated law, legs rounded."""
+    from rft_model import design
+    from rft_model.dem_law import law_sets, load_calibration
+    from rft_model.locomotion import burrow, pair_motion
+    from rft_model.references import paper_period_s
+    cal = calibration if calibration is not None else load_calibration()
+    d = design(CHECK_DESIGN)
+    central, _ = law_sets(cal, d)
+    r = burrow(d, CHECK_STROKE_MM * 1e-3, paper_period_s(CHECK_STROKE_MM), law=central)
+    m = pair_motion(r, CHECK_PAIR, CHECK_CYCLES)
+    m["legs_m"] = [round(x, LEG_ROUND_DIGITS) for x in m["legs_m"]]
+    m["theta_start_deg"] = round(m["theta_start_deg"], 6)
+    m["calibration_archive_digest"] = cal["archive_digest"]
+    return m
+
+
+def check_cases(ref_bed, grain_d_m: float = 0.004, calibration: dict | None = None) -> list:
+    """The check's case (a list of one), in the calibration runs' configuration; ValueError in one line
+    when the calibration is not fitted yet."""
+    from rft_model.dem_law import CalibrationMissing
+    from . import reference as R
+    try:
+        m = predicted_motion(calibration)
+    except CalibrationMissing:
+        raise ValueError("the DEM check drives the legs the DEM-calibrated law predicts, so it needs the "
+                         "calibration first: rft_model/calibration/dem_calibrated.json is absent; archive the "
+                         "calibration runs (`make dem-reference`) and fit them with `make dem-calibration`") from None
+    drive = "closing" if m["first_dir"] > 0 else "opening"     # the foot points +x: +x penetrates
+    sc = R.reference_scene(CHECK_DESIGN, grain_d_m, drive=drive, legs_m=tuple(m["legs_m"]),
+                           theta_start_deg=m["theta_start_deg"], active=R.CALIBRATION_ACTIVE_ZONE)
+    name = f"{CASE_PREFIX}-{CHECK_DESIGN}-{CHECK_STROKE_MM:g}mm-buried-d{grain_d_m * 1e3:g}"
+    legs_txt = "/".join(f"{x * 1e3:.1f}" for x in m["legs_m"])
+    return [R.Case(name, sc, ref_bed, "buried", "check", seeds=R.SEEDS[:CHECK_SEEDS],
+                   note=f"the calibrated model's {CHECK_PAIR} pair at {CHECK_STROKE_MM:g} mm, {CHECK_CYCLES} "
+                        f"cycles: legs {legs_txt} mm from {m['theta_start_deg']:.1f} deg "
+                        f"(calibration {m['calibration_archive_digest']})")]
+
+
+# --- the laws on the same legs -------------------------------------------------------------------------------
+def law_history(law, legs_m, first_dir: int, theta_start_rad: float, s_at=None) -> list[dict]:
+    """A pair law driven through prescribed legs from rest: per leg its mode and, at the displacements
+    s_at[k] (m, within leg k; default a uniform grid), the resistance r (N, against the motion) and the
+    angle theta (rad).  The law's own half-stroke tables (rft_model.locomotion / dem_law) give both."""
+    from rft_model.locomotion import ANCHOR, PENETRATE, PairState
+    st = PairState(theta_start_rad)
+    out = []
+    for k, L in enumerate(legs_m):
+        direction = first_dir * (-1) ** k                  # the pair's own frame: +1 penetrates
+        hs = law.start(st, direction, +1)
+        s = np.linspace(0.0, L, LAW_POINTS_PER_LEG) if s_at is None else np.asarray(s_at[k], dtype=float)
+        out.append({"leg": k, "mode": PENETRATE if direction > 0 else ANCHOR, "s_m": s,
+                    "r_N": np.array([hs.force(float(x)) for x in s]),
+                    "theta_rad": np.array([hs.theta_at(float(x)) for x in s])})
+        st = hs.end_state(st, float(L))
+    return out
+
+
+def laws_for(calibration: dict):
+    from rft_model import design
+    from rft_model.dem_law import law_sets
+    from rft_model.locomotion import RftPairLaw
+    d = design(CHECK_DESIGN)
+    return {"dem-calibrated": law_sets(calibration, d)[0], "paper": RftPairLaw(d)}
+
+
+# --- the analysis ----------------------------------------------------------------------------------------------
+def compare_run(dem_legs: list[dict], laws: dict, motion: dict) -> dict:
+    """E per leg and law for one archived run (dem_legs: rft_model.dem_fit.legs of its table)."""
+    out = {}
+    th0 = math.radians(motion["theta_start_deg"])
+    for name, law in laws.items():
+        hist = law_history(law, motion["legs_m"], motion["first_dir"], th0)
+        rows = []
+        for lg, h in zip(dem_legs, hist):
+            if lg["mode"] != h["mode"]:
+                raise ValueError(f"leg {lg['leg']}: the DEM run moves {lg['mode']}, the predicted motion "
+                                 f"{h['mode']}: not the check's legs")
+            row = {"leg": lg["leg"], "mode": lg["mode"], "kind": "from rest" if lg["leg"] == 0 else "reversal",
+                   "leg_mm": float(lg["s_m"][-1] * 1e3),
+                   "window_mm": min(REVERSAL_WINDOW_MM, float(lg["s_m"][-1] * 1e3))}
+            for q, sim, ref, scale in (("force_N", h["r_N"], lg["r_N"], 1.0),
+                                       ("theta_deg", h["theta_rad"], lg["theta_rad"], 180.0 / math.pi)):
+                al = align(h["s_m"] * 1e3, sim * scale, lg["s_m"] * 1e3, ref * scale, n=ALIGN_POINTS)
+                d = reversal_discrepancy(al, 0.0, REVERSAL_WINDOW_MM)      # s = 0: the reversal
+                row[q] = {k: d[k] for k in ("E_at_reversal", "mean_E_in_window", "mean_abs_E_in_window")}
+            rows.append(row)
+        out[name] = rows
+    return out
+
+
+def _runs_of(runs: Path, case: str) -> list[int]:
+    folder = Path(runs) / case
+    if not folder.is_dir():
+        return []
+    return sorted(int(p.name) for p in folder.iterdir()
+                  if p.name.isdigit() and (p / "run.json").exists() and (p / "table.csv.gz").exists())
+
+
+def analyse(runs: Path | None = None, calibration: dict | None = None, case: str | None = None) -> dict:
+    """The check from the archive: {"status": "not run yet" | "calibration needed" | "done", ...}; with
+    runs, per law and leg the seeds' mean and sd of each E, and each seed's rows."""
+    from rft_model.dem_fit import ARCHIVE_RUNS, legs, read_run
+    from rft_model.dem_law import CalibrationMissing, load_calibration
+    runs = Path(runs or ARCHIVE_RUNS)
+    try:
+        cal = calibration if calibration is not None else load_calibration()
+    except CalibrationMissing as e:
+        return {"status": "calibration needed", "note": f"{e}; the check's legs come from the calibration"}
+    motion = predicted_motion(cal)
+    name = case or f"{CASE_PREFIX}-{CHECK_DESIGN}-{CHECK_STROKE_MM:g}mm-buried-d4"
+    seeds = _runs_of(runs, name)
+    base = {"case": name, "motion": {k: motion[k] for k in ("legs_m", "first_dir", "modes", "theta_start_deg")},
+            "calibration_archive_digest": cal["archive_digest"], "window_mm": REVERSAL_WINDOW_MM,
+            "seeds_planned": CHECK_SEEDS}
+    if not seeds:
+        return dict(base, status="not run yet", seeds=[],
+                    note=f"no archived run of {name}; build it with `make dem-check`")
+    laws = laws_for(cal)
+    per_seed = {}
+    for seed in seeds:
+        run = read_run(runs / name / str(seed))
+        per_seed[str(seed)] = compare_run(legs(run), laws, motion)
+    summary = {}
+    for law in laws:
+        rows = []
+        for j, first in enumerate(per_seed[str(seeds[0])][law]):
+            row = {k: first[k] for k in ("leg", "mode", "kind", "leg_mm", "window_mm")}
+            for q in ("force_N", "theta_deg"):
+                row[q] = {}
+                for m in ("E_at_reversal", "mean_E_in_window", "mean_abs_E_in_window"):
+                    v = np.array([per_seed[str(s)][law][j][q][m] for s in seeds])
+                    row[q][m] = {"mean": float(v.mean()), "sd": float(v.std(ddof=1)) if len(v) > 1 else None}
+            rows.append(row)
+        summary[law] = rows
+    return dict(base, status="done", seeds=seeds, legs=summary, per_seed=per_seed)
+
+
+def as_frame(result: dict) -> pd.DataFrame:
+    """One row per law and leg: mean E of force and angle in the window (seeds' mean and sd)."""
+    rows = []
+    for law, legs_ in (result.get("legs") or {}).items():
+        for r in legs_:
+            rows.append({"law": law, "leg": r["leg"], "mode": r["mode"], "kind": r["kind"], "leg_mm": r["leg_mm"],
+                         "window_mm": r["window_mm"],
+                         **{f"{q}_{m}_{a}": r[q][m][a] for q in ("force_N", "theta_deg")
+                            for m in ("E_at_reversal", "mean_E_in_window") for a in ("mean", "sd")}})
+    return pd.DataFrame(rows)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m validation.dem.check", description=__doc__.splitlines()[0])
+    p.add_argument("--archive", type=Path, default=None, help="the archive's runs/ folder")
+    p.add_argument("--legs", action="store_true", help="print only the predicted legs the case drives")
+    a = p.parse_args(argv)
+    from rft_model.dem_law import CalibrationMissing
+    try:
+        out = predicted_motion() if a.legs else analyse(a.archive)
+    except CalibrationMissing as e:
+        print(f"python -m validation.dem.check: error: {e}; the check's legs come from the calibration "
+              "(`make dem-calibration`)", file=sys.stderr)
+        return 2
+    print(json.dumps(out, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
