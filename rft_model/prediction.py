@@ -126,7 +126,8 @@ def prediction_table(calibration: dict | None = None, status: str = "", laws=Non
     table = {"rows": out_rows, "laws": {k: LAWS[k][0] for k in laws},
              "mobilisation_mm": DEM_REVERSAL_MOBILISATION_MM, "compliance_band_n_per_m": list(BAND),
              "calibration": ({"fitted": True, "archive_digest": calibration.get("archive_digest"),
-                              "seeds": calibration.get("seeds"), "synthetic": bool(calibration.get("synthetic"))}
+                              "seeds": calibration.get("seeds"), "synthetic": bool(calibration.get("synthetic")),
+                              "provisional": bool(calibration.get("provisional"))}
                              if calibration is not None else {"fitted": False, "note": status})}
     table["orderings"] = orderings(table)
     table["minus_published_points"] = minus_published(table)
@@ -223,6 +224,7 @@ def intro(table: dict) -> str:
     cal = table["calibration"]
     src = ("calibration " + ("SYNTHETIC (a test fixture, not DEM) " if cal.get("synthetic") else "")
            + f"archive digest {cal['archive_digest']}, seeds {', '.join(map(str, cal['seeds']))}"
+           + (" (PROVISIONAL: one pour of each case, so no uncertainty)" if cal.get("provisional") else "")
            if cal["fitted"] else f"calibrated law: {cal['note']}")
     return ("R_T, %, periodic / the paper's window of cycles 1-8 from rest; ± the standard uncertainty over the "
             f"calibration's seeds (the paper law has none); {src}. No column has a parameter fitted to a "

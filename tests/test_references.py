@@ -28,6 +28,7 @@ _EVERYDAY = {0.0, 5.0, 8.0, 10.0, 20.0, 30.0, 40.0, 45.0, 70.0, 90.0, 100.0, 150
 ALLOWED = {
     ("liggghts_inputs/in.bed", "see README on the 3.5 cm depth"): "the DEM bed depth of Sec. 3.3.2, not a period",
     ("tests/test_fmu_parity.py", "np.sin(2 * np.pi * t / 2.3)"): "an arbitrary period of a test signal",
+    ("tests/fixtures/dem_calibrated_synthetic.json", "2.3,"): "the synthetic penetrating force constant c0, N",
 }
 
 

@@ -227,7 +227,7 @@ def plan(which: str = "all") -> list[Case]:
 
 #: Coupling intervals of the library-loop hinge on the cost ladder (LIGGGHTS steps between hinge updates); 30
 #: brackets the stability limit between the stable 1 and the unstable 100 (the 10-step run stopped itself: two
-#: grains pinched and thrown out of the box at the closing foot, 66-70 mm into the closing leg, where the
+#: grains pinched and thrown out of the box at the closing foot, some two thirds into the closing leg, where the
 #: 2-rank run lost one: most likely a contact artefact, not the hinge).
 LADDER_LIBRARY_STEPS = (1, 10, 30, 100)
 
