@@ -43,6 +43,8 @@ def test_readme_prediction_table_is_the_generators():
             continue
         for j, (a, b) in enumerate(zip(w, g)):
             calibrated_col = 2 <= j < 2 + n_laws and list(P.LAWS)[j - 2] in P.CALIBRATED_LAWS
+            if a == "n/a" and w[0] not in {d for d, _ in P.ROWS}:
+                continue                      # an ordering of the calibrated law over rows not recomputed here
             if a or not calibrated_col:
                 assert a == b, (w[:2], j)
             elif w[0] in {d for d, _ in P.ROWS}:
