@@ -758,6 +758,22 @@ static void paper_window_add(Burrower *b)
     b->pw_stroke_m += b->last_stroke_m;
 }
 
+/* A cycle starts (cycles run from one start of extension to the next): close the running one when close is
+   set (its displacement, stroke and actuator work, and the paper's window), then open the next at this body
+   position, actuator work and extension.  The one bookkeeping of the quasi-static and dynamic paths. */
+static void cycle_start(Burrower *b, int close, double body, double work_J, double ext)
+{
+    if (close) {
+        b->n_cycles++;
+        b->last_disp_m = body - b->cyc_x0;
+        b->last_stroke_m = b->cyc_hi - b->cyc_lo;
+        b->last_work_J = work_J - b->cyc_w0;
+        paper_window_add(b);
+    }
+    b->has_cyc = 1;
+    b->cyc_x0 = body; b->cyc_w0 = work_J; b->cyc_lo = ext; b->cyc_hi = ext;
+}
+
 BUR_API const char *bur_check_dem_law(const BurDemLaw *p, char *buf, int len)
 {
     static const char *const SIDE[2] = {"anchor", "penetrate"};
@@ -799,17 +815,7 @@ BUR_API void bur_begin_half(Burrower *b, int sign)
 {
     if (b->started) commit(b);
     double body = 0.5 * (b->xf0 + b->xr0);
-    if (sign > 0) {
-        if (b->has_cyc && b->sign < 0) {     /* cycles run from one start of extension to the next */
-            b->n_cycles++;
-            b->last_disp_m = body - b->cyc_x0;
-            b->last_stroke_m = b->cyc_hi - b->cyc_lo;
-            b->last_work_J = b->work0 - b->cyc_w0;
-            paper_window_add(b);
-        }
-        b->has_cyc = 1;
-        b->cyc_x0 = body; b->cyc_w0 = b->work0; b->cyc_lo = b->ext; b->cyc_hi = b->ext;
-    }
+    if (sign > 0) cycle_start(b, b->has_cyc && b->sign < 0, body, b->work0, b->ext);
     if (b->k_s > 0.0) {                      /* the spring's force carries over, in the new half-stroke's sense */
         double F_now = b->u > 0.0 ? b->force : b->F_start;
         b->F_start = b->sign != sign ? -F_now : F_now;
@@ -920,15 +926,7 @@ BUR_API void bur_dyn_cycle_start(Burrower *b)
 {
     BurDyn *y = &b->dyn;
     double body = dyn_body(y);
-    if (b->has_cyc) {
-        b->n_cycles++;
-        b->last_disp_m = body - b->cyc_x0;
-        b->last_stroke_m = b->cyc_hi - b->cyc_lo;
-        b->last_work_J = y->W_act - b->cyc_w0;
-        paper_window_add(b);
-    }
-    b->has_cyc = 1;
-    b->cyc_x0 = body; b->cyc_w0 = y->W_act; b->cyc_lo = y->e; b->cyc_hi = y->e;
+    cycle_start(b, b->has_cyc, body, y->W_act, y->e);
     y->cmd_sign = 1;
 }
 
