@@ -21,10 +21,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from rft_model.readme_block import ReadmeBlock  # noqa: E402
+
 REPO = Path(__file__).resolve().parents[1]
 ARCHIVE = REPO / "validation" / "reference-data" / "dem"
 README = REPO / "README.md"
-README_BEGIN, README_END = "<!-- dem-reference-table -->", "<!-- /dem-reference-table -->"
+README_BLOCK = ReadmeBlock("dem-reference-table")
 
 
 def _png(fig) -> str:
@@ -296,15 +298,7 @@ def readme_tables(summary: dict) -> str:
 
 def update_readme(summary: dict, readme: Path = README) -> bool:
     """Replace README's generated block; True when it changed."""
-    text = readme.read_text()
-    a, b = text.index(README_BEGIN) + len(README_BEGIN), text.index(README_END)
-    new = text[:a] + "\n" + readme_tables(summary) + "\n" + text[b:]
-    if new == text:
-        return False
-    tmp = readme.with_suffix(".tmp")
-    tmp.write_text(new)
-    tmp.replace(readme)
-    return True
+    return README_BLOCK.write(readme, readme_tables(summary))
 
 
 def main(argv=None) -> int:

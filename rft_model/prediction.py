@@ -29,6 +29,7 @@ import sys
 from pathlib import Path
 
 from .designs import DESIGNS, design
+from .readme_block import ReadmeBlock, ReadmeBlockMissing
 from .dem_law import CALIBRATION_FILE, CalibrationMissing, load_calibration, predict
 from .headlines import DEM_REVERSAL_MOBILISATION_MM
 from .locomotion import COMPLIANCE_BAND_N_PER_M, burrow
@@ -36,7 +37,7 @@ from .references import BURROWER_RUNS, paper_period_s, published, value
 
 REPO = Path(__file__).resolve().parents[1]
 README = REPO / "README.md"
-README_BEGIN, README_END = "<!-- prediction-table -->", "<!-- /prediction-table -->"
+README_BLOCK = ReadmeBlock("prediction-table")
 
 #: (design, stroke mm): the paper's two 45-FJ runs, then the other designs at 100 mm
 ROWS = [("45-FJ", 100.0), ("45-FJ", 30.0)] + [(n, 100.0) for n in DESIGNS if n != "45-FJ"]
@@ -267,21 +268,12 @@ def from_metrics(block: dict) -> dict:
 
 
 def readme_block(readme: Path = README) -> str:
-    text = readme.read_text()
-    return text[text.index(README_BEGIN) + len(README_BEGIN):text.index(README_END)].strip()
+    return README_BLOCK.read(readme)
 
 
 def update_readme(table: dict, readme: Path = README) -> bool:
     """Replace README's generated block; True when it changed."""
-    text = readme.read_text()
-    a, b = text.index(README_BEGIN) + len(README_BEGIN), text.index(README_END)
-    new = text[:a] + "\n" + markdown(table) + "\n" + text[b:]
-    if new == text:
-        return False
-    tmp = readme.with_suffix(".tmp")
-    tmp.write_text(new)
-    tmp.replace(readme)
-    return True
+    return README_BLOCK.write(readme, markdown(table))
 
 
 def main(argv=None) -> int:
@@ -306,9 +298,11 @@ def main(argv=None) -> int:
         cal, status = calibration_status()
         table = prediction_table(cal, status)
     if a.readme:
-        if README_BEGIN not in README.read_text():
-            return err(f"{README} has no {README_BEGIN} ... {README_END} block to rewrite")
-        print(f"{README}: {'rewritten' if update_readme(table) else 'unchanged'}")
+        try:
+            changed = update_readme(table)
+        except ReadmeBlockMissing as e:
+            return err(f"{e} to rewrite")
+        print(f"{README}: {'rewritten' if changed else 'unchanged'}")
     elif a.json:
         print(json.dumps(table, indent=1))
     else:

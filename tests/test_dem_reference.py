@@ -105,10 +105,7 @@ def test_readme_tables_are_the_committed_summary():
     `python -m reports.dem_reference --readme` must be rerun, or this fails."""
     from reports import dem_reference
     summary = json.loads((REPO / "validation" / "reference-data" / "dem" / "summary.json").read_text())
-    text = (REPO / "README.md").read_text()
-    block = text[text.index(dem_reference.README_BEGIN) + len(dem_reference.README_BEGIN):
-                 text.index(dem_reference.README_END)]
-    assert block.strip() == dem_reference.readme_tables(summary).strip()
+    assert dem_reference.README_BLOCK.read(REPO / "README.md") == dem_reference.readme_tables(summary).strip()
 
 
 def test_a_pour_seed_equal_to_a_deck_template_seed_is_refused():

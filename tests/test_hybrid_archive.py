@@ -59,7 +59,4 @@ def test_a_stale_heavy_run_is_flagged_in_the_report(tmp_path, monkeypatch):
 def test_readme_table_is_the_archive():
     """README.md's table of the archived heavy runs is generated from the archive (python -m
     validation.hybrid_archive readme): a figure typed by hand or left behind by a new run fails here."""
-    text = hybrid_archive.README.read_text()
-    i = text.index(hybrid_archive.README_BEGIN)
-    j = text.index(hybrid_archive.README_END) + len(hybrid_archive.README_END)
-    assert text[i:j] == hybrid_archive.readme_table()
+    assert hybrid_archive.README_BLOCK.read(hybrid_archive.README) == hybrid_archive.readme_table().strip()

@@ -21,6 +21,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from rft_model.readme_block import ReadmeBlock
+
 from .output import json_safe
 
 REPO = Path(__file__).resolve().parents[1]
@@ -116,7 +118,7 @@ def load() -> list[dict]:
 
 
 README = REPO / "README.md"
-README_BEGIN, README_END = "<!-- hybrid-archive-table -->", "<!-- /hybrid-archive-table -->"
+README_BLOCK = ReadmeBlock("hybrid-archive-table")
 
 
 def readme_table(runs: list[dict] | None = None) -> str:
@@ -137,17 +139,12 @@ def readme_table(runs: list[dict] | None = None) -> str:
                     f"{prov.get('wall_s', 0.0):.0f} s | `{str(prov.get('commit', ''))[:10]}` |")
     if not runs:
         rows.append("| (none archived yet: make hybrid-heavy) | | | | | | |")
-    return "\n".join([README_BEGIN, *rows, README_END])
+    return "\n".join(rows)
 
 
 def update_readme(readme: Path = README) -> bool:
     """Replace README's generated block; True when it changed."""
-    text = readme.read_text()
-    i, j = text.index(README_BEGIN), text.index(README_END) + len(README_END)
-    new = text[:i] + readme_table() + text[j:]
-    if new != text:
-        readme.write_text(new)
-    return new != text
+    return README_BLOCK.write(readme, readme_table())
 
 
 def main(argv=None) -> int:

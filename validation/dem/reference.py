@@ -451,17 +451,26 @@ def record_failure(archive: Path, case: "Case", seed: int, error_line: str, wall
     return dest / FAILED_FILE
 
 
-def archived_status(folder: Path, case: "Case", seed: int, deck_dir: Path | None = None) -> str:
-    """"missing", "fresh", "stale" (its provenance hash differs from the current decks and code) or
-    "failed" (no run, but a reproducible failure archived with today's provenance)."""
+def archived_state(folder: Path, case: "Case", seed: int, deck_dir: Path | None = None) -> tuple[str, dict | None]:
+    """(status, record) of (case, seed), each file read and the provenance hash computed once. status is
+    "missing", "fresh", "stale" (its provenance hash differs from the current decks and code) or "failed" (no
+    run, but a reproducible failure archived with today's provenance); record is the run's run.json for fresh
+    and stale, the failure's failed.json for failed, None for missing."""
     meta = folder / "run.json"
     if not (meta.exists() and (folder / "table.csv.gz").exists()):
-        return "failed" if archived_failure(folder, case, seed, deck_dir) else "missing"
+        failure = archived_failure(folder, case, seed, deck_dir)
+        return ("failed", failure) if failure else ("missing", None)
     try:
-        prov = json.loads(meta.read_text())["provenance"]
+        rec = json.loads(meta.read_text())
+        prov = rec["provenance"]
     except (OSError, ValueError, KeyError):
-        return "missing"
-    return "fresh" if prov.get("run_code_hash") == run_code_hash(case, seed, deck_dir) else "stale"
+        return "missing", None
+    return ("fresh" if prov.get("run_code_hash") == run_code_hash(case, seed, deck_dir) else "stale"), rec
+
+
+def archived_status(folder: Path, case: "Case", seed: int, deck_dir: Path | None = None) -> str:
+    """The status of ``archived_state``."""
+    return archived_state(folder, case, seed, deck_dir)[0]
 
 
 def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float | None = None,
@@ -544,15 +553,17 @@ def summarise(archive: Path, cases: list[Case] | None = None, deck_dir: Path | N
     archived tables, with each run's provenance and freshness."""
     archive = Path(archive)
     cases = cases if cases is not None else plan("all")
-    out_cases = []
+    out_cases, failed = [], []
     for case in cases:
         runs = []
         for seed in case.seeds:
             folder = run_dir(archive, case, seed)
-            status = archived_status(folder, case, seed, deck_dir)
+            status, rec = archived_state(folder, case, seed, deck_dir)
+            if status == "failed":
+                failed.append({"case": case.name, "seed": seed, "error": rec["error"],
+                               "wall_s": rec["provenance"].get("wall_s"), "study": case.study})
             if status in ("missing", "failed"):
                 continue
-            rec = json.loads((folder / "run.json").read_text())
             df = read_archived_table(folder)
             facts = run_facts(df, case.scene)
             facts["packing_fraction"] = rec["facts"].get("packing_fraction")
@@ -571,14 +582,6 @@ def summarise(archive: Path, cases: list[Case] | None = None, deck_dir: Path | N
             "facts": facts, "wall_s": _stats(walls), "runs": runs, "ranks": case.ranks,
             "n_spheres": runs[0]["provenance"]["n_spheres"], "n_active": runs[0]["provenance"]["n_active"],
         })
-    failed = []
-    for case in cases:
-        for seed in case.seeds:
-            folder = run_dir(archive, case, seed)
-            if archived_status(folder, case, seed, deck_dir) == "failed":
-                rec = archived_failure(folder, case, seed, deck_dir)
-                failed.append({"case": case.name, "seed": seed, "error": rec["error"],
-                               "wall_s": rec["provenance"].get("wall_s"), "study": case.study})
     summary = {"schema_version": SCHEMA_VERSION, "deck_hash": deck_hash(deck_dir),
                "analysis_hash": analysis_hash(), "cases": out_cases, "failed_runs": failed}
     summary["gap_study"] = gap_study(summary)
@@ -611,14 +614,14 @@ def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_ru
     summary_cases = cases if which == "tiny" else plan("all")     # the summary always covers the whole plan
     todo, stale = [], []
     for case, seed in plan_runs(cases):
-        st = archived_status(run_dir(archive, case, seed), case, seed)
+        st, rec = archived_state(run_dir(archive, case, seed), case, seed)
         if st == "missing" or (st == "stale" and rerun_stale) or (st == "failed" and retry_failed):
             todo.append((case, seed))
         elif st == "stale":
             stale.append((case, seed))
         elif st == "failed":
             print(f"dem-reference: {case.name} seed {seed} FAILED before with today's decks ("
-                  f"{archived_failure(run_dir(archive, case, seed), case, seed)['error']}); not rerun "
+                  f"{rec['error']}); not rerun "
                   f"(--retry-failed reruns it)", file=log)
     for case, seed in stale:
         print(f"dem-reference: {case.name} seed {seed} is STALE (decks or runner changed); kept, not rerun "
