@@ -13,9 +13,11 @@ import json
 import sys
 from pathlib import Path
 
+from rft_model.readme_block import ReadmeBlock
+
 REPO = Path(__file__).resolve().parents[1]
 ARCHIVE = REPO / "validation" / "reference-data" / "hybrid" / "study.json"
-MARK = ("<!-- hybrid-study-table -->", "<!-- /hybrid-study-table -->")
+README_BLOCK = ReadmeBlock("hybrid-study-table")
 
 
 def load(path: Path = ARCHIVE) -> dict | None:
@@ -74,7 +76,17 @@ def markdown(study: dict) -> str:
 
 
 def html_tables(study: dict) -> str:
+    """The report's tables, with the study's freshness (its provenance hash against today's code: a stale
+    study is shown, flagged, never silently reused; the README's copy carries no freshness, so that it does
+    not change when code does)."""
+    from validation.hybrid_study import status
     t = tables(study)
+    fresh = status(study) == "fresh"
+    flag = ("<p>Fresh: the study's provenance hash matches today's decks, master, FMU sources and study code.</p>"
+            if fresh else
+            "<p class='fail'>STALE: the decks, the coupling master, the FMU's sources or the study's code changed "
+            "since this study ran (its provenance hash differs); its figures are of the older code. Rerun: "
+            "make hybrid-study.</p>")
 
     def tab(head, rows):
         h = "".join(f"<th>{html.escape(c)}</th>" for c in head)
@@ -82,13 +94,12 @@ def html_tables(study: dict) -> str:
         return f"<table><tr>{h}</tr>{body}</table>"
     return ("<h4>Stability and step convergence (archived: validation/reference-data/hybrid/study.json)</h4>"
             "<p>FMU alone, both pairs RFT:</p>" + tab(t["fmu_head"], t["fmu"])
-            + "<p>Coupled runs:</p>" + tab(t["dem_head"], t["dem"]) + f"<p>{html.escape(t['summary'])}</p>")
+            + "<p>Coupled runs:</p>" + tab(t["dem_head"], t["dem"]) + f"<p>{html.escape(t['summary'])}</p>" + flag)
 
 
-def update_readme(readme: Path, study: dict):
-    text = readme.read_text()
-    a, b = text.index(MARK[0]) + len(MARK[0]), text.index(MARK[1])
-    readme.write_text(text[:a] + "\n" + markdown(study) + "\n" + text[b:])
+def update_readme(readme: Path, study: dict) -> bool:
+    """Replace README's generated block; True when it changed."""
+    return README_BLOCK.write(readme, markdown(study))
 
 
 def main(argv=None) -> int:

@@ -60,3 +60,29 @@ def test_readme_table_is_the_archive():
     """README.md's table of the archived heavy runs is generated from the archive (python -m
     validation.hybrid_archive readme): a figure typed by hand or left behind by a new run fails here."""
     assert hybrid_archive.README_BLOCK.read(hybrid_archive.README) == hybrid_archive.readme_table().strip()
+
+
+def test_the_archived_step_study_is_flagged_stale_when_its_code_changed(tmp_path, monkeypatch):
+    """The stability and step-convergence study (study.json) carries the provenance hash of the coupled code
+    and its own; the report says fresh for today's hash and STALE for any other (also a study with none)."""
+    from reports import hybrid_study as report
+    from validation import hybrid_study
+    study = report.load()
+    if study is None:
+        pytest.skip("no step study archived yet (make hybrid-study)")
+    today = dict(study, provenance=dict(study["provenance"], code_hash=hybrid_study.code_hash()))
+    assert hybrid_study.status(today) == "fresh" and "STALE" not in report.html_tables(today)
+    for prov in (dict(study["provenance"], code_hash="0" * 16),
+                 {k: v for k, v in study["provenance"].items() if k != "code_hash"}):
+        old = dict(study, provenance=prov)
+        assert hybrid_study.status(old) == "stale" and "STALE" in report.html_tables(old)
+    # the hash covers the FMU's C sources: a changed source gives another hash
+    copy = tmp_path / "repo"
+    for rel in (*hybrid_archive.CODE, "validation/hybrid_study.py", "validation/scenes/hybrid-test.json"):
+        (copy / rel).parent.mkdir(parents=True, exist_ok=True)
+        (copy / rel).write_bytes((hybrid_archive.REPO / rel).read_bytes())
+    monkeypatch.setattr(hybrid_archive, "REPO", copy)
+    monkeypatch.setattr(hybrid_study, "REPO", copy)
+    same = hybrid_study.code_hash()
+    (copy / "fmu/src/model.c").write_text((copy / "fmu/src/model.c").read_text() + "\n/* changed */\n")
+    assert same == today["provenance"]["code_hash"] and hybrid_study.code_hash() != same

@@ -52,6 +52,24 @@ DEM_STEPS = (3, 6, 12, 24, 36)
 SCATTER_POURS = (1, 2)
 
 
+def code_hash() -> str:
+    """Provenance hash of the study: everything that shapes a coupled run (``hybrid_archive.code_hash``: decks,
+    meshes, the LIGGGHTS child, the master, the FMU's C sources), this study's own code and its scene file.
+    The report flags the archived study stale when it differs from today's."""
+    import hashlib
+    from .hybrid_archive import code_hash as coupled_code_hash
+    h = hashlib.sha256(coupled_code_hash().encode())
+    for rel in ("validation/hybrid_study.py", f"validation/scenes/{SCENE}.json"):
+        h.update(rel.encode())
+        h.update((REPO / rel).read_bytes())
+    return h.hexdigest()[:16]
+
+
+def status(study: dict) -> str:
+    """"fresh" when the archived study's provenance hash is today's, else "stale" (also when it has none)."""
+    return "fresh" if (study.get("provenance") or {}).get("code_hash") == code_hash() else "stale"
+
+
 def provenance() -> dict:
     def git(*a):
         try:
@@ -64,7 +82,7 @@ def provenance() -> dict:
             "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "machine": platform.node(),
             "cpus": os.cpu_count(), "load_1min_start": os.getloadavg()[0], "python": platform.python_version(),
             "fmpy": fmpy.__version__, "numpy": numpy.__version__, "scene": SCENE,
-            "command": "python -m validation.hybrid_study"}
+            "command": "python -m validation.hybrid_study", "code_hash": code_hash()}
 
 
 def _spec():
