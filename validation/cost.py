@@ -47,8 +47,9 @@ REVERSAL_FACTS = (("opening_distance_mm", "open_distance_45FJ_mm"), ("closing_di
                   ("theta_min_deg", "theta_min_FJ_deg"))
 #: The burrower ladder's published point.
 BURROW_RT_ID = "RT_45FJ_30mm_pct"
-#: The archived heavy coupled scene on the burrower ladder (validation.hybrid_archive).
-COUPLED_SCENE = "hybrid-45fj-30mm"
+#: The archived heavy coupled scenes on the burrower ladder (validation.hybrid_archive): the 30 mm burrower at its
+#: default communication step and at twice it (the same scene otherwise).
+COUPLED_SCENES = ("hybrid-45fj-30mm", "hybrid-45fj-30mm-step12")
 #: The FMU's communication steps on the burrower ladder, as fractions of the drive period.
 FMU_STEPS_PER_PERIOD = (20, 100, 1000)
 #: The mobilisation length of the ladders' second RFT rung: the shipped mobilised burrower scene's (one source).
@@ -388,7 +389,8 @@ def burrow_ladder() -> dict:
         missing.append("rft_model's DEM-calibrated law (its calibration runs are not all archived: make dem-reference, "
                        "then make dem-calibration)")
     from .hybrid_archive import load
-    coupled = [rec for rec in load() if rec["scene"] == COUPLED_SCENE]
+    coupled = sorted((rec for rec in load() if rec["scene"] in COUPLED_SCENES),
+                     key=lambda rec: COUPLED_SCENES.index(rec["scene"]))
     for rec in coupled:
         m, prov = rec["metrics"], rec["provenance"]
         cost = m.get("cost") or {}
@@ -398,14 +400,20 @@ def burrow_ladder() -> dict:
                                                                  "peak_rss_mb": cost.get("child_peak_rss_mb"),
                                                                  "translation_ratio": m["translation_ratio"]}, ref),
                        "fresh": False, "stale": rec["freshness"] == "stale",
-                       "note": f"archived run of {COUPLED_SCENE} (make hybrid-heavy)"})
-    if not coupled:
-        missing.append(f"the coupled burrower ({COUPLED_SCENE} is not archived: make hybrid-heavy)")
-    missing.append("the coupled burrower at a second communication step (one archived run so far)")
+                       "note": f"archived run of {rec['scene']} (make hybrid-heavy)"})
+    for name in COUPLED_SCENES:
+        if not any(rec["scene"] == name for rec in coupled):
+            missing.append(f"the coupled burrower {name} (not archived: make hybrid-heavy)")
+    from .hybrid_study import DEM_HALVING_TOL
+    fresh_rt = {rec["scene"]: rec["metrics"]["translation_ratio"] for rec in coupled if rec["freshness"] == "fresh"}
+    halving = {"scenes": list(COUPLED_SCENES), "tolerance": DEM_HALVING_TOL,
+               "change": (abs(fresh_rt[COUPLED_SCENES[1]] - fresh_rt[COUPLED_SCENES[0]])
+                          if all(n in fresh_rt for n in COUPLED_SCENES) else None)}
     fmu = [p["translation_ratio"] for p in points if p["fidelity"] == "fmu"]
     return {"ladder": "burrow-30mm", "points": points,
             "fmu_translation_ratio_spread": float(max(fmu) - min(fmu)),
-            "front": pareto_front(points, scalar_burrow), "not_on_the_ladder_yet": missing}
+            "front": pareto_front(points, scalar_burrow), "not_on_the_ladder_yet": missing,
+            "coupled_step_halving": halving}
 
 
 def _burrow_point(fid: str, label: str, r: dict, ref) -> dict:
@@ -461,6 +469,9 @@ def checks(metrics: dict) -> dict:
         if rft and fmu:
             out["fmu_minus_rft_translation_ratio_max_abs"] = max(abs(p["translation_ratio"] - rft["translation_ratio"])
                                                                  for p in fmu)
+        halving = (metrics.get("coupled_step_halving") or {}).get("change")
+        if halving is not None:
+            out["coupled_step_halving_change"] = halving
     return out
 
 
