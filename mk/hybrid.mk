@@ -2,7 +2,8 @@
 # make hybrid-test  : the tiny-bed scene through the harness -> build/hybrid-test/ (under a minute; also in make test)
 # make hybrid-study : the stability and step-convergence studies -> validation/reference-data/hybrid/study.json
 #                     (the FMU-only study in seconds, the coupled runs a few minutes)
-# make hybrid-heavy : hybrid-45fj-30mm and hybrid-45fj-100mm (heavy: each designed for at most 60 min on one core),
+# make hybrid-heavy : hybrid-45fj-30mm, hybrid-45fj-100mm and hybrid-45fj-30mm-step12 (heavy: each designed for
+#                     at most 60 min on one core),
 #                     archived in validation/reference-data/hybrid/runs/ (python -m validation.hybrid_archive)
 .PHONY: hybrid-test hybrid-study hybrid-heavy
 

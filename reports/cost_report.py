@@ -27,7 +27,9 @@ def _axes(metrics: dict):
         return [("resistance: RMS of E against the finest DEM, N", cost.scalar_reversal,
                  lambda p: (p.get("error_bar") or {}).get("force_rms_N")),
                 ("published points: RMS of E / u_D", cost.scalar_published, lambda p: None)]
-    return [("|R_T - published R_T|, points", cost.scalar_burrow, lambda p: None)]
+    bar = lambda p: (p.get("error_bar") or {}).get("translation_ratio_pct")     # the seeds' u, where there is one
+    return [("|R_T - published R_T|, points", cost.scalar_burrow, bar),
+            (f"|R_T - R_T of {cost.COUPLED_SCENES[0]}|, points", cost.scalar_burrow_vs_coupled, bar)]
 
 
 def figure(folder: Path, metrics: dict) -> Path:

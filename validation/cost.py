@@ -404,6 +404,7 @@ def burrow_ladder() -> dict:
     for name in COUPLED_SCENES:
         if not any(rec["scene"] == name for rec in coupled):
             missing.append(f"the coupled burrower {name} (not archived: make hybrid-heavy)")
+    _against_finest_coupled(points, coupled)
     from .hybrid_study import DEM_HALVING_TOL
     fresh_rt = {rec["scene"]: rec["metrics"]["translation_ratio"] for rec in coupled if rec["freshness"] == "fresh"}
     halving = {"scenes": list(COUPLED_SCENES), "tolerance": DEM_HALVING_TOL,
@@ -414,6 +415,23 @@ def burrow_ladder() -> dict:
             "fmu_translation_ratio_spread": float(max(fmu) - min(fmu)),
             "front": pareto_front(points, scalar_burrow), "not_on_the_ladder_yet": missing,
             "coupled_step_halving": halving}
+
+
+def _against_finest_coupled(points: list[dict], coupled: list[dict]):
+    """The burrower ladder's error against its finest fidelity: every point's R_T against the coupled run at the
+    smallest communication step (COUPLED_SCENES[0], grain physics at every reversal), in points of R_T, when that
+    run is archived and fresh; its own entry and every point's without it stay None."""
+    finest = next((rec for rec in coupled if rec["scene"] == COUPLED_SCENES[0] and rec["freshness"] == "fresh"), None)
+    if finest is None:
+        return
+    rt_ref = finest["metrics"]["translation_ratio"]
+    label = f"coupled, front pair in DEM, {finest['metrics'].get('steps_per_exchange', '?')} DEM steps per exchange"
+    for p in points:
+        if p["fidelity"] == "hybrid" and p["setting"] == label:
+            continue
+        p["error"]["vs_finest_dem"] = {"reference_scene": COUPLED_SCENES[0], "S_pct": 100.0 * p["translation_ratio"],
+                                       "D_pct": 100.0 * rt_ref,
+                                       "E_points": 100.0 * (p["translation_ratio"] - rt_ref)}
 
 
 def _burrow_point(fid: str, label: str, r: dict, ref) -> dict:
@@ -436,6 +454,11 @@ def scalar_published(p: dict) -> float | None:
 
 def scalar_burrow(p: dict) -> float | None:
     return abs(p["error"]["vs_published"][BURROW_RT_ID]["E"])
+
+
+def scalar_burrow_vs_coupled(p: dict) -> float | None:
+    e = p["error"].get("vs_finest_dem")
+    return abs(e["E_points"]) if e else None
 
 
 def pareto_front(points: list[dict], scalar) -> list[str]:
