@@ -406,10 +406,12 @@ def burrow_ladder() -> dict:
             missing.append(f"the coupled burrower {name} (not archived: make hybrid-heavy)")
     _against_finest_coupled(points, coupled)
     from .hybrid_study import DEM_HALVING_TOL
-    fresh_rt = {rec["scene"]: rec["metrics"]["translation_ratio"] for rec in coupled if rec["freshness"] == "fresh"}
+    # from the archived runs whatever their freshness (a stale one fails the stale-points gate on its own)
+    rt = {rec["scene"]: rec["metrics"]["translation_ratio"] for rec in coupled}
     halving = {"scenes": list(COUPLED_SCENES), "tolerance": DEM_HALVING_TOL,
-               "change": (abs(fresh_rt[COUPLED_SCENES[1]] - fresh_rt[COUPLED_SCENES[0]])
-                          if all(n in fresh_rt for n in COUPLED_SCENES) else None)}
+               "stale": any(rec["freshness"] != "fresh" for rec in coupled),
+               "change": (abs(rt[COUPLED_SCENES[1]] - rt[COUPLED_SCENES[0]])
+                          if all(n in rt for n in COUPLED_SCENES) else None)}
     fmu = [p["translation_ratio"] for p in points if p["fidelity"] == "fmu"]
     return {"ladder": "burrow-30mm", "points": points,
             "fmu_translation_ratio_spread": float(max(fmu) - min(fmu)),
@@ -492,9 +494,10 @@ def checks(metrics: dict) -> dict:
         if rft and fmu:
             out["fmu_minus_rft_translation_ratio_max_abs"] = max(abs(p["translation_ratio"] - rft["translation_ratio"])
                                                                  for p in fmu)
-        halving = (metrics.get("coupled_step_halving") or {}).get("change")
-        if halving is not None:
-            out["coupled_step_halving_change"] = halving
+        halving = metrics.get("coupled_step_halving") or {}
+        if halving.get("change") is not None:
+            out["coupled_step_halving_change"] = halving["change"]
+            out["coupled_step_halving_change_over_tolerance"] = halving["change"] / halving["tolerance"]
     return out
 
 

@@ -128,17 +128,19 @@ def readme_table(runs: list[dict] | None = None) -> str:
     ``status``'s: a README line must not change when code does)."""
     runs = load() if runs is None else runs
     pct = lambda x: "" if x is None else f"{100.0 * x:.1f} %"
-    rows = ["| scene | R_T coupled | RFT-only, same FMU (dynamic) | rft_model quasi-static | paper | wall | commit |",
-            "| --- | --- | --- | --- | --- | --- | --- |"]
+    rows = ["| scene | R_T coupled | per cycle | RFT-only, same FMU (dynamic) | rft_model quasi-static | paper | wall | "
+            "commit |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in runs:
         m, prov = r["metrics"], r["provenance"]
         b = m.get("beside") or {}
         rows.append(f"| `{r['scene']}` ({m.get('cycle_count', '?')} cycles) | "
-                    f"{pct(m.get('translation_ratio'))} | {pct(b.get('rft_dynamic_translation_ratio'))} | "
+                    f"{pct(m.get('translation_ratio'))} | "
+                    f"{', '.join(f'{100.0 * x:.1f}' for x in m.get('translation_ratio_per_cycle') or [])} | "
+                    f"{pct(b.get('rft_dynamic_translation_ratio'))} | "
                     f"{pct(b.get('rft_quasi_static_translation_ratio'))} | {pct(b.get('paper_translation_ratio'))} | "
                     f"{prov.get('wall_s', 0.0):.0f} s | `{str(prov.get('commit', ''))[:10]}` |")
     if not runs:
-        rows.append("| (none archived yet: make hybrid-heavy) | | | | | | |")
+        rows.append("| (none archived yet: make hybrid-heavy) | | | | | | | |")
     return "\n".join(rows)
 
 
