@@ -38,7 +38,7 @@ def figure(folder: Path, metrics: dict) -> Path:
     fig, axes = plt.subplots(1, len(panels), figsize=(6.2 * len(panels), 4.4), squeeze=False)
     pts = metrics["pareto"]
     for ax, (label, scalar, bar) in zip(axes[0], panels):
-        seen = set()
+        seen, placed = set(), []
         floor = min((scalar(p) for p in pts if scalar(p)), default=1e-3) / 10
         for p in pts:
             e = scalar(p)
@@ -50,7 +50,12 @@ def figure(folder: Path, metrics: dict) -> Path:
                         mfc="none" if not p["fresh"] else col, ms=7, capsize=3,
                         label=p["fidelity"] if p["fidelity"] not in seen else None)
             seen.add(p["fidelity"])
-            ax.annotate(p["setting"][:34], (p["wall_s"], shown), fontsize=6, xytext=(4, 2), textcoords="offset points")
+            # labels of points within a tenth of a decade of an earlier one's are stacked below it, not overprinted
+            at = (math.log10(p["wall_s"]), math.log10(shown))
+            stack = sum(abs(at[0] - q[0]) < 0.6 and abs(at[1] - q[1]) < 0.1 for q in placed)
+            placed.append(at)
+            ax.annotate(p["setting"][:50], (p["wall_s"], shown), fontsize=6, xytext=(4, 2 - 8 * stack),
+                        textcoords="offset points")
         front = [next(p for p in pts if p["setting"] == s) for s in _front(metrics, scalar)]
         if front:
             ax.step([p["wall_s"] for p in front], [max(scalar(p), floor) for p in front], where="post", color="0.3",
