@@ -374,6 +374,10 @@ def burrow_ladder() -> dict:
     for label, dm in (("paper law", 0.0), (f"paper law, mobilisation {mobilisation_mm():g} mm", mobilisation_mm())):
         r = run_fresh({"ladder": "burrow-30mm", "fidelity": "rft", "mobilisation_mm": dm})
         points.append(_burrow_point("rft", label, r, ref))
+        if dm:
+            points[-1]["note"] = (f"d_m {dm:g} mm is the shipped mobilised scene's round value, from neither DEM nor an "
+                                  "R_T: no single d_m meets the robot's R_T at both strokes (issue 10), so this "
+                                  "point's closeness at 30 mm is not a prediction; the calibrated law's is")
     for k in FMU_STEPS_PER_PERIOD:
         r = run_fresh({"ladder": "burrow-30mm", "fidelity": "fmu", "steps_per_period": k})
         points.append(_burrow_point("fmu", f"FMI 2.0 through fmpy, communication step T/{k}", r, ref))
