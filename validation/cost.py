@@ -403,7 +403,7 @@ def burrow_ladder() -> dict:
                                                                  "cpu_s": cost.get("child_cpu_s"),
                                                                  "peak_rss_mb": cost.get("child_peak_rss_mb"),
                                                                  "translation_ratio": m["translation_ratio"]}, ref),
-                       "fresh": False, "stale": rec["freshness"] == "stale",
+                       "fresh": False, "stale": rec["freshness"] == "stale", "scene": rec["scene"],
                        "note": f"archived run of {rec['scene']} (make hybrid-heavy)"})
     for name in COUPLED_SCENES:
         if not any(rec["scene"] == name for rec in coupled):
@@ -431,9 +431,8 @@ def _against_finest_coupled(points: list[dict], coupled: list[dict]):
     if finest is None:
         return
     rt_ref = finest["metrics"]["translation_ratio"]
-    label = f"coupled, front pair in DEM, {finest['metrics'].get('steps_per_exchange', '?')} DEM steps per exchange"
     for p in points:
-        if p["fidelity"] == "hybrid" and p["setting"] == label:
+        if p.get("scene") == COUPLED_SCENES[0]:
             continue
         p["error"]["vs_finest_dem"] = {"reference_scene": COUPLED_SCENES[0], "S_pct": 100.0 * p["translation_ratio"],
                                        "D_pct": 100.0 * rt_ref,
