@@ -19,6 +19,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 STYLE = {"rft": dict(color="C0", ls="--", label="RFT"), "dem": dict(color="C3", ls="-", label="DEM (LIGGGHTS)"),
@@ -559,9 +560,37 @@ def _hybrid_archive_section() -> str:
                       "R_T paper", "wall time", "slip of the anchoring pair, each half-stroke", "commit"], rows) + "</section>")
 
 
-def _dem_check_section() -> str:
+def _fig_dem_check(path: Path, hist: dict):
+    """The DEM check's histories along the travelled path: every seed's DEM foot pair against both laws on
+    the same legs; a dotted line at each reversal, the leg's mode above it."""
+    fig, (a, b) = plt.subplots(2, 1, figsize=(9, 6.2), sharex=True)
+    for j, (seed, rows) in enumerate(hist["dem"].items()):
+        for k, r in enumerate(rows):
+            lab = "DEM, each seed" if (j == 0 and k == 0) else None
+            a.plot(r["path_m"] * 1e3, r["r_N"], color="C3", lw=0.7, alpha=0.6, label=lab)
+            b.plot(r["path_m"] * 1e3, np.degrees(r["theta_rad"]), color="C3", lw=0.7, alpha=0.6, label=lab)
+    for law, style in (("dem-calibrated", dict(color="C0", lw=1.8)), ("paper", dict(color="k", lw=1.2, ls="--"))):
+        for k, r in enumerate(hist["laws"][law]):
+            lab = f"law {law}" if k == 0 else None
+            a.plot(r["path_m"] * 1e3, r["r_N"], label=lab, **style)
+            b.plot(r["path_m"] * 1e3, np.degrees(r["theta_rad"]), label=lab, **style)
+    modes = [r["mode"] for r in hist["laws"]["dem-calibrated"]]
+    for x0, mode in zip(hist["travel_m"], modes):
+        for ax in (a, b):
+            ax.axvline(x0 * 1e3, color="0.5", ls=":", lw=0.8)
+        a.annotate(mode, (x0 * 1e3, 1.0), xycoords=("data", "axes fraction"), xytext=(3, -11),
+                   textcoords="offset points", fontsize=8, color="0.3")
+    a.set_ylabel("resistance against the motion, N"); b.set_ylabel("foot angle theta, deg")
+    b.set_xlabel("path travelled by the pair since rest, mm (dotted: a reversal)")
+    for ax in (a, b):
+        ax.grid(alpha=0.3); ax.legend(fontsize=8, loc="best")
+    fig.suptitle(f"DEM check: {hist['case']}, {len(hist['dem'])} seeds")
+    fig.tight_layout(); fig.savefig(path, dpi=90); plt.close(fig)
+
+
+def _dem_check_section(root: Path | None = None) -> str:
     """Issue 10, item 4: the DEM check of the calibrated law (validation.dem.check), from the archive; it
-    says "not run yet" until its runs are archived."""
+    says "not run yet" until its runs are archived.  With root, its figure is written there."""
     from validation.dem import check
     res = check.analyse()
     head = "<section id=\"dem-check\" class=\"scene\"><h3>DEM check of the calibrated law</h3>"
@@ -580,11 +609,21 @@ def _dem_check_section() -> str:
                     + cell(r.theta_deg_mean_E_in_window_mean, 3, "deg")
                     + cell(r.theta_deg_mean_E_in_window_sd, 2, "deg", "one seed") + "</tr>")
     legs = ", ".join(f"{x * 1e3:.1f}" for x in res["motion"]["legs_m"])
+    fig = ""
+    if root is not None:
+        _fig_dem_check(Path(root) / "dem_check.png", check.histories())
+        fig = _img(Path(root) / "dem_check.png", "DEM check: force and angle histories of every seed against "
+                   "the calibrated and the paper law on the same legs")
+    rev = {law: [r["force_N"]["mean_abs_E_in_window"]["mean"] for r in rows if r["kind"] == "reversal"]
+           for law, rows in res["legs"].items()}
+    closer = ("<p>Mean |E| of the force over the reversal windows: "
+              + "; ".join(f"{html.escape(law)} {html.escape(num(float(np.mean(v)), 3, 'N'))}" for law, v in rev.items())
+              + ".</p>")
     return (head + about + f"<p>Case {html.escape(res['case'])}: legs {html.escape(legs)} mm from "
             f"{html.escape(num(res['motion']['theta_start_deg'], 3, 'deg'))}; seeds "
             f"{len(res['seeds'])} of {res['seeds_planned']}; calibration {html.escape(str(res['calibration_archive_digest']))}.</p>"
             + _table(["law", "leg", "leg length", "window", "E force at the reversal", "mean E force in window",
-                      "sd over seeds", "mean E angle in window", "sd over seeds"], rows) + "</section>")
+                      "sd over seeds", "mean E angle in window", "sd over seeds"], rows) + closer + fig + "</section>")
 
 
 def _dem_reference_section() -> str:
@@ -674,7 +713,7 @@ def write_index(root: Path, summary: dict):
             + ", ".join(f"{n} {STATUS_TEXT.get(s, s)}" for s, n in sorted(counts.items())) + " of "
             f"{len(scenes)} scenes; {html.escape(num(summary.get('wall_s'), 3, 's'))}.</p>")
     sections = ("".join(_scene_section(root, n, e) for n, e in scenes.items()) + _dem_reference_section()
-                + _dem_check_section() + _hybrid_archive_section())
+                + _dem_check_section(root) + _hybrid_archive_section())
     page = f"""<!doctype html><html lang="en"><head><meta charset="utf-8">
 <title>Burrower validation report: {html.escape(str(summary.get('suite', '')))}</title><style>{CSS}</style></head><body>
 <h1>Burrower validation report: suite {html.escape(str(summary.get('suite', '')))}</h1>

@@ -80,3 +80,20 @@ def test_not_run_yet_and_calibration_needed_are_one_line_each(tmp_path):
                            capture_output=True, text=True, cwd=REPO, timeout=120)
         assert p.returncode == 2 and p.stdout == "" and len(p.stderr.strip().splitlines()) == 1
         assert "make dem-calibration" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_histories_lay_the_legs_end_to_end_and_the_generating_law_meets_the_synthetic_dem(synthetic_check, tmp_path):
+    runs, m = synthetic_check
+    h = C.histories(runs, calibration=FIX)
+    assert h["seeds"] == [11, 13]
+    assert h["travel_m"] == pytest.approx(np.concatenate([[0.0], np.cumsum(m["legs_m"])[:-1]]).tolist(), abs=1e-12)
+    for dem_leg, law_leg, start, L in zip(h["dem"][11], h["laws"]["dem-calibrated"], h["travel_m"], m["legs_m"]):
+        assert dem_leg["mode"] == law_leg["mode"]
+        assert dem_leg["path_m"][-1] == pytest.approx(start + L, abs=1e-12) == law_leg["path_m"][-1]
+        # both end at s = L of the same law: the synthetic DEM is that law's own table (tests/synthetic_dem.py)
+        assert dem_leg["r_N"][-1] == pytest.approx(law_leg["r_N"][-1], abs=1e-9)
+        assert dem_leg["theta_rad"][-1] == pytest.approx(law_leg["theta_rad"][-1], abs=1e-9)
+    assert C.histories(tmp_path / "none", calibration=FIX) == {}
+    from reports.scene_report import _fig_dem_check
+    _fig_dem_check(tmp_path / "check.png", h)
+    assert (tmp_path / "check.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -185,6 +185,32 @@ def analyse(runs: Path | None = None, calibration: dict | None = None, case: str
     return dict(base, status="done", seeds=seeds, legs=summary, per_seed=per_seed)
 
 
+def histories(runs: Path | None = None, calibration: dict | None = None, case: str | None = None) -> dict:
+    """The force and angle histories the check compares, along the path the foot travelled (m, summed over
+    the legs, so a reversal is a point on one axis): per archived seed the DEM's, and each law's on the same
+    legs from rest.  {"travel_m": [...] per leg start, "dem": {seed: [leg...]}, "laws": {law: [leg...]}},
+    each leg {"mode", "path_m", "r_N", "theta_rad"}; {} when the check has no archived run."""
+    from rft_model.dem_fit import ARCHIVE_RUNS, legs, read_run
+    from rft_model.dem_law import load_calibration
+    runs = Path(runs or ARCHIVE_RUNS)
+    cal = calibration if calibration is not None else load_calibration()
+    motion = predicted_motion(cal)
+    name = case or f"{CASE_PREFIX}-{CHECK_DESIGN}-{CHECK_STROKE_MM:g}mm-buried-d4"
+    seeds = _runs_of(runs, name)
+    if not seeds:
+        return {}
+    starts = np.concatenate([[0.0], np.cumsum(motion["legs_m"])[:-1]])
+
+    def on_path(rows):
+        return [{"mode": r["mode"], "path_m": starts[k] + np.asarray(r["s_m"]), "r_N": np.asarray(r["r_N"]),
+                 "theta_rad": np.asarray(r["theta_rad"])} for k, r in enumerate(rows)]
+    th0 = math.radians(motion["theta_start_deg"])
+    return {"travel_m": [float(x) for x in starts], "seeds": seeds, "case": name,
+            "dem": {s: on_path(legs(read_run(runs / name / str(s)))) for s in seeds},
+            "laws": {law: on_path(law_history(m, motion["legs_m"], motion["first_dir"], th0))
+                     for law, m in laws_for(cal).items()}}
+
+
 def as_frame(result: dict) -> pd.DataFrame:
     """One row per law and leg: mean E of force and angle in the window (seeds' mean and sd)."""
     rows = []
