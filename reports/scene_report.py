@@ -614,10 +614,8 @@ def _dem_check_section(root: Path | None = None) -> str:
         _fig_dem_check(Path(root) / "dem_check.png", check.histories())
         fig = _img(Path(root) / "dem_check.png", "DEM check: force and angle histories of every seed against "
                    "the calibrated and the paper law on the same legs")
-    rev = {law: [r["force_N"]["mean_abs_E_in_window"]["mean"] for r in rows if r["kind"] == "reversal"]
-           for law, rows in res["legs"].items()}
-    closer = ("<p>Mean |E| of the force over the reversal windows: "
-              + "; ".join(f"{html.escape(law)} {html.escape(num(float(np.mean(v)), 3, 'N'))}" for law, v in rev.items())
+    closer = ("<p>Mean |E| of the force over the reversal windows (legs 1 on): "
+              + "; ".join(f"{html.escape(law)} {html.escape(num(v, 3, 'N'))}" for law, v in check.mean_abs_force_E(res).items())
               + ".</p>")
     return (head + about + f"<p>Case {html.escape(res['case'])}: legs {html.escape(legs)} mm from "
             f"{html.escape(num(res['motion']['theta_start_deg'], 3, 'deg'))}; seeds "

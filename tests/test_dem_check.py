@@ -97,3 +97,17 @@ def test_histories_lay_the_legs_end_to_end_and_the_generating_law_meets_the_synt
     from reports.scene_report import _fig_dem_check
     _fig_dem_check(tmp_path / "check.png", h)
     assert (tmp_path / "check.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_readme_block_is_the_archives_and_the_table_shows_the_synthetic_offset(synthetic_check):
+    from rft_model.readme_block import ReadmeBlock
+    assert ReadmeBlock(C.README_BLOCK_NAME).read(REPO / "README.md") == C.readme_table().strip()
+    runs, m = synthetic_check
+    res = C.analyse(runs, calibration=FIX)
+    text = C.readme_table(res)
+    rows = [ln for ln in text.splitlines() if ln.startswith(f"| {OFFSET_LEG} (reversal")]
+    cal = [ln for ln in rows if "| dem-calibrated |" in ln][0]
+    # E of the offset leg: seeds 0 and -0.5 N, mean -0.25 ± 0.35 N
+    assert "| -0.25 ± 0.35 |" in cal and len(rows) == len(C.LAWS)
+    e = C.mean_abs_force_E(res)
+    assert set(e) == set(C.LAWS) and e["dem-calibrated"] == pytest.approx(OFFSET_N / 2 / 5, abs=0.01)
