@@ -146,6 +146,20 @@ class Slave:
         self.t = start_time
         return self
 
+    def refused_initialisation(self, **params) -> list[str]:
+        """FMI 2.0: set the parameters, set-up, enter initialisation, and an exit from it that must be
+        refused (AssertionError if it is not); the lines the FMU logged on that exit.  The instance stays in
+        initialisation, so a corrected value can be set and the exit called again."""
+        self.set(**params)
+        self._call(self.fmu.setupExperiment, None, 0.0)
+        self._call(self.fmu.enterInitializationMode)
+        n = len(self.messages)
+        try:
+            self._call(self.fmu.exitInitializationMode)
+        except FmiCallError:
+            return self.messages[n:]
+        raise AssertionError(f"exitInitializationMode accepted {params}")
+
     def step(self, h: float, t: float | None = None):
         t = self.t if t is None else t
         self._call(self.fmu.doStep, t, h)

@@ -164,13 +164,7 @@ def test_built_fmu_carries_the_calibration_or_says_how_to_build_it():
         return
     assert set(starts.values()) == {0.0}
     s = H.Slave(2)
-    s.set(force_law="dem_calibrated", dem_anchor_c0_N=2.0)
-    s._call(s.fmu.setupExperiment, None, 0.0)
-    s._call(s.fmu.enterInitializationMode)
-    n = len(s.messages)
-    with pytest.raises(H.FmiCallError):
-        s._call(s.fmu.exitInitializationMode)
-    new = s.messages[n:]
+    new = s.refused_initialisation(force_law="dem_calibrated", dem_anchor_c0_N=2.0)
     assert len(new) == 1 and "dem_calibrated.json is missing" in new[0] and "make dem-calibration" in new[0]
     assert "dem_anchor_c1_N" in new[0] and "dem_anchor_c0_N," not in new[0]
     s.free()

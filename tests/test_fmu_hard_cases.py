@@ -127,15 +127,21 @@ def test_tie_is_deterministic_without_chatter():
 STEP_FIGURES = {}
 
 
-def test_communication_steps_across_8_orders_of_magnitude():
-    """Steps 1e-6 s ... 100 s give the same values at the common communication points (exact split)."""
-    ref = H.Slave(2).init(mobilisation_length_m=0.01)
+def _outputs_after(ref):
+    """reference(t): the outputs of one step of length t from ref's initialised state (kept as an FMU state)."""
     s0 = ref.get_state()
 
     def reference(t):
         ref.set_state(s0)
         ref.step(t, 0.0)
         return ref.outputs()
+    return reference
+
+
+def test_communication_steps_across_8_orders_of_magnitude():
+    """Steps 1e-6 s ... 100 s give the same values at the common communication points (exact split)."""
+    ref = H.Slave(2).init(mobilisation_length_m=0.01)
+    reference = _outputs_after(ref)
 
     worst = 0.0
     for e in range(-6, 3):
@@ -418,12 +424,7 @@ def test_dem_law_with_compliance_is_independent_of_the_communication_step():
     values at common points of a reference stepped at T / 20 (exact split, the table fixed per half-stroke)."""
     sv = {"force_law": "dem_calibrated", "compliance_n_per_m": 3000.0, "stroke_m": 0.05, **H.dem_start_values(DEM_P)}
     ref = H.Slave(2).init(**sv)
-    s0 = ref.get_state()
-
-    def reference(t):
-        ref.set_state(s0)
-        ref.step(t, 0.0)
-        return ref.outputs()
+    reference = _outputs_after(ref)
 
     worst = 0.0
     for h in (1e-5, 1e-3, 0.7 * T, 3.3 * T, 100.0):
@@ -485,13 +486,7 @@ def test_invalid_dem_law_parameters_are_refused_at_initialisation(bad, says):
     """Error status, one logged line naming the value and what is allowed, no crash; the instance stays in
     initialisation, and a corrected value then initialises."""
     s = H.Slave(2)
-    s.set(force_law="dem_calibrated", **{**H.dem_start_values(DEM_P), **bad})
-    s._call(s.fmu.setupExperiment, None, 0.0)
-    s._call(s.fmu.enterInitializationMode)
-    n = len(s.messages)
-    with pytest.raises(H.FmiCallError):
-        s._call(s.fmu.exitInitializationMode)
-    new = s.messages[n:]
+    new = s.refused_initialisation(force_law="dem_calibrated", **{**H.dem_start_values(DEM_P), **bad})
     assert len(new) == 1 and says in new[0], new
     fix = {k: v for k, v in H.dem_start_values(DEM_P).items() if k in bad} or {"coupling_mode": "quasi_static"}
     s.set(**fix)

@@ -115,12 +115,18 @@ def test_external_force_law_matches_rft_model(front, rear):
     T, stroke, n = PERIOD, 0.1, 50
     s = H.Slave(2).init(front_force_external=front is not None, rear_force_external=rear is not None,
                         front_force_input_N=front or 0.0, rear_force_input_N=rear or 0.0)
-    for k in range(3):
+    _lockstep(b, s, stroke, T, n)
+
+
+def _lockstep(b, s, stroke, period, n, cycles=3):
+    """Drive rft_model's Burrower b and the FMU s (internal drive, the same stroke and period) through the
+    same triangle, n points per half-stroke; every output to RTOL at each point, then R_T."""
+    for k in range(cycles):
         for half, sign in ((0, +1), (1, -1)):
             b.begin_half(sign)
             for j in range(1, n + 1):
                 b.move_to(stroke * j / n if sign > 0 else stroke * (n - j) / n)
-                s.step_to(T * (2 * k + half + j / n) / 2)
+                s.step_to(period * (2 * k + half + j / n) / 2)
                 o = s.outputs()
                 for fk, pv in (("x_front_m", b.x_front), ("x_rear_m", b.x_rear), ("force_front_N", b.force_front),
                                ("force_rear_N", b.force_rear), ("actuator_force_N", b.force),
@@ -334,17 +340,4 @@ def test_dem_law_beside_an_external_pair(k):
     stroke, n = 0.05, 20
     s = H.Slave(2).init(force_law="dem_calibrated", rear_force_external=True, rear_force_input_N=3.0,
                         compliance_n_per_m=k or 0.0, stroke_m=stroke, period_s=PERIOD, **H.dem_start_values(p))
-    for c in range(3):
-        for half, sign in ((0, +1), (1, -1)):
-            b.begin_half(sign)
-            for j in range(1, n + 1):
-                b.move_to(stroke * j / n if sign > 0 else stroke * (n - j) / n)
-                s.step_to(PERIOD * (2 * c + half + j / n) / 2)
-                o = s.outputs()
-                for fk, pv in (("x_front_m", b.x_front), ("x_rear_m", b.x_rear), ("force_front_N", b.force_front),
-                               ("force_rear_N", b.force_rear), ("actuator_force_N", b.force),
-                               ("theta_front_rad", b.theta_front), ("actuator_work_J", b.work)):
-                    assert o[fk] == pytest.approx(pv, rel=RTOL, abs=1e-12), (fk, c, half, j)
-    b.begin_half(+1)
-    assert s.outputs()["translation_ratio"] == pytest.approx(b.translation_ratio, rel=RTOL, abs=1e-15)
-    s.free()
+    _lockstep(b, s, stroke, PERIOD, n)
