@@ -75,18 +75,7 @@ def test_external_drive_matches_drive(mob):
     ext[200:260] = ext[200]                                  # a pause
     ext[0] = 0.0
     py = L.drive(d, ext, mobilisation_m=mob)
-    s = H.Slave(2).init(drive_mode="external", mobilisation_length_m=mob)
-    rows = []
-    for e in ext:
-        s.set(actuator_extension_m=float(e))
-        s.step(0.02)
-        rows.append(s.outputs())
-    s.free()
-    for fk, pk in [("x_front_m", "x_front_m"), ("x_rear_m", "x_rear_m"), ("theta_front_rad", "theta_front_rad"),
-                   ("theta_rear_rad", "theta_rear_rad"), ("force_front_N", "force_front_N"),
-                   ("force_rear_N", "force_rear_N"), ("actuator_force_N", "actuator_force_N"),
-                   ("actuator_work_J", "work_J")]:
-        assert H.rel_err([r[fk] for r in rows], py[pk]) <= RTOL, fk
+    rows = _external_drive_against(py, ext, 0.02, drive_mode="external", mobilisation_length_m=mob)
     assert rows[-1]["cycle_count"] == len(py["cycles"]) > 1
     c = py["cycles"][-1]
     assert rows[-1]["translation_ratio"] == pytest.approx(c["displacement_m"] / c["stroke_m"], rel=RTOL)
@@ -94,6 +83,24 @@ def test_external_drive_matches_drive(mob):
     # mean power of the last cycle: its work over its duration (between the steps that started cycles)
     t_inc = [0.02 * (i + 1) for i in range(1, len(rows)) if rows[i]["cycle_count"] != rows[i - 1]["cycle_count"]]
     assert rows[-1]["mean_power_W"] == pytest.approx(c["work_J"] / (t_inc[-1] - t_inc[-2]), rel=1e-9)
+
+
+def _external_drive_against(py: dict, ext, h: float, **start_values) -> list[dict]:
+    """The FMU driven by the extension path ext (one doStep of h per value) against locomotion.drive()'s
+    result py on the same path: every output to RTOL at every step; the FMU's rows."""
+    s = H.Slave(2).init(**start_values)
+    rows = []
+    for e in ext:
+        s.set(actuator_extension_m=float(e))
+        s.step(h)
+        rows.append(s.outputs())
+    s.free()
+    for fk, pk in [("x_front_m", "x_front_m"), ("x_rear_m", "x_rear_m"), ("theta_front_rad", "theta_front_rad"),
+                   ("theta_rear_rad", "theta_rear_rad"), ("force_front_N", "force_front_N"),
+                   ("force_rear_N", "force_rear_N"), ("actuator_force_N", "actuator_force_N"),
+                   ("actuator_work_J", "work_J")]:
+        assert H.rel_err([r[fk] for r in rows], py[pk]) <= RTOL, fk
+    return rows
 
 
 def test_reversed_orientation_matches_rft_model():
@@ -283,19 +290,8 @@ def test_external_drive_with_compliance_matches_drive(law):
     k = 4000.0
     law_py = DemCalibratedLaw(d, DemLawParameters.from_dict(p)) if law == "dem_calibrated" else None
     py = L.drive(d, ext, mobilisation_m=0.01 if law == "paper" else 0.0, law=law_py, compliance_n_per_m=k)
-    s = H.Slave(2).init(drive_mode="external", compliance_n_per_m=k, force_law=law,
-                        **({"mobilisation_length_m": 0.01} if law == "paper" else H.dem_start_values(p)))
-    rows = []
-    for e in ext:
-        s.set(actuator_extension_m=float(e))
-        s.step(0.025)
-        rows.append(s.outputs())
-    s.free()
-    for fk, pk in [("x_front_m", "x_front_m"), ("x_rear_m", "x_rear_m"), ("theta_front_rad", "theta_front_rad"),
-                   ("theta_rear_rad", "theta_rear_rad"), ("force_front_N", "force_front_N"),
-                   ("force_rear_N", "force_rear_N"), ("actuator_force_N", "actuator_force_N"),
-                   ("actuator_work_J", "work_J")]:
-        assert H.rel_err([r[fk] for r in rows], py[pk]) <= RTOL, fk
+    rows = _external_drive_against(py, ext, 0.025, drive_mode="external", compliance_n_per_m=k, force_law=law,
+                                   **({"mobilisation_length_m": 0.01} if law == "paper" else H.dem_start_values(p)))
     assert min(py["actuator_force_N"]) < 0.0          # the spring unloads after the reversals
     assert rows[-1]["cycle_count"] == len(py["cycles"]) > 1
 
