@@ -21,8 +21,11 @@ def test_hybrid_test_scene_runs_end_to_end(tmp_path):
                         "--history", str(tmp_path / "h.sqlite")], capture_output=True, text=True, cwd=REPO,
                        timeout=600)
     assert p.returncode == 0, p.stderr[-2000:]
-    e = json.loads((tmp_path / "out" / "summary.json").read_text())["scenes"]["hybrid-test"]
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    e = summary["scenes"]["hybrid-test"]
     assert e["status"] == "pass", e.get("error")
+    from validation import hybrid_archive
+    assert summary["hybrid_code_hash_at_start"] == hybrid_archive.code_hash()       # what hybrid-heavy archives
     m = e["metrics"]
     gated = {g["metric"]: g for g in e["gates"]}
     # the three figures, each held to its tolerance by a gate

@@ -86,3 +86,28 @@ def test_the_archived_step_study_is_flagged_stale_when_its_code_changed(tmp_path
     same = hybrid_study.code_hash()
     (copy / "fmu/src/model.c").write_text((copy / "fmu/src/model.c").read_text() + "\n/* changed */\n")
     assert same == today["provenance"]["code_hash"] and hybrid_study.code_hash() != same
+
+
+def test_a_record_carries_the_provenance_its_run_started_with(tmp_path, monkeypatch):
+    """A harness output whose run started on other code (a SYNTHETIC summary: another code hash, commit and
+    dirty flag than today's) is archived with those, so it is stale at once; an output without them is refused
+    in one line and nothing is archived."""
+    name = next(iter(hybrid_archive.heavy_scenes()))
+    out = tmp_path / "out"
+    (out / "scenes" / name).mkdir(parents=True)
+    (out / "scenes" / name / "hybrid.csv").write_text("time_s\n0.0\n")
+    summary = {"started_utc": "2026-01-01T00:00:00Z", "hybrid_code_hash_at_start": "0" * 16,
+               "history": {"provenance": {"commit": "abc1234", "dirty": True}},
+               "scenes": {name: {"status": "pass", "gates": [], "metrics": {}, "wall_s": 1.0}}}
+    (out / "summary.json").write_text(json.dumps(summary))
+    monkeypatch.setattr(hybrid_archive, "ARCHIVE", tmp_path / "archive")
+    assert hybrid_archive.add(out) == [name]
+    prov = json.loads((tmp_path / "archive" / name / "run.json").read_text())["provenance"]
+    assert (prov["code_hash"], prov["commit"], prov["dirty"]) == ("0" * 16, "abc1234", True)
+    assert hybrid_archive.status()[name] == "stale"
+    del summary["hybrid_code_hash_at_start"]
+    (out / "summary.json").write_text(json.dumps(summary))
+    monkeypatch.setattr(hybrid_archive, "ARCHIVE", tmp_path / "archive2")
+    with pytest.raises(hybrid_archive.ArchiveInputError, match="no provenance from the start of the run"):
+        hybrid_archive.add(out)
+    assert not (tmp_path / "archive2").exists()

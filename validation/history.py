@@ -141,12 +141,13 @@ def _migrate(con: sqlite3.Connection):
 
 
 def record_run(db: Path, suite: str, started_utc: str, wall_s: float, entries: dict, scenes: dict,
-               compare: bool, exit_status_of) -> dict:
+               compare: bool, exit_status_of, prov: dict | None = None) -> dict:
     """Drift, trend and the run's rows, in one transaction.  entries: scene name -> summary entry (its
     status is set to "fail" on a regression when compare); scenes: name -> Scene (for gates and hash);
-    exit_status_of(entries) gives the run's exit status once regressions are known.  Returns
-    {"run_id", "exit_status", "drift": {scene: [...]}, "trend": {scene: {figure: [...]}}}."""
-    prov = provenance()
+    exit_status_of(entries) gives the run's exit status once regressions are known; prov: provenance() taken
+    when the run started (the code that computed the figures, not the code at the end; default: now).
+    Returns {"run_id", "exit_status", "drift": {scene: [...]}, "trend": {scene: {figure: [...]}}}."""
+    prov = provenance() if prov is None else prov
     con = _connect(Path(db))
     try:
         con.execute("BEGIN IMMEDIATE")

@@ -15,7 +15,6 @@ import gzip
 import hashlib
 import json
 import shutil
-import subprocess
 import sys
 import tempfile
 import time
@@ -47,17 +46,24 @@ def heavy_scenes() -> dict:
     return {n: s for n, s in shipped_scenes().items() if s.kind == "hybrid-burrow" and s.heavy}
 
 
-def _git(*args) -> str:
-    try:
-        return subprocess.run(["git", "-C", str(REPO), *args], capture_output=True, text=True, timeout=10).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return ""
+class ArchiveInputError(ValueError):
+    """The harness output cannot be archived (one line: what is wrong, what to do)."""
 
 
 def add(out_dir: Path) -> list[str]:
-    """Archive every heavy hybrid scene that finished (status not error) in the harness output out_dir."""
+    """Archive every heavy hybrid scene that finished (status not error) in the harness output out_dir, with
+    the provenance the run started with (its commit, dirty flag and code hash: a commit made while the run
+    went on is not its code)."""
     from .environment import liggghts_version
-    summary = json.loads((out_dir / "summary.json").read_text())
+    try:
+        summary = json.loads((Path(out_dir) / "summary.json").read_text())
+    except (OSError, ValueError) as e:
+        raise ArchiveInputError(f"{out_dir}/summary.json is not a harness output ({type(e).__name__}); run "
+                                "`make hybrid-heavy`") from None
+    start = (summary.get("history") or {}).get("provenance") or {}
+    if "hybrid_code_hash_at_start" not in summary or "commit" not in start:
+        raise ArchiveInputError(f"{out_dir}/summary.json has no provenance from the start of the run (a harness "
+                                "output without hybrid scenes, or an older one); run `make hybrid-heavy`")
     done = []
     for name, scene in heavy_scenes().items():
         e = summary["scenes"].get(name)
@@ -65,8 +71,9 @@ def add(out_dir: Path) -> list[str]:
             continue
         table = out_dir / "scenes" / name / "hybrid.csv"
         record = {"scene": name, "status": e["status"], "gates": e["gates"], "metrics": e["metrics"],
-                  "provenance": {"scene_hash": scene.content_hash, "code_hash": code_hash(),
-                                 "commit": _git("rev-parse", "HEAD"), "dirty": bool(_git("status", "--porcelain")),
+                  "provenance": {"scene_hash": scene.content_hash, "code_hash": summary["hybrid_code_hash_at_start"],
+                                 "commit": start["commit"], "dirty": start.get("dirty"),
+                                 "started_utc": summary.get("started_utc"),
                                  "liggghts": liggghts_version(), "wall_s": e.get("wall_s"),
                                  "archived_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
                                  "command": "python -m validation run hybrid-heavy"}}
@@ -169,7 +176,11 @@ def main(argv=None) -> int:
         print(f"error: {out} holds no summary.json of a harness run (run: python -m validation run hybrid-heavy "
               f"--out {out})", file=sys.stderr)
         return 2
-    names = add(out)
+    try:
+        names = add(out)
+    except ArchiveInputError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
     print(f"archived: {', '.join(names) or 'nothing (no heavy hybrid scene finished there)'}")
     return 0
 

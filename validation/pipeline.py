@@ -342,6 +342,13 @@ def validate(targets: list[str], out="build/validate", jobs: int | None = None, 
     main_thread = threading.current_thread() is threading.main_thread()
     previous = lifecycle.install_signal_handlers() if main_thread else {}
     started = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+    # the code that computes the figures is the code at the start: a commit made while a long run goes on
+    # must not be written into its record
+    prov_start = history.provenance()
+    hybrid_hash = None
+    if any(s.kind == "hybrid-burrow" for s in sel.scenes):
+        from .hybrid_archive import code_hash
+        hybrid_hash = code_hash()
     t0 = time.perf_counter()
     tmp = lifecycle.make_temp_dir(out.parent, "validate")
     try:
@@ -353,12 +360,14 @@ def validate(targets: list[str], out="build/validate", jobs: int | None = None, 
         summary = {"schema_version": SCHEMA_VERSION, "exit_status": None, "suite": sel.label,
                    "started_utc": started, "compare_history": compare, "scenes": entries,
                    "published_references": as_records()}
+        if hybrid_hash is not None:
+            summary["hybrid_code_hash_at_start"] = hybrid_hash
         from reports.scene_report import write_figures
         write_figures(tmp, summary)                    # the slow part of the report, before history
         # from here to the folder's swap, a signal waits: the run is recorded and written whole or not at all
         with lifecycle.signals_blocked(collect=True) as held:
             rec = history.record_run(history_db, sel.label, started, time.perf_counter() - t0, entries, scenes,
-                                     compare, exit_status)
+                                     compare, exit_status, prov_start)
             summary["exit_status"] = rec["exit_status"]
             summary["wall_s"] = time.perf_counter() - t0
             summary["history"] = {"db": str(history_db), "run_id": rec["run_id"], "drift": rec["drift"],
