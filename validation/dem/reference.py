@@ -431,7 +431,7 @@ def archived_failure(folder: Path, case: "Case", seed: int, deck_dir: Path | Non
 
 
 def record_failure(archive: Path, case: "Case", seed: int, error_line: str, wall_s: float | None,
-                   cpu_s: float | None = None) -> Path:
+                   cpu_s: float | None = None, code_hash: str | None = None) -> Path:
     """Archive a reproducible failure of (case, seed) as data (failed.json beside where its run would be):
     the build skips it while its provenance matches (``--retry-failed`` reruns it) and the summary lists it.
     Never over a finished run."""
@@ -440,7 +440,7 @@ def record_failure(archive: Path, case: "Case", seed: int, error_line: str, wall
         raise ValueError(f"{dest} holds a finished run; a failure is not recorded over it")
     dest.mkdir(parents=True, exist_ok=True)
     rec = {"case": case.name, "seed": seed, "error": error_line,
-           "provenance": {"run_code_hash": run_code_hash(case, seed), "deck_hash": deck_hash(), "seed": seed,
+           "provenance": {"run_code_hash": code_hash or run_code_hash(case, seed), "deck_hash": deck_hash(), "seed": seed,
                           "ranks": case.ranks, "wall_s": wall_s, "cpu_s": cpu_s,
                           "recorded_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
                           "host_cpus": os.cpu_count(), "machine": platform.machine()},
@@ -479,6 +479,8 @@ def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float
     bed = case.bed_for(seed)
     t_start = time.time()
     load0 = os.getloadavg()[0]
+    # the provenance of what LIGGGHTS reads, taken before it reads it (an edit during the run is not its code)
+    code_hash, decks = run_code_hash(case, seed), deck_hash()
     cached = ensure_bed(bed, ranks=case.ranks, timeout_s=timeout_s, progress=progress)
     out = work / f"{case.name}-{seed}"
     if out.exists():
@@ -488,7 +490,7 @@ def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float
         df = run_scene(case.scene, bed, out, ranks=case.ranks, timeout_s=timeout_s, progress=progress)
     except LiggghtsError as exc:
         if exc.reproducible:
-            record_failure(archive, case, seed, exc.error_line, time.monotonic() - t0)
+            record_failure(archive, case, seed, exc.error_line, time.monotonic() - t0, code_hash=code_hash)
         raise
     wall = time.monotonic() - t0
     load1 = os.getloadavg()[0]
@@ -498,7 +500,7 @@ def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float
     record = {
         "case": case.name, "seed": seed, "facts": facts,
         "provenance": {
-            "run_code_hash": run_code_hash(case, seed), "deck_hash": deck_hash(), "seed": seed,
+            "run_code_hash": code_hash, "deck_hash": decks, "seed": seed,
             "liggghts_version": liggghts_version(out / "log.foot"), "wall_s": wall,
             "cpu_s": df.attrs.get("cpu_s"), "peak_rss_mb": df.attrs.get("peak_rss_mb"),
             "bed_build_wall_s": cached.manifest.get("build_wall_s"), "bed_key": cached.folder.name,
