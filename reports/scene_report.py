@@ -598,13 +598,16 @@ def _dem_check_section(root: Path | None = None) -> str:
              f"{check.CHECK_PAIR} pair of {check.CHECK_DESIGN} at a {check.CHECK_STROKE_MM:g} mm stroke over "
              f"{check.CHECK_CYCLES} cycles; E = S - D of the resistance and the angle, S the law (calibrated or "
              f"the paper's) on the same legs from rest, D the DEM, in each window of "
-             f"{check.REVERSAL_WINDOW_MM:g} mm after a reversal (clipped to the leg).</p>")
+             f"{check.REVERSAL_WINDOW_MM:g} mm after a reversal (clipped to the leg; the leg length is the "
+             f"DEM's, first seed). Both laws move the foot by the paper's kinematics theta(x), so their angle E is "
+             f"the same.</p>")
     if res["status"] != "done":
         return head + about + f"<p><b>Not run yet</b>: {html.escape(res['note'])}.</p></section>"
     rows = []
     for r in check.as_frame(res).itertuples():
-        rows.append("<tr>" + text_cell(r.law) + text_cell(f"{r.leg} ({r.kind}, {r.mode})") + cell(r.leg_mm, 3, "mm")
-                    + cell(r.window_mm, 3, "mm") + cell(r.force_N_E_at_reversal_mean, 3, "N")
+        rows.append("<tr>" + text_cell(r.law) + text_cell(f"{r.leg} ({r.kind}, {r.mode})")
+                    + f"<td class=\"n\">{r.leg_mm:.1f} mm</td><td class=\"n\">{r.window_mm:.1f} mm</td>"
+                    + cell(r.force_N_E_at_reversal_mean, 3, "N")
                     + cell(r.force_N_mean_E_in_window_mean, 3, "N") + cell(r.force_N_mean_E_in_window_sd, 2, "N", "one seed")
                     + cell(r.theta_deg_mean_E_in_window_mean, 3, "deg")
                     + cell(r.theta_deg_mean_E_in_window_sd, 2, "deg", "one seed") + "</tr>")
