@@ -1,5 +1,6 @@
 """A cost ladder's part of the report (validation.cost, issue 13): error against wall time, log-log, one marker
-per fidelity, the front drawn, and the points' table (cost, error, fresh or archived)."""
+per fidelity, each point numbered by its row of the table, the front drawn, and the points' table (cost, error,
+fresh or archived)."""
 from __future__ import annotations
 
 import html
@@ -40,7 +41,7 @@ def figure(folder: Path, metrics: dict) -> Path:
     for ax, (label, scalar, bar) in zip(axes[0], panels):
         seen, placed = set(), []
         floor = min((scalar(p) for p in pts if scalar(p)), default=1e-3) / 10
-        for p in pts:
+        for number, p in enumerate(pts, 1):
             e = scalar(p)
             if e is None or not p.get("wall_s"):
                 continue
@@ -50,11 +51,12 @@ def figure(folder: Path, metrics: dict) -> Path:
                         mfc="none" if not p["fresh"] else col, ms=7, capsize=3,
                         label=p["fidelity"] if p["fidelity"] not in seen else None)
             seen.add(p["fidelity"])
-            # labels of points within a tenth of a decade of an earlier one's are stacked below it, not overprinted
+            # each point carries its row number of the table below the figure; numbers of points within a
+            # tenth of a decade of an earlier one's are set beside it, not over it
             at = (math.log10(p["wall_s"]), math.log10(shown))
-            stack = sum(abs(at[0] - q[0]) < 0.6 and abs(at[1] - q[1]) < 0.1 for q in placed)
+            stack = sum(abs(at[0] - q[0]) < 0.15 and abs(at[1] - q[1]) < 0.06 for q in placed)
             placed.append(at)
-            ax.annotate(p["setting"][:50], (p["wall_s"], shown), fontsize=6, xytext=(4, 2 - 8 * stack),
+            ax.annotate(str(number), (p["wall_s"], shown), fontsize=7, xytext=(5 + 9 * stack, 2),
                         textcoords="offset points")
         front = [next(p for p in pts if p["setting"] == s) for s in _front(metrics, scalar)]
         if front:
@@ -79,16 +81,17 @@ def _front(metrics: dict, scalar) -> list[str]:
 def section(folder: Path, metrics: dict, img) -> str:
     """The ladder's HTML: its figure and its table."""
     panels = _axes(metrics)
-    head = ["fidelity", "setting", "wall s", "CPU s", "peak MB", "fresh"] + [p[0] for p in panels] + ["note"]
+    head = ["#", "fidelity", "setting", "wall s", "CPU s", "peak MB", "fresh"] + [p[0] for p in panels] + ["note"]
     rows = []
-    for p in metrics["pareto"]:
+    for number, p in enumerate(metrics["pareto"], 1):
         errs = "".join(f"<td class='n'>{_num(s(p))}{(' ± ' + _num(b(p), 2)) if b(p) else ''}</td>" for _, s, b in panels)
         fresh = "fresh" if p["fresh"] else ("archived, STALE" if p.get("stale") else "archived")
-        rows.append(f"<tr><td>{html.escape(p['fidelity'])}</td><td>{html.escape(p['setting'])}</td>"
+        rows.append(f"<tr><td class='n'>{number}</td><td>{html.escape(p['fidelity'])}</td><td>{html.escape(p['setting'])}</td>"
                     f"<td class='n'>{_num(p['wall_s'], 4)}</td><td class='n'>{_num(p['cpu_s'], 4)}</td>"
                     f"<td class='n'>{_num(p['peak_rss_mb'], 4)}</td><td>{fresh}</td>{errs}"
                     f"<td>{html.escape(p.get('note', ''))}</td></tr>")
-    out = [img(folder / "pareto.png", f"cost ladder {metrics['ladder']}: error against wall time"),
+    out = [img(folder / "pareto.png", f"cost ladder {metrics['ladder']}: error against wall time (each point's "
+               "number is its row in the table)"),
            "<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>" + "".join(rows) + "</table>"]
     fronts = [(label, _front(metrics, s)) for label, s, _ in panels]
     out.append("<p>" + "; ".join(f"front of {html.escape(label)}: {html.escape(' → '.join(f))}" for label, f in fronts)
