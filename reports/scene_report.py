@@ -620,6 +620,16 @@ def _dem_check_section(root: Path | None = None) -> str:
     closer = ("<p>Mean |E| of the force over the reversal windows (legs 1 on): "
               + "; ".join(f"{html.escape(law)} {html.escape(num(v, 3, 'N'))}" for law, v in check.mean_abs_force_E(res).items())
               + ".</p>")
+    sens = check.kinematics_sensitivity()
+    sens_rows = ["<tr>" + text_cell(r["kinematics"]) + cell(r["theta_min_deg"], 3, "deg")
+                 + cell(r["opening_distance_mm"], 3, "mm") + cell(r["closing_distance_mm"], 3, "mm")
+                 + cell(r["stroke_mm"], 3, "mm") + cell(100 * r["translation_ratio"], 3, "%")
+                 + cell(None if r["translation_ratio_u"] is None else 100 * r["translation_ratio_u"], 2, "%", "one seed")
+                 + "</tr>" for r in sens]
+    closer += ("<p>R_T of 45-FJ with the calibrated law on the experiment's kinematics (the prediction table's) and "
+               "on the DEM reference's own (the foot the calibration's forces were measured on):</p>"
+               + _table(["kinematics", "theta_min", "opening distance", "closing distance", "stroke", "R_T (periodic)",
+                         "u over seeds"], sens_rows))
     return (head + about + f"<p>Case {html.escape(res['case'])}: legs {html.escape(legs)} mm from "
             f"{html.escape(num(res['motion']['theta_start_deg'], 3, 'deg'))}; seeds "
             f"{len(res['seeds'])} of {res['seeds_planned']}; calibration {html.escape(str(res['calibration_archive_digest']))}.</p>"

@@ -104,10 +104,31 @@ def test_the_readme_block_is_the_archives_and_the_table_shows_the_synthetic_offs
     assert ReadmeBlock(C.README_BLOCK_NAME).read(REPO / "README.md") == C.readme_table().strip()
     runs, m = synthetic_check
     res = C.analyse(runs, calibration=FIX)
-    text = C.readme_table(res)
+    text = C.readme_table(res, sensitivity=[])
     rows = [ln for ln in text.splitlines() if ln.startswith(f"| {OFFSET_LEG} (reversal")]
     cal = [ln for ln in rows if "| dem-calibrated |" in ln][0]
     # E of the offset leg: seeds 0 and -0.5 N, mean -0.25 ± 0.35 N
     assert "| -0.25 ± 0.35 |" in cal and len(rows) == len(C.LAWS)
     e = C.mean_abs_force_E(res)
     assert set(e) == set(C.LAWS) and e["dem-calibrated"] == pytest.approx(OFFSET_N / 2 / 5, abs=0.01)
+
+
+def test_kinematics_sensitivity_maps_the_dem_facts_into_the_design_in_si():
+    """With the experiment's own kinematics written as DEM facts (a SYNTHETIC summary), the 'DEM' rows are the
+    experiment's rows exactly (units: deg and mm into rad and m); a smaller closed angle changes R_T."""
+    from rft_model import design
+    d = design("45-FJ")
+    same = {"experiment_comparison": [
+        {"id": "theta_min_45FJ", "S": math.degrees(d.theta_min_rad)},
+        {"id": "opening_distance_45FJ", "S": d.opening_distance_m * 1e3},
+        {"id": "closing_distance_45FJ", "S": d.closing_distance_m * 1e3}]}
+    rows = C.kinematics_sensitivity(FIX, same)
+    half = len(rows) // 2
+    assert half == len(C.SENSITIVITY_STROKES_MM)
+    for a, b in zip(rows[:half], rows[half:]):
+        assert a["translation_ratio"] == pytest.approx(b["translation_ratio"], rel=1e-12, abs=1e-15)
+    other = json.loads(json.dumps(same))
+    other["experiment_comparison"][0]["S"] = 1.0
+    assert C.kinematics_sensitivity(FIX, other)[half]["translation_ratio"] != rows[0]["translation_ratio"]
+    with pytest.raises(ValueError, match="no theta_min_45FJ"):
+        C.dem_kinematics_design({"experiment_comparison": []})

@@ -232,13 +232,57 @@ def mean_abs_force_E(result: dict) -> dict:
             for law, rows in (result.get("legs") or {}).items()}
 
 
+#: The DEM reference's own kinematics of 45-FJ (validation/reference-data/dem/summary.json,
+#: experiment_comparison: the mean over its pours), as design fields: (row id, factor to SI).
+DEM_KINEMATICS = {"theta_min_rad": ("theta_min_45FJ", math.pi / 180.0),
+                  "opening_distance_m": ("opening_distance_45FJ", 1e-3),
+                  "closing_distance_m": ("closing_distance_45FJ", 1e-3)}
+SENSITIVITY_STROKES_MM = (100.0, 30.0)
+
+
+def dem_kinematics_design(summary: dict | None = None):
+    """45-FJ with the kinematics the DEM reference measured (theta_min, opening and closing distance) in place
+    of the experiment's (rft_model.designs): the foot the calibration's forces were measured on."""
+    from dataclasses import replace
+
+    from rft_model import design
+    from .reference import ARCHIVE_DIR
+    summary = summary if summary is not None else json.loads((ARCHIVE_DIR / "summary.json").read_text())
+    rows = {r["id"]: r for r in summary.get("experiment_comparison", [])}
+    missing = [rid for rid, _ in DEM_KINEMATICS.values() if rows.get(rid, {}).get("S") is None]
+    if missing:
+        raise ValueError(f"the DEM reference summary has no {', '.join(missing)}; build it with `make dem-reference`")
+    return replace(design(CHECK_DESIGN), **{f: rows[rid]["S"] * k for f, (rid, k) in DEM_KINEMATICS.items()})
+
+
+def kinematics_sensitivity(calibration: dict | None = None, summary: dict | None = None) -> list[dict]:
+    """R_T of 45-FJ (periodic, ± u over the calibration's seeds) with the calibrated law on the experiment's
+    kinematics (the prediction table's) and on the DEM reference's own (dem_kinematics_design), at
+    SENSITIVITY_STROKES_MM: which way kinematics consistent with the DEM move the prediction.  Every input is
+    the DEM archive or the design table; nothing is fitted to a published R_T."""
+    from rft_model import design
+    from rft_model.dem_law import load_calibration, predict
+    from rft_model.references import paper_period_s
+    cal = calibration if calibration is not None else load_calibration()
+    out = []
+    for name, d in (("experiment's (the prediction table)", design(CHECK_DESIGN)),
+                    ("the DEM reference's", dem_kinematics_design(summary))):
+        for st in SENSITIVITY_STROKES_MM:
+            r, u = predict(d, st * 1e-3, paper_period_s(st), calibration=cal)
+            out.append({"kinematics": name, "stroke_mm": st, "theta_min_deg": math.degrees(d.theta_min_rad),
+                        "opening_distance_mm": d.opening_distance_m * 1e3, "closing_distance_mm": d.closing_distance_m * 1e3,
+                        "translation_ratio": r.translation_ratio, "translation_ratio_u": u["translation_ratio_u"]})
+    return out
+
+
 README_BLOCK_NAME = "dem-check-table"
 
 
-def readme_table(result: dict | None = None) -> str:
+def readme_table(result: dict | None = None, sensitivity: list[dict] | None = None) -> str:
     """README.md's generated block of the check (the archive is its one source; a test holds the README to
     it): per leg and law, E = S - D of the force at the reversal and its mean in the window, and the mean E
-    of the angle in the window, each the mean ± sd over the seeds."""
+    of the angle in the window, each the mean ± sd over the seeds; then kinematics_sensitivity (or the rows
+    given)."""
     res = analyse() if result is None else result
     if res["status"] != "done":
         return f"Not run yet: {res['note']}."
@@ -259,6 +303,13 @@ def readme_table(result: dict | None = None) -> str:
                        f"{pm(r['theta_deg']['mean_E_in_window'], '.1f')} |")
     out += ["", "Mean |E| of the force over the reversal windows (legs 1 on): "
             + "; ".join(f"{law} {v:.2f} N" for law, v in mean_abs_force_E(res).items()) + "."]
+    out += ["", "R_T of 45-FJ with the calibrated law on the experiment's kinematics and on the DEM reference's own "
+            "(`kinematics_sensitivity`; periodic, ± u over the calibration's seeds):", "",
+            "| kinematics | theta_min | opening distance | closing distance | stroke | R_T |", "| --- | --- | --- | --- | --- | --- |"]
+    for r in kinematics_sensitivity() if sensitivity is None else sensitivity:
+        u = "" if r["translation_ratio_u"] is None else f" ± {100 * r['translation_ratio_u']:.1f}"
+        out.append(f"| {r['kinematics']} | {r['theta_min_deg']:.1f} deg | {r['opening_distance_mm']:.1f} mm | "
+                   f"{r['closing_distance_mm']:.1f} mm | {r['stroke_mm']:g} mm | {100 * r['translation_ratio']:.1f}{u} % |")
     return "\n".join(out)
 
 
