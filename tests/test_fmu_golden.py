@@ -60,11 +60,17 @@ def test_fmu_matches_golden(name, version):
             assert H.rel_err(r[c], gold[c]) <= RTOL, (name, c)
 
 
+#: rft_model against its own archived output on another CPU: a change of the physics is many orders above this
+GOLDEN_REPRODUCE_RTOL = 1e-12
+
+
 @pytest.mark.parametrize("name", list(G.SCENARIOS))
 def test_golden_is_still_the_rft_model_reference(name):
-    """The CSVs are rft_model's output (regenerate with `python -m fmu.make_golden` if rft_model changes)."""
+    """The CSVs are rft_model's output (regenerate with `python -m fmu.make_golden` if rft_model changes), to
+    GOLDEN_REPRODUCE_RTOL: not bitwise, because numpy picks its sin/exp kernels by the CPU's SIMD level at run
+    time (X86_V3 and X86_V4 machines differ in the last bit; seen here, 1.2e-16 relative in one angle of 801)."""
     desc, sv, n_cycles = G.SCENARIOS[name]
     gold = read_csv(G.GOLDEN / f"{name}.csv")
     ref = G.reference(sv, n_cycles)
     for c in G.COLUMNS:
-        np.testing.assert_array_equal(ref[c], gold[c], err_msg=c)
+        np.testing.assert_allclose(ref[c], gold[c], rtol=GOLDEN_REPRODUCE_RTOL, atol=1e-15, err_msg=c)
