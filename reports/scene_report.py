@@ -10,9 +10,11 @@ computes nothing of its own.
 from __future__ import annotations
 
 import base64
+import hashlib
 import html
 import json
 import math
+import os
 from pathlib import Path
 
 import matplotlib
@@ -588,9 +590,10 @@ def _fig_dem_check(path: Path, hist: dict):
     fig.tight_layout(); fig.savefig(path, dpi=90); plt.close(fig)
 
 
-def _dem_check_section(root: Path | None = None) -> str:
-    """Issue 10, item 4: the DEM check of the calibrated law (validation.dem.check), from the archive; it
-    says "not run yet" until its runs are archived.  With root, its figure is written there."""
+def _dem_check_parts() -> tuple[str, bytes | None]:
+    """The DEM check's section without its closing tag, and its figure's PNG (None until it has run)."""
+    import io
+
     from validation.dem import check
     res = check.analyse()
     head = "<section id=\"dem-check\" class=\"scene\"><h3>DEM check of the calibrated law</h3>"
@@ -602,7 +605,7 @@ def _dem_check_section(root: Path | None = None) -> str:
              f"DEM's, first seed). Both laws move the foot by the paper's kinematics theta(x), so their angle E is "
              f"the same.</p>")
     if res["status"] != "done":
-        return head + about + f"<p><b>Not run yet</b>: {html.escape(res['note'])}.</p></section>"
+        return head + about + f"<p><b>Not run yet</b>: {html.escape(res['note'])}.</p>", None
     rows = []
     for r in check.as_frame(res).itertuples():
         rows.append("<tr>" + text_cell(r.law) + text_cell(f"{r.leg} ({r.kind}, {r.mode})")
@@ -612,11 +615,8 @@ def _dem_check_section(root: Path | None = None) -> str:
                     + cell(r.theta_deg_mean_E_in_window_mean, 3, "deg")
                     + cell(r.theta_deg_mean_E_in_window_sd, 2, "deg", "one seed") + "</tr>")
     legs = ", ".join(f"{x * 1e3:.1f}" for x in res["motion"]["legs_m"])
-    fig = ""
-    if root is not None:
-        _fig_dem_check(Path(root) / "dem_check.png", check.histories())
-        fig = _img(Path(root) / "dem_check.png", "DEM check: force and angle histories of every seed against "
-                   "the calibrated and the paper law on the same legs")
+    png = io.BytesIO()
+    _fig_dem_check(png, check.histories())
     closer = ("<p>Mean |E| of the force over the reversal windows (legs 1 on): "
               + "; ".join(f"{html.escape(law)} {html.escape(num(v, 3, 'N'))}" for law, v in check.mean_abs_force_E(res).items())
               + ".</p>")
@@ -634,7 +634,53 @@ def _dem_check_section(root: Path | None = None) -> str:
             f"{html.escape(num(res['motion']['theta_start_deg'], 3, 'deg'))}; seeds "
             f"{len(res['seeds'])} of {res['seeds_planned']}; calibration {html.escape(str(res['calibration_archive_digest']))}.</p>"
             + _table(["law", "leg", "leg length", "window", "E force at the reversal", "mean E force in window",
-                      "sd over seeds", "mean E angle in window", "sd over seeds"], rows) + closer + fig + "</section>")
+                      "sd over seeds", "mean E angle in window", "sd over seeds"], rows) + closer), png.getvalue()
+
+
+REPO = Path(__file__).resolve().parents[1]
+#: A cache, not data: the DEM check's section as computed from its inputs and code (sha256 of their bytes),
+#: so that every report after the first costs a file read, not seconds of re-analysis; safe to delete.
+DEM_CHECK_CACHE = REPO / "build" / "report-cache" / "dem-check.json"
+DEM_CHECK_CODE = ("validation/dem/check.py", "validation/compare.py", "reports/scene_report.py")
+
+
+def _dem_check_key() -> str:
+    from validation.dem import check
+    h = hashlib.sha256()
+    code = sorted((REPO / "rft_model").glob("*.py")) + [REPO / c for c in DEM_CHECK_CODE]
+    for p in code + check.inputs():
+        h.update(str(p.resolve()).encode())
+        h.update(p.read_bytes() if p.exists() else b"absent")
+    return h.hexdigest()
+
+
+def _dem_check_section(root: Path | None = None) -> str:
+    """Issue 10, item 4: the DEM check of the calibrated law (validation.dem.check), from the archive; it
+    says "not run yet" until its runs are archived.  With root, its figure is written there.  Computed once
+    per state of its inputs and code (DEM_CHECK_CACHE)."""
+    key = _dem_check_key()
+    try:
+        cached = json.loads(DEM_CHECK_CACHE.read_text())
+    except (OSError, ValueError):
+        cached = {}
+    if cached.get("key") == key:
+        text, png = cached["html"], (base64.b64decode(cached["png"]) if cached.get("png") else None)
+    else:
+        text, png = _dem_check_parts()
+        try:
+            DEM_CHECK_CACHE.parent.mkdir(parents=True, exist_ok=True)
+            tmp = DEM_CHECK_CACHE.with_name(f".{DEM_CHECK_CACHE.name}.{os.getpid()}.tmp")
+            tmp.write_text(json.dumps({"key": key, "html": text,
+                                       "png": base64.b64encode(png).decode("ascii") if png else None}))
+            os.replace(tmp, DEM_CHECK_CACHE)
+        except OSError:
+            pass                                     # a read-only tree: the section is still right, only slower
+    fig = ""
+    if root is not None and png:
+        (Path(root) / "dem_check.png").write_bytes(png)
+        fig = _img(Path(root) / "dem_check.png", "DEM check: force and angle histories of every seed against "
+                   "the calibrated and the paper law on the same legs")
+    return text + fig + "</section>"
 
 
 def _dem_reference_section() -> str:

@@ -132,3 +132,24 @@ def test_kinematics_sensitivity_maps_the_dem_facts_into_the_design_in_si():
     assert C.kinematics_sensitivity(FIX, other)[half]["translation_ratio"] != rows[0]["translation_ratio"]
     with pytest.raises(ValueError, match="no theta_min_45FJ"):
         C.dem_kinematics_design({"experiment_comparison": []})
+
+
+def test_the_reports_dem_check_section_is_computed_once_per_state_of_its_inputs(tmp_path, monkeypatch):
+    """The report caches the section by the sha256 of its inputs and code: a second report reads it, a changed
+    input or a cache written for other inputs recomputes it.  (The section's content is the stub here.)"""
+    from reports import scene_report as R
+    calls = []
+    monkeypatch.setattr(R, "_dem_check_parts", lambda: (calls.append(1), ("<section>stub", b"png-bytes"))[1])
+    monkeypatch.setattr(R, "DEM_CHECK_CACHE", tmp_path / "cache" / "dem-check.json")
+    data = tmp_path / "table.csv.gz"
+    data.write_bytes(b"1")
+    monkeypatch.setattr(C, "inputs", lambda runs=None: [data])
+    first = R._dem_check_section(tmp_path)
+    assert first.startswith("<section>stub") and first.endswith("</section>") and len(calls) == 1
+    assert (tmp_path / "dem_check.png").read_bytes() == b"png-bytes"
+    assert R._dem_check_section(tmp_path) == first and len(calls) == 1          # read from the cache
+    data.write_bytes(b"2")
+    R._dem_check_section(tmp_path)
+    assert len(calls) == 2                                                      # an input changed
+    R.DEM_CHECK_CACHE.write_text(json.dumps({"key": "0" * 64, "html": "<section>other", "png": None}))
+    assert R._dem_check_section(None) == "<section>stub</section>" and len(calls) == 3

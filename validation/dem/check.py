@@ -47,6 +47,8 @@ LAW_POINTS_PER_LEG = 401
 ALIGN_POINTS = 201
 CASE_PREFIX = "check-calibrated"
 LAWS = ("dem-calibrated", "paper")
+#: The check's case at the reference grain (check_cases names it the same way for any grain).
+CHECK_CASE = f"{CASE_PREFIX}-{CHECK_DESIGN}-{CHECK_STROKE_MM:g}mm-buried-d4"
 
 
 def predicted_motion(calibration: dict | None = None) -> dict:
@@ -140,6 +142,17 @@ def compare_run(dem_legs: list[dict], laws: dict, motion: dict) -> dict:
     return out
 
 
+def inputs(runs: Path | None = None) -> list[Path]:
+    """Every file the check's analysis, histories and kinematics_sensitivity read: the calibration, the DEM
+    reference summary, and the check case's archived runs (what a cache of their results is keyed on)."""
+    from rft_model.dem_fit import ARCHIVE_RUNS
+    from rft_model.dem_law import CALIBRATION_FILE
+    from .reference import ARCHIVE_DIR
+    folder = Path(runs or ARCHIVE_RUNS) / CHECK_CASE
+    runs_files = sorted(p for p in folder.glob("*/*") if p.name in ("run.json", "table.csv.gz")) if folder.is_dir() else []
+    return [Path(CALIBRATION_FILE), ARCHIVE_DIR / "summary.json", *runs_files]
+
+
 def _runs_of(runs: Path, case: str) -> list[int]:
     folder = Path(runs) / case
     if not folder.is_dir():
@@ -159,7 +172,7 @@ def analyse(runs: Path | None = None, calibration: dict | None = None, case: str
     except CalibrationMissing as e:
         return {"status": "calibration needed", "note": f"{e}; the check's legs come from the calibration"}
     motion = predicted_motion(cal)
-    name = case or f"{CASE_PREFIX}-{CHECK_DESIGN}-{CHECK_STROKE_MM:g}mm-buried-d4"
+    name = case or CHECK_CASE
     seeds = _runs_of(runs, name)
     base = {"case": name, "motion": {k: motion[k] for k in ("legs_m", "first_dir", "modes", "theta_start_deg")},
             "calibration_archive_digest": cal["archive_digest"], "window_mm": REVERSAL_WINDOW_MM,
@@ -197,7 +210,7 @@ def histories(runs: Path | None = None, calibration: dict | None = None, case: s
     runs = Path(runs or ARCHIVE_RUNS)
     cal = calibration if calibration is not None else load_calibration()
     motion = predicted_motion(cal)
-    name = case or f"{CASE_PREFIX}-{CHECK_DESIGN}-{CHECK_STROKE_MM:g}mm-buried-d4"
+    name = case or CHECK_CASE
     seeds = _runs_of(runs, name)
     if not seeds:
         return {}
