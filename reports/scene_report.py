@@ -638,43 +638,47 @@ def _dem_check_parts() -> tuple[str, bytes | None]:
 
 
 REPO = Path(__file__).resolve().parents[1]
-#: A cache, not data: the DEM check's section as computed from its inputs and code (sha256 of their bytes),
-#: so that every report after the first costs a file read, not seconds of re-analysis; safe to delete.
-DEM_CHECK_CACHE = REPO / "build" / "report-cache" / "dem-check.json"
-DEM_CHECK_CODE = ("validation/dem/check.py", "validation/compare.py", "reports/scene_report.py")
+#: A cache, not data: each archive section of the report as computed from its inputs and code (keyed by the
+#: sha256 of their bytes), so that every report after the first costs a file read, not seconds of re-analysis
+#: and figures; safe to delete.
+REPORT_CACHE = REPO / "build" / "report-cache"
+#: The code every cached section depends on, besides its own inputs (globs under the repository).
+SECTION_CODE = ("rft_model/*.py", "validation/compare.py", "validation/dem/*.py", "reports/*.py", "liggghts_inputs/*")
 
 
-def _dem_check_key() -> str:
-    from validation.dem import check
+def _cached_section(name: str, inputs: list[Path], compute) -> tuple[str, bytes | None]:
+    """compute() -> (html, png or None), once per state of inputs and SECTION_CODE (REPORT_CACHE/name.json)."""
     h = hashlib.sha256()
-    code = sorted((REPO / "rft_model").glob("*.py")) + [REPO / c for c in DEM_CHECK_CODE]
-    for p in code + check.inputs():
-        h.update(str(p.resolve()).encode())
+    code = sorted(p for g in SECTION_CODE for p in REPO.glob(g) if p.is_file())
+    for p in code + list(inputs):
+        h.update(str(Path(p).resolve()).encode())
         h.update(p.read_bytes() if p.exists() else b"absent")
-    return h.hexdigest()
+    key = h.hexdigest()
+    path = REPORT_CACHE / f"{name}.json"
+    try:
+        cached = json.loads(path.read_text())
+    except (OSError, ValueError):
+        cached = {}
+    if cached.get("key") == key:
+        return cached["html"], (base64.b64decode(cached["png"]) if cached.get("png") else None)
+    text, png = compute()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps({"key": key, "html": text,
+                                   "png": base64.b64encode(png).decode("ascii") if png else None}))
+        os.replace(tmp, path)
+    except OSError:
+        pass                                         # a read-only tree: the section is still right, only slower
+    return text, png
 
 
 def _dem_check_section(root: Path | None = None) -> str:
     """Issue 10, item 4: the DEM check of the calibrated law (validation.dem.check), from the archive; it
     says "not run yet" until its runs are archived.  With root, its figure is written there.  Computed once
-    per state of its inputs and code (DEM_CHECK_CACHE)."""
-    key = _dem_check_key()
-    try:
-        cached = json.loads(DEM_CHECK_CACHE.read_text())
-    except (OSError, ValueError):
-        cached = {}
-    if cached.get("key") == key:
-        text, png = cached["html"], (base64.b64decode(cached["png"]) if cached.get("png") else None)
-    else:
-        text, png = _dem_check_parts()
-        try:
-            DEM_CHECK_CACHE.parent.mkdir(parents=True, exist_ok=True)
-            tmp = DEM_CHECK_CACHE.with_name(f".{DEM_CHECK_CACHE.name}.{os.getpid()}.tmp")
-            tmp.write_text(json.dumps({"key": key, "html": text,
-                                       "png": base64.b64encode(png).decode("ascii") if png else None}))
-            os.replace(tmp, DEM_CHECK_CACHE)
-        except OSError:
-            pass                                     # a read-only tree: the section is still right, only slower
+    per state of its inputs and code (_cached_section)."""
+    from validation.dem import check
+    text, png = _cached_section("dem-check", check.inputs(), _dem_check_parts)
     fig = ""
     if root is not None and png:
         (Path(root) / "dem_check.png").write_bytes(png)
@@ -684,15 +688,19 @@ def _dem_check_section(root: Path | None = None) -> str:
 
 
 def _dem_reference_section() -> str:
-    """The archived DEM reference set (validation/reference-data/dem), when it holds cases: read, not rerun."""
+    """The archived DEM reference set (validation/reference-data/dem), when it holds cases: read, not rerun
+    (computed once per state of the archive and the code, _cached_section)."""
     from .dem_reference import ARCHIVE, section
-    try:
-        summary = json.loads((ARCHIVE / "summary.json").read_text())
-    except (OSError, ValueError):
-        return ""
-    if not summary.get("cases"):
-        return ""
-    return "<section id=\"dem-reference\" class=\"scene\">" + section(summary, ARCHIVE) + "</section>"
+
+    def compute():
+        try:
+            summary = json.loads((ARCHIVE / "summary.json").read_text())
+        except (OSError, ValueError):
+            return "", None
+        if not summary.get("cases"):
+            return "", None
+        return "<section id=\"dem-reference\" class=\"scene\">" + section(summary, ARCHIVE) + "</section>", None
+    return _cached_section("dem-reference", sorted(p for p in Path(ARCHIVE).rglob("*") if p.is_file()), compute)[0]
 
 
 CSS = """body{font-family:system-ui,sans-serif;max-width:1250px;margin:auto;padding:0 1em;color:#222}

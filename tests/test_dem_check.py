@@ -140,7 +140,7 @@ def test_the_reports_dem_check_section_is_computed_once_per_state_of_its_inputs(
     from reports import scene_report as R
     calls = []
     monkeypatch.setattr(R, "_dem_check_parts", lambda: (calls.append(1), ("<section>stub", b"png-bytes"))[1])
-    monkeypatch.setattr(R, "DEM_CHECK_CACHE", tmp_path / "cache" / "dem-check.json")
+    monkeypatch.setattr(R, "REPORT_CACHE", tmp_path / "cache")
     data = tmp_path / "table.csv.gz"
     data.write_bytes(b"1")
     monkeypatch.setattr(C, "inputs", lambda runs=None: [data])
@@ -151,5 +151,5 @@ def test_the_reports_dem_check_section_is_computed_once_per_state_of_its_inputs(
     data.write_bytes(b"2")
     R._dem_check_section(tmp_path)
     assert len(calls) == 2                                                      # an input changed
-    R.DEM_CHECK_CACHE.write_text(json.dumps({"key": "0" * 64, "html": "<section>other", "png": None}))
+    (R.REPORT_CACHE / "dem-check.json").write_text(json.dumps({"key": "0" * 64, "html": "<section>other", "png": None}))
     assert R._dem_check_section(None) == "<section>stub</section>" and len(calls) == 3
