@@ -58,8 +58,8 @@ def add(out_dir: Path) -> list[str]:
     try:
         summary = json.loads((Path(out_dir) / "summary.json").read_text())
     except (OSError, ValueError) as e:
-        raise ArchiveInputError(f"{out_dir}/summary.json is not a harness output ({type(e).__name__}); run "
-                                "`make hybrid-heavy`") from None
+        raise ArchiveInputError(f"{out_dir} holds no readable summary.json of a harness run ({type(e).__name__}); "
+                                f"run: python -m validation run hybrid-heavy --out {out_dir}") from None
     start = (summary.get("history") or {}).get("provenance") or {}
     if "hybrid_code_hash_at_start" not in summary or "commit" not in start:
         raise ArchiveInputError(f"{out_dir}/summary.json has no provenance from the start of the run (a harness "
@@ -172,10 +172,6 @@ def main(argv=None) -> int:
             print(f"{s:8s} {name}")
         return 0
     out = Path(args.out_dir)
-    if not (out / "summary.json").exists():
-        print(f"error: {out} holds no summary.json of a harness run (run: python -m validation run hybrid-heavy "
-              f"--out {out})", file=sys.stderr)
-        return 2
     try:
         names = add(out)
     except ArchiveInputError as e:

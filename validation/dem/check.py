@@ -118,12 +118,11 @@ def laws_for(calibration: dict):
 
 
 # --- the analysis ----------------------------------------------------------------------------------------------
-def compare_run(dem_legs: list[dict], laws: dict, motion: dict) -> dict:
-    """E per leg and law for one archived run (dem_legs: rft_model.dem_fit.legs of its table)."""
+def compare_run(dem_legs: list[dict], law_hists: dict) -> dict:
+    """E per leg and law for one archived run (dem_legs: rft_model.dem_fit.legs of its table; law_hists: each
+    law's law_history on the check's legs)."""
     out = {}
-    th0 = math.radians(motion["theta_start_deg"])
-    for name, law in laws.items():
-        hist = law_history(law, motion["legs_m"], motion["first_dir"], th0)
+    for name, hist in law_hists.items():
         rows = []
         for lg, h in zip(dem_legs, hist):
             if lg["mode"] != h["mode"]:
@@ -161,32 +160,40 @@ def _runs_of(runs: Path, case: str) -> list[int]:
                   if p.name.isdigit() and (p / "run.json").exists() and (p / "table.csv.gz").exists())
 
 
+def _archived(runs: Path | None, cal: dict, case: str | None) -> dict:
+    """What analyse and histories both read: the predicted motion, the case, its archived seeds, each seed's
+    DEM legs, and each law's history on those legs from rest (computed once per law, not per seed)."""
+    from rft_model.dem_fit import ARCHIVE_RUNS, legs, read_run
+    runs = Path(runs or ARCHIVE_RUNS)
+    motion = predicted_motion(cal)
+    name = case or CHECK_CASE
+    seeds = _runs_of(runs, name)
+    th0 = math.radians(motion["theta_start_deg"])
+    return {"motion": motion, "case": name, "seeds": seeds,
+            "dem": {s: legs(read_run(runs / name / str(s))) for s in seeds},
+            "laws": {law: law_history(m, motion["legs_m"], motion["first_dir"], th0)
+                     for law, m in laws_for(cal).items()} if seeds else {}}
+
+
 def analyse(runs: Path | None = None, calibration: dict | None = None, case: str | None = None) -> dict:
     """The check from the archive: {"status": "not run yet" | "calibration needed" | "done", ...}; with
     runs, per law and leg the seeds' mean and sd of each E, and each seed's rows."""
-    from rft_model.dem_fit import ARCHIVE_RUNS, legs, read_run
     from rft_model.dem_law import CalibrationMissing, load_calibration
-    runs = Path(runs or ARCHIVE_RUNS)
     try:
         cal = calibration if calibration is not None else load_calibration()
     except CalibrationMissing as e:
         return {"status": "calibration needed", "note": f"{e}; the check's legs come from the calibration"}
-    motion = predicted_motion(cal)
-    name = case or CHECK_CASE
-    seeds = _runs_of(runs, name)
+    data = _archived(runs, cal, case)
+    motion, name, seeds = data["motion"], data["case"], data["seeds"]
     base = {"case": name, "motion": {k: motion[k] for k in ("legs_m", "first_dir", "modes", "theta_start_deg")},
             "calibration_archive_digest": cal["archive_digest"], "window_mm": REVERSAL_WINDOW_MM,
             "seeds_planned": CHECK_SEEDS}
     if not seeds:
         return dict(base, status="not run yet", seeds=[],
                     note=f"no archived run of {name}; build it with `make dem-check`")
-    laws = laws_for(cal)
-    per_seed = {}
-    for seed in seeds:
-        run = read_run(runs / name / str(seed))
-        per_seed[str(seed)] = compare_run(legs(run), laws, motion)
+    per_seed = {str(seed): compare_run(data["dem"][seed], data["laws"]) for seed in seeds}
     summary = {}
-    for law in laws:
+    for law in data["laws"]:
         rows = []
         for j, first in enumerate(per_seed[str(seeds[0])][law]):
             row = {k: first[k] for k in ("leg", "mode", "kind", "leg_mm", "window_mm")}
@@ -205,25 +212,18 @@ def histories(runs: Path | None = None, calibration: dict | None = None, case: s
     the legs, so a reversal is a point on one axis): per archived seed the DEM's, and each law's on the same
     legs from rest.  {"travel_m": [...] per leg start, "dem": {seed: [leg...]}, "laws": {law: [leg...]}},
     each leg {"mode", "path_m", "r_N", "theta_rad"}; {} when the check has no archived run."""
-    from rft_model.dem_fit import ARCHIVE_RUNS, legs, read_run
     from rft_model.dem_law import load_calibration
-    runs = Path(runs or ARCHIVE_RUNS)
-    cal = calibration if calibration is not None else load_calibration()
-    motion = predicted_motion(cal)
-    name = case or CHECK_CASE
-    seeds = _runs_of(runs, name)
-    if not seeds:
+    data = _archived(runs, calibration if calibration is not None else load_calibration(), case)
+    if not data["seeds"]:
         return {}
-    starts = np.concatenate([[0.0], np.cumsum(motion["legs_m"])[:-1]])
+    starts = np.concatenate([[0.0], np.cumsum(data["motion"]["legs_m"])[:-1]])
 
     def on_path(rows):
         return [{"mode": r["mode"], "path_m": starts[k] + np.asarray(r["s_m"]), "r_N": np.asarray(r["r_N"]),
                  "theta_rad": np.asarray(r["theta_rad"])} for k, r in enumerate(rows)]
-    th0 = math.radians(motion["theta_start_deg"])
-    return {"travel_m": [float(x) for x in starts], "seeds": seeds, "case": name,
-            "dem": {s: on_path(legs(read_run(runs / name / str(s)))) for s in seeds},
-            "laws": {law: on_path(law_history(m, motion["legs_m"], motion["first_dir"], th0))
-                     for law, m in laws_for(cal).items()}}
+    return {"travel_m": [float(x) for x in starts], "seeds": data["seeds"], "case": data["case"],
+            "dem": {s: on_path(lg) for s, lg in data["dem"].items()},
+            "laws": {law: on_path(h) for law, h in data["laws"].items()}}
 
 
 def as_frame(result: dict) -> pd.DataFrame:
