@@ -39,7 +39,7 @@ test: setup $(TEST_DEPS)
 
 bench: setup $(BENCH_DEPS)
 	$(VPY) -m rft_model.bench --out build/bench/rft.json
-	$(VPY) -m validation.bench
+	$(VPY) -m validation bench
 
 clean:
 	rm -rf build

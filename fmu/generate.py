@@ -21,6 +21,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from rft_model import designs as D
+from rft_model import kinematics as K
 from rft_model import dem_law as DL
 from rft_model import locomotion as L
 from rft_model import media as M
@@ -710,7 +711,7 @@ def rft_constants_h() -> str:
            "static const double TREERS_B[4] = {" + ", ".join(_c(b) for b in B) + "};",
            "/* Li et al. 2013: alpha_x(pi/2, 0) per unit zeta, N/cm^3, and the conversion to N/m^3 */",
            f"#define LI2013_ALPHA_X_UNIT {_c(a_unit)}", f"#define N_PER_CM3_TO_N_PER_M3 {_c(M._N_PER_CM3_TO_N_PER_M3)}",
-           f"#define CLOSED_TOLERANCE_RAD {_c(D.CLOSED_TOLERANCE_RAD)}",
+           f"#define CLOSED_TOLERANCE_RAD {_c(K.CLOSED_TOLERANCE_RAD)}",
            "/* rft_model.locomotion: tie rule and root-finding tolerances */",
            f"#define TIE_RTOL {_c(L.TIE_RTOL)}", f"#define ROOT_XTOL {_c(L._XTOL)}", f"#define ROOT_RTOL {_c(L._RTOL)}",
            "#define ROOT_MAXITER 200", f"#define GL_N {len(x)}",

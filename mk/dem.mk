@@ -8,7 +8,7 @@
 #                      -> validation/reference-data/dem/ (each finished run written as it completes)
 # make dem-check : issue 10's DEM check of the calibrated law (needs make dem-calibration first): one foot
 #                  pair driven through the calibrated model's predicted legs, four seeds, archived like the
-#                  reference set; python -m validation.dem.check prints the comparison
+#                  reference set; python -m validation check prints the comparison
 .PHONY: dem-smoke dem-paper bench-dem dem-reference dem-check
 DEM_JOBS ?= 2
 
@@ -19,11 +19,11 @@ dem-paper: setup
 	$(VPY) -m validation run paper --out build/dem-paper --jobs $(DEM_JOBS)
 
 bench-dem: setup
-	$(VPY) -m validation.dem bench --out build/bench-dem
+	$(VPY) -m validation dem bench --out build/bench-dem
 BENCH_DEPS += bench-dem
 
 dem-reference: setup
-	$(VPY) -m validation.dem reference --jobs $(DEM_JOBS)
+	$(VPY) -m validation dem reference --jobs $(DEM_JOBS)
 
 dem-check: setup
-	$(VPY) -m validation.dem reference --plan check --jobs $(DEM_JOBS)
+	$(VPY) -m validation dem reference --plan check --jobs $(DEM_JOBS)

@@ -8,4 +8,4 @@ golden-rft: setup
 # Fit the DEM-calibrated force law to the archived DEM calibration runs (only the archive is read) and write
 # rft_model/calibration/dem_calibrated.json, its one source; says which runs are missing if any.
 dem-calibration: setup
-	$(VPY) -m rft_model.dem_fit --write
+	$(VPY) -m validation calibrate --write

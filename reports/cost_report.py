@@ -1,4 +1,4 @@
-"""A cost ladder's part of the report (validation.cost, issue 13): error against wall time, log-log, one marker
+"""A cost ladder's part of the report (validation.studies.cost, issue 13): error against wall time, log-log, one marker
 per fidelity, each point numbered by its row of the table, the front drawn, and the points' table (cost, error,
 fresh or archived)."""
 from __future__ import annotations
@@ -8,6 +8,9 @@ import math
 from pathlib import Path
 
 import matplotlib
+
+from validation.studies import cost
+from validation.studies.cost import pareto_front
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -23,7 +26,6 @@ def _num(v, digits=3, unit=""):
 
 def _axes(metrics: dict):
     """(label, scalar of a point, error bar of a point) per panel of the ladder's figure."""
-    from validation import cost
     if metrics["ladder"] == "reversal":
         return [("resistance: RMS of E against the finest DEM, N", cost.scalar_reversal,
                  lambda p: (p.get("error_bar") or {}).get("force_rms_N")),
@@ -74,7 +76,6 @@ def figure(folder: Path, metrics: dict) -> Path:
 
 
 def _front(metrics: dict, scalar) -> list[str]:
-    from validation.cost import pareto_front
     return pareto_front(metrics["pareto"], scalar)
 
 

@@ -1,6 +1,6 @@
 """The DEM reference set's section of the report: the reference facts beside the experiment, the gap-to-grain
 and grain-size studies, the cost of each trick, theta(x) of every seed.  It only plots and tabulates what
-validation.dem.reference computed (validation/reference-data/dem/summary.json); figures are embedded.
+validation.studies.dem_reference computed (validation/reference-data/dem/summary.json); figures are embedded.
 
   python -m reports.dem_reference [--archive DIR] [--out build/dem-reference-report/index.html]
   python -m reports.dem_reference --readme     # rewrite README.md's generated DEM tables from the summary
@@ -17,6 +17,10 @@ import sys
 from pathlib import Path
 
 import matplotlib
+
+from rft_model.references import published
+from validation.records import dem_archive
+from validation.spec import plans
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -52,7 +56,6 @@ def _mean_sd(stats: dict | None, digits=3) -> str:
 
 
 def _fig_gap(rows: list[dict], summary: dict) -> str | None:
-    from rft_model.references import published
     rows = [r for r in rows if r.get("theta_min_deg") is not None]
     if not rows:
         return None
@@ -111,8 +114,7 @@ def _fig_grain(study: dict) -> str | None:
 
 
 def _fig_theta(archive: Path, summary: dict) -> str | None:
-    from validation.dem import reference
-    planned = {c.name: c for c in reference.plan("all")}
+    planned = {c.name: c for c in plans.plan("all")}
     cases = [c for c in summary["cases"] if c["reference"]]
     if not cases:
         return None
@@ -120,7 +122,7 @@ def _fig_theta(archive: Path, summary: dict) -> str | None:
     for ax, leg, title in ((axes[0], 0, "opening leg (dragged in -x)"), (axes[1], 1, "closing leg (back, +x)")):
         for i, c in enumerate(cases):
             for run in c["runs"]:
-                df = reference.read_archived_table(reference.run_dir(archive, planned[c["name"]], run["seed"]))
+                df = dem_archive.read_archived_table(dem_archive.run_dir(archive, planned[c["name"]], run["seed"]))
                 part = df[df["leg"] == leg]
                 if part.empty:
                     continue
@@ -144,7 +146,7 @@ def section(summary: dict, archive: Path = ARCHIVE) -> str:
     stale = sum(c["stale_runs"] for c in summary["cases"])
     if stale:
         out.append(f"<p class='warn'><b>{stale} archived run(s) are STALE</b>: the decks or the run parameters "
-                   "changed since they ran (<code>python -m validation.dem reference --rerun-stale</code>).</p>")
+                   "changed since they ran (<code>python -m validation dem reference --rerun-stale</code>).</p>")
     failed = summary.get("failed_runs") or []
     if failed:
         out.append("<p class='warn'><b>Failed with today's decks</b> (archived as data, not rerun by the build; "

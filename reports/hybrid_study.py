@@ -1,5 +1,5 @@
 """The coupled burrower's archived stability and step-convergence study (validation/reference-data/hybrid/
-study.json, written by ``python -m validation.hybrid_study``) as tables: HTML for the validation report's
+study.json, written by ``python -m validation study hybrid``) as tables: HTML for the validation report's
 hybrid scenes, markdown for the README (between its hybrid-study markers).  It lays out what the study
 computed and computes nothing.
 
@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 from rft_model.readme_block import ReadmeBlock
+from validation.records.archives import study_status as status
 
 REPO = Path(__file__).resolve().parents[1]
 ARCHIVE = REPO / "validation" / "reference-data" / "hybrid" / "study.json"
@@ -79,7 +80,6 @@ def html_tables(study: dict) -> str:
     """The report's tables, with the study's freshness (its provenance hash against today's code: a stale
     study is shown, flagged, never silently reused; the README's copy carries no freshness, so that it does
     not change when code does)."""
-    from validation.hybrid_study import status
     t = tables(study)
     fresh = status(study) == "fresh"
     flag = ("<p>Fresh: the study's provenance hash matches today's decks, master, FMU sources and study code.</p>"

@@ -5,6 +5,7 @@ import html
 from pathlib import Path
 
 import matplotlib
+import pandas as pd
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -105,7 +106,6 @@ def write_report(out: Path, results: dict, summary: dict, extra_html: str = ""):
     _fig_stage(out, results["stage_forces"])
     _fig_rt(out, results["translation_ratios"])
     _fig_traj(out, results["trajectory_45FJ_100mm"])
-    import pandas as pd
     wm = summary["work_map"]
     pub = pd.DataFrame(summary["published"])
     page = f"""<!doctype html><html><head><meta charset="utf-8"><title>Burrower validation: RFT predictions</title>

@@ -12,16 +12,25 @@ from __future__ import annotations
 import base64
 import hashlib
 import html
+import io
 import json
 import math
 import os
 from pathlib import Path
 
 import matplotlib
+import numpy as np
+
+from rft_model import prediction
+from validation.records import hybrid_archive
+from validation.spec import plans
+from validation.studies import dem_check as check
+
+from . import cost_report, dem_reference, hybrid_study
+from . import rft_report as R
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 STYLE = {"rft": dict(color="C0", ls="--", label="RFT"), "dem": dict(color="C3", ls="-", label="DEM (LIGGGHTS)"),
@@ -156,7 +165,6 @@ def _zoom(z, folder: Path, dfs: dict, m: dict, x_rev: float, force_labs: dict):
         z.plot(r1.displacement_mm, r1.resistance_N, **STYLE["rft"])
         z.plot(d1.displacement_mm, d1.resistance_N, **STYLE["dem"])
         after_r = r1[r1.displacement_mm >= x_rev]
-        import numpy as np
         dem_on_r = np.interp(after_r.displacement_mm, d1.displacement_mm, d1.resistance_N)
         z.fill_between(after_r.displacement_mm, dem_on_r, after_r.resistance_N, color="C1", alpha=0.3,
                        label="E = S - D (RFT - DEM)")
@@ -248,10 +256,9 @@ def _hybrid_tables(m: dict) -> str:
             ["half-stroke", "anchoring pair", "slip, mm"],
             [f"<tr><td>{s['half_stroke']}</td><td>{html.escape(s['anchoring_pair'])}</td>{cell(s['slip_mm'], 3)}</tr>"
              for s in slips])
-    from .hybrid_study import html_tables, load
-    study = load()
+    study = hybrid_study.load()
     if study is not None:
-        out += html_tables(study)
+        out += hybrid_study.html_tables(study)
     c = m.get("cost") or {}
     out += (f"<p>Cost: {html.escape(num(c.get('wall_s'), 3, 's'))} wall, {c.get('exchanges', '')} communication "
             f"steps of {html.escape(num(m.get('comm_step_s'), 3, 's'))} ({html.escape(num(m.get('comm_step_over_stable'), 2))} "
@@ -262,7 +269,6 @@ def _hybrid_tables(m: dict) -> str:
 
 def write_figures(root: Path, summary: dict):
     """The figures of every scene that ran (from its CSVs), as PNGs in scenes/<name>/."""
-    from . import rft_report as R
     for name, e in summary["scenes"].items():
         folder = root / "scenes" / name
         if e["status"] == "error":
@@ -271,8 +277,7 @@ def write_figures(root: Path, summary: dict):
         if e["kind"] == "dem-reference":
             continue                      # its figures are the archived reference set's section
         if e["kind"] == "cost":
-            from .cost_report import figure
-            figure(folder, m)
+            cost_report.figure(folder, m)
             continue
         if e["kind"] == "rft-predictions":
             t = {k: pd.read_csv(folder / f"{k}.csv") for k in RFT_TABLES}
@@ -446,7 +451,6 @@ def _prediction_section(m: dict) -> str:
     block = m.get("prediction_table")
     if not block:
         return ""
-    from rft_model import prediction
     table = prediction.from_metrics(block)
     head, rows = prediction.grid(table)
     ohead, orows = prediction.ordering_grid(table)
@@ -458,7 +462,7 @@ def _prediction_section(m: dict) -> str:
 
 def _effects_table(folder: Path) -> str:
     """R_T of 45-FJ with the optional effects (compliance band, the paper's window from rest) and the
-    DEM-calibrated law, as validation.rft_predictions.effects_table wrote it."""
+    DEM-calibrated law, as validation.studies.rft_predictions.effects_table wrote it."""
     path = folder / "effects_45FJ.csv"
     if not path.exists():
         return ""
@@ -503,8 +507,7 @@ def _scene_section(root: Path, name: str, e: dict) -> str:
         out.append("<p>The archived runs and their facts are in the DEM reference set's section below "
                    "(<a href=\"#dem-reference\">DEM reference set</a>).</p>")
     elif e["kind"] == "cost":
-        from .cost_report import section
-        out.append(section(folder, m, _img))
+        out.append(cost_report.section(folder, m, _img))
     else:
         out.append(_img(folder / "figure.png", f"{name}: every fidelity and every reference"))
     if e["kind"] == "hybrid-burrow":
@@ -540,8 +543,7 @@ def _scene_section(root: Path, name: str, e: dict) -> str:
 
 def _hybrid_archive_section() -> str:
     """The archived heavy coupled-burrower runs (validation/reference-data/hybrid/runs), read, not rerun."""
-    from validation.hybrid_archive import load
-    runs = load()
+    runs = hybrid_archive.load()
     if not runs:
         return ""
     rows = []
@@ -592,14 +594,12 @@ def _fig_dem_check(path: Path, hist: dict):
 
 def _dem_check_parts() -> tuple[str, bytes | None]:
     """The DEM check's section without its closing tag, and its figure's PNG (None until it has run)."""
-    import io
 
-    from validation.dem import check
     res = check.analyse()
     head = "<section id=\"dem-check\" class=\"scene\"><h3>DEM check of the calibrated law</h3>"
     about = (f"<p>One DEM foot pair driven through the legs the DEM-calibrated model predicts for the "
-             f"{check.CHECK_PAIR} pair of {check.CHECK_DESIGN} at a {check.CHECK_STROKE_MM:g} mm stroke over "
-             f"{check.CHECK_CYCLES} cycles; E = S - D of the resistance and the angle, S the law (calibrated or "
+             f"{plans.CHECK_PAIR} pair of {plans.CHECK_DESIGN} at a {plans.CHECK_STROKE_MM:g} mm stroke over "
+             f"{plans.CHECK_CYCLES} cycles; E = S - D of the resistance and the angle, S the law (calibrated or "
              f"the paper's) on the same legs from rest, D the DEM, in each window of "
              f"{check.REVERSAL_WINDOW_MM:g} mm after a reversal (clipped to the leg; the leg length is the "
              f"DEM's, first seed). Both laws move the foot by the paper's kinematics theta(x), so their angle E is "
@@ -674,10 +674,9 @@ def _cached_section(name: str, inputs: list[Path], compute) -> tuple[str, bytes 
 
 
 def _dem_check_section(root: Path | None = None) -> str:
-    """Issue 10, item 4: the DEM check of the calibrated law (validation.dem.check), from the archive; it
+    """Issue 10, item 4: the DEM check of the calibrated law (validation.studies.dem_check), from the archive; it
     says "not run yet" until its runs are archived.  With root, its figure is written there.  Computed once
     per state of its inputs and code (_cached_section)."""
-    from validation.dem import check
     text, png = _cached_section("dem-check", check.inputs(), _dem_check_parts)
     fig = ""
     if root is not None and png:
@@ -690,17 +689,16 @@ def _dem_check_section(root: Path | None = None) -> str:
 def _dem_reference_section() -> str:
     """The archived DEM reference set (validation/reference-data/dem), when it holds cases: read, not rerun
     (computed once per state of the archive and the code, _cached_section)."""
-    from .dem_reference import ARCHIVE, section
 
     def compute():
         try:
-            summary = json.loads((ARCHIVE / "summary.json").read_text())
+            summary = json.loads((dem_reference.ARCHIVE / "summary.json").read_text())
         except (OSError, ValueError):
             return "", None
         if not summary.get("cases"):
             return "", None
-        return "<section id=\"dem-reference\" class=\"scene\">" + section(summary, ARCHIVE) + "</section>", None
-    return _cached_section("dem-reference", sorted(p for p in Path(ARCHIVE).rglob("*") if p.is_file()), compute)[0]
+        return "<section id=\"dem-reference\" class=\"scene\">" + dem_reference.section(summary, dem_reference.ARCHIVE) + "</section>", None
+    return _cached_section("dem-reference", sorted(p for p in Path(dem_reference.ARCHIVE).rglob("*") if p.is_file()), compute)[0]
 
 
 CSS = """body{font-family:system-ui,sans-serif;max-width:1250px;margin:auto;padding:0 1em;color:#222}

@@ -10,13 +10,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, fields, replace
 
+from .kinematics import FootKinematics
 from .media import GLASS_BEADS, Medium
 from .references import theta_min_deg, value
-
-#: A foot counts as "fully closed" once the closing law is within this of theta_min (this project's
-#: reading of "fully closed at about 10 deg", Sec. 4.2), and the exponential closing law is
-#: calibrated so that it is reached at the design's closing distance.
-CLOSED_TOLERANCE_RAD = math.radians(1.0)
 
 #: Published kinematics calibration point, 45 deg with flexible joint (Sec. 4.2, experiment): the
 #: distances to open fully and to close fully (rft_model.references).
@@ -132,7 +128,6 @@ class FootDesign:
         return replace(self, **changes)
 
     def kinematics(self):
-        from .kinematics import FootKinematics
         return FootKinematics.from_design(self)
 
     def as_dict(self) -> dict:

@@ -9,7 +9,6 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(Path(__file__).resolve().parent))      # tests/make_lab_fixtures.py
 
 
 @pytest.fixture(scope="session")

@@ -1,9 +1,17 @@
-"""``python -m validation``: the validation job as a scheduler runs it (a thin layer over
-validation.pipeline.validate).
+"""``python -m validation``: the one command line of the suite; each command dispatches to the layer that
+does the work (validation.job for list and run, validation.studies for the DEM, check and study commands,
+validation.records for the archives).
 
   python -m validation list                          one line per shipped scene and suite, its name first
   python -m validation run NAME|PATH ... [--out DIR] [--jobs N] [--dask ADDRESS] [--history DB]
                                                      [--compare-history | --no-compare-history]
+  python -m validation dem {smoke,paper,bench,run,meshes,reference} ...   the DEM runs and the archived reference
+  python -m validation check [--readme]              the DEM check of the calibrated law, from the archive
+  python -m validation study hybrid ...              the coupled burrower's stability and step study
+  python -m validation archive {status,add,readme}   every archived result: fresh / stale / failed / missing
+  python -m validation calibrate [--write]           fit the DEM-calibrated law to the archived runs
+  python -m validation import DATASET.json           import a lab data set to a CSV
+  python -m validation bench                         the benchmark record of this machine (make bench)
 
 NAME is a shipped scene or suite (quick, paper, nightly, all), PATH a scene file.  Writes DIR/summary.json
 (schema_version 2) and DIR/index.html and says where.  Exit status: 0 every gate passed or is a known
@@ -15,6 +23,19 @@ from __future__ import annotations
 import argparse
 import sys
 
+from validation.job.estimate import rough_cost_s
+from validation.job.pipeline import validate
+from validation.records import archives
+from validation.run.lifecycle import Interrupted
+from validation.spec import importers
+from validation.spec.scenes import load_suites, shipped_scenes
+from validation.studies import bench, calibration, dem_check, dem_runs, hybrid_study
+
+#: Commands whose arguments their own module parses (the rest of argv is handed on whole).
+DELEGATED = {"dem": dem_runs.main, "check": dem_check.main, "import": importers.main, "bench": bench.main,
+             "archive": archives.main, "calibrate": calibration.main}
+STUDIES = {"hybrid": hybrid_study.main}
+
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):
@@ -22,7 +43,6 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _list() -> int:
-    from .scenes import load_suites, rough_cost_s, shipped_scenes
     scenes = shipped_scenes()
     suites = load_suites(scenes)
     for name, sc in scenes.items():
@@ -56,9 +76,23 @@ def _headlines(summary: dict) -> list[str]:
 
 
 def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] in DELEGATED:
+        return DELEGATED[argv[0]](argv[1:])
+    if argv and argv[0] == "study":
+        if len(argv) < 2 or argv[1] not in STUDIES:
+            print(f"python -m validation study: error: name a study: {', '.join(STUDIES)}", file=sys.stderr)
+            return 2
+        return STUDIES[argv[1]](argv[2:])
     p = _Parser(prog="python -m validation", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
     sub.add_parser("list", help="the shipped scenes and suites, one a line")
+    for name, help_ in (("dem", "the DEM runs and the archived DEM reference set"),
+                        ("check", "the DEM check of the calibrated law"), ("study", "a study: hybrid"),
+                        ("archive", "every archived result's status; add or readme for the coupled runs"),
+                        ("import", "import a lab data set"), ("bench", "the benchmark record"),
+                        ("calibrate", "fit the DEM-calibrated law to the archived calibration runs")):
+        sub.add_parser(name, help=help_, add_help=False)
     r = sub.add_parser("run", help="run scenes and suites and write their report")
     r.add_argument("targets", nargs="+", metavar="NAME|PATH", help="a shipped scene or suite, or a scene file")
     r.add_argument("--out", default="build/validate", help="output folder (default build/validate)")
@@ -74,8 +108,6 @@ def main(argv=None) -> int:
     if a.cmd == "list":
         return _list()
     prog = "python -m validation run"
-    from .lifecycle import Interrupted
-    from .pipeline import validate
     try:
         summary = validate(a.targets, out=a.out, jobs=a.jobs, dask=a.dask, history_db=a.history,
                            compare_history=a.compare, progress=not a.quiet)
@@ -94,6 +126,10 @@ def main(argv=None) -> int:
         return e.exit_status
     for line in _headlines(summary):
         print(f"validation: {line}")
+    if summary.get("report_error"):
+        print(f"{prog}: error: summary.json written to {summary['out']}, but the report failed: "
+              f"{summary['report_error']}", file=sys.stderr)
+        return 3
     print(f"validation: exit status {summary['exit_status']}; report written to {summary['out']}/index.html "
           f"({summary['wall_s']:.1f} s); history run {summary['history']['run_id']} in {summary['history']['db']}")
     return summary["exit_status"]

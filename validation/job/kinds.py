@@ -1,0 +1,158 @@
+"""The scene kinds behind one protocol: each kind's function runs a scene into its folder and returns its
+metrics (everything its gates and the report read).  The registry KINDS is the one place a kind is named."""
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+
+import pandas as pd
+
+from rft_model.calibrate import PAPER_RT_45FJ
+from rft_model.workmap import PAPER_OPTIMUM_60MM_DEG
+from validation.analysis import against, dem_facts
+from validation.analysis.fidelities import compare_burrow, compare_drag
+from validation.records import dem_archive
+from validation.records.atomic import write_json
+from validation.run import coupled
+from validation.run import fidelities as runners
+from validation.spec.scenes import Scene
+from validation.studies import cost
+from validation.studies import rft_predictions as rp
+
+#: The runner of each (kind, fidelity) of the fidelity scenes (foot-drag, burrow).
+RUNNERS = {("foot-drag", "rft"): runners.rft_drag, ("foot-drag", "dem"): runners.dem_drag,
+           ("burrow", "rft"): runners.rft_burrow, ("burrow", "fmu"): runners.fmu_burrow}
+
+
+def _finite(v):
+    return v if isinstance(v, (int, float)) and math.isfinite(v) else None
+
+
+def rft_predictions(scene: Scene, out_dir: Path, progress: bool) -> dict:
+    """The RFT fidelity's predictions for the published scenes (work map, stage forces, translation
+    ratios, the mobilisation calibration) as CSVs in out_dir; returns their figures (the scene's metrics)."""
+    t0 = time.perf_counter()
+    tables = {}
+    grid, opt, wm = rp.work_map_table()
+    tables["workmap_grid"], tables["workmap_optimum"] = grid, opt
+    tables["stage_forces"] = rp.stage_force_table()
+    tables["translation_ratios"] = rt = rp.translation_ratio_table()
+    pred = rp.prediction_table(rt)
+    tables["prediction"] = rp.prediction_frame(pred)
+    tables["effects_45FJ"] = rp.effects_table(rt, pred)
+    tables["mobilisation_calibration"] = cal = rp.mobilisation_calibration()
+    tables["trajectory_45FJ_100mm"] = rp.trajectory_table()
+    kin, kin_meta = rp.kinematics_check()
+    tables["designs"] = kin
+    for name, df in tables.items():
+        df.to_csv(out_dir / f"{name}.csv", index=False)
+    ratios = {f"{r.design}_{r.stroke_mm:.0f}mm_dm{r.mobilisation_mm:.0f}mm": float(r.translation_ratio)
+              for r in rt.itertuples()}
+    # differences from the published points, each published number read from its one home
+    diff = {"optimum_theta_max_60mm_deg": wm["optimal_theta_max_at_60mm_deg"] - PAPER_OPTIMUM_60MM_DEG,
+            "stroke_60_beats_45_mm": wm["stroke_where_60_beats_45_mm"] - wm["paper_stroke_where_60_beats_45_mm"]}
+    for s_m, paper in sorted(PAPER_RT_45FJ.items()):
+        diff[f"RT_45FJ_{s_m * 1e3:.0f}mm_rigid_plastic"] = ratios[f"45-FJ_{s_m * 1e3:.0f}mm_dm0mm"] - paper
+    calib = {f"{r.stroke_mm:.0f}mm": _finite(float(r.mobilisation_mm_reproducing_it)) for r in cal.itertuples()}
+    return {"scene": "rft_predictions", "kind": "rft-predictions", "work_map": wm, "kinematics": kin_meta,
+            "published": rp.PUBLISHED, "translation_ratio": ratios, "minus_published": diff,
+            "mobilisation_mm_reproducing_published": calib,
+            "published_points": against.rft_predictions_block(wm, ratios),
+            "published_checks": against.rft_orderings(rt, opt),
+            "prediction_table": {k: pred[k] for k in ("calibration", "orderings", "minus_published_points",
+                                                     "mobilisation_mm", "compliance_band_n_per_m", "laws")}
+                                | {"rows": {f"{r['design']}_{r['stroke_mm']:.0f}mm": r for r in pred["rows"]}},
+            "per_fidelity": {"rft": {"wall_s": time.perf_counter() - t0}}}
+
+
+def dem_reference(scene: Scene, out_dir: Path, progress: bool) -> dict:
+    """The archived DEM reference set (validation/reference-data/dem, built by make dem-reference), read
+    without rerunning LIGGGHTS: its facts recomputed from the archived tables by today's analysis code, the
+    comparison with the experiment, and how many archived runs are stale (their decks or parameters changed).
+    The DEM fidelity counts as cached, with the archived runs' own wall time."""
+    t0 = time.perf_counter()
+    summary = dem_archive.summarise(dem_archive.ARCHIVE_DIR)
+    (out_dir / "dem_reference_summary.json").write_text(json.dumps(summary, indent=1))
+    metrics = dem_facts.harness_metrics(summary)
+    run_wall = sum(r["provenance"]["wall_s"] for c in summary["cases"] for r in c["runs"])
+    metrics.update(scene="dem_reference", kind="dem-reference",
+                   per_fidelity={"dem": {"wall_s": time.perf_counter() - t0, "cached": 1, "run_wall_s": run_wall}})
+    return metrics
+
+
+def cost_ladder(scene: Scene, out_dir: Path, progress: bool) -> dict:
+    """A cost ladder (validation.studies.cost): its points (fresh RFT and FMU runs, archived DEM runs) with cost and
+    error, and the Pareto front; the points' table as pareto.csv."""
+    t0 = time.perf_counter()
+    metrics = cost.ladder(scene.ladder)
+    rows = [{"fidelity": p["fidelity"], "setting": p["setting"], "wall_s": p["wall_s"], "cpu_s": p["cpu_s"],
+             "peak_rss_mb": p["peak_rss_mb"], "fresh": p["fresh"], "stale": p["stale"],
+             "error_vs_finest_dem": cost.scalar_reversal(p) if scene.ladder == "reversal" else None,
+             "error_vs_published": (cost.scalar_published(p) if scene.ladder == "reversal"
+                                    else cost.scalar_burrow(p))} for p in metrics["pareto"]]
+    pd.DataFrame(rows).to_csv(out_dir / "pareto.csv", index=False)
+    fids = sorted({p["fidelity"] for p in metrics["pareto"]})
+    metrics.update(scene=scene.name, kind="cost", checks=cost.checks(metrics),
+                   per_fidelity={f: {"wall_s": sum(p["wall_s"] for p in metrics["pareto"] if p["fidelity"] == f),
+                                     **({"cached": 1, "run_wall_s": sum(p["wall_s"] for p in metrics["pareto"]
+                                                                         if p["fidelity"] == f)}
+                                        if not any(p["fresh"] for p in metrics["pareto"] if p["fidelity"] == f)
+                                        else {})} for f in fids})
+    metrics["wall_s_total"] = time.perf_counter() - t0
+    return metrics
+
+
+def fidelity_scene(scene: Scene, out_dir: Path, progress: bool) -> dict:
+    """A foot-drag or burrow scene: each fidelity's table as <fidelity>.csv, then the fidelities against
+    each other and against the published points and lab data sets."""
+    dfs, summary = {}, {"scene": scene.name, "kind": scene.kind, "design": scene.design,
+                        "description": scene.description, "stroke_mm": scene.stroke_mm, "per_fidelity": {}}
+    for fid in scene.fidelities:
+        fn = RUNNERS[(scene.kind, fid)]
+        df = fn(scene, out_dir / "dem", progress=progress) if fid == "dem" else fn(scene)
+        dfs[fid] = df
+        df.to_csv(out_dir / f"{fid}.csv", index=False)
+        summary["per_fidelity"][fid] = {k: v for k, v in df.attrs.items() if isinstance(v, (int, float, str))}
+    if scene.kind == "foot-drag" and {"rft", "dem"} <= set(dfs):
+        summary["comparison"] = compare_drag(scene, dfs["rft"], dfs["dem"])
+    if scene.kind == "burrow":
+        if "rft" in dfs:
+            summary["translation_ratio_rft"] = dfs["rft"].attrs["translation_ratio"]
+            if scene.design == "45-FJ":
+                paper = PAPER_RT_45FJ.get(round(scene.stroke_mm * 1e-3, 6))
+                summary["paper_translation_ratio"] = paper
+                if paper is not None:
+                    summary["translation_ratio_rft_minus_paper"] = summary["translation_ratio_rft"] - paper
+        if {"rft", "fmu"} <= set(dfs):
+            summary["comparison"] = compare_burrow(dfs["rft"], dfs["fmu"])
+    # each fidelity against the paper's published points and the lab data sets the scene names
+    summary["published_points"] = (against.drag_block(scene, dfs) if scene.kind == "foot-drag"
+                                   else against.burrow_block(scene, dfs))
+    if scene.references:
+        summary["lab_references"] = against.lab_block(scene, dfs, out_dir)
+    if scene.kind == "foot-drag" and summary.get("comparison"):
+        summary["published_checks"] = against.shape_checks(summary["comparison"])
+    summary["warnings"] = against.warnings(scene, summary)
+    walls = {f: v.get("wall_s") for f, v in summary["per_fidelity"].items()}
+    if "rft" in walls and walls["rft"]:
+        summary["wall_s_over_rft"] = {f: w / walls["rft"] for f, w in walls.items() if w}
+    return summary
+
+
+def hybrid_burrow(scene: Scene, out_dir: Path, progress: bool) -> dict:
+    return coupled.scene_metrics(scene, out_dir, progress=progress)
+
+
+#: kind -> the function that runs a scene of that kind (validation.spec.scenes.KINDS names the same kinds).
+KINDS = {"foot-drag": fidelity_scene, "burrow": fidelity_scene, "rft-predictions": rft_predictions,
+         "dem-reference": dem_reference, "cost": cost_ladder, "hybrid-burrow": hybrid_burrow}
+
+
+def run(scene: Scene, out_dir: Path, progress: bool = True) -> dict:
+    """Run and compare one scene into out_dir (its CSVs and comparison.json); returns the scene's metrics."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    metrics = KINDS[scene.kind](scene, out_dir, progress)
+    write_json(out_dir / "comparison.json", metrics)
+    return metrics

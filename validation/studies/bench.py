@@ -1,0 +1,131 @@
+"""One benchmark record of this machine (``make bench``, issue 13; benchmarks, never tests): the machine's
+description and every part's figures, each comparison a ratio of two runs measured side by side in one
+invocation of its own benchmark.
+
+Reads what the parts' benchmarks just wrote (rft_model.bench, fmu.bench, validation.dem bench), runs the
+coupled burrower's own benchmark (hybrid-test through the harness: the coupled run and, beside it in the same
+invocation, the same burrower with both pairs RFT in the same FMU) and writes build/bench/bench.json.  A part
+whose benchmark is missing is listed as missing, never filled in.
+
+  python -m validation bench [--build build] [--no-coupled]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from validation.paths import REPO
+from validation.records.environment import environment
+
+PARTS = {"rft_model": "bench/rft.json", "fmu": "fmu/bench.json", "dem": "bench-dem/bench.json",
+         "coupled": "bench/coupled.json"}
+#: The coupled burrower's benchmark scene (tiny bed, two cycles: about half a minute).
+COUPLED_SCENE = "hybrid-test"
+
+
+def coupled_bench(build: Path) -> Path:
+    """Run COUPLED_SCENE through the harness (its own child processes) and write bench/coupled.json: wall time per
+    simulated second of the coupled run and of the RFT-only run beside it (same FMU, same scene, same
+    invocation), their ratio, and the share of the coupled wall time spent in LIGGGHTS and in the master."""
+    out = build / "bench" / COUPLED_SCENE
+    path = build / PARTS["coupled"]
+    path.unlink(missing_ok=True)                 # never an older run's figures beside today's
+    subprocess.run([sys.executable, "-m", "validation", "run", COUPLED_SCENE, "--out", str(out)], cwd=REPO,
+                   check=False, stdout=subprocess.DEVNULL)
+    entry = json.loads((out / "summary.json").read_text())["scenes"][COUPLED_SCENE]
+    m = entry["metrics"]
+    c, beside = m["cost"], m["beside"]
+    simulated_s = m["cycle_count"] * m["period_s_used"]
+    rec = {"scene": COUPLED_SCENE, "status": entry["status"], "simulated_s": simulated_s,
+           "n_spheres": c["n_spheres"], "dem_steps": c["dem_steps"], "exchanges": c["exchanges"],
+           "coupled_wall_s": c["wall_s"], "rft_only_wall_s": beside["wall_s"],
+           "coupled_s_per_simulated_s": c["wall_s"] / simulated_s,
+           "rft_only_s_per_simulated_s": beside["wall_s"] / simulated_s,
+           "coupled_over_rft_only": c["wall_s"] / beside["wall_s"],
+           "liggghts_share_of_coupled_wall": c["liggghts_run_s"] / c["wall_s"],
+           "master_share_of_coupled_wall": c["python_s"] / c["wall_s"],
+           # the rest: the child's start-up, the bed's restart file, the meshes, the exchange's waiting
+           "other_share_of_coupled_wall": 1.0 - (c["liggghts_run_s"] + c["python_s"]) / c["wall_s"]}
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(rec, indent=1) + "\n")
+    return path
+
+
+def cpu_model() -> str | None:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return None
+
+
+def collect(build: Path) -> dict:
+    out = {"written_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+           "machine": {**environment(), "cpu_model": cpu_model(), "cpus": os.cpu_count(),
+                       "python": platform.python_version(), "load_average_1min": os.getloadavg()[0]},
+           "parts": {}, "missing": []}
+    for part, rel in PARTS.items():
+        path = build / rel
+        try:
+            out["parts"][part] = json.loads(path.read_text())
+        except (OSError, ValueError):
+            out["missing"].append(f"{part} ({path})")
+    rft, fmu, dem = (out["parts"].get(k) or {} for k in ("rft_model", "fmu", "dem"))
+    headline = {}
+    if rft:
+        cells = {k: v["cells_per_s"] for k, v in rft.items() if k.startswith("work_map")}
+        headline["work_map_cells_per_s"] = cells
+    if fmu:
+        headline.update(fmu_core_steps_per_s=fmu.get("core_steps_per_s"),
+                        fmu_core_s_per_step=1.0 / fmu["core_steps_per_s"] if fmu.get("core_steps_per_s") else None,
+                        fmu_paper_run_through_fmpy_s=fmu.get("paper_run_fmpy_fmi2_from_fmu_file_s"),
+                        fmu_over_rft_model=fmu.get("ratio_fmu_over_rft_model_from_file"))
+        steps = 8 * 100                      # the paper run's output points (8 periods, period / 100)
+        if fmu.get("paper_run_fmpy_fmi2_from_fmu_file_s"):
+            headline["fmu_fmpy_steps_per_s"] = steps / fmu["paper_run_fmpy_fmi2_from_fmu_file_s"]
+    if dem:
+        headline.update({k: dem.get(k) for k in ("speedup_2_ranks_drive", "active_over_full_drive_ratio",
+                                                   "library_over_deck_cost_ratio")})
+        headline["dem_particle_steps_per_s"] = {k: (dem.get(k) or {}).get("drive_particle_steps_per_s")
+                                                for k in ("deck_np1", "deck_np2", "deck_np1_active", "library_np1")}
+    coupled = out["parts"].get("coupled") or {}
+    headline.update({k: coupled.get(k) for k in ("coupled_s_per_simulated_s", "rft_only_s_per_simulated_s",
+                                                  "coupled_over_rft_only", "master_share_of_coupled_wall")})
+    out["headline"] = headline
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m validation bench", description=__doc__.splitlines()[0])
+    ap.add_argument("--build", default=str(REPO / "build"))
+    ap.add_argument("--no-coupled", action="store_true", help="collect only; do not run the coupled benchmark")
+    a = ap.parse_args(argv)
+    build = Path(a.build)
+    if not a.no_coupled:
+        try:
+            coupled_bench(build)
+        except (OSError, ValueError, KeyError) as exc:
+            print(f"coupled benchmark: no result ({exc})", file=sys.stderr)
+    rec = collect(build)
+    path = build / "bench" / "bench.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(rec, indent=1) + "\n")
+    tmp.replace(path)
+    print(json.dumps(rec["headline"], indent=1))
+    if rec["missing"]:
+        print("missing: " + "; ".join(rec["missing"]), file=sys.stderr)
+    print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,179 @@
+"""The DEM reference set: its plan (cases x seeds), the archive of finished runs with their provenance, the
+per-case facts with mean and spread, and staleness (Kim et al. 2023, Sec. 3.1, 3.3.2, 4.1, 4.2).
+
+Every finished run is written whole into ``validation/reference-data/dem/runs/<case>/<seed>/`` as soon as it
+completes (table, facts, provenance), so that ``make dem-reference`` resumes an interrupted build.  A run's
+provenance hash covers every file that shapes its table (the decks and the DEM runner code); an archived run
+whose hash no longer matches is *stale*: reported as such, reused only when asked, rerun on request.  The
+facts are recomputed from the archived tables each time the summary is built, so the analysis code can
+change without rerunning LIGGGHTS (the summary records its hash).
+
+Reference configuration (choice of this project, argued in liggghts_inputs/README.md from the gap study):
+  * the joints' real widths as the DEM gap: the flexible joint's g = 5 mm, the regular joint's 1 mm
+    (Sec. 2.1), instead of the paper-DEM's 2 mm / 0 emulation (Sec. 3.3.2);
+  * 4 mm grains (the coarse resolution this machine affords; the grain-size study shows the trend);
+  * buried at the single-foot experiments' depth to the foot's vertical centre (Sec. 3.1,
+    rft_model.references "single_foot_depth_mm");
+  * opening then closing over the paper's 10 cm at 20 mm/s (Sec. 3.3.2), from 10 deg;
+  * grains more than three diameters outside the volume the foot sweeps frozen (the active zone);
+  * four or more independent pours (seeds) per case; the seed scatter is the DEM's u_num (ASME V&V 20).
+"""
+from __future__ import annotations
+
+import gzip
+import io
+import json
+import math
+import os
+import platform
+import shutil
+import sys
+import tempfile
+import time
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+from pathlib import Path
+
+from validation.analysis.dem_facts import FACT_KEYS, run_facts
+from validation.paths import REPO
+from validation.records.atomic import json_safe
+from validation.records.dem_archive import (
+    ARCHIVE_DIR,
+    archived_state,
+    deck_hash,
+    liggghts_version,
+    record_failure,
+    run_code_hash,
+    run_dir,
+    write_summary,
+)
+from validation.run.liggghts import (
+    LiggghtsError,
+    ensure_bed,
+    packing_fraction,
+    run_scene,
+)
+from validation.spec.plans import Case, plan, plan_runs
+
+
+def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float | None = None,
+              progress: bool = True) -> dict:
+    """Run one (case, seed) and write it whole into the archive (temporary folder, then rename)."""
+    bed = case.bed_for(seed)
+    t_start = time.time()
+    load0 = os.getloadavg()[0]
+    # the provenance of what LIGGGHTS reads, taken before it reads it (an edit during the run is not its code)
+    code_hash, decks = run_code_hash(case, seed), deck_hash()
+    cached = ensure_bed(bed, ranks=case.ranks, timeout_s=timeout_s, progress=progress)
+    out = work / f"{case.name}-{seed}"
+    if out.exists():
+        shutil.rmtree(out)
+    t0 = time.monotonic()
+    try:
+        df = run_scene(case.scene, bed, out, ranks=case.ranks, timeout_s=timeout_s, progress=progress)
+    except LiggghtsError as exc:
+        if exc.reproducible:
+            record_failure(archive, case, seed, exc.error_line, time.monotonic() - t0, code_hash=code_hash)
+        raise
+    wall = time.monotonic() - t0
+    load1 = os.getloadavg()[0]
+    packing = packing_fraction(cached.folder / "bed_atoms.txt", bed.box_x_m, bed.box_y_m, cached.surface_z_m)
+    facts = run_facts(df, case.scene)
+    facts["packing_fraction"] = packing
+    record = {
+        "case": case.name, "seed": seed, "facts": facts,
+        "provenance": {
+            "run_code_hash": code_hash, "deck_hash": decks, "seed": seed,
+            "liggghts_version": liggghts_version(out / "log.foot"), "wall_s": wall,
+            "cpu_s": df.attrs.get("cpu_s"), "peak_rss_mb": df.attrs.get("peak_rss_mb"),
+            "bed_build_wall_s": cached.manifest.get("build_wall_s"), "bed_key": cached.folder.name,
+            "ranks": case.ranks, "n_spheres": int(df.attrs["n_spheres"]), "n_active": int(df.attrs["n_active"]),
+            "steps": int(df.attrs["steps"]), "dt_s": df.attrs["dt_s"],
+            "drive_particle_steps_per_s": df.attrs["drive_particle_steps_per_s"],
+            "load_average_1min_start_end": [load0, load1], "started_utc": time.strftime(
+                "%Y-%m-%dT%H:%M:%SZ", time.gmtime(t_start)), "host_cpus": os.cpu_count(),
+            "python": platform.python_version(), "machine": platform.machine(),
+        },
+        "case_spec": case.as_dict(),
+    }
+    dest = run_dir(archive, case, seed)
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{seed}-", dir=dest.parent))
+    try:
+        buf = io.StringIO()
+        df.to_csv(buf, index=False, float_format="%.6g")
+        with gzip.open(tmp / "table.csv.gz", "wt", compresslevel=9) as f:
+            f.write(buf.getvalue())
+        (tmp / "run.json").write_text(json.dumps(json_safe(record), indent=1))
+        if dest.exists():
+            old = Path(tempfile.mkdtemp(prefix=".old-", dir=dest.parent))
+            os.replace(dest, old / "entry")
+            shutil.rmtree(old, ignore_errors=True)
+        os.replace(tmp, dest)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    shutil.rmtree(out, ignore_errors=True)
+    return record
+
+
+def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_runs: int | None = None,
+          rerun_stale: bool = False, timeout_s: float | None = None, progress: bool = True,
+          log=sys.stderr, retry_failed: bool = False) -> dict:
+    """Build (or resume) the set ``which``: run every planned (case, seed) that the archive lacks (or holds
+    stale, with ``rerun_stale``; or as a reproducible failure, with ``retry_failed``), at most ``max_runs`` of
+    them, ``jobs`` runs at a time (a run on 2 MPI ranks counts twice); the summary is rewritten after every
+    finished run."""
+    archive = Path(archive or ARCHIVE_DIR)
+    cases = plan(which)
+    summary_cases = cases if which == "tiny" else plan("all")     # the summary always covers the whole plan
+    todo, stale = [], []
+    for case, seed in plan_runs(cases):
+        st, rec = archived_state(run_dir(archive, case, seed), case, seed)
+        if st == "missing" or (st == "stale" and rerun_stale) or (st == "failed" and retry_failed):
+            todo.append((case, seed))
+        elif st == "stale":
+            stale.append((case, seed))
+        elif st == "failed":
+            print(f"dem-reference: {case.name} seed {seed} FAILED before with today's decks ("
+                  f"{rec['error']}); not rerun "
+                  f"(--retry-failed reruns it)", file=log)
+    for case, seed in stale:
+        print(f"dem-reference: {case.name} seed {seed} is STALE (decks or runner changed); kept, not rerun "
+              f"(--rerun-stale reruns it)", file=log)
+    if max_runs is not None:
+        todo = todo[:max_runs]
+    print(f"dem-reference: {len(todo)} run(s) to do, archive {archive}", file=log, flush=True)
+    work = REPO / "build" / "dem-reference-work"
+    work.mkdir(parents=True, exist_ok=True)
+    done, errors = 0, []
+    t0 = time.monotonic()
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        running = {}
+        queue = list(todo)
+        busy = 0
+        while queue or running:
+            while queue and (busy == 0 or busy + queue[0][0].ranks <= jobs):
+                case, seed = queue.pop(0)
+                fut = pool.submit(build_one, case, seed, archive, work, timeout_s, progress)
+                running[fut] = (case, seed)
+                busy += case.ranks
+            finished, _ = wait(list(running), return_when=FIRST_COMPLETED)
+            for fut in finished:
+                case, seed = running.pop(fut)
+                busy -= case.ranks
+                try:
+                    rec = fut.result()
+                    done += 1
+                    f = rec["facts"]
+                    print(f"dem-reference: done {case.name} seed {seed} in {rec['provenance']['wall_s']:.0f} s "
+                          f"({done}/{len(todo)}, {time.monotonic() - t0:.0f} s so far): "
+                          + ", ".join(f"{k} {v:.3g}" for k, v in f.items()
+                                      if isinstance(v, float) and math.isfinite(v) and k in FACT_KEYS[:6]),
+                          file=log, flush=True)
+                except LiggghtsError as exc:
+                    errors.append(f"{case.name} seed {seed}: {exc}")
+                    print(f"dem-reference: FAILED {case.name} seed {seed}: {exc}", file=log, flush=True)
+                write_summary(archive, summary_cases)
+    summary = write_summary(archive, summary_cases)
+    summary["errors"] = errors
+    return summary
