@@ -9,7 +9,7 @@ FMU_FILES  := $(FMU_OUT)/OrigamiBurrower.fmu $(FMU_OUT)/OrigamiBurrower_fmi3.fmu
 # rft_model is an input: the design table and the constants of the C core are generated from it, and the
 # DEM-calibrated law's start values from the archived calibration when it exists (make dem-calibration)
 FMU_INPUTS := $(wildcard fmu/src/*.c fmu/src/*.h fmu/src/signal/*.c fmu/src/signal/*.h fmu/*.py fmu/golden/*.csv) \
-              fmu/readme.md \
+              fmu/readme.md LICENSE \
               rft_model/designs.py rft_model/media.py rft_model/locomotion.py rft_model/kinematics.py \
               rft_model/dem_law.py $(wildcard rft_model/calibration/dem_calibrated.json)
 
