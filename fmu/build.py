@@ -5,8 +5,8 @@
 Writes OUT/OrigamiBurrower.fmu (FMI 2.0, binaries/linux64 and win64) and OUT/OrigamiBurrower_fmi3.fmu
 (FMI 3.0, binaries/x86_64-linux and x86_64-windows), each with modelDescription.xml, sources/ (everything
 needed to rebuild, with the generated headers and the FMI headers shipped by fmpy, and the one-translation-
-unit sources for static builds), resources/parameter_sets/<design>.ssv, documentation/index.html and
-documentation/golden/*.csv; FMI 3.0 also sources/buildDescription.xml.  Also OUT/ForceSignal.fmu (the
+unit sources for static builds), resources/parameter_sets/<design>.ssv, documentation/index.html,
+documentation/golden/*.csv and documentation/licenses/LICENSE.txt; FMI 3.0 also sources/buildDescription.xml.  Also OUT/ForceSignal.fmu (the
 coupling example's second component), OUT/OrigamiBurrower.ssp and OUT/OrigamiBurrower_coupling.ssp, OUT/lib/
 with the bare Linux libraries and OUT/gen/ with the generated files.
 """
@@ -95,6 +95,13 @@ def windows_cc() -> str | None:
     return shutil.which(WINDOWS_CC)
 
 
+def copy_license(stage: Path):
+    """The project's LICENSE into the archive, where every license attribute points (generate.LICENSE_FILE)."""
+    dest = stage / generate.LICENSE_FILE
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copy2(ROOT / "LICENSE", dest)
+
+
 def zip_dir(src: Path, fmu: Path):
     tmp = fmu.with_suffix(".tmp")
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
@@ -125,6 +132,7 @@ def build_burrower(out: Path, gen: Path, version: str, cc: str, wcc: str | None)
     (stage / "documentation" / "golden").mkdir()
     for csv in sorted(GOLDEN.glob("*.csv")):       # the reference outputs travel with the FMU
         shutil.copy2(csv, stage / "documentation" / "golden" / csv.name)
+    copy_license(stage)
     so = build_binaries(stage, version, generate.MODEL_NAME, generate.SOURCES + [f"{version}.c"], cc, wcc)
     (out / "lib").mkdir(exist_ok=True)
     shutil.copy2(so, out / "lib" / f"{generate.MODEL_NAME}_{version}.so")
@@ -148,6 +156,7 @@ def build_signal(out: Path, gen: Path, cc: str, wcc: str | None):
     for f in FMI_HEADERS["fmi2"]:
         copy_fmi_header(f, src)
     shutil.copy2(gen / "signal" / "modelDescription.xml", stage / "modelDescription.xml")
+    copy_license(stage)
     build_binaries(stage, "fmi2", generate.SIGNAL_NAME, generate.SIGNAL_SOURCES, cc, wcc)
     zip_dir(stage, out / f"{generate.SIGNAL_NAME}.fmu")
     print(f"built {out / generate.SIGNAL_NAME}.fmu")
@@ -165,6 +174,7 @@ def build_ssps(out: Path, gen: Path):
         shutil.copytree(gen / "ssp" / ssp, stage)
         for m in members:
             shutil.copy2(fmus[m], stage / "resources" / m)
+        copy_license(stage)
         zip_dir(stage, out / ssp)
         print(f"built {out / ssp}")
 

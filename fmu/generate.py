@@ -52,11 +52,14 @@ DRIVE_MODES = [("internal", "the FMU drives the actuator itself (stroke_m, perio
                ("external", "the actuator extension is the input actuator_extension_m")]
 WAVEFORMS = [("triangle", "constant-speed extension and contraction: the paper's switched DC actuator, Sec. 2.2"),
              ("sine", "extension(t) = stroke (1 - cos(2 pi t / period)) / 2")]
-#: The newest glibc symbol versions the Linux binaries need, measured with `objdump -T` on the built library
-#: (gcc 12 on Debian 12, glibc 2.36): exp and log have had new versions since glibc 2.29; everything else is
-#: GLIBC_2.2.5, the x86_64 baseline.  tests/test_fmu_binaries.py measures it again on every build.
-GLIBC_FLOOR = "2.29"
-GLIBC_FLOOR_SYMBOLS = ("exp", "log")
+#: The newest glibc symbol version the Linux binaries need, measured with `objdump -T` on the built library
+#: (gcc 12 on Debian 12, glibc 2.36): memcpy is GLIBC_2.14; exp and log, which have new versions since glibc
+#: 2.29, are bound to their GLIBC_2.2.5 versions in burrower.c; everything else is GLIBC_2.2.5, the x86_64
+#: baseline.  tests/test_fmu_binaries.py measures it again on every build.
+GLIBC_FLOOR = "2.14"
+GLIBC_FLOOR_SYMBOLS = ("memcpy",)
+#: The oldest glibc the Linux binaries are promised to load on (CentOS 7, RHEL 7): no symbol version above it
+GLIBC_PROMISED = "2.17"
 COUPLING_MODES = [("quasi_static", "no inertia: the exact split of the actuator travel (the default; rft_model.locomotion)"),
                   ("dynamic", "each pair a body of mass pair_mass_kg, the actuator a stiff PD element tracking the "
                    "commanded extension; force in, motion out, for coupling (one semi-implicit Euler step per substep)")]
@@ -78,18 +81,28 @@ FORCE_LAWS = [("paper", "the paper's RFT law (Eq. 2-5) with the optional mobilis
 #: The DEM-calibrated law's ten constants as FMU parameters: (name, unit, key of the calibration's
 #: "parameters", index, description).  Their start values come from the archived calibration
 #: (rft_model/calibration/dem_calibrated.json) when it exists: one source, nothing typed here.
+#: Bounds (min, max): closed, so c0 > 0 and lambda > 0 (and c0 + c1 > 0) are checked at initialisation, which
+#: refuses a 0 there with one logged line (an FMU generated without a calibration has the start value 0).
+DEM_FORCE_BOUNDS_N = (-1e6, 1e6)
+DEM_LENGTH_BOUNDS_M = (0.0, 10.0)
 DEM_PARAMETERS = [
-    ("dem_anchor_c0_N", "N", "anchor_N", 0, "DEM law, anchoring: c0 of R = c0 + c1 sin(theta) (> 0)"),
-    ("dem_anchor_c1_N", "N", "anchor_N", 1, "DEM law, anchoring: c1 of R = c0 + c1 sin(theta) (c0 + c1 > 0)"),
-    ("dem_penetrate_c0_N", "N", "penetrate_N", 0, "DEM law, penetrating: c0 of R = c0 + c1 sin(theta) (> 0)"),
-    ("dem_penetrate_c1_N", "N", "penetrate_N", 1, "DEM law, penetrating: c1 (c0 + c1 > 0)"),
+    ("dem_anchor_c0_N", "N", "anchor_N", 0, "DEM law, anchoring: c0 of R = c0 + c1 sin(theta) (> 0)", (0.0, 1e6)),
+    ("dem_anchor_c1_N", "N", "anchor_N", 1, "DEM law, anchoring: c1 of R = c0 + c1 sin(theta) (c0 + c1 > 0)",
+     DEM_FORCE_BOUNDS_N),
+    ("dem_penetrate_c0_N", "N", "penetrate_N", 0, "DEM law, penetrating: c0 of R = c0 + c1 sin(theta) (> 0)",
+     (0.0, 1e6)),
+    ("dem_penetrate_c1_N", "N", "penetrate_N", 1, "DEM law, penetrating: c1 (c0 + c1 > 0)", DEM_FORCE_BOUNDS_N),
     ("dem_anchor_d0_m", "m", "anchor_mobilisation_m", 0, "DEM law, after a reversal into anchoring: mobilisation "
-     "length d_0 of d(s_prev) = d_0 + (d_inf - d_0) (1 - exp(-s_prev / lambda)) (>= 0; 0 with d_inf 0: no ramp)"),
-    ("dem_anchor_d_inf_m", "m", "anchor_mobilisation_m", 1, "DEM law, anchoring: d_inf (>= 0)"),
-    ("dem_anchor_lambda_m", "m", "anchor_mobilisation_m", 2, "DEM law, anchoring: lambda (> 0)"),
-    ("dem_penetrate_d0_m", "m", "penetrate_mobilisation_m", 0, "DEM law, after a reversal into penetrating: d_0 (>= 0)"),
-    ("dem_penetrate_d_inf_m", "m", "penetrate_mobilisation_m", 1, "DEM law, penetrating: d_inf (>= 0)"),
-    ("dem_penetrate_lambda_m", "m", "penetrate_mobilisation_m", 2, "DEM law, penetrating: lambda (> 0)"),
+     "length d_0 of d(s_prev) = d_0 + (d_inf - d_0) (1 - exp(-s_prev / lambda)) (>= 0; 0 with d_inf 0: no ramp)",
+     DEM_LENGTH_BOUNDS_M),
+    ("dem_anchor_d_inf_m", "m", "anchor_mobilisation_m", 1, "DEM law, anchoring: d_inf (>= 0)", DEM_LENGTH_BOUNDS_M),
+    ("dem_anchor_lambda_m", "m", "anchor_mobilisation_m", 2, "DEM law, anchoring: lambda (> 0)", DEM_LENGTH_BOUNDS_M),
+    ("dem_penetrate_d0_m", "m", "penetrate_mobilisation_m", 0, "DEM law, after a reversal into penetrating: d_0 (>= 0)",
+     DEM_LENGTH_BOUNDS_M),
+    ("dem_penetrate_d_inf_m", "m", "penetrate_mobilisation_m", 1, "DEM law, penetrating: d_inf (>= 0)",
+     DEM_LENGTH_BOUNDS_M),
+    ("dem_penetrate_lambda_m", "m", "penetrate_mobilisation_m", 2, "DEM law, penetrating: lambda (> 0)",
+     DEM_LENGTH_BOUNDS_M),
 ]
 
 
@@ -114,6 +127,13 @@ ENUMS = {
     "CouplingMode": COUPLING_MODES,
     "ForceLaw": FORCE_LAWS,
 }
+
+
+#: The mode switches (Enumeration variable, its type), each also an Integer named <switch>_int: 0 follows
+#: the Enumeration, 1..n select its item n (the same numbers as the Enumeration's values).
+SWITCHES = [("design", "DesignPreset"), ("drive_mode", "DriveMode"), ("waveform", "Waveform"),
+            ("coupling_mode", "CouplingMode"), ("force_law", "ForceLaw")]
+INT_SUFFIX = "_int"
 
 
 @dataclass
@@ -188,7 +208,7 @@ def variables() -> list[Var]:
         Var("O1_rad_per_m2", "Real", "parameter", "Opening law theta = O1 x^2 + O2 x + O3 (Sec. 3.3.1), O1",
             "rad/m2", design_field=True),
         Var("O2_rad_per_m", "Real", "parameter", "Opening law O2 (> 0 unless theta_max = theta_min)", "rad/m",
-            design_field=True),
+            min=0.0, design_field=True),
         Var("O3_rad", "Real", "parameter", "Opening law O3", "rad", design_field=True),
         Var("C1_rad", "Real", "parameter", "Closing law theta = C1 exp(C2 x) + C3 exp(C4 x) (Sec. 3.3.1), C1 >= 0",
             "rad", min=0.0, design_field=True),
@@ -269,11 +289,12 @@ def variables() -> list[Var]:
             "(default, Eq. 2-5) or dem_calibrated (the dem_* constants below)", start=1, declared="ForceLaw"),
     ]
     cal = dem_calibration()
-    for name, unit, key, i, desc in DEM_PARAMETERS:
+    for name, unit, key, i, desc, (lo, hi) in DEM_PARAMETERS:
         src = (f"; start value from the archived calibration (digest {cal['archive_digest'][:12]})" if cal else
                "; no calibration was archived when this FMU was generated (start 0): set it, or build the "
                "calibration (make dem-calibration) and regenerate")
-        V.append(Var(name, "Real", "parameter", desc + src, unit, start=float(cal["parameters"][key][i]) if cal else 0.0))
+        V.append(Var(name, "Real", "parameter", desc + src, unit, start=float(cal["parameters"][key][i]) if cal else 0.0,
+                     min=lo, max=hi))
     V += [
         Var("compliance_n_per_m", "Real", "parameter", "Series compliance behind each pair (mounts, actuator), "
             "N/m; 0 = rigid (the paper's model); rft_model's compliance_n_per_m; quasi-static mode only", "N/m",
@@ -282,11 +303,22 @@ def variables() -> list[Var]:
             f"window (cycles 1..{L.PAPER_WINDOW_CYCLES}, Sec. 4.3): total body displacement over total stroke of "
             "the cycles completed so far, frozen after the window; 0 before the first", "1"),
     ]
+    # the mode switches as Integers too (appended): FMI-Library-based importers drop Enumeration variables
+    V += [Var(name + INT_SUFFIX, "Integer", "parameter", f"Integer form of {name}, for importers without "
+              f"Enumeration variables: 0 (default) follows {name}; n > 0 selects item n instead: "
+              f"{_items_text(ENUMS[declared])} ({name} must then be left at its start value or name the same item)", start=0, min=0,
+              max=len(ENUMS[declared]))
+          for name, declared in SWITCHES]
     for i, v in enumerate(V, start=1):
         v.vr = i
         if v.design_field:
             v.start = dv[v.name]
     return V
+
+
+def _items_text(items) -> str:
+    """'1 = triangle, 2 = sine': an enumeration's items by value."""
+    return ", ".join(f"{i} = {n}" for i, (n, _) in enumerate(items, start=1))
 
 
 #: FMI `quantity` of the variables of each unit (physical variables only)
@@ -313,10 +345,16 @@ def metadata() -> dict:
             when = datetime.datetime.fromtimestamp(int(out), datetime.timezone.utc)
         except (OSError, subprocess.CalledProcessError, ValueError):
             when = datetime.datetime.now(datetime.timezone.utc)
-    return {"version": version, "author": "burrower validation suite",
-            "license": "No license is granted: the project has no LICENSE file; ask its authors before "
-                       "redistributing",
-            "generationDateAndTime": when.strftime("%Y-%m-%dT%H:%M:%SZ")}
+    return {"version": version, "author": COPYRIGHT_HOLDER, "copyright": f"Copyright (c) {COPYRIGHT_YEAR} {COPYRIGHT_HOLDER}",
+            "license": LICENSE_TEXT, "generationDateAndTime": when.strftime("%Y-%m-%dT%H:%M:%SZ")}
+
+
+#: The project's licence (LICENSE at the repository's root, copied into every archive as LICENSE_FILE)
+LICENSE_ID = "BSD-2-Clause"
+COPYRIGHT_HOLDER = "The burrower validation suite authors"
+COPYRIGHT_YEAR = 2026
+LICENSE_FILE = "documentation/licenses/LICENSE.txt"
+LICENSE_TEXT = f"{LICENSE_ID} (the 2-clause BSD licence; full text in {LICENSE_FILE})"
 
 
 #: The coupling example's second component (fmu/src/signal/model.c behind the same cosim.c): a force that
@@ -327,6 +365,11 @@ SIGNAL_DESCRIPTION = ("A force that varies in time, force_N = offset_N + amplitu
                       "the value at each communication point: the second component of the burrower's coupling "
                       "example (one pair's force input driven by it)")
 SIGNAL_SOURCES = ["cosim.c", "model.c", "fmi2.c"]
+#: ForceSignal's log categories: the names cosim.c knows, with what they mean for this model
+SIGNAL_LOG_CATEGORIES = [("logEvents", "what the FMU did (ForceSignal logs no events)"),
+                         ("logStatusWarning", "a call that succeeded with a warning"),
+                         ("logStatusError", "a call that was refused, with the variable or argument and what is "
+                          "allowed")]
 
 
 def signal_variables() -> list[Var]:
@@ -367,9 +410,13 @@ def _attrs(**kw) -> str:
     return "".join(f" {k}={quoteattr(str(v))}" for k, v in kw.items() if v is not None and v != "")
 
 
-def _units_xml(ind) -> str:
+def _units_xml(ind, V=None) -> str:
+    """UnitDefinitions: every unit of UNITS, or, given the variables V, the units they use."""
+    used = None if V is None else {v.unit for v in V if v.unit}
     out = [f"{ind}<UnitDefinitions>"]
     for u, (base, disp) in UNITS.items():
+        if used is not None and u not in used:
+            continue
         out.append(f"{ind}  <Unit name={quoteattr(u)}>")
         out.append(f"{ind}    <BaseUnit{_attrs(**{k: v for k, v in base.items()})}/>")
         for dn, f in disp.items():
@@ -379,9 +426,9 @@ def _units_xml(ind) -> str:
     return "\n".join(out)
 
 
-def _log_categories_xml() -> str:
+def _log_categories_xml(categories=None) -> str:
     return "\n".join(["  <LogCategories>"] + [f"    <Category{_attrs(name=n, description=d)}/>"
-                                               for n, d in LOG_CATEGORIES] + ["  </LogCategories>"])
+                                               for n, d in categories or LOG_CATEGORIES] + ["  </LogCategories>"])
 
 
 def _bounds(v: Var):
@@ -394,8 +441,11 @@ BURROWER_DESCRIPTION = ("Quasi-static two-pair burrower with passive origami fee
 
 def fmi2_xml(V, guid, name: str = MODEL_NAME, description: str = BURROWER_DESCRIPTION, enums: dict | None = None,
              sources: list | None = None, stop_s: float = PAPER_CYCLES * PAPER_PERIOD_S,
-             step_s: float = PAPER_PERIOD_S / SAMPLES_PER_PERIOD) -> str:
+             step_s: float = PAPER_PERIOD_S / SAMPLES_PER_PERIOD, log_categories=None) -> str:
+    """FMI 2.0 modelDescription.xml.  The independent variable (time) is not declared: it is optional in FMI
+    2.0, and the FMI Library (libcosim, ecos) refuses its declaration without a start value."""
     enums = ENUMS if enums is None else enums
+    V = [v for v in V if v.causality != "independent"]
     sources = SOURCES + ["fmi2.c"] if sources is None else sources
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
              f'<fmiModelDescription fmiVersion="2.0" modelName="{name}" guid="{guid}"'
@@ -405,7 +455,7 @@ def fmi2_xml(V, guid, name: str = MODEL_NAME, description: str = BURROWER_DESCRI
              ' canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"'
              ' canInterpolateInputs="false" maxOutputDerivativeOrder="0">',
              '    <SourceFiles>'] + [f'      <File name="{s}"/>' for s in sources] + [
-             '    </SourceFiles>', '  </CoSimulation>', _units_xml("  ")]
+             '    </SourceFiles>', '  </CoSimulation>', _units_xml("  ", V)]
     if enums:
         lines.append('  <TypeDefinitions>')
     for tname, items in enums.items():
@@ -415,7 +465,7 @@ def fmi2_xml(V, guid, name: str = MODEL_NAME, description: str = BURROWER_DESCRI
             lines.append(f'        <Item{_attrs(name=n, value=i, description=desc)}/>')
         lines += ['      </Enumeration>', '    </SimpleType>']
     lines += (['  </TypeDefinitions>'] if enums else []) + [
-        _log_categories_xml(), f'  <DefaultExperiment startTime="0" stopTime="{stop_s!r}" stepSize="{step_s!r}"/>',
+        _log_categories_xml(log_categories), f'  <DefaultExperiment startTime="0" stopTime="{stop_s!r}" stepSize="{step_s!r}"/>',
         '  <ModelVariables>']
     for v in V:
         lines.append(f'    <!-- {v.vr} -->')
@@ -433,10 +483,11 @@ def fmi2_xml(V, guid, name: str = MODEL_NAME, description: str = BURROWER_DESCRI
             lines.append(f'      <Enumeration{_attrs(declaredType=v.declared, start=start)}/>')
         lines.append('    </ScalarVariable>')
     lines += ['  </ModelVariables>', '  <ModelStructure>', '    <Outputs>']
-    outs = [v for v in V if v.causality == "output"]
-    lines += [f'      <Unknown index="{v.vr}" dependencies=""/>' for v in outs]
+    # FMI 2.0's index is the 1-based position in ModelVariables (not the value reference)
+    outs = [i for i, v in enumerate(V, start=1) if v.causality == "output"]
+    lines += [f'      <Unknown index="{i}" dependencies=""/>' for i in outs]
     lines += ['    </Outputs>', '    <InitialUnknowns>']
-    lines += [f'      <Unknown index="{v.vr}"/>' for v in outs]
+    lines += [f'      <Unknown index="{i}"/>' for i in outs]
     lines += ['    </InitialUnknowns>', '  </ModelStructure>', '</fmiModelDescription>', '']
     return "\n".join(lines)
 
@@ -496,7 +547,7 @@ def parameter_set_ssv(V, design: str, prefix: str = "") -> str:
     """One of the paper's designs as an SSP 1.0 parameter set (.ssv): every design parameter (the Real ones
     of the variable table that are design fields) with that design's value.  Applied after any start
     values, with design = parameters (the default), it gives that design's physics; no preset is involved.
-    prefix: "<component>." for a set bound at system level in an .ssp (fmpy.ssp's naming)."""
+    prefix: "<component>." for fmpy.ssp's naming (a set bound at system level)."""
     dv = _design_values(D.DESIGNS[design])
     rows = [f'    <ssv:Parameter name={quoteattr(prefix + v.name)}><ssv:Real value="{dv[v.name]!r}"/></ssv:Parameter>'
             for v in V if v.design_field]
@@ -511,8 +562,9 @@ SSD_NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
 #: and the coupling example, the rear pair's force input driven by ForceSignal.
 SSP_BURROWER = "OrigamiBurrower.ssp"
 SSP_COUPLING = "OrigamiBurrower_coupling.ssp"
-#: the coupling example's parameter set: the rear pair's resistance is the external force input
-COUPLING_PARAMETERS = {"burrower.rear_force_external": True}
+#: the coupling example's parameter set (bound on the burrower): the rear pair's resistance is the force input
+COUPLING_SET = "coupling"
+COUPLING_PARAMETERS = {"rear_force_external": True}
 #: burrower outputs offered as SSP connectors
 SSP_OUTPUTS = ("x_front_m", "x_rear_m", "x_body_m", "theta_front_rad", "theta_rear_rad", "force_front_N",
                "force_rear_N", "actuator_force_N", "extension_m", "translation_ratio", "cycle_count")
@@ -530,29 +582,33 @@ def parameter_values_ssv(name: str, values: dict) -> str:
 
 def _ssd_metadata() -> str:
     m = metadata()
-    return _attrs(author=m["author"], fileversion=m["version"], license=m["license"], generationTool="fmu/generate.py",
+    return _attrs(author=m["author"], fileversion=m["version"], copyright=m["copyright"], license=m["license"],
+                  generationTool="fmu/generate.py",
                   generationDateAndTime=m["generationDateAndTime"])
 
 
-def ssd_xml(name: str, description: str, components: list, connections: list, binding: str | None) -> str:
-    """SystemStructure.ssd (SSP 1.0).  components: (name, source, [(connector, kind, type)]); connections:
-    (start element, start connector, end element, end connector); binding: a parameter set (.ssv) in the
-    archive bound at system level (its names are <component>.<variable>)."""
+def ssd_xml(name: str, description: str, components: list, connections: list) -> str:
+    """SystemStructure.ssd (SSP 1.0).  components: (name, source, [(connector, kind, type)], [.ssv in the
+    archive]) with the parameter sets bound on the Component (their names unprefixed, as libcosim and ecos read
+    them; the first is libcosim's default, ecos applies one by its name); connections: (start element, start
+    connector, end element, end connector)."""
     out = ['<?xml version="1.0" encoding="UTF-8"?>',
            f'<ssd:SystemStructureDescription xmlns:ssd="{SSD_NS["ssd"]}" xmlns:ssc="{SSD_NS["ssc"]}" version="1.0"'
            f' name={quoteattr(name)}{_ssd_metadata()}>',
            f'  <ssd:System name="system" description={quoteattr(description)}>']
-    if binding:
-        out += ['    <ssd:ParameterBindings>', f'      <ssd:ParameterBinding source={quoteattr(binding)}/>',
-                '    </ssd:ParameterBindings>']
     out.append('    <ssd:Elements>')
-    for cname, source, connectors in components:
+    for cname, source, connectors, bindings in components:
         out.append(f'      <ssd:Component name={quoteattr(cname)} type="application/x-fmu-sharedlibrary"'
                    f' source={quoteattr(source)}>')
         out.append('        <ssd:Connectors>')
         for n, kind, typ in connectors:
             out.append(f'          <ssd:Connector name={quoteattr(n)} kind="{kind}"><ssc:{typ}/></ssd:Connector>')
-        out += ['        </ssd:Connectors>', '      </ssd:Component>']
+        out.append('        </ssd:Connectors>')
+        if bindings:
+            out.append('        <ssd:ParameterBindings>')
+            out += [f'          <ssd:ParameterBinding source={quoteattr(b)}/>' for b in bindings]
+            out.append('        </ssd:ParameterBindings>')
+        out.append('      </ssd:Component>')
     out.append('    </ssd:Elements>')
     if connections:
         out.append('    <ssd:Connections>')
@@ -596,27 +652,47 @@ The rear pair never crosses: its RFT resistance is inside the burrower.
 """
 
 
+#: The design sets in OrigamiBurrower.ssp's bindings: the default design first (libcosim applies the first)
+SSP_DESIGN_ORDER = [DEFAULT_DESIGN] + [n for n in DESIGN_NAMES if n != DEFAULT_DESIGN]
+#: The coupling example's documented fmpy behaviour (fmpy.ssp.simulate_ssp 0.3), measured by tests/test_fmu_ssp.py
+FMPY_SSP_NOTE = ("fmpy's SSP runner (fmpy.ssp.simulate_ssp) does not apply the bindings: pass the set as parameter_set "
+                 "with the names prefixed by the component (fmu.harness.fmpy_parameter_set does it); it feeds 0 N "
+                 "(every connector's initial value) into rear_force_input_N in the first step, so the rear pair "
+                 "gives way there (about 2 mm of travel) where libcosim and ecos, which pass the signal's initial "
+                 "output, do not; and it steps while t < stop time with t summed step by step, so 48.8 s in steps "
+                 "of 0.061 s takes 801 steps, not 800 (stop at 800 steps, or at 48.8 - 0.061 / 2 s)")
+
+
 def write_ssp_files(out: Path, V):
-    """The files of both SSPs besides the FMUs: OUT/ssp/<ssp name>/{SystemStructure.ssd, resources/*.ssv}."""
+    """The files of both SSPs besides the FMUs: OUT/ssp/<ssp name>/{SystemStructure.ssd, <design>.ssd,
+    resources/*.ssv}."""
     base = out / "ssp" / SSP_BURROWER
     (base / "resources").mkdir(parents=True, exist_ok=True)
     for name in DESIGN_NAMES:
-        (base / "resources" / f"{name}.ssv").write_text(parameter_set_ssv(V, name, prefix="burrower."))
+        (base / "resources" / f"{name}.ssv").write_text(parameter_set_ssv(V, name))
     (base / "resources" / "coupled_system.md").write_text(COUPLED_SYSTEM)
+    component = ("burrower", f"resources/{MODEL_NAME}.fmu", burrower_connectors())
     (base / "SystemStructure.ssd").write_text(ssd_xml(
-        MODEL_NAME, "The RFT-only burrower (FMI 2.0); the design by one of resources/<design>.ssv (45-FJ bound by "
-        "default; fmpy.ssp.simulate_ssp takes the set as parameter_set)",
-        [("burrower", f"resources/{MODEL_NAME}.fmu", burrower_connectors())], [], "resources/45-FJ.ssv"))
+        MODEL_NAME, f"The RFT-only burrower (FMI 2.0) with the six designs' parameter sets bound on the component, "
+        f"selectable by name ({', '.join(SSP_DESIGN_ORDER)}; {DEFAULT_DESIGN}, the first, is libcosim's default; "
+        "ecos: init(parameter_set=name)); the variants <design>.ssd bind one set each",
+        [(*component, [f"resources/{n}.ssv" for n in SSP_DESIGN_ORDER])], []))
+    for name in DESIGN_NAMES:           # SSP variants: one system per design, for tools that apply every binding
+        (base / f"{name}.ssd").write_text(ssd_xml(
+            f"{MODEL_NAME}_{name}", f"The RFT-only burrower (FMI 2.0), design {name} (variant of SystemStructure.ssd)",
+            [(*component, [f"resources/{name}.ssv"])], []))
     cpl = out / "ssp" / SSP_COUPLING
     (cpl / "resources").mkdir(parents=True, exist_ok=True)
-    (cpl / "resources" / "coupling.ssv").write_text(parameter_values_ssv("coupling", COUPLING_PARAMETERS))
+    (cpl / "resources" / "coupling.ssv").write_text(parameter_values_ssv(COUPLING_SET, COUPLING_PARAMETERS))
     (cpl / "SystemStructure.ssd").write_text(ssd_xml(
         f"{MODEL_NAME}_coupling", "Coupling example: the rear pair's resistance is the force input "
-        "rear_force_input_N, driven by the time-varying force of the component signal (ForceSignal); "
-        "resources/coupling.ssv switches the rear pair to the external force",
-        [("signal", f"resources/{SIGNAL_NAME}.fmu", [("force_N", "output", "Real")]),
-         ("burrower", f"resources/{MODEL_NAME}.fmu", burrower_connectors([("rear_force_input_N", "input", "Real")]))],
-        [("signal", "force_N", "burrower", "rear_force_input_N")], "resources/coupling.ssv"))
+        "rear_force_input_N, driven by the time-varying force of the component signal (ForceSignal); the "
+        f"parameter set '{COUPLING_SET}' bound on the burrower (resources/coupling.ssv) switches the rear pair to the "
+        "external force (libcosim applies it by itself, ecos with init(parameter_set='coupling')). " + FMPY_SSP_NOTE,
+        [("signal", f"resources/{SIGNAL_NAME}.fmu", [("force_N", "output", "Real")], []),
+         ("burrower", f"resources/{MODEL_NAME}.fmu", burrower_connectors([("rear_force_input_N", "input", "Real")]),
+          ["resources/coupling.ssv"])],
+        [("signal", "force_N", "burrower", "rear_force_input_N")]))
 
 
 def _c(x: float) -> str:
@@ -730,6 +806,10 @@ def _range_text(v: Var) -> str:
         return "false / true"
     if v.type == "Enumeration":
         return ", ".join(f"{i}={n}" for i, (n, _) in enumerate(ENUMS[v.declared], start=1))
+    twin = dict(SWITCHES).get(v.name[:-len(INT_SUFFIX)]) if v.name.endswith(INT_SUFFIX) else None
+    if twin:
+        return "0=follow " + v.name[:-len(INT_SUFFIX)] + ", " + ", ".join(
+            f"{i}={n}" for i, (n, _) in enumerate(ENUMS[twin], start=1))
     if v.min is None and v.max is None:
         return ""
     lo = "-inf" if v.min is None else f"{v.min:g}"
@@ -763,7 +843,13 @@ def index_html(V, readme: str) -> str:
     golden = "\n".join(
         f"<tr><td><a href=\"golden/{n}.csv\"><code>{n}</code></a></td><td>{html.escape(desc)}</td><td><code>{html.escape(repr(sv) if sv else 'defaults')}"
         f"</code></td><td>{nc}</td></tr>" for n, (desc, sv, nc) in make_golden.SCENARIOS.items())
-    body = DOC_TEMPLATE.format(golden=golden, glibc=GLIBC_FLOOR, glibc_symbols=", ".join(GLIBC_FLOOR_SYMBOLS), log_categories="; ".join(
+    switches = "\n".join(f"<tr><td><code>{n}</code></td><td><code>{n}{INT_SUFFIX}</code></td><td>0 = follow {n}, "
+                         f"{html.escape(_items_text(ENUMS[t]))}</td></tr>" for n, t in SWITCHES)
+    m = metadata()
+    body = DOC_TEMPLATE.format(
+        switches=switches, glibc_promised=GLIBC_PROMISED, license_id=LICENSE_ID, copyright=html.escape(m["copyright"]),
+        license_file=LICENSE_FILE, ssp_designs=", ".join(SSP_DESIGN_ORDER), fmpy_note=html.escape(FMPY_SSP_NOTE),
+        golden=golden, glibc=GLIBC_FLOOR, glibc_symbols=", ".join(GLIBC_FLOOR_SYMBOLS), log_categories="; ".join(
         f"<code>{n}</code> ({html.escape(d)})" for n, d in LOG_CATEGORIES),
         model=MODEL_NAME, rows="\n".join(rows), preset_head="".join(f"<th>{c}</th>" for c in cols),
         presets="\n".join(presets), scaling=html.escape(D.SCALING_ASSUMPTION), readme=html.escape(readme),
@@ -881,9 +967,24 @@ Scaling assumption of the design table: {scaling}.</p>
 <table><tr><th>vr</th><th>name</th><th>causality</th><th>type</th><th>unit</th><th>start</th><th>range</th><th>description</th></tr>
 {rows}
 </table>
-<p>Every range is closed and equals the declared min/max: each bound is an accepted value. A value outside
-its range, NaN or Inf is refused: the set call returns fmi2Error / fmi3Error and the logger receives a
-sentence naming the variable and its allowed range; the variable keeps its value.</p>
+<p>Every range is closed and equals the declared min/max: each bound is an accepted value of the set call. A value
+outside its range, NaN or Inf is refused: the set call returns fmi2Error / fmi3Error and the logger receives a
+sentence naming the variable and its allowed range; the variable keeps its value. What a range cannot state is
+checked at the end of initialisation, which then returns an error with one logged sentence (the instance stays
+in initialisation, so a corrected value can be set): <b>theta_min_rad &lt;= theta_max_rad</b> (a constraint across
+two parameters), the DEM law's c0 &gt; 0, c0 + c1 &gt; 0 and lambda &gt; 0 (their declared minimum 0 is refused
+there), O2_rad_per_m &gt; 0 with use_fitted_coefficients unless theta_max_rad = theta_min_rad, and an Integer form
+of a mode switch that names another item than its Enumeration. O1_rad_per_m2, O3_rad and C3_rad take any finite
+value (no declared range); C1_rad has only a minimum and C2_per_m, C4_per_m only a maximum for the same reason.</p>
+
+<h2>Mode switches as Integers</h2>
+<p>FMI-Library-based importers (libcosim, ecos) drop Enumeration variables. Each mode switch therefore also has an
+Integer form, <code>&lt;switch&gt;_int</code>, with the Enumeration's item numbers: 0 (its start value) follows the
+Enumeration, n &gt; 0 selects item n instead. Set one of the two; if both name different items, the end of
+initialisation refuses with a sentence naming both. The items:</p>
+<table><tr><th>Enumeration</th><th>Integer form</th><th>values</th></tr>
+{switches}
+</table>
 
 <h2>Set-up, status and logging</h2>
 <ul>
@@ -972,24 +1073,43 @@ half-stroke that ends there) and the cycle that closes there is already counted.
 <p>Binaries for Linux x86_64 (<code>binaries/linux64</code>, FMI 3.0 <code>binaries/x86_64-linux</code>) and Windows
 x86_64 (<code>binaries/win64</code>, FMI 3.0 <code>binaries/x86_64-windows</code>, cross-built with Debian's
 mingw-w64, libgcc linked statically: the DLL needs only KERNEL32.dll and msvcrt.dll). The Linux library needs
-glibc {glibc} or newer (the symbols {glibc_symbols} are versioned GLIBC_{glibc}; everything else GLIBC_2.2.5),
-measured with <code>objdump -T</code>; it was built and tested on glibc 2.36 only. For an older Linux, or
-another platform, rebuild from <code>sources/</code> (C99, libm only).</p>
+glibc {glibc} or newer ({glibc_symbols}: GLIBC_{glibc}; exp and log are bound to their
+GLIBC_2.2.5 versions, not the GLIBC_2.29 ones a current toolchain picks; everything else GLIBC_2.2.5), measured
+with <code>objdump -T</code> on every build: no symbol version above GLIBC_{glibc_promised}, so it loads on
+glibc {glibc_promised} (CentOS 7, RHEL 7) and later. It was built and tested on glibc 2.36 only. For another
+platform, rebuild from <code>sources/</code> (C99, libm only).</p>
+
+<h2>Licence</h2>
+<p>{license_id}: {copyright}. The full text travels in this archive as <code>{license_file}</code> (and in each
+SSP).</p>
 
 <h2>SSP: parameter sets and a coupling example</h2>
 <p>Beside the FMUs the project builds two SSP 1.0 archives (FMI 2.0 inside):</p>
+<p>The parameter sets are bound on the component <code>burrower</code> (SSP ParameterBindings of the Component)
+and name the FMU's variables without a prefix, which is how libcosim and ecos read them. Tested in libcosim
+(libcosimpy), ecos (ecospy) and fmpy (tests/test_fmu_masters.py, tests/test_fmu_ssp.py).</p>
 <ul>
-<li><code>OrigamiBurrower.ssp</code>: this FMU as component <code>burrower</code>, the six designs' parameter sets
-(<code>resources/&lt;design&gt;.ssv</code>, names <code>burrower.&lt;parameter&gt;</code>; 45-FJ bound by default) and
-the default experiment (8 periods). fmpy runs it (fmpy's SSP runner does not apply the SSD's bindings; pass the
-set): <code>simulate_ssp("OrigamiBurrower.ssp", stop_time=18.3, step_size=0.061,
-parameter_set=read_ssv("OrigamiBurrower.ssp", resource="resources/60-noFJ.ssv"))</code>.</li>
+<li><code>OrigamiBurrower.ssp</code>: this FMU as component <code>burrower</code> with the six designs' parameter
+sets <code>resources/&lt;design&gt;.ssv</code> bound on it, each selectable by its name ({ssp_designs}; the first,
+45-FJ, is the default), and the default experiment (8 periods). Beside <code>SystemStructure.ssd</code> the archive
+holds one SSP variant per design, <code>&lt;design&gt;.ssd</code>, binding that design's set only (for a tool
+that applies every binding it reads, and for libcosim's C API, which applies the first).
+libcosim: <code>CosimExecution.from_ssp_file("OrigamiBurrower.ssp", step_size=61_000_000)</code> applies 45-FJ;
+another design: extract the archive and pass its <code>60-noFJ.ssd</code>. ecos:
+<code>EcosSimulation(ssp_path="OrigamiBurrower.ssp", step_size=0.061).init(parameter_set="60-noFJ")</code>.
+fmpy: <code>simulate_ssp("OrigamiBurrower.ssp", stop_time=18.3, step_size=0.061,
+parameter_set=fmu.harness.fmpy_parameter_set("OrigamiBurrower.ssp", "60-noFJ"))</code> (fmpy does not apply
+the bindings and wants the names prefixed <code>burrower.</code>, which that helper adds).</li>
 <li><code>OrigamiBurrower_coupling.ssp</code>: the coupling example. A second small FMU, <code>ForceSignal</code>
 (force_N = offset_N + amplitude_N sin(2 pi t / period_s), default 3 +- 1.5 N over 4 s, the same co-simulation
-layer as this FMU), is connected to <code>rear_force_input_N</code>; <code>resources/coupling.ssv</code> sets
-<code>burrower.rear_force_external = true</code>. The rear pair then resists with the signal's force of each
-step (the external-force law above); the project's test checks every step of it against rft_model's
-external-force law (<code>PerPairLaw</code>, <code>Burrower.set_external_force</code>) to 1e-9.</li>
+layer as this FMU), is connected to <code>rear_force_input_N</code>; the parameter set <code>coupling</code>
+(<code>resources/coupling.ssv</code>, bound on <code>burrower</code>) sets <code>rear_force_external = true</code>.
+libcosim applies it by itself, ecos with <code>init(parameter_set="coupling")</code>, fmpy with
+<code>parameter_set=fmpy_parameter_set(..., "coupling")</code>; over 8 periods at 0.061 s all three give the coupled
+R_T 0.2423 (uncoupled, as before this binding moved onto the component: 0.888). The rear pair then resists
+with the signal's force of each step (the external-force law above); the project's tests check every step
+of it against rft_model's external-force law (<code>PerPairLaw</code>, <code>Burrower.set_external_force</code>)
+to 1e-9 m. {fmpy_note}.</li>
 </ul>
 
 <h2>The coupled system (validation/hybrid.py)</h2>
@@ -1028,7 +1148,7 @@ def main(out_dir: str):
     sguid = _guid(SV)
     (out / "signal" / "include").mkdir(parents=True, exist_ok=True)
     (out / "signal" / "modelDescription.xml").write_text(
-        fmi2_xml(SV, sguid, SIGNAL_NAME, SIGNAL_DESCRIPTION, {}, SIGNAL_SOURCES, 12.0, 0.04))
+        fmi2_xml(SV, sguid, SIGNAL_NAME, SIGNAL_DESCRIPTION, {}, SIGNAL_SOURCES, 12.0, 0.04, SIGNAL_LOG_CATEGORIES))
     (out / "signal" / "include" / "model_vars.h").write_text(model_vars_h(SV, sguid, SIGNAL_NAME, {}, burrower=False))
     write_ssp_files(out, V)
     readme = (Path(__file__).parent / "readme.md").read_text()

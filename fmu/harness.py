@@ -252,4 +252,18 @@ def dem_start_values(parameters: dict) -> dict:
     """The FMU's ten dem_* parameters from a calibration's "parameters" (rft_model.dem_law.DemLawParameters
     .as_dict form), by fmu/generate.py's table of them."""
     from .generate import DEM_PARAMETERS
-    return {name: float(parameters[key][i]) for name, _, key, i, _ in DEM_PARAMETERS}
+    return {name: float(parameters[key][i]) for name, _, key, i, *_ in DEM_PARAMETERS}
+
+
+def fmpy_parameter_set(ssp, name: str):
+    """The parameter set `name` bound on a component of an .ssp, as fmpy.ssp.simulate_ssp's parameter_set:
+    fmpy does not apply an SSD's bindings and expects the names prefixed by the component ("burrower.x")."""
+    from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd, read_ssv
+    ssd = read_ssd(str(ssp))
+    for component in ssd.system.elements:
+        for binding in component.parameterBindings:
+            ps = read_ssv(str(ssp), resource=binding.source)
+            if ps.name == name:
+                return ParameterSet(name=name, parameters=[
+                    Parameter(name=f"{component.name}.{p.name}", type=p.type, value=p.value) for p in ps.parameters])
+    raise KeyError(f"{ssp} binds no parameter set named {name!r}")

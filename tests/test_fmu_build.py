@@ -49,7 +49,8 @@ def test_one_variable_table_for_both_versions():
     m2, m3 = (read_model_description(str(H.FMU_PATHS[v])) for v in VERSIONS)
     v2 = {v.name: v for v in m2.modelVariables}
     v3 = {v.name: v for v in m3.modelVariables}
-    assert list(v2) == list(v3)
+    # FMI 2.0 does not declare the independent variable (optional there; the FMI Library refuses it)
+    assert list(v2) == [n for n in v3 if v3[n].causality != "independent"] and v3["time"].causality == "independent"
     for n in v2:
         a, b = v2[n], v3[n]
         assert (a.valueReference, a.causality, a.variability, a.start, a.min, a.max, a.description) == \

@@ -1,6 +1,7 @@
-"""The SSP files run in fmpy.ssp.simulate_ssp (issue 12, item 6): the RFT-only burrower with each design's
-parameter set, and the coupling example (the rear pair's force input driven by ForceSignal, a second small
-FMU) checked against rft_model's external-force law, step by step."""
+"""The SSP files run in fmpy.ssp.simulate_ssp: the RFT-only burrower with each design's parameter set, and the
+coupling example (the rear pair's force input driven by ForceSignal, a second small FMU) checked against
+rft_model's external-force law, step by step; fmpy's documented first-step and step-count behaviour.
+(tests/test_fmu_masters.py runs the same archives in libcosim and ecos.)"""
 import math
 import zipfile
 
@@ -22,25 +23,38 @@ SSP_COUPLING = H.BUILD / G.SSP_COUPLING
 
 
 def test_ssp_archives_hold_what_they_say():
+    """The parameter sets are bound on the Component (where libcosim and ecos read them) with unprefixed
+    names: six selectable design sets (the default, 45-FJ, first), one variant .ssd per design, the licence."""
+    from fmpy.ssp.ssd import read_ssd, read_ssv              # fmpy checks both against the SSD schema
     with zipfile.ZipFile(SSP) as z:
         names = set(z.namelist())
         ssd = z.read("SystemStructure.ssd").decode()
-    assert {"SystemStructure.ssd", "resources/OrigamiBurrower.fmu"} <= names
-    assert {f"resources/{d}.ssv" for d in D.DESIGNS} <= names
+    assert {"SystemStructure.ssd", "resources/OrigamiBurrower.fmu", G.LICENSE_FILE} <= names
+    assert {f"resources/{d}.ssv" for d in D.DESIGNS} | {f"{d}.ssd" for d in D.DESIGNS} <= names
     assert '<ssd:DefaultExperiment startTime="0" stopTime="48.8"/>' in ssd
+    assert f'license="{G.LICENSE_TEXT}"' in ssd
     with zipfile.ZipFile(SSP_COUPLING) as z:
-        assert {"resources/OrigamiBurrower.fmu", "resources/ForceSignal.fmu", "resources/coupling.ssv"} <= set(z.namelist())
-    from fmpy.ssp.ssd import read_ssd                 # fmpy checks both against the SSD schema
-    for p in (SSP, SSP_COUPLING):
-        assert read_ssd(str(p)).system.parameterBindings
+        assert {"resources/OrigamiBurrower.fmu", "resources/ForceSignal.fmu", "resources/coupling.ssv",
+                G.LICENSE_FILE} <= set(z.namelist())
+    for p, sets in ((SSP, list(G.SSP_DESIGN_ORDER)), (SSP_COUPLING, ["coupling"])):
+        s = read_ssd(str(p))
+        assert not s.system.parameterBindings                          # nothing at system level
+        burrower = next(e for e in s.system.elements if e.name == "burrower")
+        bound = [read_ssv(str(p), resource=b.source) for b in burrower.parameterBindings]
+        assert [b.name for b in bound] == sets and sets[0] in ("45-FJ", "coupling")
+        md_names = {v.name for v in H.unzipped(2)[1].modelVariables}
+        assert all(q.name in md_names for b in bound for q in b.parameters)   # unprefixed FMU variable names
+    for d in D.DESIGNS:                                                # each variant binds its design only
+        with zipfile.ZipFile(SSP) as z:
+            variant = z.read(f"{d}.ssd").decode()
+        assert variant.count("<ssd:ParameterBinding ") == 1 and f'source="resources/{d}.ssv"' in variant
 
 
-@pytest.mark.parametrize("design", ["30-FJ", "45-FJ", "60-noFJ"])
+@pytest.mark.parametrize("design", list(D.DESIGNS))
 def test_simulate_ssp_runs_each_design(design):
     from fmpy.ssp.simulation import simulate_ssp
-    from fmpy.ssp.ssd import read_ssv
-    ps = read_ssv(str(SSP), resource=f"resources/{design}.ssv")
-    r = simulate_ssp(str(SSP), stop_time=N_CYCLES * PERIOD_S, step_size=STEP_S, parameter_set=ps)
+    r = simulate_ssp(str(SSP), stop_time=N_CYCLES * PERIOD_S, step_size=STEP_S,
+                     parameter_set=H.fmpy_parameter_set(SSP, design))
     want = L.burrow(D.DESIGNS[design], 0.100, PERIOD_S, n_cycles=N_CYCLES).translation_ratio
     assert int(r["burrower.cycle_count"][-1]) == N_CYCLES
     assert r["burrower.translation_ratio"][-1] == pytest.approx(want, rel=1e-9)
@@ -77,8 +91,7 @@ def reference_coupled(times, h, forces, d, stroke_m=0.100, period_s=PERIOD_S):
 
 def test_coupling_example_matches_rft_model_external_force_law():
     from fmpy.ssp.simulation import simulate_ssp
-    from fmpy.ssp.ssd import read_ssv
-    ps = read_ssv(str(SSP_COUPLING), resource="resources/coupling.ssv")
+    ps = H.fmpy_parameter_set(SSP_COUPLING, "coupling")
     r = simulate_ssp(str(SSP_COUPLING), stop_time=N_CYCLES * PERIOD_S, step_size=STEP_S, parameter_set=ps)
     # the force the rear pair had in each step: fmpy's master passes, in step k, the signal's output after
     # step k-1 (the force at t_k), and 0 (every connector's initial value) in the first step
@@ -108,3 +121,19 @@ def test_the_coupled_systems_structure_travels_beside_the_rft_only_system():
     for signal in ("front_force_input_N", "v_front_m_per_s", "x_front_m", "stable_step_s", "coupling_mode"):
         assert signal in text and signal in names, signal
     assert names["front_force_input_N"].causality == "input" and names["v_front_m_per_s"].causality == "output"
+
+
+def test_fmpy_runner_behaviour_documented_in_the_coupling_example():
+    """What the coupling example's description says of fmpy.ssp.simulate_ssp, measured: 801 steps for
+    48.8 s / 0.061 s (t summed while t < stop), 0 N in rear_force_input_N in the first step (the rear pair
+    gives way by the first step's 2 mm of travel); a result row is labelled with its step's start time."""
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import read_ssd
+    assert G.FMPY_SSP_NOTE in read_ssd(str(SSP_COUPLING)).system.description
+    r = simulate_ssp(str(SSP_COUPLING), stop_time=8 * PERIOD_S, step_size=STEP_S,
+                     parameter_set=H.fmpy_parameter_set(SSP_COUPLING, "coupling"))
+    assert len(r) == 801 and r["time"][0] == 0.0 and r["time"][-1] < 8 * PERIOD_S
+    assert r["burrower.force_rear_N"][0] == 0.0 and r["burrower.x_rear_m"][0] == pytest.approx(-0.1 / 50, rel=1e-12)
+    assert r["burrower.x_front_m"][0] == 0.0 and r["burrower.force_rear_N"][1] == pytest.approx(3.0, rel=0.1)
+    assert int(r["burrower.cycle_count"][799]) == 8
+    assert r["burrower.translation_ratio"][799] == pytest.approx(0.2423, abs=5e-5)     # coupled (uncoupled: 0.888)
