@@ -18,6 +18,19 @@
  * error of R_T there: documentation page, validation/reference-data/hybrid/). */
 #define DYN_WARN_FRACTION 0.5
 
+/* A mode switch's item in use: its Integer twin when set (non-zero; importers without Enumerations), else
+ * the Enumeration.  v: the variables by value reference. */
+static int switch_item(const double *v, unsigned vr_enum, unsigned vr_int)
+{
+    int i = (int)v[vr_int];
+    return i != 0 ? i : (int)v[vr_enum];
+}
+#define DESIGN_OF(v) switch_item(v, VR_design, VR_design_int)
+#define DRIVE_OF(v) switch_item(v, VR_drive_mode, VR_drive_mode_int)
+#define WAVEFORM_OF(v) switch_item(v, VR_waveform, VR_waveform_int)
+#define COUPLING_OF(v) switch_item(v, VR_coupling_mode, VR_coupling_mode_int)
+#define FORCE_LAW_OF(v) switch_item(v, VR_force_law, VR_force_law_int)
+
 /* ---- outputs ------------------------------------------------------------------------------------ */
 static void write_outputs(CsData *d, const BurOutputs *o)
 {
@@ -48,7 +61,7 @@ static void write_cycle_outputs(CsData *d, const BurOutputs *o)
     d->v[VR_cycle_count] = (double)o->cycles;
     d->v[VR_cycle_work_J] = o->cycle_work;
     d->v[VR_translation_ratio_paper_window] = o->translation_ratio_paper_window;
-    double T = (int)d->v[VR_drive_mode] == DRIVE_INTERNAL ? d->v[VR_period_s] : m->last_cycle_s;
+    double T = DRIVE_OF(d->v) == DRIVE_INTERNAL ? d->v[VR_period_s] : m->last_cycle_s;
     d->v[VR_mean_power_W] = (o->cycles > 0 && T > 0.0) ? o->cycle_work / T : 0.0;
 }
 
@@ -69,7 +82,19 @@ BUR_API CsStatus model_exit_init(Cosim *c, const char *fn)
     /* the design in use: a named design's table row, or the design parameters as set */
     double v[N_VARS + 1];
     memcpy(v, d->v, sizeof v);
-    int design = (int)v[VR_design];
+    static const unsigned SWITCHES[][2] = {{VR_design, VR_design_int}, {VR_drive_mode, VR_drive_mode_int},
+                                           {VR_waveform, VR_waveform_int}, {VR_coupling_mode, VR_coupling_mode_int},
+                                           {VR_force_law, VR_force_law_int}};
+    for (size_t i = 0; i < sizeof SWITCHES / sizeof SWITCHES[0]; i++) {   /* the two forms of a switch agree */
+        unsigned e = SWITCHES[i][0], n = SWITCHES[i][1];
+        if ((int)v[n] != 0 && d->user_set[e] && v[e] != VARS[e].start && v[e] != v[n]) {
+            cs_log(c, CS_ERROR, "%s: %s = %d and its Integer form %s = %d select different items; set one of "
+                   "them (%s = 0 follows %s).", fn, VARS[e].name, (int)v[e], VARS[n].name, (int)v[n], VARS[n].name,
+                   VARS[e].name);
+            return CS_ERROR;
+        }
+    }
+    int design = DESIGN_OF(v);
     if (design != DESIGN_PARAMETERS) {
         char ignored[512] = "";
         size_t len = 0;
@@ -90,7 +115,7 @@ BUR_API CsStatus model_exit_init(Cosim *c, const char *fn)
             status = CS_WARNING;
         }
     }
-    int dynamic = (int)v[VR_coupling_mode] == COUPLING_DYNAMIC;
+    int dynamic = COUPLING_OF(v) == COUPLING_DYNAMIC;
     static const unsigned DYN_PARAMS[] = {VR_pair_mass_kg, VR_actuator_stiffness_N_per_m,
                                           VR_actuator_damping_N_s_per_m, VR_substeps};
     for (size_t i = 0; !dynamic && i < sizeof DYN_PARAMS / sizeof DYN_PARAMS[0]; i++) {
@@ -119,7 +144,7 @@ BUR_API CsStatus model_exit_init(Cosim *c, const char *fn)
         .C = {v[VR_C1_rad], v[VR_C2_per_m], v[VR_C3_rad], v[VR_C4_per_m]},
     };
     char buf[512];
-    int dem = (int)v[VR_force_law] == FORCE_LAW_DEM_CALIBRATED;
+    int dem = FORCE_LAW_OF(v) == FORCE_LAW_DEM_CALIBRATED;
     BurDemLaw law = {{v[VR_dem_anchor_c0_N], v[VR_dem_anchor_c1_N]}, {v[VR_dem_penetrate_c0_N], v[VR_dem_penetrate_c1_N]},
                      {v[VR_dem_anchor_d0_m], v[VR_dem_anchor_d_inf_m], v[VR_dem_anchor_lambda_m]},
                      {v[VR_dem_penetrate_d0_m], v[VR_dem_penetrate_d_inf_m], v[VR_dem_penetrate_lambda_m]}};
@@ -190,7 +215,7 @@ BUR_API CsStatus model_exit_init(Cosim *c, const char *fn)
     m->last_cycle_s = 0.0;
     d->v[VR_stable_step_s] = dynamic ? bur_dyn_stable_step(&m->bur) * v[VR_substeps] : 0.0;
     refresh(d);                          /* t0: at rest, no force yet (rft_model.burrow's first row) */
-    if (!dynamic && (int)v[VR_drive_mode] == DRIVE_INTERNAL) {  /* the first half-stroke starts at t0, as burrow() */
+    if (!dynamic && DRIVE_OF(v) == DRIVE_INTERNAL) {  /* the first half-stroke starts at t0, as burrow() */
         bur_begin_half(&m->bur, +1);
         m->had_cyc = 1;
     }
@@ -206,9 +231,9 @@ BUR_API CsStatus model_exit_init(Cosim *c, const char *fn)
     cs_log(c, CS_OK, "%s: design %s (theta %.4g..%.4g deg), %s drive%s, front pair %s, rear pair %s.", fn,
            design == DESIGN_PARAMETERS ? "from the design parameters" : PRESET_NAMES[design - 1],
            des.theta_min_rad * 180.0 / M_PI, des.theta_max_rad * 180.0 / M_PI,
-           (int)v[VR_drive_mode] == DRIVE_INTERNAL ? "internal" : "external",
-           (int)v[VR_drive_mode] != DRIVE_INTERNAL ? ""
-               : (int)v[VR_waveform] == WAVEFORM_SINE ? " (sine)" : " (triangle)",
+           DRIVE_OF(v) == DRIVE_INTERNAL ? "internal" : "external",
+           DRIVE_OF(v) != DRIVE_INTERNAL ? ""
+               : WAVEFORM_OF(v) == WAVEFORM_SINE ? " (sine)" : " (triangle)",
            v[VR_front_force_external] != 0.0 ? "external force" : "RFT",
            v[VR_rear_force_external] != 0.0 ? "external force" : "RFT");
     return status;
@@ -220,7 +245,7 @@ static double drive_extension(const CsData *d, long k, double x)
 {
     double stroke = d->v[VR_stroke_m];
     x = x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x);
-    if ((int)d->v[VR_waveform] == WAVEFORM_SINE) {
+    if (WAVEFORM_OF(d->v) == WAVEFORM_SINE) {
         double c = cos(M_PI * x);
         return k % 2 == 0 ? stroke * (1.0 - c) / 2.0 : stroke * (1.0 + c) / 2.0;
     }
@@ -323,7 +348,7 @@ static CsStatus advance_dynamic(Cosim *c, const char *fn, double t, double h)
         status = CS_WARNING;
     }
     double F_ext[2] = {d->v[VR_front_force_input_N], d->v[VR_rear_force_input_N]};
-    int internal = (int)d->v[VR_drive_mode] == DRIVE_INTERNAL;
+    int internal = DRIVE_OF(d->v) == DRIVE_INTERNAL;
     double e0 = b->dyn.e, e1 = d->v[VR_actuator_extension_m];
     for (int j = 1; j <= n; j++) {
         double e = internal ? drive_at(d, t + j * hs - d->t0) : e0 + (e1 - e0) * (double)j / n;
@@ -362,7 +387,7 @@ BUR_API CsStatus model_do_step(Cosim *c, const char *fn, double t, double h)
     }
     if (b->external[0]) bur_set_external_force(b, 0, d->v[VR_front_force_input_N]);
     if (b->external[1]) bur_set_external_force(b, 1, d->v[VR_rear_force_input_N]);
-    int internal = (int)d->v[VR_drive_mode] == DRIVE_INTERNAL;
+    int internal = DRIVE_OF(d->v) == DRIVE_INTERNAL;
     CsStatus s = internal ? advance_internal(c, fn, t + h) : advance_external(c, t);
     if (s != CS_OK) return s;
     if (b->error) {
@@ -381,7 +406,7 @@ BUR_API const char *model_refuse_value(unsigned vr, double value)
 /* ---- hooks of cosim.h ---------------------------------------------------------------------------- */
 BUR_API const char *model_input_ignored(const CsData *d, unsigned vr)
 {
-    if (vr == VR_actuator_extension_m && (int)d->v[VR_drive_mode] != DRIVE_EXTERNAL)
+    if (vr == VR_actuator_extension_m && DRIVE_OF(d->v) != DRIVE_EXTERNAL)
         return "drive_mode is internal (the FMU drives the actuator; set drive_mode = external to use it)";
     if (vr == VR_front_force_input_N && d->v[VR_front_force_external] == 0.0)
         return "front_force_external is false (the front pair's resistance is RFT; set it true to use the input)";
