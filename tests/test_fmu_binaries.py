@@ -1,6 +1,7 @@
 """Both FMUs (and ForceSignal) carry Linux and Windows x86_64 binaries (issue 12, item 5): the Windows DLLs,
 cross-built with Debian's mingw-w64, export exactly the FMI functions the Linux libraries export and need
-only Windows system DLLs; the Linux libraries' glibc floor is the one the documentation states."""
+only Windows system DLLs; the Linux libraries need no glibc symbol version above 2.17, and their floor is the one the documentation
+states."""
 import re
 import shutil
 import subprocess
@@ -56,21 +57,28 @@ def test_windows_dll_exports_the_fmi_functions(fmu, tmp_path):
     assert imports <= {"KERNEL32.dll", "msvcrt.dll"}, imports  # no libgcc / mingw runtime DLL needed
 
 
+def glibc_needs(so) -> dict:
+    """{symbol: its GLIBC_x.y version as a tuple} of a library's undefined dynamic symbols (objdump -T)."""
+    out = subprocess.run(["objdump", "-T", str(so)], capture_output=True, text=True, check=True).stdout
+    return {sym: tuple(int(x) for x in v.split(".")) for v, sym in re.findall(r"\(GLIBC_(\d+(?:\.\d+)+)\)\s+(\S+)", out)}
+
+
 @pytest.mark.parametrize("fmu", list(FMUS))
 def test_linux_glibc_floor_is_the_documented_one(fmu, tmp_path):
-    """The highest GLIBC_x.y symbol version the Linux library needs (objdump -T) is G.GLIBC_FLOOR, as the
+    """No symbol version above GLIBC_2.17 (objdump -T of the Linux library in the archive): it loads on glibc 2.17
+    (CentOS 7) and later; exp and log are bound to GLIBC_2.2.5; the newest need is G.GLIBC_FLOOR, as the
     documentation page says."""
     linux, _, name, _ = FMUS[fmu]
-    out = subprocess.run(["objdump", "-T", str(extract(fmu, f"binaries/{linux}/{name}.so", tmp_path))],
-                         capture_output=True, text=True, check=True).stdout
-    versions = {tuple(int(x) for x in v.split(".")) for v in re.findall(r"GLIBC_(\d+(?:\.\d+)+)", out)}
-    need = ".".join(map(str, max(versions)))
+    needs = glibc_needs(extract(fmu, f"binaries/{linux}/{name}.so", tmp_path))
+    promised = tuple(map(int, G.GLIBC_PROMISED.split(".")))
+    assert needs and max(needs.values()) <= promised, {s: v for s, v in needs.items() if v > promised}
+    floor = tuple(map(int, G.GLIBC_FLOOR.split(".")))
     if name == "OrigamiBurrower":
-        assert need == G.GLIBC_FLOOR
-        syms = {s for v, s in re.findall(r"\(GLIBC_(\S+)\)\s+(\S+)", out) if v == G.GLIBC_FLOOR}
-        assert syms == set(G.GLIBC_FLOOR_SYMBOLS), syms
+        assert max(needs.values()) == floor
+        assert {s for s, v in needs.items() if v == floor} == set(G.GLIBC_FLOOR_SYMBOLS)
+        assert needs["exp"] == needs["log"] == (2, 2, 5)
     else:
-        assert tuple(map(int, need.split("."))) <= tuple(map(int, G.GLIBC_FLOOR.split(".")))
+        assert max(needs.values()) <= floor
     with zipfile.ZipFile(H.FMU_PATHS[2]) as z:
         page = z.read("documentation/index.html").decode()
-    assert f"glibc {G.GLIBC_FLOOR}" in page
+    assert f"glibc {G.GLIBC_FLOOR}" in page and f"glibc {G.GLIBC_PROMISED}" in page

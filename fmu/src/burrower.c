@@ -12,6 +12,13 @@
 
 #include "rft_constants.h"
 
+/* glibc 2.29 gave exp and log new symbol versions; binding the x86_64 baseline ones (same results for
+ * finite arguments) lets the library load on glibc 2.17 and later */
+#if defined(__GLIBC__) && defined(__x86_64__) && defined(__ELF__)
+__asm__(".symver exp,exp@GLIBC_2.2.5");
+__asm__(".symver log,log@GLIBC_2.2.5");
+#endif
+
 /* Python builtins min(a, b) / max(a, b) */
 static double py_min(double a, double b) { return (b < a) ? b : a; }
 static double py_max(double a, double b) { return (b > a) ? b : a; }
@@ -660,8 +667,9 @@ BUR_API const char *bur_check_design(const BurDesign *d, double mobilisation_m, 
     for (unsigned i = 0; i < sizeof v / sizeof v[0]; i++)
         if (!isfinite(*v[i])) { snprintf(buf, len, "design quantities must be finite"); return buf; }
     if (!(d->theta_min_rad <= d->theta_max_rad)) {
-        snprintf(buf, len, "theta_min_rad must be in [0, theta_max_rad = %g] rad, got %g", d->theta_max_rad,
-                 d->theta_min_rad);
+        snprintf(buf, len, "theta_min_rad must be in [0, theta_max_rad = %g] rad, got %g (theta_min_rad <= "
+                 "theta_max_rad: a constraint across the two parameters, beyond their declared ranges, checked at "
+                 "the end of initialisation)", d->theta_max_rad, d->theta_min_rad);
         return buf;
     }
     double a = d->zeta * LI2013_ALPHA_X_UNIT * N_PER_CM3_TO_N_PER_M3;
