@@ -476,10 +476,9 @@ def test_dem_law_state_get_set_is_bitwise():
 
 
 @pytest.mark.parametrize("bad,says", [
-    ({"dem_anchor_lambda_m": -0.02}, "dem_anchor_lambda_m = -0.02: the mobilisation length needs d_0 >= 0, d_inf >= 0 and lambda > 0"),
+    ({"dem_anchor_lambda_m": 0.0}, "dem_anchor_lambda_m = 0: the mobilisation length needs d_0 >= 0, d_inf >= 0 and lambda > 0"),
     ({"dem_penetrate_c0_N": 0.0}, "dem_penetrate_c0_N = 0, dem_penetrate_c1_N = -1.3: the steady force"),
     ({"dem_anchor_c1_N": -2.5}, "dem_anchor_c0_N = 2, dem_anchor_c1_N = -2.5: the steady force c0 + c1 sin(theta) must be > 0 N"),
-    ({"dem_penetrate_d0_m": -0.001}, "dem_penetrate_d0_m = -0.001"),
     ({"coupling_mode": "dynamic"}, "force_law = dem_calibrated is available in the quasi-static coupling mode only"),
 ])
 def test_invalid_dem_law_parameters_are_refused_at_initialisation(bad, says):
@@ -494,6 +493,16 @@ def test_invalid_dem_law_parameters_are_refused_at_initialisation(bad, says):
     s.step(T)
     assert s.get("cycle_count") == 1 and math.isfinite(s.get("translation_ratio"))
     s.free()
+
+
+def test_negative_dem_law_lengths_are_refused_by_their_declared_bounds():
+    """d_0, d_inf and lambda are declared in [0, 10] m: a negative one is refused at the set call, naming the
+    range (lambda = 0, the declared minimum, is accepted there and refused at initialisation, above)."""
+    for name in ("dem_anchor_lambda_m", "dem_penetrate_d0_m", "dem_anchor_d_inf_m"):
+        s = H.Slave(2)
+        with pytest.raises(H.FmiCallError, match=rf"{name} must be in \[0, 10\] m, got -0.001"):
+            s.set(**{name: -0.001})
+        s.free()
 
 
 @pytest.mark.parametrize("params,says", [
