@@ -225,6 +225,37 @@ from rft_model.locomotion import ExternalForceHalfStroke as ExternalHalfStroke  
 from rft_model.locomotion import PerPairLaw  # noqa: E402,F401
 
 
+def reference_coupled(times, h, forces, d, period_s: float, stroke_m: float = 0.100):
+    """rft_model's external-force law under the FMU's internal triangle drive: the rear pair's force in step
+    k is forces[k] (held over the step; a change closes and reopens the half-stroke,
+    Burrower.set_external_force); the drive begins a half-stroke at every turning point t = j T/2, a
+    communication point within 1e-9 half-periods of one being on it (the FMU's rule).  times: each step's
+    start; returns (rows of x_front, x_rear, x_body, work at each step's end, R_T of the last cycle)."""
+    from rft_model import locomotion as L
+    b = L.Burrower(d, law=L.PerPairLaw(d, 0.0, None, forces[0]))
+    b.begin_half(+1)
+    half_T, k = period_s / 2, 0
+    rows = []
+    for t, F in zip(times, forces):
+        b.set_external_force("rear", F)
+        tau = t + h
+        tol = 1e-9 * half_T + 4 * np.finfo(float).eps * abs(tau)
+        while True:
+            tp = (k + 1) * half_T
+            sign = +1 if k % 2 == 0 else -1
+            if tau < tp - tol:
+                b.move_to(L.extension_at("triangle", stroke_m, sign, (tau - k * half_T) / half_T))
+                break
+            b.move_to(stroke_m if sign > 0 else 0.0)
+            b.begin_half(-sign)
+            k += 1
+            if tau <= tp + tol:
+                break
+        rows.append((b.x_front, b.x_rear, b.x_body, b.work))
+    rt = b.translation_ratio
+    return np.array(rows), rt
+
+
 def fmu_design_params(d) -> dict:
     """FMU parameters that describe an rft_model FootDesign completely."""
     return {"theta_max_rad": d.theta_max_rad, "theta_min_rad": d.theta_min_rad, "l_m": d.l_m, "h_m": d.h_m,

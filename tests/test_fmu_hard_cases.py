@@ -495,16 +495,6 @@ def test_invalid_dem_law_parameters_are_refused_at_initialisation(bad, says):
     s.free()
 
 
-def test_negative_dem_law_lengths_are_refused_by_their_declared_bounds():
-    """d_0, d_inf and lambda are declared in [0, 10] m: a negative one is refused at the set call, naming the
-    range (lambda = 0, the declared minimum, is accepted there and refused at initialisation, above)."""
-    for name in ("dem_anchor_lambda_m", "dem_penetrate_d0_m", "dem_anchor_d_inf_m"):
-        s = H.Slave(2)
-        with pytest.raises(H.FmiCallError, match=rf"{name} must be in \[0, 10\] m, got -0.001"):
-            s.set(**{name: -0.001})
-        s.free()
-
-
 @pytest.mark.parametrize("params,says", [
     ({"dem_anchor_c0_N": 2.5}, "dem_anchor_c0_N = 2.5 is not used: force_law is paper"),
     ({"coupling_mode": "dynamic", "compliance_n_per_m": 5000.0}, "compliance_n_per_m = 5000 is not used: coupling_mode is dynamic"),

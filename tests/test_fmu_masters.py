@@ -15,7 +15,6 @@ from fmu import masters as M
 from rft_model import designs as D
 from rft_model import locomotion as L
 from rft_model.references import value
-from test_fmu_ssp import reference_coupled
 
 pytestmark = pytest.mark.fmu
 PERIOD_S = value("period_45FJ_100mm_s")
@@ -87,7 +86,7 @@ def test_coupling_example_matches_fmpy_and_rft_model_at_every_step(coupled_runs,
     forces = 3.0 + 1.5 * np.sin(2 * math.pi * t_k / 4.0)
     np.testing.assert_allclose(run["burrower.force_rear_N"], forces, rtol=1e-12)   # the law: force = |input|
     np.testing.assert_allclose(run["time"], t_k + STEP_S, rtol=1e-12)
-    ref, rt = reference_coupled(t_k, STEP_S, forces, D.DESIGNS["45-FJ"])
+    ref, rt = H.reference_coupled(t_k, STEP_S, forces, D.DESIGNS["45-FJ"], PERIOD_S)
     rft = {n_: ref[:, i] for i, n_ in enumerate(POSITIONS)} | {"translation_ratio": rt}
     assert_same_run(run, rft, f"{master} vs rft_model")
     assert_same_run(run, fmpy_run(n, forces, rear_force_external=True), f"{master} vs fmpy")

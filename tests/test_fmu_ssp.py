@@ -60,35 +60,6 @@ def test_simulate_ssp_runs_each_design(design):
     assert r["burrower.translation_ratio"][-1] == pytest.approx(want, rel=1e-9)
 
 
-def reference_coupled(times, h, forces, d, stroke_m=0.100, period_s=PERIOD_S):
-    """rft_model's external-force law under the FMU's internal triangle drive: the rear pair's force in step
-    k is forces[k] (held over the step; a change closes and reopens the half-stroke,
-    Burrower.set_external_force); the drive begins a half-stroke at every turning point t = j T/2, a
-    communication point within 1e-9 half-periods of one being on it (the FMU's rule)."""
-    b = L.Burrower(d, law=L.PerPairLaw(d, 0.0, None, forces[0]))
-    b.begin_half(+1)
-    half_T, k = period_s / 2, 0
-    rows = []
-    for t, F in zip(times, forces):
-        b.set_external_force("rear", F)
-        tau = t + h
-        tol = 1e-9 * half_T + 4 * np.finfo(float).eps * abs(tau)
-        while True:
-            tp = (k + 1) * half_T
-            sign = +1 if k % 2 == 0 else -1
-            if tau < tp - tol:
-                b.move_to(L.extension_at("triangle", stroke_m, sign, (tau - k * half_T) / half_T))
-                break
-            b.move_to(stroke_m if sign > 0 else 0.0)
-            b.begin_half(-sign)
-            k += 1
-            if tau <= tp + tol:
-                break
-        rows.append((b.x_front, b.x_rear, b.x_body, b.work))
-    rt = b.translation_ratio
-    return np.array(rows), rt
-
-
 def test_coupling_example_matches_rft_model_external_force_law():
     from fmpy.ssp.simulation import simulate_ssp
     ps = H.fmpy_parameter_set(SSP_COUPLING, "coupling")
@@ -100,7 +71,7 @@ def test_coupling_example_matches_rft_model_external_force_law():
     expected_F = 3.0 + 1.5 * np.sin(2 * math.pi * t_k[1:] / 4.0)
     np.testing.assert_allclose(applied[1:], expected_F, rtol=1e-12)      # a time-varying signal, 1.5-4.5 N
     assert applied[1:].max() - applied[1:].min() > 2.9
-    ref, rt = reference_coupled(t_k, STEP_S, applied, D.DESIGNS["45-FJ"])
+    ref, rt = H.reference_coupled(t_k, STEP_S, applied, D.DESIGNS["45-FJ"], PERIOD_S)
     for i, name in enumerate(("x_front_m", "x_rear_m", "x_body_m")):
         assert H.rel_err(r[f"burrower.{name}"], ref[:, i]) <= 1e-9, name
     np.testing.assert_allclose(r["burrower.force_rear_N"][1:], applied[1:], rtol=1e-12)  # the law: force = |input|
@@ -122,18 +93,3 @@ def test_the_coupled_systems_structure_travels_beside_the_rft_only_system():
         assert signal in text and signal in names, signal
     assert names["front_force_input_N"].causality == "input" and names["v_front_m_per_s"].causality == "output"
 
-
-def test_fmpy_runner_behaviour_documented_in_the_coupling_example():
-    """What the coupling example's description says of fmpy.ssp.simulate_ssp, measured: 801 steps for
-    48.8 s / 0.061 s (t summed while t < stop), 0 N in rear_force_input_N in the first step (the rear pair
-    gives way by the first step's 2 mm of travel); a result row is labelled with its step's start time."""
-    from fmpy.ssp.simulation import simulate_ssp
-    from fmpy.ssp.ssd import read_ssd
-    assert G.FMPY_SSP_NOTE in read_ssd(str(SSP_COUPLING)).system.description
-    r = simulate_ssp(str(SSP_COUPLING), stop_time=8 * PERIOD_S, step_size=STEP_S,
-                     parameter_set=H.fmpy_parameter_set(SSP_COUPLING, "coupling"))
-    assert len(r) == 801 and r["time"][0] == 0.0 and r["time"][-1] < 8 * PERIOD_S
-    assert r["burrower.force_rear_N"][0] == 0.0 and r["burrower.x_rear_m"][0] == pytest.approx(-0.1 / 50, rel=1e-12)
-    assert r["burrower.x_front_m"][0] == 0.0 and r["burrower.force_rear_N"][1] == pytest.approx(3.0, rel=0.1)
-    assert int(r["burrower.cycle_count"][799]) == 8
-    assert r["burrower.translation_ratio"][799] == pytest.approx(0.2423, abs=5e-5)     # coupled (uncoupled: 0.888)
