@@ -37,26 +37,22 @@ def _fmu_types(fmu: Path) -> dict:
     return types
 
 
-def _component_fmus(path: Path) -> dict:
-    """{component: the FMU it runs} of an .ssp / variant .ssd, or {"burrower": path} of an .fmu (the FMU files
-    are read from the SSP for their types only)."""
-    import tempfile
-    if path.suffix == ".fmu":
-        return {"burrower": path}
-    if path.suffix == ".ssp":
-        d = Path(tempfile.mkdtemp(prefix="ssp_types_"))
-        with zipfile.ZipFile(path) as z:
-            z.extractall(d)
-        ssd = d / "SystemStructure.ssd"
-    else:
-        d, ssd = path.parent, path
-    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
-    root = ElementTree.parse(ssd).getroot()
-    return {c.get("name"): d / c.get("source") for c in root.iter(f"{{{ns['ssd']}}}Component")}
-
-
 def _types(path: Path) -> dict:
-    return {f"{comp}.{n}": t for comp, fmu in _component_fmus(Path(path)).items() for n, t in _fmu_types(fmu).items()}
+    """{"component.variable": type} of an .fmu (component "burrower"), an .ssp, or an extracted SSP's .ssd."""
+    import tempfile
+    ns = "{http://ssp-standard.org/SSP1/SystemStructureDescription}"
+    path = Path(path)
+    if path.suffix == ".fmu":
+        return {f"burrower.{n}": t for n, t in _fmu_types(path).items()}
+    with tempfile.TemporaryDirectory(prefix="ssp_types_") as tmp:
+        if path.suffix == ".ssp":
+            with zipfile.ZipFile(path) as z:
+                z.extractall(tmp)
+            d, ssd = Path(tmp), Path(tmp) / "SystemStructure.ssd"
+        else:
+            d, ssd = path.parent, path
+        return {f"{c.get('name')}.{n}": t for c in ElementTree.parse(ssd).getroot().iter(f"{ns}Component")
+                for n, t in _fmu_types(d / c.get("source")).items()}
 
 
 def run_libcosim(path, step_s: float, n_steps: int, names: list[str], initial: dict | None = None,
