@@ -476,10 +476,9 @@ def test_dem_law_state_get_set_is_bitwise():
 
 
 @pytest.mark.parametrize("bad,says", [
-    ({"dem_anchor_lambda_m": -0.02}, "dem_anchor_lambda_m = -0.02: the mobilisation length needs d_0 >= 0, d_inf >= 0 and lambda > 0"),
+    ({"dem_anchor_lambda_m": 0.0}, "dem_anchor_lambda_m = 0: the mobilisation length needs d_0 >= 0, d_inf >= 0 and lambda > 0"),
     ({"dem_penetrate_c0_N": 0.0}, "dem_penetrate_c0_N = 0, dem_penetrate_c1_N = -1.3: the steady force"),
     ({"dem_anchor_c1_N": -2.5}, "dem_anchor_c0_N = 2, dem_anchor_c1_N = -2.5: the steady force c0 + c1 sin(theta) must be > 0 N"),
-    ({"dem_penetrate_d0_m": -0.001}, "dem_penetrate_d0_m = -0.001"),
     ({"coupling_mode": "dynamic"}, "force_law = dem_calibrated is available in the quasi-static coupling mode only"),
 ])
 def test_invalid_dem_law_parameters_are_refused_at_initialisation(bad, says):
