@@ -14,6 +14,9 @@ import subprocess
 import time
 from pathlib import Path
 
+from rft_model import designs, locomotion
+from rft_model.references import value
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 from . import harness as H
@@ -30,8 +33,6 @@ def best_of(f, n):
 
 def main(out: Path, repeats: int = 5):
     import fmpy
-    from rft_model import designs, locomotion
-    from rft_model.references import value
     T, n = value("period_45FJ_100mm_s"), int(value("cycles_45FJ_100mm"))
     exe = out / "bench_core"
     subprocess.run(["gcc", "-std=c99", "-O2", "-ffp-contract=off", "-I", str(HERE / "src"), "-I",

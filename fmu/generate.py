@@ -10,22 +10,30 @@ split tolerances) are read from rft_model, so no number is copied by hand.
 """
 from __future__ import annotations
 
+import datetime
 import hashlib
 import html
+import json
 import math
+import os
+import re
+import subprocess
 import sys
+import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from rft_model import dem_law as DL
 from rft_model import designs as D
 from rft_model import kinematics as K
-from rft_model import dem_law as DL
 from rft_model import locomotion as L
 from rft_model import media as M
 from rft_model.references import value
+
+from . import make_golden
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -110,7 +118,6 @@ DEM_PARAMETERS = [
 def dem_calibration(path: Path | None = None) -> dict | None:
     """The archived calibration's central parameters and digest, or None when it is not there (a fresh
     machine: the FMU still builds; the law then needs its ten parameters set explicitly)."""
-    import json
     path = Path(path or DL.CALIBRATION_FILE)
     if not path.exists():
         return None
@@ -331,10 +338,6 @@ QUANTITY = {"kg": "Mass", "N/m": "TranslationalSpringConstant", "N.s/m": "Transl
 def metadata() -> dict:
     """Model-description metadata: the project's version (pyproject.toml), the time of the commit the FMU
     is built from (SOURCE_DATE_EPOCH when set, for reproducible builds; else now), author, license."""
-    import datetime
-    import os
-    import subprocess
-    import tomllib
     version = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
     when = None
     if os.environ.get("SOURCE_DATE_EPOCH"):
@@ -705,7 +708,6 @@ def _c(x: float) -> str:
 
 def _c_ident(name: str) -> str:
     """'30-noFJ' -> '30_NOFJ', 'StatusWarning' -> 'STATUS_WARNING'."""
-    import re
     name = re.sub(r"(?<=[a-z])(?=[A-Z][a-z])", "_", name)
     return re.sub(r"[^A-Za-z0-9]+", "_", name).upper()
 
@@ -840,7 +842,6 @@ def index_html(V, readme: str) -> str:
         dv = _design_values(D.DESIGNS[n])
         presets.append("<tr><td>" + n + "</td>" + "".join(
             f"<td>{math.degrees(dv[c]):.4g} deg</td>" if c.endswith("_rad") else f"<td>{dv[c]:.4g}</td>" for c in cols) + "</tr>")
-    from . import make_golden
     golden = "\n".join(
         f"<tr><td><a href=\"golden/{n}.csv\"><code>{n}</code></a></td><td>{html.escape(desc)}</td><td><code>{html.escape(repr(sv) if sv else 'defaults')}"
         f"</code></td><td>{nc}</td></tr>" for n, (desc, sv, nc) in make_golden.SCENARIOS.items())

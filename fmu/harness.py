@@ -6,12 +6,17 @@ log messages are collected in ``Slave.messages``.
 from __future__ import annotations
 
 import atexit
-import math
 import shutil
 import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from rft_model import locomotion as L
+from rft_model.designs import DESIGNS
+
+from . import generate
+from .generate import DEM_PARAMETERS
 
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = ROOT / "build" / "fmu"
@@ -22,7 +27,6 @@ OUTPUTS = ("x_front_m", "x_rear_m", "x_body_m", "theta_front_rad", "theta_rear_r
 
 
 def _design_parameters() -> tuple:
-    from . import generate
     return tuple(v.name for v in generate.variables() if v.design_field)
 
 
@@ -49,7 +53,6 @@ def unzipped(version: int) -> tuple[str, object]:
 
 def design_index(name: str) -> int:
     """The FMU's DesignPreset item of a design name, or of "parameters" (the design parameters as set)."""
-    from rft_model.designs import DESIGNS
     names = list(DESIGNS) + ["parameters"]
     return names.index(name) + 1
 
@@ -62,8 +65,15 @@ class Slave:
     """One FMU instance, driven call by call."""
 
     def __init__(self, version: int = 2, name: str = "burrower", logging: bool = False):
-        from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, \
-            fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free
+        from fmpy.fmi2 import (
+            FMU2Slave,
+            calloc,
+            fmi2CallbackAllocateMemoryTYPE,
+            fmi2CallbackFreeMemoryTYPE,
+            fmi2CallbackFunctions,
+            fmi2CallbackLoggerTYPE,
+            free,
+        )
         from fmpy.fmi3 import FMU3Slave
         self.version = version
         self.messages: list[str] = []
@@ -219,10 +229,6 @@ def simulate(version: int = 2, output_interval: float | None = None, stop_time: 
 
 
 # ---- rft_model references ------------------------------------------------------------------------------
-# The external-force law and the per-pair law choice live in rft_model (the one reference model); these
-# names are kept for the callers that used them from here.
-from rft_model.locomotion import ExternalForceHalfStroke as ExternalHalfStroke  # noqa: E402,F401
-from rft_model.locomotion import PerPairLaw  # noqa: E402,F401
 
 
 def reference_coupled(times, h, forces, d, period_s: float, stroke_m: float = 0.100):
@@ -231,7 +237,6 @@ def reference_coupled(times, h, forces, d, period_s: float, stroke_m: float = 0.
     Burrower.set_external_force); the drive begins a half-stroke at every turning point t = j T/2, a
     communication point within 1e-9 half-periods of one being on it (the FMU's rule).  times: each step's
     start; returns (rows of x_front, x_rear, x_body, work at each step's end, R_T of the last cycle)."""
-    from rft_model import locomotion as L
     b = L.Burrower(d, law=L.PerPairLaw(d, 0.0, None, forces[0]))
     b.begin_half(+1)
     half_T, k = period_s / 2, 0
@@ -282,7 +287,6 @@ def cleanup():
 def dem_start_values(parameters: dict) -> dict:
     """The FMU's ten dem_* parameters from a calibration's "parameters" (rft_model.dem_law.DemLawParameters
     .as_dict form), by fmu/generate.py's table of them."""
-    from .generate import DEM_PARAMETERS
     return {name: float(parameters[key][i]) for name, _, key, i, *_ in DEM_PARAMETERS}
 
 

@@ -12,6 +12,7 @@ description (Real, Integer, Boolean; the Integer forms of the mode switches are 
 """
 from __future__ import annotations
 
+import tempfile
 import zipfile
 from pathlib import Path
 from xml.etree import ElementTree
@@ -39,7 +40,6 @@ def _fmu_types(fmu: Path) -> dict:
 
 def _types(path: Path) -> dict:
     """{"component.variable": type} of an .fmu (component "burrower"), an .ssp, or an extracted SSP's .ssd."""
-    import tempfile
     ns = "{http://ssp-standard.org/SSP1/SystemStructureDescription}"
     path = Path(path)
     if path.suffix == ".fmu":
@@ -112,7 +112,12 @@ def run_ecos(path, step_s: float, n_steps: int, names: list[str], parameter_set:
     """ecos's fixed-step master: an SSP (parameter_set: the name of a parameter set bound in it; ecos applies
     none unless named) or one FMU (FMI 2.0 or 3.0) as the instance "burrower" (initial values set before
     init, applied by ecos at initialisation)."""
-    from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure, SimulationListener
+    from ecospy import (
+        EcosLib,
+        EcosSimulation,
+        EcosSimulationStructure,
+        SimulationListener,
+    )
     EcosLib.set_log_level("err")
     path = Path(path)
     types = _types(path)

@@ -24,7 +24,14 @@ import math
 import sys
 from pathlib import Path
 
-from .locomotion import COMPLIANCE_BAND_N_PER_M      # the stated band of issue 10 (one home)
+from .calibrate import mobilisation_for_ratio
+from .designs import design
+from .locomotion import (
+    COMPLIANCE_BAND_N_PER_M,  # the stated band of issue 10 (one home)
+    burrow,
+)
+from .references import BURROWER_RUNS, paper_period_s, value
+from .workmap import crossover_stroke_mm, optimum_at
 
 GOLDEN = Path(__file__).resolve().parent / "golden" / "headlines.json"
 
@@ -51,11 +58,6 @@ GROUPS = ("work_map", "translation_ratio", "mobilisation_calibration", "effects"
 
 def headline_figures(groups=GROUPS) -> dict:
     """The headline figures of the named groups (all by default), as {group: {name: {"value", "unit"}}}."""
-    from .calibrate import mobilisation_for_ratio
-    from .designs import design
-    from .locomotion import burrow
-    from .references import BURROWER_RUNS, paper_period_s, value
-    from .workmap import crossover_stroke_mm, optimum_at
 
     unknown = set(groups) - set(GROUPS)
     if unknown:

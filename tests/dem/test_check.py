@@ -16,12 +16,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.support import synthetic_dem as S
 from rft_model.dem_law import CALIBRATION_FILE
+from tests.support import synthetic_dem as S
+from validation.spec import plans
 from validation.studies import dem_check as C
-from validation.studies import dem_reference as R
-from validation.spec import plans
-from validation.spec import plans
 
 REPO = Path(__file__).resolve().parents[2]
 FIX = json.loads((REPO / "tests" / "fixtures" / "dem_calibrated_synthetic.json").read_text())

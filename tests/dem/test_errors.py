@@ -10,11 +10,18 @@ from dataclasses import replace
 
 import pytest
 
-from validation.run.liggghts import CorruptBedError, LiggghtsError, ensure_bed
-from validation.spec.dem import TINY_BED, BedSpec, FootScene
-from validation.run.meshes import write_foot_meshes
 from validation.paths import DECK_DIR, REPO
-from validation.run.liggghts import bed_key, check_bed, liggghts_command, run_child
+from validation.run.liggghts import (
+    CorruptBedError,
+    LiggghtsError,
+    bed_key,
+    check_bed,
+    ensure_bed,
+    liggghts_command,
+    run_child,
+)
+from validation.run.meshes import write_foot_meshes
+from validation.spec.dem import TINY_BED, BedSpec, FootScene
 
 
 @pytest.mark.parametrize("change, name", [

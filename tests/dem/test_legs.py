@@ -4,10 +4,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from validation.studies.dem_runs import TINY_SCENE
+from validation.analysis import dem_facts
 from validation.run.liggghts import run_scene
 from validation.spec.dem import TINY_BED, FootScene
-from validation.analysis import dem_facts
+from validation.studies.dem_runs import TINY_SCENE
 
 LEGS_M = (0.012, 0.024, 0.006)
 

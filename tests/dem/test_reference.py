@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from validation.studies import dem_reference as reference
 from validation.records import dem_archive
 from validation.spec import plans
+from validation.studies import dem_reference as reference
 
 REPO = Path(__file__).resolve().parents[2]
 CONTRACT_FACTS = ("opening_distance_mm", "closing_distance_mm", "theta_min_deg", "packing_fraction")
@@ -122,6 +122,7 @@ def test_a_pour_seed_equal_to_a_deck_template_seed_is_refused():
 def test_template_seeds_are_the_decks():
     """DECK_TEMPLATE_SEEDS is read back from in.bed's particletemplate / particledistribution lines."""
     import re
+
     from validation.spec.dem import DECK_TEMPLATE_SEEDS
     text = (REPO / "liggghts_inputs" / "in.bed").read_text()
     found = {int(m) for m in re.findall(r"particle(?:template/sphere|distribution/discrete)\s+(\d+)", text)}
@@ -131,8 +132,8 @@ def test_template_seeds_are_the_decks():
 def test_rft_side_of_a_dem_comparison_spans_the_dem_hinges():
     """The RFT anchoring plane of a scene with DEM runs tip to tip across the DEM's hinge gap (Eq. 2 with the
     hinges at +-(w_c/2 + gap)); an RFT-only scene keeps the paper's geometry (hinges on the intruder edges)."""
-    import math
     from dataclasses import replace as dc_replace
+
     from rft_model.designs import design
     from validation.run.fidelities import rft_drag
     from validation.spec.dem import dem_specs
@@ -156,6 +157,7 @@ def test_a_dense_pour_packs_tighter_and_every_bed_reports_its_packing(tmp_path):
     """pour_friction: the bed first settles with low friction, then with the real one (in.bed); the bulk
     packing rises (measured here: 0.509 plain, 0.552 with pour_friction 0.1, tiny bed)."""
     from dataclasses import replace as dc_replace
+
     from validation.run.liggghts import ensure_bed, packing_fraction
     from validation.spec.dem import TINY_BED
     out = {}

@@ -12,9 +12,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from validation.analysis import compare as analysis
 from validation.run.liggghts import ensure_bed, run_scene
 from validation.spec.dem import TINY_BED
-from validation.analysis import compare as analysis
 from validation.studies.dem_runs import TINY_SCENE
 
 pytestmark = pytest.mark.dem

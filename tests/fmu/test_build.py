@@ -5,12 +5,10 @@ import sys
 import zipfile
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 from fmu import harness as H
-
 from rft_model import designs as D
 from rft_model import locomotion as L
 from rft_model.references import value
@@ -116,6 +114,7 @@ def test_model_description_metadata(version):
     quantity on every physical (unit-carrying, non-dimensionless) Real variable."""
     import re
     import tomllib
+
     from fmpy import read_model_description
     md = read_model_description(str(H.FMU_PATHS[version]))
     assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", md.generationDateAndTime)
@@ -131,6 +130,7 @@ def test_dem_law_start_values_are_generated_from_the_archived_calibration(tmp_pa
     """One source: the generator reads the ten dem_* start values from rft_model/calibration/dem_calibrated.json
     when it exists (with its digest into the header and the GUID), and still generates the FMU without it."""
     import json
+
     from fmu import generate as G
     from rft_model import dem_law as DL
     fixture = json.loads((ROOT / "tests" / "fixtures" / "dem_calibrated_synthetic.json").read_text())
@@ -153,6 +153,7 @@ def test_built_fmu_carries_the_calibration_or_says_how_to_build_it():
     force_law = dem_calibrated fails with one logged line naming the file and `make dem-calibration`,
     unless all ten parameters are set."""
     import json
+
     from rft_model.dem_law import CALIBRATION_FILE
     _, md = H.unzipped(2)
     starts = {v.name: float(v.start) for v in md.modelVariables if v.name.startswith("dem_")}

@@ -3,13 +3,11 @@ designs as SSP parameter sets, the stop time, the corner cases of doStep, declar
 functions, log categories and the warnings for ignored inputs (issue 12, items 1-3)."""
 import math
 import zipfile
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from fmu import harness as H
-
 from rft_model import designs as D
 from rft_model import locomotion as L
 from rft_model.references import value
@@ -147,7 +145,12 @@ def test_every_declared_bound_is_accepted_and_nothing_beyond(version):
 def test_fmi2_status_functions_are_consistent():
     s = H.Slave(2).init()
     s.step(1.0)
-    from fmpy.fmi2 import fmi2DoStepStatus, fmi2PendingStatus, fmi2LastSuccessfulTime, fmi2Terminated
+    from fmpy.fmi2 import (
+        fmi2DoStepStatus,
+        fmi2LastSuccessfulTime,
+        fmi2PendingStatus,
+        fmi2Terminated,
+    )
     for kind in (fmi2DoStepStatus, fmi2PendingStatus):
         with pytest.raises(H.FmiCallError, match="never returns fmi2Pending"):
             s._call(s.fmu.getStatus, kind)

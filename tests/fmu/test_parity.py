@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from fmu import harness as H
-
 from rft_model import designs as D
 from rft_model import locomotion as L
 from rft_model.references import value
@@ -118,7 +117,7 @@ def test_reversed_orientation_matches_rft_model():
 def test_external_force_law_matches_rft_model(front, rear):
     """A pair coupled to an external force (e.g. DEM) against Burrower with the same half-stroke law."""
     d = D.DESIGNS["45-FJ"]
-    b = L.Burrower(d, law=H.PerPairLaw(d, 0.0, front, rear))
+    b = L.Burrower(d, law=L.PerPairLaw(d, 0.0, front, rear))
     T, stroke, n = PERIOD, 0.1, 50
     s = H.Slave(2).init(front_force_external=front is not None, rear_force_external=rear is not None,
                         front_force_input_N=front or 0.0, rear_force_input_N=rear or 0.0)

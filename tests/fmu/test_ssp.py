@@ -25,7 +25,10 @@ SSP_COUPLING = H.BUILD / G.SSP_COUPLING
 def test_ssp_archives_hold_what_they_say():
     """The parameter sets are bound on the Component (where libcosim and ecos read them) with unprefixed
     names: six selectable design sets (the default, 45-FJ, first), one variant .ssd per design, the licence."""
-    from fmpy.ssp.ssd import read_ssd, read_ssv              # fmpy checks both against the SSD schema
+    from fmpy.ssp.ssd import (  # fmpy checks both against the SSD schema
+        read_ssd,
+        read_ssv,
+    )
     with zipfile.ZipFile(SSP) as z:
         names = set(z.namelist())
         ssd = z.read("SystemStructure.ssd").decode()

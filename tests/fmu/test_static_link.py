@@ -9,7 +9,6 @@ from pathlib import Path
 import pytest
 
 from fmu import harness as H
-
 from rft_model import designs as D
 from rft_model import locomotion as L
 from rft_model.references import value

@@ -15,14 +15,20 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.support import synthetic_dem as S
-from rft_model import design
-from rft_model import dem_fit
-from rft_model.dem_law import (CALIBRATION_FILE, DESIGN_TRANSFER_ASSUMPTION, CalibrationMissing, DemCalibratedLaw,
-                               DemLawParameters, load_calibration, predict)
+from rft_model import dem_fit, design
+from rft_model.dem_law import (
+    CALIBRATION_FILE,
+    DESIGN_TRANSFER_ASSUMPTION,
+    CalibrationMissing,
+    DemCalibratedLaw,
+    DemLawParameters,
+    load_calibration,
+    predict,
+)
 from rft_model.forces import StageForces
+from rft_model.locomotion import Burrower, burrow, paper_window
 from rft_model.references import paper_period_s
-from rft_model.locomotion import Burrower, burrow, drive, paper_window
+from tests.support import synthetic_dem as S
 
 REPO = Path(__file__).resolve().parents[2]
 D45 = design("45-FJ")

@@ -9,12 +9,12 @@ import pytest
 
 from rft_model import designs as D
 from rft_model.forces import StageForces, stage_path
-from rft_model.kinematics import FootKinematics, fit_closing, fit_opening
-from rft_model.locomotion import Burrower, burrow, drive, split
-from rft_model.media import F1_OVER_F23, GLASS_BEADS, alpha_x, f_1, f_23
-from rft_model.workmap import PAPER_OPTIMUM_60MM_DEG, optimum_theta_max, work_map
 from rft_model.headlines import TOLERANCES, read_golden
+from rft_model.kinematics import fit_closing, fit_opening
+from rft_model.locomotion import Burrower, burrow, drive
+from rft_model.media import F1_OVER_F23, GLASS_BEADS, alpha_x, f_1, f_23
 from rft_model.references import published, value
+from rft_model.workmap import PAPER_OPTIMUM_60MM_DEG, optimum_theta_max, work_map
 
 DEG = math.pi / 180
 

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import pytest
 
-from tests.support import synthetic_dem as S
 from rft_model import prediction as P
+from tests.support import synthetic_dem as S
 
 REPO = Path(__file__).resolve().parents[2]
 FIXTURE = REPO / "tests" / "fixtures" / "dem_calibrated_synthetic.json"

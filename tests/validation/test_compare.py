@@ -4,7 +4,13 @@ import math
 import numpy as np
 import pytest
 
-from validation.analysis.compare import align, error_metrics, first_crossing, mobilisation_length, reversal_discrepancy
+from validation.analysis.compare import (
+    align,
+    error_metrics,
+    first_crossing,
+    mobilisation_length,
+    reversal_discrepancy,
+)
 
 
 def test_align_on_the_overlap_and_error_is_S_minus_D():

@@ -1,15 +1,13 @@
 """The cost ladders (validation.studies.cost, issue 13): the suite end to end with the real FMU and the archived DEM
 runs, the child's measured cost, the front."""
-import contextlib
-import io
 import json
-import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
 from validation.studies import cost
-from validation.__main__ import main
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -17,15 +15,9 @@ REPO = Path(__file__).resolve().parents[2]
 @pytest.fixture(scope="module")
 def cost_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("cost") / "out"
-    buf_out, buf_err = io.StringIO(), io.StringIO()
-    cwd = os.getcwd()
-    os.chdir(REPO)
-    try:
-        with contextlib.redirect_stdout(buf_out), contextlib.redirect_stderr(buf_err):
-            rc = main(["run", "cost", "--out", str(out), "--quiet", "--history", str(out.parent / "h.sqlite")])
-    finally:
-        os.chdir(cwd)
-    return rc, json.loads((out / "summary.json").read_text()), buf_err.getvalue()
+    p = subprocess.run([sys.executable, "-m", "validation", "run", "cost", "--out", str(out), "--quiet", "--history",
+                        str(out.parent / "h.sqlite")], cwd=REPO, capture_output=True, text=True, timeout=900)
+    return p.returncode, json.loads((out / "summary.json").read_text()), p.stderr
 
 
 def _only_the_stale_gate_failed(s) -> bool:

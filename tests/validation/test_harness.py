@@ -4,7 +4,6 @@ kept small (rft-only burrows of one cycle, the tiny DEM bed) so that the suite s
 from __future__ import annotations
 
 import json
-import os
 import random
 import signal
 import sqlite3
@@ -15,9 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from validation.__main__ import main
-from validation.run.liggghts import CACHE_DIR
 from validation.run.fidelities import DEM_RUN_CACHE
+from validation.run.liggghts import CACHE_DIR
 from validation.spec.scenes import SUITES_FILE, load_suites, shipped_scenes
 
 REPO = Path(__file__).resolve().parents[2]
@@ -30,19 +28,9 @@ def _cli(*args, cwd=REPO, timeout=600):
 
 
 def _run(*args) -> tuple[int, str, str]:
-    """python -m validation run ... in this process (its scenes still run in worker processes): faster than
-    a new interpreter per run; (exit status, stdout, stderr)."""
-    import contextlib
-    import io
-    out, err = io.StringIO(), io.StringIO()
-    cwd = os.getcwd()
-    os.chdir(REPO)
-    try:
-        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-            rc = main(["run", *map(str, args), "--quiet"])
-    finally:
-        os.chdir(cwd)
-    return rc, out.getvalue(), err.getvalue()
+    """python -m validation run ... --quiet: (exit status, stdout, stderr)."""
+    p = _cli("run", *args, "--quiet")
+    return p.returncode, p.stdout, p.stderr
 
 
 def _scene(tmp_path, name="tiny_burrow", **over) -> Path:
@@ -63,9 +51,10 @@ def _summary(out: Path) -> dict:
 # ---------------------------------------------------------------------------------------------------------
 # names, list, suites
 
-def test_list_names_every_scene_and_suite_first(capsys):
-    assert main(["list"]) == 0
-    lines = capsys.readouterr().out.strip().splitlines()
+def test_list_names_every_scene_and_suite_first():
+    p = _cli("list")
+    assert p.returncode == 0
+    lines = p.stdout.strip().splitlines()
     names = [ln.split("\t")[0] for ln in lines]
     scenes, suites = shipped_scenes(), load_suites()
     assert names == list(scenes) + list(suites)
@@ -120,7 +109,7 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(tmp_path, capsys, what,
         path = tmp_path / "bad.json"
         path.write_text(json.dumps({k: v for k, v in data.items() if v is not None}))
     out, db = tmp_path / "out", tmp_path / "h.sqlite"
-    assert main(["run", str(path), "--out", str(out), "--history", str(db)]) == 2
+    assert _cli("run", str(path), "--out", str(out), "--history", str(db)).returncode == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and expect in err, err
     assert "Traceback" not in err
@@ -131,14 +120,14 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(tmp_path, capsys, what,
 def test_a_history_file_that_is_not_one_is_refused_before_anything_runs(tmp_path, capsys):
     notes = tmp_path / "notes.txt"
     notes.write_text("not a database")
-    assert main(["run", str(_scene(tmp_path)), "--out", str(tmp_path / "o"), "--history", str(notes)]) == 2
+    assert _cli("run", str(_scene(tmp_path)), "--out", str(tmp_path / "o"), "--history", str(notes)).returncode == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "not an SQLite file" in err
     assert notes.read_text() == "not a database" and not (tmp_path / "o").exists()
 
 
 def test_unknown_name_lists_what_exists(tmp_path, capsys):
-    assert main(["run", "quik", "--out", str(tmp_path / "o"), "--history", str(tmp_path / "h")]) == 2
+    assert _cli("run", "quik", "--out", str(tmp_path / "o"), "--history", str(tmp_path / "h")).returncode == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "unknown scene or suite 'quik'" in err and "quick" in err
     assert not (tmp_path / "h").exists()
@@ -151,7 +140,7 @@ def test_out_holding_a_users_file_is_refused_and_untouched(tmp_path, capsys):
     out = tmp_path / "notes"
     out.mkdir()
     (out / "my-notes.txt").write_text("do not lose")
-    assert main(["run", str(_scene(tmp_path)), "--out", str(out), "--history", str(tmp_path / "h")]) == 2
+    assert _cli("run", str(_scene(tmp_path)), "--out", str(out), "--history", str(tmp_path / "h")).returncode == 2
     assert "did not write" in capsys.readouterr().err
     assert sorted(p.name for p in out.iterdir()) == ["my-notes.txt"]
     assert (out / "my-notes.txt").read_text() == "do not lose"
@@ -290,7 +279,7 @@ def test_a_schema_1_history_is_kept_aside_and_the_run_recorded(tmp_path, capsys)
                           "CREATE TABLE figures (run_id INTEGER, scene TEXT, name TEXT, value REAL);"
                           "INSERT INTO runs VALUES (1, 'then', 'abc', 1.0);")
     con.close()
-    assert main(["run", str(_scene(tmp_path)), "--out", str(tmp_path / "o"), "--history", str(db), "--quiet"]) == 0
+    assert _cli("run", str(_scene(tmp_path)), "--out", str(tmp_path / "o"), "--history", str(db), "--quiet").returncode == 0
     con = sqlite3.connect(db)
     assert con.execute("SELECT commit_id FROM runs_v1").fetchall() == [("abc",)]
     assert con.execute("SELECT count(*) FROM run").fetchone() == (1,)

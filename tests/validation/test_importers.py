@@ -10,10 +10,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.support import make_lab_fixtures as MF
 from rft_model.designs import design
 from rft_model.forces import stage_path
-from validation.spec.importers import DataError, import_dataset, load_dataset, path_and_legs
+from tests.support import make_lab_fixtures as MF
+from validation.spec.importers import (
+    DataError,
+    import_dataset,
+    load_dataset,
+    path_and_legs,
+)
 
 LAB = MF.OUT
 VIDEO, FORCE = LAB / "video_45FJ_reversal.json", LAB / "ft_45FJ_reversal.json"

@@ -11,23 +11,8 @@ from __future__ import annotations
 import math
 
 from rft_model.references import published
+from validation.analysis.metrics import lookup
 from validation.spec.scenes import Gate
-
-#: Drift allowed against history for a figure without a gate tolerance: absolute + relative to the
-#: baseline (choice of this project: the runs are deterministic, so any real change shows).
-DEFAULT_ABS_TOLERANCE = 1e-9
-DEFAULT_REL_TOLERANCE = 1e-6
-
-
-def lookup(metrics: dict, path: str):
-    """The value at a dotted path in a nested dict (None if absent)."""
-    node = metrics
-    for part in path.split("."):
-        if isinstance(node, dict) and part in node:
-            node = node[part]
-        else:
-            return None
-    return node
 
 
 def _holds(op: str, x: float, value) -> bool:
@@ -77,13 +62,6 @@ def scene_status(gates: list[dict], regressions: list | None = None) -> str:
     if "known-fail" in verdicts:
         return "known-fail"
     return "pass"
-
-
-def tolerance(gate: Gate | None, baseline: float) -> float:
-    """Drift allowed for a figure: its gate's tolerance, else the default (absolute + relative)."""
-    if gate is not None and gate.tolerance is not None:
-        return gate.tolerance
-    return DEFAULT_ABS_TOLERANCE + DEFAULT_REL_TOLERANCE * abs(baseline)
 
 
 def exit_status(entries: dict) -> int:

@@ -19,7 +19,7 @@ import time
 from importlib import metadata
 from pathlib import Path
 
-from validation.job.gates import lookup, tolerance
+from validation.analysis.metrics import lookup, tolerance
 from validation.paths import HISTORY_DB, REPO
 from validation.records.environment import environment
 
