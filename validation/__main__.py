@@ -22,19 +22,21 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from validation.job.estimate import rough_cost_s
 from validation.job.pipeline import validate
 from validation.records import archives
+from validation.records.atomic import write_text
 from validation.run.lifecycle import Interrupted
 from validation.spec import importers
-from validation.spec.scenes import load_suites, shipped_scenes
+from validation.spec.scenes import shipped_scenes
+from validation.spec.suites import load_suites
 from validation.studies import bench, calibration, dem_check, dem_runs, hybrid_study
 
-#: Commands whose arguments their own module parses (the rest of argv is handed on whole).
-DELEGATED = {"dem": dem_runs.main, "check": dem_check.main, "import": importers.main, "bench": bench.main,
-             "archive": archives.main, "calibrate": calibration.main}
-STUDIES = {"hybrid": hybrid_study.main}
+EXIT_STATUSES = """exit status of run: 0 every gate passed or is a known failure; 1 a gate failed or a figure
+regressed against history; 2 bad input (one line, nothing run, nothing written); 3 a simulation or the
+report failed; 130 / 143 / 129 interrupted by SIGINT / SIGTERM / SIGHUP."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -75,6 +77,31 @@ def _headlines(summary: dict) -> list[str]:
     return lines
 
 
+def _import(argv) -> int:
+    """python -m validation import DATASET.json [--out CSV]: one lab data set to a CSV."""
+    p = argparse.ArgumentParser(prog="python -m validation import",
+                                description="import a lab data set (video tracking or force sensor) to a CSV")
+    p.add_argument("dataset", help="the data set's JSON file")
+    p.add_argument("--out", help="CSV to write (default: print a summary only)")
+    a = p.parse_args(argv)
+    try:
+        df = importers.import_dataset(a.dataset)
+    except importers.DataError as e:
+        print(f"{p.prog}: error: {e}", file=sys.stderr)
+        return 2
+    if a.out:
+        write_text(Path(a.out), df.to_csv(index=False))
+    print(f"{df.attrs['dataset']}: {len(df)} samples, {df.leg.max() + 1} leg(s), "
+          f"{df.displacement_mm.iloc[-1]:.1f} mm of path" + (" (synthetic)" if df.attrs["synthetic"] else ""))
+    return 0
+
+
+#: Commands whose arguments their own module parses (the rest of argv is handed on whole).
+DELEGATED = {"dem": dem_runs.main, "check": dem_check.main, "import": _import, "bench": bench.main,
+             "archive": archives.main, "calibrate": calibration.main}
+STUDIES = {"hybrid": hybrid_study.main}
+
+
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv and argv[0] in DELEGATED:
@@ -84,7 +111,10 @@ def main(argv=None) -> int:
             print(f"python -m validation study: error: name a study: {', '.join(STUDIES)}", file=sys.stderr)
             return 2
         return STUDIES[argv[1]](argv[2:])
-    p = _Parser(prog="python -m validation", description=__doc__.splitlines()[0])
+    p = _Parser(prog="python -m validation", formatter_class=argparse.RawDescriptionHelpFormatter,
+                description="The burrower validation suite: run scenes and suites across the fidelities, the "
+                            "DEM runs and studies, and the archives.",
+                epilog=EXIT_STATUSES)
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
     sub.add_parser("list", help="the shipped scenes and suites, one a line")
     for name, help_ in (("dem", "the DEM runs and the archived DEM reference set"),

@@ -190,11 +190,12 @@ def test_a_reproducible_failure_is_data_until_its_inputs_change(tiny_archive, tm
     log = io.StringIO()
     reference.build("tiny", archive, jobs=1, log=log, progress=False, max_runs=0, retry_failed=True)
     assert "FAILED before" not in log.getvalue()                      # queued again (max_runs 0: not run)
-    decks = tmp_path / "decks"
-    shutil.copytree(REPO / "liggghts_inputs", decks)
-    with open(decks / "in.foot", "a") as f:
+    root = tmp_path / "checkout"
+    for part in ("validation", "rft_model", "fmu", "reports", "liggghts_inputs"):
+        shutil.copytree(REPO / part, root / part, ignore=shutil.ignore_patterns("reference-data", "__pycache__"))
+    with open(root / "liggghts_inputs" / "in.foot", "a") as f:
         f.write("# a changed deck\n")
-    assert dem_archive.archived_status(dem_archive.run_dir(archive, case, seed), case, seed, deck_dir=decks) == "missing"
+    assert dem_archive.archived_status(dem_archive.run_dir(archive, case, seed), case, seed, root) == "missing"
 
 
 def test_a_time_limit_is_not_archived_as_a_failure(tmp_path):

@@ -10,7 +10,8 @@ import pytest
 
 from rft_model.references import published
 from validation.job import pipeline
-from validation.spec.scenes import SceneError, load_scene, parse_scene
+from validation.spec.gates import SceneError
+from validation.spec.scenes import load_scene, parse_scene
 
 REPO = Path(__file__).resolve().parents[2]
 LAB_SCENE = REPO / "validation" / "scenes" / "45FJ_lab_synthetic.json"

@@ -16,7 +16,9 @@ import pytest
 
 from validation.run.fidelities import DEM_RUN_CACHE
 from validation.run.liggghts import CACHE_DIR
-from validation.spec.scenes import SUITES_FILE, load_suites, shipped_scenes
+from validation.paths import SUITES_FILE
+from validation.spec.scenes import shipped_scenes
+from validation.spec.suites import load_suites
 
 REPO = Path(__file__).resolve().parents[2]
 PY = sys.executable

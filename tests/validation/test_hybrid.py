@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from validation.spec.scenes import SceneError, parse_scene
+from validation.spec.gates import SceneError
+from validation.spec.scenes import parse_scene
 
 REPO = Path(__file__).resolve().parents[2]
 SCENE = json.loads((REPO / "validation" / "scenes" / "hybrid-test.json").read_text())

@@ -4,7 +4,8 @@ from dataclasses import replace
 import pytest
 
 from validation.job import pipeline
-from validation.spec.scenes import SceneError, default_scenes, load_scene, parse_scene
+from validation.spec.gates import SceneError
+from validation.spec.scenes import default_scenes, load_scene, parse_scene
 
 
 def test_shipped_scenes_parse_and_heavy_ones_are_opt_in():

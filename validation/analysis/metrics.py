@@ -1,7 +1,7 @@
 """A scene's metrics: the value at a dotted path, and the drift a figure may show against history."""
 from __future__ import annotations
 
-from validation.spec.scenes import Gate
+from validation.spec.gates import Gate
 
 #: Drift allowed against history for a figure without a gate tolerance: absolute + relative to the
 #: baseline (choice of this project: the runs are deterministic, so any real change shows).

@@ -12,7 +12,7 @@ import math
 
 from rft_model.references import published
 from validation.analysis.metrics import lookup
-from validation.spec.scenes import Gate
+from validation.spec.gates import Gate
 
 
 def _holds(op: str, x: float, value) -> bool:

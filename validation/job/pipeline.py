@@ -20,7 +20,8 @@ from validation.records.atomic import json_safe, write_json
 from validation.records.dem_archive import archive_digest
 from validation.records.hybrid_archive import code_hash
 from validation.run import lifecycle
-from validation.spec.scenes import SceneError, select
+from validation.spec.gates import SceneError
+from validation.spec.suites import select
 
 SCHEMA_VERSION = 2
 

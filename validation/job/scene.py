@@ -2,14 +2,12 @@
 cache use, effects).  Run in a worker process (validation.job.worker) or on a dask worker."""
 from __future__ import annotations
 
-import json
-import os
 import time
 from pathlib import Path
 
 from validation.job.gates import scene_status, verdict
 from validation.job.kinds import run
-from validation.records.atomic import json_safe
+from validation.records.atomic import json_safe, write_json
 from validation.run.liggghts import LiggghtsError
 from validation.spec.scenes import Scene
 
@@ -47,7 +45,5 @@ def scene_entry(scene: Scene, folder: Path, progress: bool = True) -> dict:
         entry["status"] = scene_status(entry["gates"])
     entry["wall_s"] = time.perf_counter() - t0
     entry = json_safe(entry)
-    tmp = folder / ".entry.json.tmp"
-    tmp.write_text(json.dumps(entry, indent=1))
-    os.replace(tmp, folder / "entry.json")
+    write_json(folder / "entry.json", entry)
     return entry

@@ -4,9 +4,6 @@ from __future__ import annotations
 import gzip
 import hashlib
 import json
-import os
-import platform
-import time
 from pathlib import Path
 
 import pandas as pd
@@ -21,8 +18,8 @@ from validation.analysis.dem_facts import (
     run_facts,
 )
 from validation.paths import DECK_DIR, DEM_ARCHIVE, REPO
-from validation.records.atomic import json_safe
-from validation.records.provenance import files_digest, recipe_digest
+from validation.records.atomic import json_safe, write_json
+from validation.records.provenance import files_digest, provenance, recipe_digest
 from validation.records.rekey import matches
 from validation.spec.dem import TABLE_COLUMNS
 from validation.spec.plans import Case, plan
@@ -108,14 +105,10 @@ def record_failure(archive: Path, case: "Case", seed: int, error_line: str, wall
         raise ValueError(f"{dest} holds a finished run; a failure is not recorded over it")
     dest.mkdir(parents=True, exist_ok=True)
     rec = {"case": case.name, "seed": seed, "error": error_line,
-           "provenance": {"run_code_hash": code_hash or run_code_hash(case, seed), "deck_hash": deck_hash(), "seed": seed,
-                          "ranks": case.ranks, "wall_s": wall_s, "cpu_s": cpu_s,
-                          "recorded_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-                          "host_cpus": os.cpu_count(), "machine": platform.machine()},
+           "provenance": provenance(run_code_hash=code_hash or run_code_hash(case, seed), deck_hash=deck_hash(),
+                                    seed=seed, ranks=case.ranks, wall_s=wall_s, cpu_s=cpu_s),
            "case_spec": case.as_dict()}
-    tmp = dest / (FAILED_FILE + ".tmp")
-    tmp.write_text(json.dumps(json_safe(rec), indent=1))
-    tmp.replace(dest / FAILED_FILE)
+    write_json(dest / FAILED_FILE, rec)
     return dest / FAILED_FILE
 
 
@@ -187,11 +180,7 @@ def summarise(archive: Path, cases: list[Case] | None = None, root: Path = REPO)
 
 def write_summary(archive: Path, cases: list[Case] | None = None) -> dict:
     summary = summarise(archive, cases)
-    path = Path(archive) / "summary.json"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(summary, indent=1))
-    tmp.replace(path)
+    write_json(Path(archive) / "summary.json", summary)
     return summary
 
 

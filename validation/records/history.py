@@ -11,17 +11,14 @@ from __future__ import annotations
 import json
 import math
 import os
-import platform
 import sqlite3
 import statistics
-import subprocess
 import time
-from importlib import metadata
 from pathlib import Path
 
 from validation.analysis.metrics import lookup, tolerance
-from validation.paths import HISTORY_DB, REPO
-from validation.records.environment import environment
+from validation.paths import HISTORY_DB
+from validation.records.provenance import provenance
 
 DEFAULT_DB = HISTORY_DB
 SCHEMA_VERSION = 2
@@ -54,29 +51,6 @@ KEY_FIGURES = {
                   "comparison.reversal.dem_mobilisation_fit.d_m_mm", "comparison.opening_distance_mm.dem",
                   "comparison.closed_angle_deg.dem_end"),
 }
-
-
-def _git(*args) -> str | None:
-    try:
-        p = subprocess.run(["git", "-C", str(REPO), *args], capture_output=True, text=True, timeout=10)
-        return p.stdout.strip() if p.returncode == 0 else None
-    except (OSError, subprocess.SubprocessError):
-        return None
-
-
-def provenance() -> dict:
-    """Commit, dirty flag and the versions of what computed the figures."""
-    versions = {"python": platform.python_version()}
-    for pkg in ("numpy", "scipy", "pandas", "fmpy", "dask", "distributed"):
-        try:
-            versions[pkg] = metadata.version(pkg)
-        except metadata.PackageNotFoundError:
-            pass
-    status = _git("status", "--porcelain", "--untracked-files=no")
-    env = environment()
-    versions["liggghts"] = env.pop("liggghts")
-    return {"commit": _git("rev-parse", "--short", "HEAD"), "dirty": None if status is None else bool(status),
-            "versions": versions, **env}
 
 
 def figures_of(scene_name: str, entry: dict, gates) -> list[tuple[str, str, float, object]]:

@@ -22,7 +22,7 @@ from pathlib import Path
 from rft_model.readme_block import ReadmeBlock
 from validation.paths import HYBRID_ARCHIVE, README, REPO
 from validation.records.atomic import json_safe
-from validation.records.environment import liggghts_version
+from validation.records.provenance import liggghts_package_version as liggghts_version
 from validation.records.provenance import recipe_digest
 from validation.records.rekey import matches
 from validation.spec.scenes import shipped_scenes

@@ -17,11 +17,9 @@ into exit status 2 and writes nothing.
 """
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 import math
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -352,27 +350,3 @@ def import_dataset(ds_or_path) -> pd.DataFrame:
     """Load (if given a path) and import a data set of either kind."""
     ds = ds_or_path if isinstance(ds_or_path, Dataset) else load_dataset(ds_or_path)
     return import_video(ds) if ds.kind == "video-tracking" else import_force(ds)
-
-
-def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m validation import",
-                                description="import a lab data set (video tracking or force sensor) to a CSV")
-    p.add_argument("dataset", help="the data set's JSON file")
-    p.add_argument("--out", help="CSV to write (default: print a summary only)")
-    a = p.parse_args(argv)
-    try:
-        df = import_dataset(a.dataset)
-    except DataError as e:
-        print(f"{p.prog}: error: {e}", file=sys.stderr)
-        return 2
-    if a.out:
-        tmp = Path(a.out).with_suffix(".tmp")
-        df.to_csv(tmp, index=False)
-        tmp.replace(a.out)
-    print(f"{df.attrs['dataset']}: {len(df)} samples, {df.leg.max() + 1} leg(s), "
-          f"{df.displacement_mm.iloc[-1]:.1f} mm of path" + (" (synthetic)" if df.attrs["synthetic"] else ""))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import re
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -22,29 +21,52 @@ from rft_model.designs import DESIGNS
 from rft_model.designs import design as design_of
 from rft_model.references import (
     BURROWER_RUNS,
-    REFERENCES,
     paper_period_s,
-    published,
     value,
 )
-from validation.paths import SCENE_DIR, SUITES_FILE
+from validation.paths import SCENE_DIR
 from validation.spec.dem import WALL_CLEARANCE_GRAINS, dem_specs
+from validation.spec.gates import (
+    SceneError,
+    _bool,
+    _choice,
+    _keys,
+    _num,
+    _text,
+    parse_gate,
+)
 from validation.spec.hybrid import BEDS, comm_step_s, spec_of_scene
 from validation.spec.importers import DataError, import_dataset, load_dataset
 
 #: The cost ladders (validation.studies.cost builds each).
 LADDERS = ("reversal", "burrow-30mm")
+
+
 KINDS = ("foot-drag", "burrow", "rft-predictions", "dem-reference", "cost", "hybrid-burrow")
+
+
 DRAGS = ("opening", "closing", "reversal")
+
+
 FIDELITIES = {"foot-drag": ("rft", "dem"), "burrow": ("rft", "fmu"), "rft-predictions": ("rft",),
               "dem-reference": ("dem",), "cost": ("rft", "fmu", "dem"), "hybrid-burrow": ("hybrid",)}
+
+
 DEM_BEDS = ("tiny", "paper", "paper-reading")
+
+
 DEM_HINGES = ("deck", "library-overdamped", "library-inertial")
+
+
 WAVEFORMS = ("triangle", "sine")
+
+
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
-_METRIC = re.compile(r"^[A-Za-z0-9_%-]+(\.[A-Za-z0-9_%-]+)*$")
+
 
 _COMMON = {"name", "kind", "design", "fidelities", "effects", "description", "heavy", "gates"}
+
+
 _KEYS = {
     "foot-drag": _COMMON | {"drag", "stroke_mm", "speed_mm_s", "depth_mm", "dem", "references"},
     "burrow": _COMMON | {"stroke_mm", "period_s", "n_cycles", "waveform"},
@@ -56,6 +78,8 @@ _KEYS = {
     # the coupled burrower (validation.run.coupled): the front pair in LIGGGHTS, the FMU's dynamic mode as master
     "hybrid-burrow": _COMMON | {"stroke_mm", "period_s", "n_cycles", "dem", "coupling"},
 }
+
+
 #: The effects a scene may call for: the one declared set.  Each: its key under "effects", its unit, the
 #: fidelities that simulate it, and the range of the key.  (The DEM and hybrid issues add more.)
 EFFECTS = {
@@ -64,54 +88,22 @@ EFFECTS = {
     "vtk_dumps": {"key": "vtk_every_mm", "fidelities": ("dem",), "range": (0.0, 100.0), "unit": " mm",
                   "what": "VTK dumps of the grains and the foot every so many mm of drag (LIGGGHTS)"},
 }
+
+
 _EFFECT_KEYS = {e["key"]: name for name, e in EFFECTS.items()}
+
+
 _DEM_KEYS = {"bed", "hinge", "ranks", "timeout_s", "theta_start_deg"}
+
+
 _HYBRID_DEM_KEYS = {"bed", "timeout_s", "theta_start_deg", "active_margin_grains"}
+
+
 _COUPLING_KEYS = {"dem_pairs", "steps_per_exchange", "pair_mass_kg", "actuator_stiffness_N_per_m", "damping_ratio"}
+
+
 #: dem_pairs: which pairs are DEM; only the front pair is offered (validation/hybrid.py says why)
 DEM_PAIRS = ("front",)
-GATE_OPS = ("<", "<=", ">", ">=", "|x| <=", "within")
-_GATE_KEYS = {"metric", "op", "value", "why", "reference", "tolerance", "known_failure"}
-
-
-class SceneError(ValueError):
-    """A scene that cannot run; the message names the field and what is allowed."""
-
-
-def _num(where: str, v, lo: float, hi: float, unit: str = "", lo_open=False) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
-            or not ((v > lo if lo_open else v >= lo) and v <= hi):
-        raise SceneError(f"{where} must be a number in {'(' if lo_open else '['}{lo:g}, {hi:g}]{unit}, got {v!r}")
-    return float(v)
-
-
-def _choice(where: str, v, allowed) -> str:
-    if v not in allowed:
-        raise SceneError(f"{where} must be one of {', '.join(allowed)}, got {v!r}")
-    return v
-
-
-def _keys(where: str, d, allowed):
-    if not isinstance(d, dict):
-        raise SceneError(f"{where} must be a JSON object")
-    extra = sorted(set(d) - set(allowed))
-    if extra:
-        raise SceneError(f"{where} has unknown key {extra[0]!r}; allowed: {', '.join(sorted(allowed))}")
-
-
-@dataclass(frozen=True)
-class Gate:
-    """A check on one figure of a scene: ``metric`` (a dotted path into the scene's metrics in summary.json)
-    ``op`` ``value``; ``why`` says what it stands for; ``reference`` the id of the published point
-    (rft_model.references) it holds the figure to, if any; ``tolerance`` the drift allowed against history (absolute, in the metric's unit); a gate with
-    ``known_failure`` (its reason) is a known discrepancy: reported, not counted, and loud when it passes."""
-    metric: str
-    op: str
-    value: object
-    why: str
-    reference: str = ""
-    tolerance: float | None = None
-    known_failure: str = ""
 
 
 @dataclass(frozen=True)
@@ -178,62 +170,6 @@ class Scene:
     @property
     def dem_ranks(self) -> int:
         return int(self.dem.get("ranks", 1)) if "dem" in self.fidelities else 0
-
-
-def _bool(where: str, v) -> bool:
-    if not isinstance(v, bool):
-        raise SceneError(f"{where} must be a JSON boolean (true or false), got {v!r}")
-    return v
-
-
-def _text(where: str, v, limit: int = 500) -> str:
-    if not isinstance(v, str):
-        raise SceneError(f"{where} must be a string, got {v!r}")
-    if len(v) > limit:
-        raise SceneError(f"{where} must be at most {limit} characters, got {len(v)}")
-    return v
-
-
-def parse_gate(where: str, g) -> Gate:
-    _keys(where, g, _GATE_KEYS)
-    for k in ("metric", "op", "value", "why"):
-        if k not in g:
-            raise SceneError(f"{where} needs {k!r} (a gate has metric, op, value and why)")
-    metric = g["metric"]
-    if not isinstance(metric, str) or not _METRIC.match(metric) or len(metric) > 200:
-        raise SceneError(f"{where}.metric must be a dotted path of names (letters, digits, '_', '-'), got {metric!r}")
-    op = _choice(f"{where}.op", g["op"], GATE_OPS)
-    if op == "within":
-        v = g["value"]
-        if not (isinstance(v, list) and len(v) == 2):
-            raise SceneError(f"{where}.value must be [lo, hi] for op 'within', got {v!r}")
-        lo = _num(f"{where}.value[0]", v[0], -1e300, 1e300)
-        hi = _num(f"{where}.value[1]", v[1], lo, 1e300)
-        value = [lo, hi]
-    elif g["value"] == "u_D":
-        ref = g.get("reference", "")
-        try:
-            point = published(ref)
-        except KeyError:
-            raise SceneError(f"{where}.value 'u_D' needs a reference naming a published point, got {ref!r}") from None
-        if op != "|x| <=" or point.tolerance is None:
-            raise SceneError(f"{where}.value 'u_D' (the published point's tolerance) goes with op '|x| <=' and a "
-                             "point that states a tolerance")
-        value = point.tolerance
-    else:
-        value = _num(f"{where}.value", g["value"], 0.0 if op == "|x| <=" else -1e300, 1e300)
-    tol = g.get("tolerance")
-    if tol is not None:
-        tol = _num(f"{where}.tolerance", tol, 0.0, 1e300)
-    kf = g.get("known_failure", "")
-    if kf != "" and (not isinstance(kf, str) or not kf.strip()):
-        raise SceneError(f"{where}.known_failure must be a sentence giving the reason, got {kf!r}")
-    ref = _text(f"{where}.reference", g.get("reference", ""))
-    if ref and ref not in REFERENCES:
-        raise SceneError(f"{where}.reference must be the id of a published point in rft_model/references.py "
-                         f"(e.g. RT_45FJ_100mm_pct), got {ref!r}")
-    return Gate(metric=metric, op=op, value=value, why=_text(f"{where}.why", g["why"]), reference=ref,
-                tolerance=tol, known_failure=kf)
 
 
 def _check_dem(kw: dict):
@@ -452,75 +388,3 @@ def shipped_scenes() -> dict[str, Scene]:
 def default_scenes(heavy: bool = False) -> list[Scene]:
     """The scenes shipped in validation/scenes/ (heavy ones, paper-scale DEM, only when asked)."""
     return [s for s in shipped_scenes().values() if heavy or not s.heavy]
-
-
-# ---------------------------------------------------------------------------------------------------------
-# suites
-
-_SUITE_KEYS = {"description", "scenes", "suites", "compare_history"}
-
-
-def load_suites(scenes: dict[str, Scene] | None = None) -> dict[str, dict]:
-    """The suites of validation/suites.json, each resolved to its scene names (in order, no repeats)."""
-    scenes = shipped_scenes() if scenes is None else scenes
-    raw = json.loads(SUITES_FILE.read_text())
-    out = {}
-
-    def expand(name, seen):
-        if name in seen:
-            raise SceneError(f"suites.json: suite {name!r} includes itself")
-        spec = raw[name]
-        _keys(f"suites.json: suite {name!r}", spec, _SUITE_KEYS)
-        names = []
-        for sub in spec.get("suites", []):
-            if sub not in raw:
-                raise SceneError(f"suites.json: suite {name!r} includes unknown suite {sub!r}")
-            names += expand(sub, seen | {name})
-        for sc in spec.get("scenes", []):
-            if sc not in scenes:
-                raise SceneError(f"suites.json: suite {name!r} names unknown scene {sc!r}")
-            names.append(sc)
-        return list(dict.fromkeys(names))
-
-    for name, spec in raw.items():
-        if name in scenes:
-            raise SceneError(f"suites.json: suite {name!r} has the name of a scene")
-        out[name] = {"description": spec.get("description", ""), "scenes": expand(name, set()),
-                     "compare_history": bool(spec.get("compare_history", False))}
-    return out
-
-
-@dataclass(frozen=True)
-class Selection:
-    """What a ``run`` was asked for: its label (the suite's name, or the names joined), the scenes in
-    order, and whether regressions against history fail it."""
-    label: str
-    scenes: tuple
-    compare_history: bool
-
-
-def select(targets: list[str]) -> Selection:
-    """Scenes for NAME|PATH arguments: a shipped suite, a shipped scene, or a scene file (SceneError if
-    any is none of these; every scene is checked whole here, before anything runs)."""
-    if not targets:
-        raise SceneError("name a scene or suite to run (python -m validation list shows them)")
-    shipped = shipped_scenes()
-    suites = load_suites(shipped)
-    chosen, compare = {}, False
-    for t in targets:
-        if t in suites:
-            compare |= suites[t]["compare_history"]
-            for n in suites[t]["scenes"]:
-                chosen.setdefault(n, shipped[n])
-        elif t in shipped:
-            chosen.setdefault(t, shipped[t])
-        elif t.endswith(".json") or "/" in t or Path(t).is_file():
-            sc = load_scene(t)
-            if sc.name in chosen and chosen[sc.name] != sc:
-                raise SceneError(f"scene {t}: name {sc.name!r} is already taken by another scene of this run")
-            chosen[sc.name] = sc
-        else:
-            raise SceneError(f"unknown scene or suite {t!r}; suites: {', '.join(suites)}; scenes: "
-                             f"{', '.join(shipped)}; or give a scene file (*.json)")
-    label = targets[0] if len(targets) == 1 else "+".join(targets)
-    return Selection(label=label[:200], scenes=tuple(chosen.values()), compare_history=compare)

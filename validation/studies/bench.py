@@ -21,7 +21,8 @@ import time
 from pathlib import Path
 
 from validation.paths import REPO
-from validation.records.environment import environment
+from validation.records.atomic import write_json
+from validation.records.provenance import provenance
 
 PARTS = {"rft_model": "bench/rft.json", "fmu": "fmu/bench.json", "dem": "bench-dem/bench.json",
          "coupled": "bench/coupled.json"}
@@ -69,7 +70,7 @@ def cpu_model() -> str | None:
 
 def collect(build: Path) -> dict:
     out = {"written_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-           "machine": {**environment(), "cpu_model": cpu_model(), "cpus": os.cpu_count(),
+           "machine": {**provenance(), "cpu_model": cpu_model(), "cpus": os.cpu_count(),
                        "python": platform.python_version(), "load_average_1min": os.getloadavg()[0]},
            "parts": {}, "missing": []}
     for part, rel in PARTS.items():
@@ -117,9 +118,7 @@ def main(argv=None) -> int:
     rec = collect(build)
     path = build / "bench" / "bench.json"
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(rec, indent=1) + "\n")
-    tmp.replace(path)
+    write_json(path, rec)
     print(json.dumps(rec["headline"], indent=1))
     if rec["missing"]:
         print("missing: " + "; ".join(rec["missing"]), file=sys.stderr)

@@ -44,6 +44,7 @@ from validation.analysis.compare import REVERSAL_WINDOW_MM
 from validation.analysis.dem_facts import run_facts
 from validation.paths import REPO, SCENE_DIR
 from validation.records import dem_archive
+from validation.records.atomic import write_json
 from validation.records.hybrid_archive import load
 from validation.run.fidelities import FMU_PATHS
 from validation.run.lifecycle import Child
@@ -181,9 +182,7 @@ def point_main(spec_path: str, out_path: str) -> int:
     t0, c0 = time.perf_counter(), time.process_time()
     result = _work(spec)
     result.update(wall_s=time.perf_counter() - t0, cpu_s=time.process_time() - c0)
-    tmp = Path(out_path).with_suffix(".tmp")
-    tmp.write_text(json.dumps(result, default=float))
-    tmp.replace(out_path)
+    write_json(Path(out_path), result, indent=None)
     return 0
 
 

@@ -20,12 +20,9 @@ Reference configuration (choice of this project, argued in liggghts_inputs/READM
 """
 from __future__ import annotations
 
-import gzip
 import io
-import json
 import math
 import os
-import platform
 import shutil
 import sys
 import tempfile
@@ -35,7 +32,7 @@ from pathlib import Path
 
 from validation.analysis.dem_facts import FACT_KEYS, run_facts
 from validation.paths import REPO
-from validation.records.atomic import json_safe
+from validation.records.atomic import write_gzip, write_json
 from validation.records.dem_archive import (
     ARCHIVE_DIR,
     archived_state,
@@ -46,6 +43,7 @@ from validation.records.dem_archive import (
     run_dir,
     write_summary,
 )
+from validation.records.provenance import provenance
 from validation.run.liggghts import (
     LiggghtsError,
     ensure_bed,
@@ -81,18 +79,16 @@ def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float
     facts["packing_fraction"] = packing
     record = {
         "case": case.name, "seed": seed, "facts": facts,
-        "provenance": {
-            "run_code_hash": code_hash, "deck_hash": decks, "seed": seed,
-            "liggghts_version": liggghts_version(out / "log.foot"), "wall_s": wall,
-            "cpu_s": df.attrs.get("cpu_s"), "peak_rss_mb": df.attrs.get("peak_rss_mb"),
-            "bed_build_wall_s": cached.manifest.get("build_wall_s"), "bed_key": cached.folder.name,
-            "ranks": case.ranks, "n_spheres": int(df.attrs["n_spheres"]), "n_active": int(df.attrs["n_active"]),
-            "steps": int(df.attrs["steps"]), "dt_s": df.attrs["dt_s"],
-            "drive_particle_steps_per_s": df.attrs["drive_particle_steps_per_s"],
-            "load_average_1min_start_end": [load0, load1], "started_utc": time.strftime(
-                "%Y-%m-%dT%H:%M:%SZ", time.gmtime(t_start)), "host_cpus": os.cpu_count(),
-            "python": platform.python_version(), "machine": platform.machine(),
-        },
+        "provenance": provenance(
+            run_code_hash=code_hash, deck_hash=decks, seed=seed,
+            liggghts_version=liggghts_version(out / "log.foot"), wall_s=wall,
+            cpu_s=df.attrs.get("cpu_s"), peak_rss_mb=df.attrs.get("peak_rss_mb"),
+            bed_build_wall_s=cached.manifest.get("build_wall_s"), bed_key=cached.folder.name,
+            ranks=case.ranks, n_spheres=int(df.attrs["n_spheres"]), n_active=int(df.attrs["n_active"]),
+            steps=int(df.attrs["steps"]), dt_s=df.attrs["dt_s"],
+            drive_particle_steps_per_s=df.attrs["drive_particle_steps_per_s"],
+            load_average_1min_start_end=[load0, load1],
+            started_utc=time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(t_start))),
         "case_spec": case.as_dict(),
     }
     dest = run_dir(archive, case, seed)
@@ -101,9 +97,8 @@ def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float
     try:
         buf = io.StringIO()
         df.to_csv(buf, index=False, float_format="%.6g")
-        with gzip.open(tmp / "table.csv.gz", "wt", compresslevel=9) as f:
-            f.write(buf.getvalue())
-        (tmp / "run.json").write_text(json.dumps(json_safe(record), indent=1))
+        write_gzip(tmp / "table.csv.gz", buf.getvalue().encode())
+        write_json(tmp / "run.json", record)
         if dest.exists():
             old = Path(tempfile.mkdtemp(prefix=".old-", dir=dest.parent))
             os.replace(dest, old / "entry")

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -31,7 +30,7 @@ from validation.analysis import compare as analysis
 from validation.analysis import dem_facts
 from validation.paths import REPO
 from validation.records import dem_archive
-from validation.records.atomic import json_safe
+from validation.records.atomic import json_safe, write_json
 from validation.run.liggghts import (
     CorruptBedError,
     LiggghtsError,
@@ -52,19 +51,6 @@ PAPER_EXP_CLOSE_MM = published("close_distance_45FJ_mm").value            # expe
 #: The tiny scene: 5 mm grains open slowly from a nearly closed foot, so it starts at 25 deg and is dragged at
 #: 40 mm/s over 35 mm per leg (choice of this project, to keep the test suite short).
 TINY_SCENE = FootScene(design_name="45-FJ", drive="reversal", stroke_m=0.035, speed_m_s=0.040, theta_start_deg=25.0)
-
-
-def _json_default(o):
-    if isinstance(o, float) and not math.isfinite(o):
-        return None
-    return str(o)
-
-
-def write_json(path: Path, data: dict):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(json_safe(data), indent=1, default=_json_default))
-    tmp.replace(path)
 
 
 def smoke_summary(df, scene: FootScene) -> dict:

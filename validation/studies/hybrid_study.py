@@ -23,20 +23,18 @@ import argparse
 import json
 import math
 import os
-import platform
-import subprocess
 import sys
 import time
 from dataclasses import replace
 from pathlib import Path
-
-import numpy
 
 from fmu.generate import dyn_stable_step_s
 from fmu.harness import FmiCallError as FmiRefused
 from rft_model.designs import design
 from validation.paths import HYBRID_STUDY, REPO
 from validation.records.archives import study_code_hash
+from validation.records.atomic import write_json
+from validation.records.provenance import provenance
 from validation.run.coupled import (
     Diverged,
     _fmu,
@@ -66,20 +64,6 @@ DEM_STEPS = (3, 6, 12, 24, 36)
 #: Other pours of the tiny bed (the next primes after its seed) at the default step and its half: the
 #: grains' own scatter of R_T, against which the coupled halving change is read.
 SCATTER_POURS = (1, 2)
-
-
-def provenance() -> dict:
-    def git(*a):
-        try:
-            return subprocess.run(["git", "-C", str(REPO), *a], capture_output=True, text=True, check=True).stdout.strip()
-        except (OSError, subprocess.CalledProcessError):
-            return ""
-    import fmpy
-    return {"commit": git("rev-parse", "HEAD"), "dirty": bool(git("status", "--porcelain")),
-            "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "machine": platform.node(),
-            "cpus": os.cpu_count(), "load_1min_start": os.getloadavg()[0], "python": platform.python_version(),
-            "fmpy": fmpy.__version__, "numpy": numpy.__version__, "scene": SCENE,
-            "command": "python -m validation study hybrid", "code_hash": study_code_hash()}
 
 
 def _spec():
@@ -246,7 +230,7 @@ def main(argv=None) -> int:
         out.write_text(json.dumps(study, indent=1) + "\n")
         print(json.dumps(study["summary"], indent=1))
         return 0
-    study = {"schema_version": 1, "provenance": provenance(), "spec": spec.as_dict(),
+    study = {"schema_version": 1, "provenance": provenance(scene=SCENE, command="python -m validation study hybrid", code_hash=study_code_hash()), "spec": spec.as_dict(),
              "scheme": "explicit, staggered (FMU first, DEM force lagged one step): validation/hybrid.py"}
     study["fmu_rft"] = fmu_rft_study(spec)
     if not a.skip_dem:
@@ -255,9 +239,7 @@ def main(argv=None) -> int:
     study["provenance"]["load_1min_end"] = os.getloadavg()[0]
     out = Path(a.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(study, indent=1) + "\n")
-    os.replace(tmp, out)
+    write_json(out, study)
     print(json.dumps(study["summary"], indent=1))
     print(f"hybrid study written to {out}", file=sys.stderr)
     return 0
