@@ -9,8 +9,9 @@ from pathlib import Path
 
 import matplotlib
 
+from validation.analysis import pareto
+from validation.analysis.pareto import pareto_front
 from validation.studies import cost
-from validation.studies.cost import pareto_front
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -27,12 +28,12 @@ def _num(v, digits=3, unit=""):
 def _axes(metrics: dict):
     """(label, scalar of a point, error bar of a point) per panel of the ladder's figure."""
     if metrics["ladder"] == "reversal":
-        return [("resistance: RMS of E against the finest DEM, N", cost.scalar_reversal,
+        return [("resistance: RMS of E against the finest DEM, N", pareto.scalar_reversal,
                  lambda p: (p.get("error_bar") or {}).get("force_rms_N")),
-                ("published points: RMS of E / u_D", cost.scalar_published, lambda p: None)]
+                ("published points: RMS of E / u_D", pareto.scalar_published, lambda p: None)]
     bar = lambda p: (p.get("error_bar") or {}).get("translation_ratio_pct")     # the seeds' u, where there is one
-    return [("|R_T - published R_T|, points", cost.scalar_burrow, bar),
-            (f"|R_T - R_T of {cost.COUPLED_SCENES[0]}|, points", cost.scalar_burrow_vs_coupled, bar)]
+    return [("|R_T - published R_T|, points", pareto.scalar_burrow, bar),
+            (f"|R_T - R_T of {cost.COUPLED_SCENES[0]}|, points", pareto.scalar_burrow_vs_coupled, bar)]
 
 
 def figure(folder: Path, metrics: dict) -> Path:

@@ -9,8 +9,8 @@ import zipfile
 
 import pytest
 
-from fmu import generate as G
 from fmu import harness as H
+from fmu import variables
 
 pytestmark = pytest.mark.fmu
 FMUS = {"OrigamiBurrower.fmu": ("linux64", "win64", "OrigamiBurrower", 2),
@@ -66,19 +66,19 @@ def glibc_needs(so) -> dict:
 @pytest.mark.parametrize("fmu", list(FMUS))
 def test_linux_glibc_floor_is_the_documented_one(fmu, tmp_path):
     """No symbol version above GLIBC_2.17 (objdump -T of the Linux library in the archive): it loads on glibc 2.17
-    (CentOS 7) and later; exp and log are bound to GLIBC_2.2.5; the newest need is G.GLIBC_FLOOR, as the
+    (CentOS 7) and later; exp and log are bound to GLIBC_2.2.5; the newest need is variables.GLIBC_FLOOR, as the
     documentation page says."""
     linux, _, name, _ = FMUS[fmu]
     needs = glibc_needs(extract(fmu, f"binaries/{linux}/{name}.so", tmp_path))
-    promised = tuple(map(int, G.GLIBC_PROMISED.split(".")))
+    promised = tuple(map(int, variables.GLIBC_PROMISED.split(".")))
     assert needs and max(needs.values()) <= promised, {s: v for s, v in needs.items() if v > promised}
-    floor = tuple(map(int, G.GLIBC_FLOOR.split(".")))
+    floor = tuple(map(int, variables.GLIBC_FLOOR.split(".")))
     if name == "OrigamiBurrower":
         assert max(needs.values()) == floor
-        assert {s for s, v in needs.items() if v == floor} == set(G.GLIBC_FLOOR_SYMBOLS)
+        assert {s for s, v in needs.items() if v == floor} == set(variables.GLIBC_FLOOR_SYMBOLS)
         assert needs["exp"] == needs["log"] == (2, 2, 5)
     else:
         assert max(needs.values()) <= floor
     with zipfile.ZipFile(H.FMU_PATHS[2]) as z:
         page = z.read("documentation/index.html").decode()
-    assert f"glibc {G.GLIBC_FLOOR}" in page and f"glibc {G.GLIBC_PROMISED}" in page
+    assert f"glibc {variables.GLIBC_FLOOR}" in page and f"glibc {variables.GLIBC_PROMISED}" in page

@@ -7,6 +7,8 @@ from pathlib import Path
 
 import pytest
 
+from fmu import descriptions, variables
+
 ROOT = Path(__file__).resolve().parents[2]
 from fmu import harness as H
 from rft_model import designs as D
@@ -137,15 +139,15 @@ def test_dem_law_start_values_are_generated_from_the_archived_calibration(tmp_pa
     cal = tmp_path / "dem_calibrated.json"
     cal.write_text(json.dumps({**fixture, "archive_digest": "f00dfeed" * 8}))
     monkeypatch.setattr(DL, "CALIBRATION_FILE", cal)
-    V = G.variables()
+    V = variables.variables()
     starts = {v.name: v.start for v in V if v.name.startswith("dem_")}
     assert starts == H.dem_start_values(fixture["parameters"]) and len(starts) == 10
-    hdr = G.model_vars_h(V, G._guid(V))
+    hdr = G.model_vars_h(V, descriptions._guid(V))
     assert "#define DEM_CALIBRATION_AVAILABLE 1" in hdr and '"' + "f00dfeed" * 8 + '"' in hdr
     monkeypatch.setattr(DL, "CALIBRATION_FILE", tmp_path / "absent.json")
-    V0 = G.variables()
+    V0 = variables.variables()
     assert all(v.start == 0.0 for v in V0 if v.name.startswith("dem_"))
-    assert "#define DEM_CALIBRATION_AVAILABLE 0" in G.model_vars_h(V0, G._guid(V0)) and G._guid(V0) != G._guid(V)
+    assert "#define DEM_CALIBRATION_AVAILABLE 0" in G.model_vars_h(V0, descriptions._guid(V0)) and descriptions._guid(V0) != descriptions._guid(V)
 
 
 def test_built_fmu_carries_the_calibration_or_says_how_to_build_it():

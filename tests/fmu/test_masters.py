@@ -9,7 +9,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from fmu import generate as G
+from fmu import descriptions, variables
 from fmu import harness as H
 from fmu import masters as M
 from rft_model import designs as D
@@ -21,8 +21,8 @@ PERIOD_S = value("period_45FJ_100mm_s")
 STEP_S = PERIOD_S / 100
 N_CYCLES = 3
 N_STEPS = 100 * N_CYCLES
-SSP = H.BUILD / G.SSP_BURROWER
-SSP_COUPLING = H.BUILD / G.SSP_COUPLING
+SSP = H.BUILD / descriptions.SSP_BURROWER
+SSP_COUPLING = H.BUILD / descriptions.SSP_COUPLING
 POSITIONS = ("x_front_m", "x_rear_m", "x_body_m")
 NAMES = [f"burrower.{n}" for n in (*POSITIONS, "translation_ratio", "cycle_count", "force_rear_N")]
 RT_RTOL = 1e-12
@@ -55,12 +55,12 @@ def fmpy_run(n_steps, forces=None, **params):
 # ---- the coupling example ----------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def coupled_runs():
-    n = 100 * G.PAPER_CYCLES                                       # the default experiment: 8 periods
+    n = 100 * variables.PAPER_CYCLES                                       # the default experiment: 8 periods
     from fmpy.ssp.simulation import simulate_ssp
-    fm = simulate_ssp(str(SSP_COUPLING), stop_time=G.PAPER_CYCLES * PERIOD_S, step_size=STEP_S,
-                      parameter_set=H.fmpy_parameter_set(SSP_COUPLING, G.COUPLING_SET))
+    fm = simulate_ssp(str(SSP_COUPLING), stop_time=variables.PAPER_CYCLES * PERIOD_S, step_size=STEP_S,
+                      parameter_set=H.fmpy_parameter_set(SSP_COUPLING, descriptions.COUPLING_SET))
     return {"libcosim": M.run_libcosim(SSP_COUPLING, STEP_S, n, NAMES),          # the default set, by itself
-            "ecos": M.run_ecos(SSP_COUPLING, STEP_S, n, NAMES, parameter_set=G.COUPLING_SET),
+            "ecos": M.run_ecos(SSP_COUPLING, STEP_S, n, NAMES, parameter_set=descriptions.COUPLING_SET),
             "fmpy": {k: fm[k][:n] for k in fm.dtype.names}, "n": n}
 
 
@@ -72,7 +72,7 @@ def test_coupling_example_is_coupled_in_every_master(coupled_runs):
     for m, rt in rts.items():
         assert rt == pytest.approx(0.2423, abs=5e-5), (m, rt)
         assert rt == pytest.approx(rts["fmpy"], rel=RT_RTOL), (m, rt)
-    uncoupled = L.burrow(D.DESIGNS["45-FJ"], 0.1, PERIOD_S, n_cycles=G.PAPER_CYCLES).translation_ratio
+    uncoupled = L.burrow(D.DESIGNS["45-FJ"], 0.1, PERIOD_S, n_cycles=variables.PAPER_CYCLES).translation_ratio
     assert abs(uncoupled - 0.888) < 1e-3
 
 
@@ -90,7 +90,7 @@ def test_coupling_example_matches_fmpy_and_rft_model_at_every_step(coupled_runs,
     rft = {n_: ref[:, i] for i, n_ in enumerate(POSITIONS)} | {"translation_ratio": rt}
     assert_same_run(run, rft, f"{master} vs rft_model")
     assert_same_run(run, fmpy_run(n, forces, rear_force_external=True), f"{master} vs fmpy")
-    assert int(run["burrower.cycle_count"][-1]) == G.PAPER_CYCLES
+    assert int(run["burrower.cycle_count"][-1]) == variables.PAPER_CYCLES
 
 
 # ---- OrigamiBurrower.ssp with every parameter set ------------------------------------------------------
@@ -116,7 +116,7 @@ def test_every_design_set_of_the_ssp_in_every_master(design, ssp_dir):
     rft = rft_burrow(design)
     runs = {"ecos": M.run_ecos(SSP, STEP_S, N_STEPS, NAMES, parameter_set=design),
             "libcosim variant": M.run_libcosim(ssp_dir / f"{design}.ssd", STEP_S, N_STEPS, NAMES)}
-    if design == G.DEFAULT_DESIGN:
+    if design == variables.DEFAULT_DESIGN:
         runs["libcosim default"] = M.run_libcosim(SSP, STEP_S, N_STEPS, NAMES)
     fm = simulate_ssp(str(SSP), stop_time=N_CYCLES * PERIOD_S, step_size=STEP_S,
                       parameter_set=H.fmpy_parameter_set(SSP, design))
@@ -183,7 +183,7 @@ def test_fmi_library_reads_the_fmi2_model_description_without_error(capfd, tmp_p
     it undeclared nothing is logged at error level (the Enumerations' warnings show the log is read).  Fresh
     copies: libcosim parses an FMU once per path and process."""
     import shutil
-    for fmu in (H.FMU_PATHS[2], H.BUILD / f"{G.SIGNAL_NAME}.fmu"):
+    for fmu in (H.FMU_PATHS[2], H.BUILD / f"{variables.SIGNAL_NAME}.fmu"):
         copy = tmp_path / fmu.name
         shutil.copy2(fmu, copy)
         M.run_libcosim(copy, STEP_S, 2, [], log_level="WARNING")

@@ -5,15 +5,15 @@ import zipfile
 
 import pytest
 
-from fmu import generate as G
+from fmu import descriptions, variables
 from fmu import harness as H
 from rft_model.references import value
 
 pytestmark = pytest.mark.fmu
 PERIOD_S = value("period_45FJ_100mm_s")
 STEP_S = PERIOD_S / 100
-SSP_COUPLING = H.BUILD / G.SSP_COUPLING
-ARCHIVES = [H.FMU_PATHS[2], H.FMU_PATHS[3], H.BUILD / f"{G.SIGNAL_NAME}.fmu", H.BUILD / G.SSP_BURROWER, SSP_COUPLING]
+SSP_COUPLING = H.BUILD / descriptions.SSP_COUPLING
+ARCHIVES = [H.FMU_PATHS[2], H.FMU_PATHS[3], H.BUILD / f"{variables.SIGNAL_NAME}.fmu", H.BUILD / descriptions.SSP_BURROWER, SSP_COUPLING]
 
 
 @pytest.mark.parametrize("archive", ARCHIVES, ids=lambda p: p.name)
@@ -24,21 +24,21 @@ def test_every_archive_carries_the_licence_it_names(archive):
     licence = (H.ROOT / "LICENSE").read_bytes()
     assert b"BSD 2-Clause License" in licence and b"The burrower validation suite authors" in licence
     with zipfile.ZipFile(archive) as z:
-        assert z.read(G.LICENSE_FILE) == licence
+        assert z.read(variables.LICENSE_FILE) == licence
         root = ElementTree.fromstring(z.read("SystemStructure.ssd" if archive.suffix == ".ssp" else "modelDescription.xml"))
         inner = [n for n in z.namelist() if n.endswith(".fmu")]
         for n in inner:
             with zipfile.ZipFile(z.open(n)) as f:
-                assert f.read(G.LICENSE_FILE) == licence, n
-    assert root.get("license") == G.LICENSE_TEXT and "BSD-2-Clause" in root.get("license")
-    assert root.get("copyright") == f"Copyright (c) {G.COPYRIGHT_YEAR} {G.COPYRIGHT_HOLDER}"
+                assert f.read(variables.LICENSE_FILE) == licence, n
+    assert root.get("license") == variables.LICENSE_TEXT and "BSD-2-Clause" in root.get("license")
+    assert root.get("copyright") == f"Copyright (c) {variables.COPYRIGHT_YEAR} {variables.COPYRIGHT_HOLDER}"
     assert (archive.suffix == ".ssp") == bool(inner)
 
 
 def test_pyproject_declares_the_licence():
     import tomllib
     project = tomllib.loads((H.ROOT / "pyproject.toml").read_text())["project"]
-    assert project["license"] == G.LICENSE_ID and project["license-files"] == ["LICENSE"]
+    assert project["license"] == variables.LICENSE_ID and project["license-files"] == ["LICENSE"]
     assert any(d.startswith("libcosimpy") for d in project["optional-dependencies"]["dev"])
     assert any(d.startswith("ecospy") for d in project["optional-dependencies"]["dev"])
 
@@ -73,7 +73,7 @@ def test_fmpy_runner_behaviour_documented_in_the_coupling_example():
     gives way by the first step's 2 mm of travel); a result row is labelled with its step's start time."""
     from fmpy.ssp.simulation import simulate_ssp
     from fmpy.ssp.ssd import read_ssd
-    assert G.FMPY_SSP_NOTE in read_ssd(str(SSP_COUPLING)).system.description
+    assert descriptions.FMPY_SSP_NOTE in read_ssd(str(SSP_COUPLING)).system.description
     r = simulate_ssp(str(SSP_COUPLING), stop_time=8 * PERIOD_S, step_size=STEP_S,
                      parameter_set=H.fmpy_parameter_set(SSP_COUPLING, "coupling"))
     assert len(r) == 801 and r["time"][0] == 0.0 and r["time"][-1] < 8 * PERIOD_S

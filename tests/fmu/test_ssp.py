@@ -8,7 +8,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from fmu import generate as G
+from fmu import descriptions, variables
 from fmu import harness as H
 from rft_model import designs as D
 from rft_model import locomotion as L
@@ -18,8 +18,8 @@ pytestmark = pytest.mark.fmu
 PERIOD_S = value("period_45FJ_100mm_s")
 STEP_S = PERIOD_S / 100
 N_CYCLES = 3
-SSP = H.BUILD / G.SSP_BURROWER
-SSP_COUPLING = H.BUILD / G.SSP_COUPLING
+SSP = H.BUILD / descriptions.SSP_BURROWER
+SSP_COUPLING = H.BUILD / descriptions.SSP_COUPLING
 
 
 def test_ssp_archives_hold_what_they_say():
@@ -32,14 +32,14 @@ def test_ssp_archives_hold_what_they_say():
     with zipfile.ZipFile(SSP) as z:
         names = set(z.namelist())
         ssd = z.read("SystemStructure.ssd").decode()
-    assert {"SystemStructure.ssd", "resources/OrigamiBurrower.fmu", G.LICENSE_FILE} <= names
+    assert {"SystemStructure.ssd", "resources/OrigamiBurrower.fmu", variables.LICENSE_FILE} <= names
     assert {f"resources/{d}.ssv" for d in D.DESIGNS} | {f"{d}.ssd" for d in D.DESIGNS} <= names
     assert '<ssd:DefaultExperiment startTime="0" stopTime="48.8"/>' in ssd
-    assert f'license="{G.LICENSE_TEXT}"' in ssd
+    assert f'license="{variables.LICENSE_TEXT}"' in ssd
     with zipfile.ZipFile(SSP_COUPLING) as z:
         assert {"resources/OrigamiBurrower.fmu", "resources/ForceSignal.fmu", "resources/coupling.ssv",
-                G.LICENSE_FILE} <= set(z.namelist())
-    for p, sets in ((SSP, list(G.SSP_DESIGN_ORDER)), (SSP_COUPLING, ["coupling"])):
+                variables.LICENSE_FILE} <= set(z.namelist())
+    for p, sets in ((SSP, list(descriptions.SSP_DESIGN_ORDER)), (SSP_COUPLING, ["coupling"])):
         s = read_ssd(str(p))
         assert not s.system.parameterBindings                          # nothing at system level
         burrower = next(e for e in s.system.elements if e.name == "burrower")
@@ -89,7 +89,7 @@ def test_the_coupled_systems_structure_travels_beside_the_rft_only_system():
     in the SSP beside the RFT-only system fmpy simulates (test_simulate_ssp_runs_each_design)."""
     with zipfile.ZipFile(SSP) as z:
         text = z.read("resources/coupled_system.md").decode()
-    assert text == G.COUPLED_SYSTEM
+    assert text == descriptions.COUPLED_SYSTEM
     md = H.unzipped(2)[1]
     names = {v.name: v for v in md.modelVariables}
     for signal in ("front_force_input_N", "v_front_m_per_s", "x_front_m", "stable_step_s", "coupling_mode"):

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from validation.analysis import pareto
 from validation.studies import cost
 
 REPO = Path(__file__).resolve().parents[2]
@@ -67,7 +68,7 @@ def test_the_front_keeps_only_undominated_points():
     pts = [{"setting": "A", "wall_s": 1.0, "e": 2.0}, {"setting": "B", "wall_s": 2.0, "e": 2.0},
            {"setting": "C", "wall_s": 3.0, "e": 1.0}, {"setting": "D", "wall_s": 0.5, "e": 5.0},
            {"setting": "E", "wall_s": 0.1, "e": 1.0, "stale": True}]
-    assert cost.pareto_front(pts, lambda p: p["e"]) == ["D", "A", "C"]
+    assert pareto.pareto_front(pts, lambda p: p["e"]) == ["D", "A", "C"]
 
 
 def test_a_bad_ladder_is_refused():

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import pytest
 
+from validation.paths import SUITES_FILE
 from validation.run.fidelities import DEM_RUN_CACHE
 from validation.run.liggghts import CACHE_DIR
-from validation.paths import SUITES_FILE
 from validation.spec.scenes import shipped_scenes
 from validation.spec.suites import load_suites
 

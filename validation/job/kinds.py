@@ -11,7 +11,7 @@ import pandas as pd
 
 from rft_model.calibrate import PAPER_RT_45FJ
 from rft_model.workmap import PAPER_OPTIMUM_60MM_DEG
-from validation.analysis import against, dem_facts
+from validation.analysis import against, dem_facts, pareto
 from validation.analysis.fidelities import compare_burrow, compare_drag
 from validation.records import dem_archive
 from validation.records.atomic import write_json
@@ -89,9 +89,9 @@ def cost_ladder(scene: Scene, out_dir: Path, progress: bool) -> dict:
     metrics = cost.ladder(scene.ladder)
     rows = [{"fidelity": p["fidelity"], "setting": p["setting"], "wall_s": p["wall_s"], "cpu_s": p["cpu_s"],
              "peak_rss_mb": p["peak_rss_mb"], "fresh": p["fresh"], "stale": p["stale"],
-             "error_vs_finest_dem": cost.scalar_reversal(p) if scene.ladder == "reversal" else None,
-             "error_vs_published": (cost.scalar_published(p) if scene.ladder == "reversal"
-                                    else cost.scalar_burrow(p))} for p in metrics["pareto"]]
+             "error_vs_finest_dem": pareto.scalar_reversal(p) if scene.ladder == "reversal" else None,
+             "error_vs_published": (pareto.scalar_published(p) if scene.ladder == "reversal"
+                                    else pareto.scalar_burrow(p))} for p in metrics["pareto"]]
     pd.DataFrame(rows).to_csv(out_dir / "pareto.csv", index=False)
     fids = sorted({p["fidelity"] for p in metrics["pareto"]})
     metrics.update(scene=scene.name, kind="cost", checks=cost.checks(metrics),

@@ -16,7 +16,7 @@ import re
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from fmu.generate import DYN_PAIR_MASS_KG, dyn_stable_step_s
+from fmu.variables import DYN_PAIR_MASS_KG, dyn_stable_step_s
 from rft_model.designs import DESIGNS
 from rft_model.designs import design as design_of
 from rft_model.references import (

@@ -24,7 +24,6 @@ stale one (its provenance no longer matches the decks) is flagged and kept off t
 from __future__ import annotations
 
 import json
-import math
 import math as m
 import subprocess
 import sys
@@ -42,6 +41,19 @@ from rft_model.locomotion import burrow
 from rft_model.references import published, value
 from validation.analysis.compare import REVERSAL_WINDOW_MM
 from validation.analysis.dem_facts import run_facts
+from validation.analysis.pareto import (
+    BURROW_RT_ID,
+    GRID_STEP_MM,
+    REVERSAL_FACTS,
+    curve_errors,
+    drag_curve,
+    on_grid,
+    pareto_front,
+    published_errors,
+    scalar_burrow,
+    scalar_published,
+    scalar_reversal,
+)
 from validation.paths import REPO, SCENE_DIR
 from validation.records import dem_archive
 from validation.records.atomic import write_json
@@ -56,81 +68,24 @@ from validation.studies.hybrid_study import DEM_HALVING_TOL
 
 #: The finest DEM of the reversal ladder: the reference set's 45-FJ case (several pours).
 FINEST_DEM_CASE = "ref-45-FJ-reversal-buried-d4"
-#: The published points of the reversal ladder: (fact, reference id) (Sec. 4.1, 4.2).
-REVERSAL_FACTS = (("opening_distance_mm", "open_distance_45FJ_mm"), ("closing_distance_mm", "close_distance_45FJ_mm"),
-                  ("theta_min_deg", "theta_min_FJ_deg"))
-#: The burrower ladder's published point.
-BURROW_RT_ID = "RT_45FJ_30mm_pct"
+
+
 #: The archived heavy coupled scenes on the burrower ladder (validation.records.hybrid_archive): the 30 mm burrower at its
 #: default communication step and at twice it (the same scene otherwise).
 COUPLED_SCENES = ("hybrid-45fj-30mm", "hybrid-45fj-30mm-step12")
+
+
 #: The FMU's communication steps on the burrower ladder, as fractions of the drive period.
 FMU_STEPS_PER_PERIOD = (20, 100, 1000)
+
+
 #: The mobilisation length of the ladders' second RFT rung: the shipped mobilised burrower scene's (one source).
 MOBILISED_SCENE = SCENE_DIR / "45FJ_burrow_100mm_mobilised.json"
-#: Grid of the curve comparison along the path, mm.
-GRID_STEP_MM = 0.5
 
 
 def mobilisation_mm() -> float:
     return float(json.loads(MOBILISED_SCENE.read_text())["effects"]["mobilisation_mm"])
 
-
-# ---------------------------------------------------------------------------------------------------------
-# curves and their errors
-
-def drag_curve(table: pd.DataFrame, first_dir: int) -> pd.DataFrame:
-    """A DEM-format foot table as path s (mm), leg, mean plate angle (deg) and resistance (N, against the
-    motion)."""
-    direction = np.where(table["leg"] % 2 == 0, first_dir, -first_dir)
-    return pd.DataFrame({"s_mm": table["displacement_mm"].to_numpy(), "leg": table["leg"].to_numpy(),
-                         "theta_deg": 0.5 * (table["theta_left_deg"] + table["theta_right_deg"]).to_numpy(),
-                         "resistance_N": (-direction * table["force_x_total_N"]).to_numpy()})
-
-
-def on_grid(curve: pd.DataFrame, grid: np.ndarray) -> pd.DataFrame:
-    s = curve["s_mm"].to_numpy()
-    order = np.argsort(s, kind="stable")
-    return pd.DataFrame({"s_mm": grid, **{k: np.interp(grid, s[order], curve[k].to_numpy()[order])
-                                           for k in ("theta_deg", "resistance_N")}})
-
-
-def curve_errors(curve: pd.DataFrame, finest: pd.DataFrame, reversal_mm: float) -> dict:
-    """RMS of E = S - D of the angle (deg) and the resistance (N) against the finest DEM's mean, in the
-    reversal window and on the steady branches."""
-    c = on_grid(curve, finest["s_mm"].to_numpy())
-    s = finest["s_mm"].to_numpy()
-    window = (s >= reversal_mm) & (s <= reversal_mm + REVERSAL_WINDOW_MM)
-    out = {}
-    for key, name in (("theta_deg", "theta_rms_deg"), ("resistance_N", "force_rms_N")):
-        E = c[key].to_numpy() - finest[key].to_numpy()
-        out[name] = {"reversal": float(np.sqrt(np.mean(E[window] ** 2))),
-                     "steady": float(np.sqrt(np.mean(E[~window] ** 2))),
-                     "all": float(np.sqrt(np.mean(E ** 2)))}
-    return out
-
-
-def published_errors(facts: dict) -> dict:
-    """E = S - D of each published point of the reversal ladder, E / u_D, and their RMS (the ladder's
-    scalar error against the experiment)."""
-    out, ratios = {}, []
-    for fact, rid in REVERSAL_FACTS:
-        ref = published(rid)
-        S = facts.get(fact)
-        if S is None or not math.isfinite(S):
-            out[rid] = {"S": None, "E": None, "E_over_u_D": None}
-            continue
-        E = S - ref.value
-        ratio = E / ref.tolerance if ref.tolerance else None
-        out[rid] = {"S": S, "D": ref.value, "u_D": ref.tolerance, "E": E, "E_over_u_D": ratio}
-        if ratio is not None:
-            ratios.append(ratio)
-    out["rms_E_over_u_D"] = float(np.sqrt(np.mean(np.square(ratios)))) if len(ratios) == len(REVERSAL_FACTS) else None
-    return out
-
-
-# ---------------------------------------------------------------------------------------------------------
-# fresh points: each in a child process
 
 def _rft_reversal_table(mobilisation_m: float) -> pd.DataFrame:
     """rft_model's stage path along the reference drag, as a DEM-format table (so that the facts come from
@@ -209,9 +164,6 @@ def run_fresh(spec: dict, timeout_s: float = 600.0) -> dict:
     out["peak_rss_mb"] = child.peak_rss_mb
     return out
 
-
-# ---------------------------------------------------------------------------------------------------------
-# the ladders
 
 def _finest(archive: Path):
     """The finest DEM's mean curve on the grid, its pours' curves, and the reversal's path position."""
@@ -439,37 +391,6 @@ def _burrow_point(fid: str, label: str, r: dict, ref) -> dict:
             "stale": False, "error": {"vs_finest_dem": None,
                                       "vs_published": {BURROW_RT_ID: {"S": rt_pct, "D": ref.value, "u_D": ref.tolerance,
                                                                       "E": rt_pct - ref.value}}}}
-
-
-def scalar_reversal(p: dict) -> float | None:
-    e = p["error"].get("vs_finest_dem")
-    return e["force_rms_N"]["all"] if e else None
-
-
-def scalar_published(p: dict) -> float | None:
-    return p["error"]["vs_published"].get("rms_E_over_u_D")
-
-
-def scalar_burrow(p: dict) -> float | None:
-    return abs(p["error"]["vs_published"][BURROW_RT_ID]["E"])
-
-
-def scalar_burrow_vs_coupled(p: dict) -> float | None:
-    e = p["error"].get("vs_finest_dem")
-    return abs(e["E_points"]) if e else None
-
-
-def pareto_front(points: list[dict], scalar) -> list[str]:
-    """Settings on the front of error against wall time: each cheaper than every point with an error as small
-    or smaller (stale points are kept off)."""
-    ok = [(p["wall_s"], scalar(p), p["setting"]) for p in points
-          if not p.get("stale") and p.get("wall_s") and scalar(p) is not None and math.isfinite(scalar(p))]
-    front, best = [], math.inf
-    for wall, err, setting in sorted(ok):
-        if err < best:
-            front.append(setting)
-            best = err
-    return front
 
 
 def checks(metrics: dict) -> dict:

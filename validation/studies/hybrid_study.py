@@ -28,8 +28,8 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from fmu.generate import dyn_stable_step_s
 from fmu.harness import FmiCallError as FmiRefused
+from fmu.variables import dyn_stable_step_s
 from rft_model.designs import design
 from validation.paths import HYBRID_STUDY, REPO
 from validation.records.archives import study_code_hash

@@ -1,0 +1,104 @@
+"""What a point of a cost ladder is worth: its curves on a common grid, its errors against the finest DEM
+run and the published points, one scalar per ladder, and the Pareto front of error against cost."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from rft_model.references import published
+from validation.analysis.compare import REVERSAL_WINDOW_MM
+
+#: The published points of the reversal ladder: (fact, reference id) (Sec. 4.1, 4.2).
+REVERSAL_FACTS = (("opening_distance_mm", "open_distance_45FJ_mm"), ("closing_distance_mm", "close_distance_45FJ_mm"),
+                  ("theta_min_deg", "theta_min_FJ_deg"))
+
+
+#: The burrower ladder's published point.
+BURROW_RT_ID = "RT_45FJ_30mm_pct"
+
+
+#: Grid of the curve comparison along the path, mm.
+GRID_STEP_MM = 0.5
+
+
+def drag_curve(table: pd.DataFrame, first_dir: int) -> pd.DataFrame:
+    """A DEM-format foot table as path s (mm), leg, mean plate angle (deg) and resistance (N, against the
+    motion)."""
+    direction = np.where(table["leg"] % 2 == 0, first_dir, -first_dir)
+    return pd.DataFrame({"s_mm": table["displacement_mm"].to_numpy(), "leg": table["leg"].to_numpy(),
+                         "theta_deg": 0.5 * (table["theta_left_deg"] + table["theta_right_deg"]).to_numpy(),
+                         "resistance_N": (-direction * table["force_x_total_N"]).to_numpy()})
+
+
+def on_grid(curve: pd.DataFrame, grid: np.ndarray) -> pd.DataFrame:
+    s = curve["s_mm"].to_numpy()
+    order = np.argsort(s, kind="stable")
+    return pd.DataFrame({"s_mm": grid, **{k: np.interp(grid, s[order], curve[k].to_numpy()[order])
+                                           for k in ("theta_deg", "resistance_N")}})
+
+
+def curve_errors(curve: pd.DataFrame, finest: pd.DataFrame, reversal_mm: float) -> dict:
+    """RMS of E = S - D of the angle (deg) and the resistance (N) against the finest DEM's mean, in the
+    reversal window and on the steady branches."""
+    c = on_grid(curve, finest["s_mm"].to_numpy())
+    s = finest["s_mm"].to_numpy()
+    window = (s >= reversal_mm) & (s <= reversal_mm + REVERSAL_WINDOW_MM)
+    out = {}
+    for key, name in (("theta_deg", "theta_rms_deg"), ("resistance_N", "force_rms_N")):
+        E = c[key].to_numpy() - finest[key].to_numpy()
+        out[name] = {"reversal": float(np.sqrt(np.mean(E[window] ** 2))),
+                     "steady": float(np.sqrt(np.mean(E[~window] ** 2))),
+                     "all": float(np.sqrt(np.mean(E ** 2)))}
+    return out
+
+
+def published_errors(facts: dict) -> dict:
+    """E = S - D of each published point of the reversal ladder, E / u_D, and their RMS (the ladder's
+    scalar error against the experiment)."""
+    out, ratios = {}, []
+    for fact, rid in REVERSAL_FACTS:
+        ref = published(rid)
+        S = facts.get(fact)
+        if S is None or not math.isfinite(S):
+            out[rid] = {"S": None, "E": None, "E_over_u_D": None}
+            continue
+        E = S - ref.value
+        ratio = E / ref.tolerance if ref.tolerance else None
+        out[rid] = {"S": S, "D": ref.value, "u_D": ref.tolerance, "E": E, "E_over_u_D": ratio}
+        if ratio is not None:
+            ratios.append(ratio)
+    out["rms_E_over_u_D"] = float(np.sqrt(np.mean(np.square(ratios)))) if len(ratios) == len(REVERSAL_FACTS) else None
+    return out
+
+
+def scalar_reversal(p: dict) -> float | None:
+    e = p["error"].get("vs_finest_dem")
+    return e["force_rms_N"]["all"] if e else None
+
+
+def scalar_published(p: dict) -> float | None:
+    return p["error"]["vs_published"].get("rms_E_over_u_D")
+
+
+def scalar_burrow(p: dict) -> float | None:
+    return abs(p["error"]["vs_published"][BURROW_RT_ID]["E"])
+
+
+def scalar_burrow_vs_coupled(p: dict) -> float | None:
+    e = p["error"].get("vs_finest_dem")
+    return abs(e["E_points"]) if e else None
+
+
+def pareto_front(points: list[dict], scalar) -> list[str]:
+    """Settings on the front of error against wall time: each cheaper than every point with an error as small
+    or smaller (stale points are kept off)."""
+    ok = [(p["wall_s"], scalar(p), p["setting"]) for p in points
+          if not p.get("stale") and p.get("wall_s") and scalar(p) is not None and math.isfinite(scalar(p))]
+    front, best = [], math.inf
+    for wall, err, setting in sorted(ok):
+        if err < best:
+            front.append(setting)
+            best = err
+    return front
