@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import brentq
 
-from .locomotion import ANCHOR, PENETRATE, PairState
+from .locomotion import ANCHOR, PENETRATE, TIE_RTOL, PairState, split
 
 CALIBRATION_FILE = Path(__file__).resolve().parent / "calibration" / "dem_calibrated.json"
 #: The one design the DEM calibration runs are made with (validation/reference-data/dem, 45-FJ geometry).
@@ -125,29 +125,59 @@ class DemCalibratedLaw:
     def __init__(self, design, params: DemLawParameters):
         self.design, self.params = design, params
         self.kin = design.kinematics()
+        self._recent: dict = {}
 
     def start(self, state: PairState, direction: int, orientation: int) -> "TabulatedHalfStroke":
+        """The half-stroke's table.  It depends only on the state, the mode and the direction, so the last
+        few are kept: a half-stroke opened and closed without travel (a cycle's turning point) is reopened
+        from the same table."""
         mode = PENETRATE if direction * orientation > 0 else ANCHOR
-        return TabulatedHalfStroke(self, state, mode, direction)
+        key = (state.theta, state.last_dir, state.s_since_rev, state.K, mode, direction)
+        h = self._recent.get(key)
+        if h is None:
+            if len(self._recent) >= 4:
+                self._recent.clear()
+            h = self._recent[key] = TabulatedHalfStroke(self, state, mode, direction)
+        return h
+
+    @staticmethod
+    def split_many(hf, hr, u):
+        """``split`` over an array of travels (see ``split_tables``)."""
+        return split_tables(hf, hr, u)
+
+
+def _grid(s_a: float, s_main: float, kinks: list) -> np.ndarray:
+    """The table's nodes: np.unique of the two linspaces and the kinks, without sorting what is sorted."""
+    a, b = np.linspace(0.0, s_a, GRID_NODES), np.linspace(s_a, s_main, TAIL_NODES)
+    s = np.concatenate([a, b[1:]]) if b[-1] > b[0] else a
+    if not (s[1:] > s[:-1]).all():
+        return np.unique(np.concatenate([s, np.array(kinks, dtype=float)]))
+    for k in kinks:
+        i = int(np.searchsorted(s, k))
+        if i == len(s) or s[i] != k:
+            s = np.insert(s, i, k)
+    return s
 
 
 class TabulatedHalfStroke:
     """r(s) of one pair over one half-stroke as a fixed table (see the module docstring): cap, s_cap,
-    envelope, s_of_force, force, theta_at, work and end_state, as ``split`` needs them."""
+    envelope, s_of_force, force, theta_at, work and end_state, as ``split`` needs them; force, envelope,
+    theta and work on arrays of s too (``*_many``), and the envelope's knots up to the cap (``knots``)."""
 
     def __init__(self, law: DemCalibratedLaw, st: PairState, mode: str, direction: int):
         self.mode, self.direction = mode, direction
         kin, P = law.kin, law.params
         self.theta0 = th0 = st.theta
+        c0, c1 = P.anchor_N if mode == ANCHOR else P.penetrate_N
         if mode == ANCHOR:
-            self._theta = lambda s: kin.opened(th0, s)
+            self._theta, theta1 = (lambda s: kin.opened(th0, s)), kin.opened_fn(th0)
             s_kin = kin.opening_distance_to(th0, kin.theta_sat) if th0 < kin.theta_sat else 0.0
         else:
-            self._theta = lambda s: kin.closed(th0, s)
+            self._theta, theta1 = (lambda s: kin.closed(th0, s)), kin.closed_fn(th0)
             s_kin = 0.01
-            while s_kin < 10.0 and float(self._theta(s_kin)) - float(self._theta(2 * s_kin)) > 1e-12:
+            while s_kin < 10.0 and theta1(s_kin) - theta1(2 * s_kin) > 1e-12:
                 s_kin *= 2.0
-        R = lambda s: P.steady(mode, self._theta(s))
+        R1 = lambda s: max(0.0, float(c0 + c1 * np.sin(theta1(s))))    # P.steady at one displacement
         if st.last_dir != direction:              # a reversal (or the first motion): mobilise afresh
             d = P.mobilisation_length(mode, st.s_since_rev)
             self.s0 = 0.0
@@ -157,20 +187,26 @@ class TabulatedHalfStroke:
         kinks = [s_kin] if (mode == ANCHOR and s_kin > 0.0) else []     # saturation
         s_main = max(s_kin, 1e-3)
         if math.isfinite(self.K) and self.K > 0.0:
-            r_hi = max(float(R(0.0)), float(R(s_kin)))
+            r_hi = max(R1(0.0), R1(s_kin))
             s_ramp = max(0.0, r_hi / self.K - self.s0)
-            g = lambda s: self.K * (self.s0 + s) - float(R(s))
+            g = lambda s: self.K * (self.s0 + s) - R1(s)
             if s_ramp > 0.0 and g(0.0) < 0.0 < g(s_ramp):
                 kinks.append(brentq(g, 0.0, s_ramp, xtol=_XTOL, rtol=_RTOL, maxiter=200))
             s_main = max(s_main, s_ramp)
         s_a = min(s_main, max(DENSE_TO_M, s_main if mode == ANCHOR else 0.0, max(kinks, default=0.0) + 0.01))
-        s = np.unique(np.concatenate([np.linspace(0.0, s_a, GRID_NODES), np.linspace(s_a, s_main, TAIL_NODES),
-                                      np.array(kinks, dtype=float)]))
-        r = R(s)
+        s = _grid(s_a, s_main, kinks)
+        r = P.steady(mode, self._theta(s))
         if math.isfinite(self.K):
             r = np.minimum(r, self.K * (self.s0 + s))
         self.s_n, self.r_n = s, np.asarray(r, dtype=float)
-        self.M_n = np.maximum.accumulate(self.r_n)             # running maximum at the nodes
+        p = int(np.argmax(self.r_n))              # the first maximum
+        if (self.r_n[1:p + 1] >= self.r_n[:p]).all():   # r rises to it: the running maximum is r, then the cap
+            self.M_n = self.r_n.copy()
+            self.M_n[p:] = self.r_n[p]
+            self._knots = (s[:p + 1], self.r_n[:p + 1])
+        else:
+            self.M_n = np.maximum.accumulate(self.r_n)         # running maximum at the nodes
+            self._knots = None
         self.W_n = np.concatenate([[0.0], np.cumsum(0.5 * np.diff(s) * (self.r_n[1:] + self.r_n[:-1]))])
         self.cap = float(self.M_n[-1])
         self.s_cap = self.s_of_force(self.cap)
@@ -220,6 +256,106 @@ class TabulatedHalfStroke:
         if s <= 0.0:
             return st
         return PairState(self.theta_at(s), self.direction, self.s0 + s, self.K)
+
+    # the same on arrays of displacements (the same operations, element by element) ----------------------
+    def _lerp_many(self, s):
+        s_n, r_n = self.s_n, self.r_n
+        i = np.clip(np.searchsorted(s_n, s, side="right") - 1, 0, len(s_n) - 2)
+        return i, r_n[i] + (s - s_n[i]) / (s_n[i + 1] - s_n[i]) * (r_n[i + 1] - r_n[i])
+
+    def force_many(self, s):
+        i, r = self._lerp_many(s)
+        return np.where(s >= self.s_n[-1], self.r_n[-1], r)
+
+    def envelope_many(self, s):
+        i, r = self._lerp_many(s)
+        return np.where(s >= self.s_n[-1], self.cap, np.maximum(self.M_n[i], r))
+
+    def theta_many(self, s):
+        return self._theta(s)
+
+    def work_many(self, s):
+        i, r = self._lerp_many(s)
+        inside = self.W_n[i] + 0.5 * (s - self.s_n[i]) * (self.r_n[i] + r)
+        beyond = self.W_n[-1] + self.r_n[-1] * (s - self.s_n[-1])
+        return np.where(s <= 0.0, 0.0, np.where(s >= self.s_n[-1], beyond, inside))
+
+    def knots(self):
+        """(s, E): the knots of the envelope from 0 to its first reach of the cap (the nodes, and where the
+        envelope leaves a plateau inside a segment); it is linear between them."""
+        if self._knots is None:
+            n = int(np.searchsorted(self.M_n, self.cap, side="left")) + 1
+            s, r, M = self.s_n[:n], self.r_n[:n], self.M_n[:n]
+            c = np.flatnonzero((r[:-1] < M[:-1]) & (r[1:] > M[:-1]))
+            s_c = s[c] + (M[c] - r[c]) / (r[c + 1] - r[c]) * (s[c + 1] - s[c])
+            self._knots = (np.insert(s, c + 1, s_c), np.insert(M, c + 1, M[c]))
+        return self._knots
+
+
+def split_tables(hf: TabulatedHalfStroke, hr: TabulatedHalfStroke, u):
+    """``locomotion.split`` of every travel in the array u (>= 0) at once, for two tables: the same cases,
+    and where ``split`` finds the root by brentq (both pairs below the cap), the exact root of the two
+    piecewise-linear envelopes: the knots of each pair are mapped to the travel at which the split reaches
+    them (a knot s_k of one pair at level E_k is reached at u = s_k + s_other(E_k)), so each u lies between
+    two knots of either pair, where both envelopes are linear and E_f(s) = E_r(u - s) is one linear equation
+    in the front's share.  Returns (s_front, s_rear, force) arrays; agrees with ``split`` to brentq's
+    tolerance."""
+    u = np.asarray(u, dtype=float)
+    c = min(hf.cap, hr.cap)
+    tie = abs(hf.cap - hr.cap) <= TIE_RTOL * max(abs(hf.cap), abs(hr.cap))
+    sf_c = hf.s_cap if (tie or hf.cap <= hr.cap) else hf.s_of_force(c)
+    sr_c = hr.s_cap if (tie or hr.cap <= hf.cap) else hr.s_of_force(c)
+    # a pair runs away at the cap
+    rest = u - sf_c - sr_c
+    if tie:
+        sf, sr = sf_c + 0.5 * rest, sr_c + 0.5 * rest
+        F = hf.force_many(sf)
+    elif hf.cap < hr.cap:
+        sf, sr = sf_c + rest, np.full_like(u, sr_c)
+        F = hf.force_many(sf)
+    else:
+        sf, sr = np.full_like(u, sf_c), sr_c + rest
+        F = hr.force_many(sr)
+    below = (u > 0.0) & (u < sf_c + sr_c)
+    if below.any():
+        ub = u[below]
+        lo, hi = np.maximum(0.0, ub - sr_c), np.minimum(ub, sf_c)
+        g_lo = hf.envelope_many(lo) - hr.envelope_many(ub - lo)
+        g_hi = hf.envelope_many(hi) - hr.envelope_many(ub - hi)
+        x = np.where(g_lo >= 0.0, lo, hi)
+        root = (g_lo < 0.0) & (g_hi > 0.0)
+        if root.any():
+            x_root = np.clip(_linear_root(hf.knots(), hr.knots(), ub[root]), lo[root], hi[root])
+            bad = ~np.isfinite(x_root)            # both envelopes flat at one level: brentq picks a point
+            x_root[bad] = [split(hf, hr, float(v))[0] for v in ub[root][bad]]
+            x[root] = x_root
+        y = ub - x
+        sf[below], sr[below] = x, y
+        F[below] = np.where(x > 0.0, hf.envelope_many(x), hr.envelope_many(y))
+    none = u <= 0.0
+    sf[none] = sr[none] = F[none] = 0.0
+    return sf, sr, F
+
+
+def _linear_root(kf, kr, u):
+    """The front's share s with E_f(s) = E_r(u - s), for envelopes given by their knots (s, E) (see
+    ``split_tables``)."""
+    (sf, ef), (sr, er) = kf, kr
+    u_max = u.max()                               # the knots beyond the largest travel are not reached
+    n_f = min(len(sf), int(np.searchsorted(sf, u_max, side="right")) + 1)
+    n_r = min(len(sr), int(np.searchsorted(sr, u_max, side="right")) + 1)
+    if n_f < 2 or n_r < 2:
+        return np.full_like(u, np.nan)
+    sf, ef, sr, er = sf[:n_f], ef[:n_f], sr[:n_r], er[:n_r]
+    u_f = sf + np.interp(ef, er, sr)              # the travel at which the split reaches each front knot
+    u_r = sr + np.interp(er, ef, sf)              # ... each rear knot
+    k = np.clip(np.searchsorted(u_f, u, side="right") - 1, 0, n_f - 2)
+    m = np.clip(np.searchsorted(u_r, u, side="right") - 1, 0, n_r - 2)
+    b_f = (ef[k + 1] - ef[k]) / (sf[k + 1] - sf[k])
+    b_r = (er[m + 1] - er[m]) / (sr[m + 1] - sr[m])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = (er[m] - ef[k] + b_f * sf[k] + b_r * (u - sr[m])) / (b_f + b_r)
+    return np.clip(x, sf[k], sf[k + 1])
 
 
 def law_sets(calibration: dict, design) -> tuple:

@@ -467,6 +467,31 @@ class Burrower:
         else:
             self.sf, self.sr, self.force = split_compliant(self.hf, self.hr, self.u, self.k_s, self.F_start)
 
+    def sweep(self, ext_m) -> np.ndarray | None:
+        """``move_to`` each extension of ext_m in turn, all at once where the law splits arrays of travel
+        (``split_many``, rigid pairs, a running half-stroke, ext_m monotone in its direction): returns the
+        rows (extension, x_front, x_rear, theta_front, theta_rear, force_front, force_rear, force, work)
+        after each, or None (nothing done: call move_to)."""
+        split_many = getattr(self.law, "split_many", None)
+        ext = np.asarray(ext_m, dtype=float)
+        if split_many is None or self.k_s is not None or self.hf is None or ext.size == 0:
+            return None
+        du = np.diff(np.concatenate([[self.ext], ext]))
+        if not np.isfinite(ext).all() or (du * self.sign < 0.0).any():
+            return None
+        u = np.cumsum(np.concatenate([[self.u], np.abs(du)]))[1:]    # as move_to adds them, one by one
+        sf, sr, F = split_many(self.hf, self.hr, u)
+        hf, hr = self.hf, self.hr
+        rows = np.column_stack([ext, self.xf0 + self.sign * sf, self.xr0 - self.sign * sr, hf.theta_many(sf),
+                                hr.theta_many(sr), hf.force_many(sf), hr.force_many(sr), F,
+                                self.work0 + hf.work_many(sf) + hr.work_many(sr)])
+        if self._cyc is not None:
+            x0, w0, lo, hi = self._cyc
+            self._cyc = (x0, w0, min(lo, float(ext.min())), max(hi, float(ext.max())))
+        self.ext, self.u = float(ext[-1]), float(u[-1])
+        self.sf, self.sr, self.force = float(sf[-1]), float(sr[-1]), float(F[-1])
+        return rows
+
     def set_external_force(self, pair: str, force_N: float):
         """Change the external force of pair "front" or "rear" (law: a PerPairLaw where that pair is
         external): the running half-stroke is closed and a new one opened at the current state (positions,
@@ -629,7 +654,7 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
             raise ValueError("give either law or front_force_N / rear_force_N, not both")
         law = PerPairLaw(design, mobilisation_m, front_force_N, rear_force_N)
     b = Burrower(design, mobilisation_m, orientation, law, compliance_n_per_m)
-    rows = [(0.0, 0.0, 0.0, 0.0, b.theta_front, b.theta_rear, 0.0, 0.0, 0.0, 0.0)]
+    blocks = [np.array([(0.0, 0.0, 0.0, 0.0, b.theta_front, b.theta_rear, 0.0, 0.0, 0.0, 0.0)])]
     counts, ratios = [0], [math.nan]
     limit = n_cycles if n_cycles is not None else max_cycles
     periodic_at, prev = None, None
@@ -637,16 +662,21 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
     for k in range(limit):
         for half, sign in ((0, +1), (1, -1)):
             b.begin_half(sign)
-            for j in range(1, n + 1):
-                if waveform == "triangle":    # exactly these samples (kept bit-for-bit from before the sine)
-                    ext = stroke_m * j / n if sign > 0 else stroke_m * (n - j) / n
-                else:
-                    ext = extension_at(waveform, stroke_m, sign, j / n)
-                b.move_to(ext)
-                rows.append((period_s * (2 * k + half + j / n) / 2, b.ext, b.x_front, b.x_rear, b.theta_front,
-                             b.theta_rear, b.force_front, b.force_rear, b.force, b.work))
-                counts.append(len(b.cycles))
-                ratios.append(b.translation_ratio)
+            if waveform == "triangle":        # exactly these samples (kept bit-for-bit from before the sine)
+                exts = [stroke_m * j / n if sign > 0 else stroke_m * (n - j) / n for j in range(1, n + 1)]
+            else:
+                exts = [extension_at(waveform, stroke_m, sign, j / n) for j in range(1, n + 1)]
+            t = [period_s * (2 * k + half + j / n) / 2 for j in range(1, n + 1)]
+            rows = b.sweep(exts)              # the whole half-stroke at once, if the law can
+            if rows is None:
+                rows = []
+                for ext in exts:
+                    b.move_to(ext)
+                    rows.append((b.ext, b.x_front, b.x_rear, b.theta_front, b.theta_rear, b.force_front,
+                                 b.force_rear, b.force, b.work))
+            blocks.append(np.column_stack([t, rows]))
+            counts += [len(b.cycles)] * n
+            ratios += [b.translation_ratio] * n
         b.begin_half(+1)                      # closes the cycle at the turning point t = (k+1) T
         counts[-1], ratios[-1] = len(b.cycles), b.translation_ratio
         cyc = b.cycles[-1]
@@ -659,7 +689,7 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
                 if n_cycles is None:
                     break
         prev = cur
-    a = np.array(rows)
+    a = np.vstack(blocks)
     res = BurrowResult(design.name, stroke_m, period_s, mobilisation_m, *a.T, cycles=b.cycles,
                        cycles_to_periodic=periodic_at, translation_ratio=b.translation_ratio,
                        cycle_count=np.array(counts), last_cycle_translation_ratio=np.array(ratios),
