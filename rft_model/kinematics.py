@@ -99,17 +99,19 @@ class FootKinematics:
             return np.full_like(np.asarray(s, dtype=float), theta0)
         return self.theta_open(self.x_open(theta0) + np.asarray(s, dtype=float))
 
-    def opened_fn(self, theta0: float):
-        """``opened(theta0, s)`` for one float s, as a plain function: the same operations in the same order
-        (numpy's kernels on floats), without the array overhead (root searches call it many times)."""
+    def opened_fn(self, theta0: float, arrays: bool = False):
+        """``opened(theta0, s)`` as a function of s alone, its set-up done once: the same operations in
+        the same order (numpy's kernels), for one float s (arrays=False: root searches call it many
+        times) or for arrays of s."""
         sat = self.theta_sat
         if theta0 >= sat:
-            return lambda s: theta0
+            return (lambda s: np.full_like(s, theta0)) if arrays else (lambda s: theta0)
         O1, O2, O3 = self.O
         x0, x_sat = float(self.x_open(theta0)), self.x_sat
+        lo, hi = (np.minimum, np.minimum) if arrays else (min, min)
         def theta(s):
-            x = min(x0 + s, x_sat)
-            return min(sat, O1 * x * x + O2 * x + O3)
+            x = lo(x0 + s, x_sat)
+            return hi(sat, O1 * x * x + O2 * x + O3)
         return theta
 
     def opening_distance_to(self, theta0: float, theta: float) -> float:
@@ -159,16 +161,19 @@ class FootKinematics:
             return np.full_like(s, max(theta0, self.theta_min))
         return np.minimum(theta0, self.theta_close(x0 + s))
 
-    def closed_fn(self, theta0: float):
-        """``closed(theta0, s)`` for one float s, as a plain function (see ``opened_fn``)."""
+    def closed_fn(self, theta0: float, arrays: bool = False):
+        """``closed(theta0, s)`` as a function of s alone (see ``opened_fn``)."""
         lo = self.theta_min
+        const = (lambda v: (lambda s: np.full_like(s, v))) if arrays else (lambda v: (lambda s: v))
         if theta0 <= lo:
-            return lambda s: lo
+            return const(lo)
         x0 = self.x_close(theta0)
         if not math.isfinite(x0):
-            return lambda s: max(theta0, lo)
+            return const(max(theta0, lo))
         C1, C2, C3, C4 = self.C
         exp = np.exp
+        if arrays:
+            return lambda s: np.minimum(theta0, np.maximum(lo, C1 * exp(C2 * (x0 + s)) + C3 * exp(C4 * (x0 + s))))
         def theta(s):
             x = x0 + s
             return min(theta0, max(lo, float(C1 * exp(C2 * x) + C3 * exp(C4 * x))))

@@ -469,7 +469,8 @@ class Burrower:
 
     def sweep(self, ext_m) -> np.ndarray | None:
         """``move_to`` each extension of ext_m in turn, all at once where the law splits arrays of travel
-        (``split_many``, rigid pairs, a running half-stroke, ext_m monotone in its direction): returns the
+        (its ``split_many``, and its half-strokes' ``rows_many``: theta, force and work at arrays of
+        displacement; rigid pairs, a running half-stroke, ext_m monotone in its direction): returns the
         rows (extension, x_front, x_rear, theta_front, theta_rear, force_front, force_rear, force, work)
         after each, or None (nothing done: call move_to)."""
         split_many = getattr(self.law, "split_many", None)
@@ -481,10 +482,9 @@ class Burrower:
             return None
         u = np.cumsum(np.concatenate([[self.u], np.abs(du)]))[1:]    # as move_to adds them, one by one
         sf, sr, F = split_many(self.hf, self.hr, u)
-        hf, hr = self.hf, self.hr
-        rows = np.column_stack([ext, self.xf0 + self.sign * sf, self.xr0 - self.sign * sr, hf.theta_many(sf),
-                                hr.theta_many(sr), hf.force_many(sf), hr.force_many(sr), F,
-                                self.work0 + hf.work_many(sf) + hr.work_many(sr)])
+        (th_f, f_f, w_f), (th_r, f_r, w_r) = self.hf.rows_many(sf), self.hr.rows_many(sr)
+        rows = np.column_stack([ext, self.xf0 + self.sign * sf, self.xr0 - self.sign * sr, th_f, th_r, f_f, f_r,
+                                F, self.work0 + w_f + w_r])
         if self._cyc is not None:
             x0, w0, lo, hi = self._cyc
             self._cyc = (x0, w0, min(lo, float(ext.min())), max(hi, float(ext.max())))
