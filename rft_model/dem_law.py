@@ -1,4 +1,4 @@
-"""The DEM-calibrated force law of a foot pair (issue 10), beside the paper's RFT law (``RftPairLaw``).
+"""The DEM-calibrated force law of a foot pair, beside the paper's RFT law (``RftPairLaw``; the burrower of Sec. 5).
 
 Per side (anchoring: the pair moves against its feet and they open; penetrating: with them, they close)
 the law has two parts, both fitted to the archived DEM calibration runs by ``rft_model.dem_fit``:
@@ -16,7 +16,10 @@ design under DESIGN_TRANSFER_ASSUMPTION (its one wording; the README quotes it).
 tabulated once, at the half-stroke's start, on a fixed grid of displacements that depends only on the
 pair's state (never on the drive's sampling), with the kinks as nodes; the law is the linear interpolant
 of that table, and its running-maximum envelope, the envelope's inverse and the work integral are exact
-for it.  The fitted parameters live in one generated file, ``calibration/dem_calibrated.json`` (written by
+for it.  The table's nodes are computed from its start as far as the half-stroke uses them (the same
+values as the whole table at once), and ``split_tables`` splits all of a half-stroke's samples at once
+(``Burrower.sweep``): the same cases as ``locomotion.split``, whose brentq root it replaces by the exact
+root of the two piecewise-linear envelopes.  The fitted parameters live in one generated file, ``calibration/dem_calibrated.json`` (written by
 ``python -m rft_model.dem_fit --write``, ``make dem-calibration``), with the DEM archive's digest.
 """
 from __future__ import annotations

@@ -605,7 +605,7 @@ def paper_window(cycles: list, cycles_to_periodic: int | None, n: int = PAPER_WI
     return sum(c["displacement_m"] for c in cyc) / stroke if stroke > 0 else math.nan
 
 
-#: The series-compliance band of issue 10 (N/m per pair, mounts and actuator): the paper gives no
+#: The series-compliance band (N/m per pair, mounts and actuator): the paper gives no
 #: stiffness, so R_T is shown at both ends of a stated band (choice of this project), never fitted.
 COMPLIANCE_BAND_N_PER_M = (2_000.0, 10_000.0)
 
@@ -700,7 +700,7 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
 
 def pair_motion(result: BurrowResult, pair: str = "front", cycles: int = 3) -> dict:
     """The motion of one pair over the last ``cycles`` cycles of a run, as legs for a DEM drag of one foot
-    pair (issue 10, item 4: drive DEM through the motion the model predicts): per half-stroke the pair's
+    pair (to drive DEM through the motion the model predicts): per half-stroke the pair's
     displacement (it moves one way only within a half-stroke), the legs' lengths (m, a leg of zero length
     merges its neighbours), the first leg's direction in the pair's own frame (+1 with its feet, i.e.
     penetrating; -1 anchoring), each leg's mode, and the pair's angle where the legs start.  Samples at the
