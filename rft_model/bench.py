@@ -3,7 +3,8 @@ DEM-calibrated prediction (rft_model.dem_law.predict, 45-FJ, the central fit and
 
 Prints wall times side by side in one run, and what a finer grid or denser sampling buys; the calibrated
 prediction against the paper law's (``burrow`` with the same stroke and period) and against the law as it
-was before its tables and split were vectorised (a copy kept here, for this bench only).
+was before its tables and split were vectorised (a copy kept here, for this bench only), wall and CPU
+time (the machine is shared: the CPU time is the steadier figure).
 """
 from __future__ import annotations
 
@@ -27,13 +28,20 @@ _XTOL = 1e-15
 _RTOL = 4 * np.finfo(float).eps
 
 
-def _timed(fn, repeat=3):
+def _timed(fn, repeat=3, clock=time.perf_counter):
     best = float("inf")
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = clock()
         out = fn()
-        best = min(best, time.perf_counter() - t)
+        best = min(best, clock() - t)
     return best, out
+
+
+def _timed_both(fn, repeat):
+    """(best wall s, best CPU s of this process, out): on a shared machine the CPU time is the steadier."""
+    wall, out = _timed(fn, repeat)
+    cpu, _ = _timed(fn, repeat, time.process_time)
+    return wall, cpu, out
 
 
 class _BeforeLaw:
@@ -161,16 +169,18 @@ def calibrated_rows(repeat=5, repeat_before=2) -> dict:
     d, rows = DESIGNS["45-FJ"], {}
     for mm in (100.0, 30.0):
         s, T = mm / 1000.0, paper_period_s(mm)
-        t_new, (res, u) = _timed(lambda: dem_law.predict(d, s, T, calibration=cal), repeat)
-        t_paper, paper = _timed(lambda: burrow(d, s, T), repeat)
-        t_old, (rt0, rts0) = _timed(lambda: _predict_before(d, s, T, cal), repeat_before)
+        t_new, c_new, (res, u) = _timed_both(lambda: dem_law.predict(d, s, T, calibration=cal), repeat)
+        t_paper, c_paper, paper = _timed_both(lambda: burrow(d, s, T), repeat)
+        t_old, c_old, (rt0, rts0) = _timed_both(lambda: _predict_before(d, s, T, cal), repeat_before)
         now = [res.translation_ratio] + u["translation_ratio_per_seed"]
         rel = max(abs(a - b) / abs(b) for a, b in zip(now, [rt0] + rts0))
         rows[f"calibrated_prediction_45FJ_{mm:g}mm"] = {
-            "wall_s": t_new, "runs": 1 + len(rts0), "paper_law_burrow_wall_s": t_paper,
-            "ratio_to_paper_law": t_new / t_paper, "before_vectorising_wall_s": t_old,
-            "speedup_over_before": t_old / t_new, "RT_central": res.translation_ratio, "RT_paper_law": paper.translation_ratio,
-            "max_rel_diff_RT_to_before": rel}
+            "wall_s": t_new, "cpu_s": c_new, "runs": 1 + len(rts0), "paper_law_burrow_wall_s": t_paper,
+            "paper_law_burrow_cpu_s": c_paper, "ratio_to_paper_law": t_new / t_paper,
+            "ratio_to_paper_law_cpu": c_new / c_paper, "before_vectorising_wall_s": t_old,
+            "before_vectorising_cpu_s": c_old, "speedup_over_before": t_old / t_new,
+            "speedup_over_before_cpu": c_old / c_new, "RT_central": res.translation_ratio,
+            "RT_paper_law": paper.translation_ratio, "max_rel_diff_RT_to_before": rel}
     return rows
 
 
@@ -196,13 +206,16 @@ def main(out: Path | None = None):
         print(f"{k:42s} {v['wall_s']:9.4f} {v['wall_s']/ref:7.2f}  {json.dumps(extra)}")
         v["ratio_to_coarsest"] = v["wall_s"] / ref
     cal = calibrated_rows()
-    print(f"{'calibrated prediction (45-FJ, 1 + seeds runs)':42s} {'wall_s':>9s} {'/paper':>7s} {'before_s':>9s} {'speedup':>8s}")
+    print(f"{'calibrated prediction (45-FJ, 1 + seeds runs)':42s} {'wall_s':>9s} {'/paper':>7s} {'before_s':>9s} "
+          f"{'speedup':>8s}  (CPU s, /paper, before, speedup)")
     for k, v in cal.items():
         if "skipped" in v:
             print(f"{k:42s} skipped: {v['skipped']}")
             continue
         print(f"{k:42s} {v['wall_s']:9.4f} {v['ratio_to_paper_law']:7.2f} {v['before_vectorising_wall_s']:9.4f} "
-              f"{v['speedup_over_before']:8.1f}  max rel diff of R_T to before {v['max_rel_diff_RT_to_before']:.1e}")
+              f"{v['speedup_over_before']:8.1f}  ({v['cpu_s']:.4f}, {v['ratio_to_paper_law_cpu']:.2f}, "
+              f"{v['before_vectorising_cpu_s']:.4f}, {v['speedup_over_before_cpu']:.1f}); max rel diff of R_T to "
+              f"before {v['max_rel_diff_RT_to_before']:.1e}")
     rows.update(cal)
     if out is not None:
         out.parent.mkdir(parents=True, exist_ok=True)

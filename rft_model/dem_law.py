@@ -172,7 +172,7 @@ def _grid(s_a: float, s_main: float, kinks: list) -> np.ndarray:
     if not (s[1:] > s[:-1]).all():
         return np.unique(np.concatenate([s, np.array(kinks, dtype=float)]))
     for k in kinks:
-        i = int(np.searchsorted(s, k))
+        i = int(s.searchsorted(k))
         if i == len(s) or s[i] != k:
             s = np.concatenate([s[:i], [k], s[i:]])
     return s
@@ -203,9 +203,12 @@ class TabulatedHalfStroke:
             s_kin = kin.opening_distance_to(th0, kin.theta_sat) if th0 < kin.theta_sat else 0.0
         else:
             self._theta, theta1 = kin.closed_fn(th0, arrays=True), kin.closed_fn(th0)
-            s_kin = 0.01
-            while s_kin < 10.0 and theta1(s_kin) - theta1(2 * s_kin) > 1e-12:
-                s_kin *= 2.0
+            s_kin, th_s = 0.01, theta1(0.01)
+            while s_kin < 10.0:
+                th_2s = theta1(2 * s_kin)
+                if not th_s - th_2s > 1e-12:
+                    break
+                s_kin, th_s = 2.0 * s_kin, th_2s
         R1 = lambda s: max(0.0, float(c0 + c1 * np.sin(theta1(s))))    # P.steady at one displacement
         if st.last_dir != direction:              # a reversal (or the first motion): mobilise afresh
             d = P.mobilisation_length(mode, st.s_since_rev)
@@ -229,7 +232,7 @@ class TabulatedHalfStroke:
         self._r, self._M, self._W = np.zeros(N), np.zeros(N), np.zeros(N)
         self._n = 0                               # nodes 0 .. _n - 1 are computed
         # the maximum: at the end (anchoring: the feet open and the force rises) or where the ramp meets R
-        at_kink = int(np.searchsorted(s, max(kinks, default=0.0))) + 2
+        at_kink = int(s.searchsorted(max(kinks, default=0.0))) + 2
         self._fill(at_kink if mode == PENETRATE else FIRST_NODES)
         if not self._cap_from_bound():
             self._fill(max(self._n, at_kink))
@@ -321,7 +324,7 @@ class TabulatedHalfStroke:
         return self._W
 
     def _seg(self, s: float) -> int:
-        i = int(min(max(np.searchsorted(self.s_n, s, side="right") - 1, 0), len(self.s_n) - 2))
+        i = int(min(max(self.s_n.searchsorted(s, side="right") - 1, 0), len(self.s_n) - 2))
         self._need(i + 1)
         return i
 
@@ -345,12 +348,12 @@ class TabulatedHalfStroke:
         F = min(F, self.cap)
         while True:
             n = self._n
-            j = int(np.searchsorted(self._M[:n], F, side="left"))
+            j = int(self._M[:n].searchsorted(F, side="left"))
             if j < n or n == len(self.s_n):
                 break
             if F == self.cap:                      # first reached at one of the last nodes
                 return self.s_cap
-            self._need(max(n + n // 2, int(np.searchsorted(self.s_n, self._reach(F))) + 8))
+            self._need(max(n + n // 2, int(self.s_n.searchsorted(self._reach(F))) + 8))
         if j == 0:
             return 0.0
         r0, r1 = self._r[j - 1], self._r[j]
@@ -377,7 +380,7 @@ class TabulatedHalfStroke:
     # the same on arrays of displacements (the same operations, element by element) ----------------------
     def _lerp_many(self, s):
         s_n = self.s_n
-        i = np.searchsorted(s_n[1:-1], s, side="right")       # the segment, as _seg
+        i = s_n[1:-1].searchsorted(s, side="right")       # the segment, as _seg
         inside = s < s_n[-1]
         if inside.any():
             self._need(int(i[inside].max()) + 1)
@@ -407,7 +410,7 @@ class TabulatedHalfStroke:
         """(s, E): the knots of the envelope over the computed nodes, up to its first reach of the cap (the
         nodes, and where the envelope leaves a plateau inside a segment); it is linear between them."""
         n = self._n
-        n = min(n, int(np.searchsorted(self._M[:n], self.cap, side="left")) + 1)
+        n = min(n, int(self._M[:n].searchsorted(self.cap, side="left")) + 1)
         s, r, M = self.s_n[:n], self._r[:n], self._M[:n]
         c = np.flatnonzero((r[:-1] < M[:-1]) & (r[1:] > M[:-1]))
         if c.size == 0:
@@ -471,15 +474,15 @@ def _linear_root(kf, kr, u):
     ``split_tables``)."""
     (sf, ef), (sr, er) = kf, kr
     u_max = u.max()                               # the knots beyond the largest travel are not reached
-    n_f = min(len(sf), int(np.searchsorted(sf, u_max, side="right")) + 1)
-    n_r = min(len(sr), int(np.searchsorted(sr, u_max, side="right")) + 1)
+    n_f = min(len(sf), int(sf.searchsorted(u_max, side="right")) + 1)
+    n_r = min(len(sr), int(sr.searchsorted(u_max, side="right")) + 1)
     if n_f < 2 or n_r < 2:
         return np.full_like(u, np.nan)
     sf, ef, sr, er = sf[:n_f], ef[:n_f], sr[:n_r], er[:n_r]
     u_f = sf + np.interp(ef, er, sr)              # the travel at which the split reaches each front knot
     u_r = sr + np.interp(er, ef, sf)              # ... each rear knot
-    k = np.clip(np.searchsorted(u_f, u, side="right") - 1, 0, n_f - 2)
-    m = np.clip(np.searchsorted(u_r, u, side="right") - 1, 0, n_r - 2)
+    k = np.clip(u_f.searchsorted(u, side="right") - 1, 0, n_f - 2)
+    m = np.clip(u_r.searchsorted(u, side="right") - 1, 0, n_r - 2)
     b_f = (ef[k + 1] - ef[k]) / (sf[k + 1] - sf[k])
     b_r = (er[m + 1] - er[m]) / (sr[m + 1] - sr[m])
     with np.errstate(divide="ignore", invalid="ignore"):
