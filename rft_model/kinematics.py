@@ -108,10 +108,10 @@ class FootKinematics:
             return (lambda s: np.full_like(s, theta0)) if arrays else (lambda s: theta0)
         O1, O2, O3 = self.O
         x0, x_sat = float(self.x_open(theta0)), self.x_sat
-        lo, hi = (np.minimum, np.minimum) if arrays else (min, min)
+        least = np.minimum if arrays else min
         def theta(s):
-            x = lo(x0 + s, x_sat)
-            return hi(sat, O1 * x * x + O2 * x + O3)
+            x = least(x0 + s, x_sat)
+            return least(sat, O1 * x * x + O2 * x + O3)
         return theta
 
     def opening_distance_to(self, theta0: float, theta: float) -> float:
