@@ -14,7 +14,7 @@ import pytest
 
 from rft_model.dem_law import CALIBRATION_FILE
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 PINS = REPO / "rft_model" / "golden" / "dem_law_pins.json"
 #: relative, with an absolute floor of REL times the column's scale (a force near zero, a position at 0)
 REL = 1e-12
