@@ -42,7 +42,7 @@ from fmu.variables import (
     signal_variables,
     variables,
 )
-from rft_model import dem_law as DL
+from rft_model import dem_tables, halfstroke
 from rft_model import designs as D
 from rft_model import kinematics as K
 from rft_model import locomotion as L
@@ -141,16 +141,16 @@ def rft_constants_h() -> str:
            f"#define LI2013_ALPHA_X_UNIT {_c(a_unit)}", f"#define N_PER_CM3_TO_N_PER_M3 {_c(M._N_PER_CM3_TO_N_PER_M3)}",
            f"#define CLOSED_TOLERANCE_RAD {_c(K.CLOSED_TOLERANCE_RAD)}",
            "/* rft_model.locomotion: tie rule and root-finding tolerances */",
-           f"#define TIE_RTOL {_c(L.TIE_RTOL)}", f"#define ROOT_XTOL {_c(L._XTOL)}", f"#define ROOT_RTOL {_c(L._RTOL)}",
+           f"#define TIE_RTOL {_c(halfstroke.TIE_RTOL)}", f"#define ROOT_XTOL {_c(halfstroke._XTOL)}", f"#define ROOT_RTOL {_c(halfstroke._RTOL)}",
            "#define ROOT_MAXITER 200", f"#define GL_N {len(x)}",
            "static const double GL_X[GL_N] = {" + ", ".join(_c(v) for v in x) + "};",
            "static const double GL_W[GL_N] = {" + ", ".join(_c(v) for v in w) + "};",
            "/* rft_model.dem_law: the half-stroke table of the DEM-calibrated law (its root tolerances are the ones",
            " * above); rft_model.locomotion.PAPER_WINDOW_CYCLES: the paper's cycle window from rest */",
-           f"#define DEM_GRID_NODES {int(DL.GRID_NODES)}", f"#define DEM_DENSE_TO_M {_c(DL.DENSE_TO_M)}",
-           f"#define DEM_TAIL_NODES {int(DL.TAIL_NODES)}", f"#define PAPER_WINDOW_CYCLES {int(L.PAPER_WINDOW_CYCLES)}",
+           f"#define DEM_GRID_NODES {int(dem_tables.GRID_NODES)}", f"#define DEM_DENSE_TO_M {_c(dem_tables.DENSE_TO_M)}",
+           f"#define DEM_TAIL_NODES {int(dem_tables.TAIL_NODES)}", f"#define PAPER_WINDOW_CYCLES {int(L.PAPER_WINDOW_CYCLES)}",
            "", "#endif", ""]
-    assert (DL._XTOL, DL._RTOL) == (L._XTOL, L._RTOL), "the C core has one pair of root tolerances"
+    assert (dem_tables._XTOL, dem_tables._RTOL) == (halfstroke._XTOL, halfstroke._RTOL), "the C core has one pair of root tolerances"
     return "\n".join(out)
 
 

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rft_model import halfstroke
 from rft_model import locomotion as L
 from rft_model.designs import DESIGNS
 
@@ -237,7 +238,7 @@ def reference_coupled(times, h, forces, d, period_s: float, stroke_m: float = 0.
     Burrower.set_external_force); the drive begins a half-stroke at every turning point t = j T/2, a
     communication point within 1e-9 half-periods of one being on it (the FMU's rule).  times: each step's
     start; returns (rows of x_front, x_rear, x_body, work at each step's end, R_T of the last cycle)."""
-    b = L.Burrower(d, law=L.PerPairLaw(d, 0.0, None, forces[0]))
+    b = L.Burrower(d, law=halfstroke.PerPairLaw(d, 0.0, None, forces[0]))
     b.begin_half(+1)
     half_T, k = period_s / 2, 0
     rows = []

@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 from rft_model.readme_block import ReadmeBlock
-from validation.records.archives import study_status as status
+from validation.records.hybrid_archive import study_status as status
 
 REPO = Path(__file__).resolve().parents[1]
 ARCHIVE = REPO / "validation" / "reference-data" / "hybrid" / "study.json"

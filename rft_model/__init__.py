@@ -6,10 +6,11 @@ model built on it (the paper's future work, Section 5).
 
 SI units inside (m, rad, N, J); units in the names at the edges (``stroke_mm``, ``theta_deg``).
 """
-from .media import Medium, GLASS_BEADS, alpha_x, alpha_z, f_1, f_23
-from .designs import FootDesign, DESIGNS, design
-from .kinematics import FootKinematics, fit_opening, fit_closing
+from .designs import DESIGNS, FootDesign, design
 from .forces import StageForces
+from .kinematics import FootKinematics, fit_closing, fit_opening
+from .media import GLASS_BEADS, Medium, alpha_x, alpha_z, f_1, f_23
+
 try:
     from .locomotion import BurrowResult, burrow
 except ImportError:

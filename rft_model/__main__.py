@@ -11,13 +11,13 @@ import sys
 
 import numpy as np
 
-from .designs import DESIGNS, SCALING_ASSUMPTION, design
 from .dem_law import DESIGN_TRANSFER_ASSUMPTION, predict
+from .designs import DESIGNS, SCALING_ASSUMPTION, design
 from .locomotion import burrow, pair_motion
 
 LAWS = ("paper", "dem-calibrated")
-from .workmap import PAPER_OPTIMUM_60MM_DEG, optimum_theta_max
 from .references import published, value
+from .workmap import PAPER_OPTIMUM_60MM_DEG, optimum_theta_max
 
 _PERIOD_S = value("period_45FJ_100mm_s")
 

@@ -18,9 +18,11 @@ import numpy as np
 from scipy.optimize import brentq
 
 from . import dem_law
-from .dem_law import DENSE_TO_M, GRID_NODES, TAIL_NODES, DemLawParameters
+from .dem_law import DemLawParameters
+from .dem_tables import DENSE_TO_M, GRID_NODES, TAIL_NODES
 from .designs import DESIGNS
-from .locomotion import ANCHOR, PENETRATE, PairState, burrow
+from .halfstroke import ANCHOR, PENETRATE, PairState
+from .locomotion import burrow
 from .references import paper_period_s
 from .workmap import optimum_theta_max
 

@@ -27,7 +27,7 @@ from pathlib import Path
 from .calibrate import mobilisation_for_ratio
 from .designs import design
 from .locomotion import (
-    COMPLIANCE_BAND_N_PER_M,  # the stated band of issue 10 (one home)
+    COMPLIANCE_BAND_N_PER_M,
     burrow,
 )
 from .references import BURROWER_RUNS, paper_period_s, value

@@ -18,7 +18,6 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, curve_fit
 
-
 #: A foot counts as "fully closed" once the closing law is within this of theta_min (this project's
 #: reading of "fully closed at about 10 deg", Sec. 4.2), and the exponential closing law is
 #: calibrated so that it is reached at the design's closing distance.

@@ -28,11 +28,11 @@ import math
 import sys
 from pathlib import Path
 
-from .designs import DESIGNS, design
-from .readme_block import ReadmeBlock, ReadmeBlockMissing
 from .dem_law import CALIBRATION_FILE, CalibrationMissing, load_calibration, predict
+from .designs import DESIGNS, design
 from .headlines import DEM_REVERSAL_MOBILISATION_MM
 from .locomotion import COMPLIANCE_BAND_N_PER_M, burrow
+from .readme_block import ReadmeBlock, ReadmeBlockMissing
 from .references import BURROWER_RUNS, paper_period_s, published, value
 
 REPO = Path(__file__).resolve().parents[1]

@@ -39,9 +39,14 @@ def git(*a, cwd=REPO) -> str:
 
 
 def main(argv=None) -> int:
-    from validation.paths import CALIBRATION_FILE, DEM_ARCHIVE, HYBRID_ARCHIVE, HYBRID_STUDY
+    from validation.paths import (
+        CALIBRATION_FILE,
+        DEM_ARCHIVE,
+        HYBRID_ARCHIVE,
+        HYBRID_STUDY,
+    )
     from validation.records import dem_archive, hybrid_archive
-    from validation.records.archives import study_code_hash
+    from validation.records.hybrid_archive import study_code_hash
     from validation.records.provenance import recipe_digest
     from validation.records.rekey import REKEY_FILE
     from validation.spec.plans import plan

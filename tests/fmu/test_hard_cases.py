@@ -7,6 +7,7 @@ import pytest
 
 from fmu import harness as H
 from rft_model import designs as D
+from rft_model import halfstroke
 from rft_model import locomotion as L
 from rft_model.references import value
 
@@ -108,7 +109,7 @@ def test_tie_is_deterministic_without_chatter():
     d = D.DESIGNS["45-FJ"]
     from rft_model.forces import StageForces
     F = float(StageForces(d).pair_penetrate(d.theta_min_rad))
-    b = L.Burrower(d, law=L.PerPairLaw(d, 0.0, None, F))
+    b = L.Burrower(d, law=halfstroke.PerPairLaw(d, 0.0, None, F))
     s = H.Slave(2).init(rear_force_external=True, rear_force_input_N=F)
     b.begin_half(+1)
     xs = []

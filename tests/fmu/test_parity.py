@@ -9,6 +9,7 @@ import pytest
 
 from fmu import harness as H
 from rft_model import designs as D
+from rft_model import halfstroke
 from rft_model import locomotion as L
 from rft_model.references import value
 
@@ -117,7 +118,7 @@ def test_reversed_orientation_matches_rft_model():
 def test_external_force_law_matches_rft_model(front, rear):
     """A pair coupled to an external force (e.g. DEM) against Burrower with the same half-stroke law."""
     d = D.DESIGNS["45-FJ"]
-    b = L.Burrower(d, law=L.PerPairLaw(d, 0.0, front, rear))
+    b = L.Burrower(d, law=halfstroke.PerPairLaw(d, 0.0, front, rear))
     T, stroke, n = PERIOD, 0.1, 50
     s = H.Slave(2).init(front_force_external=front is not None, rear_force_external=rear is not None,
                         front_force_input_N=front or 0.0, rear_force_input_N=rear or 0.0)
@@ -322,7 +323,7 @@ class _DemWithExternal:
         F = self.forces[self._next]
         self._next = 1 - self._next
         return self.dem.start(state, direction, orientation) if F is None else \
-            L.ExternalForceHalfStroke(F, state, direction)
+            halfstroke.ExternalForceHalfStroke(F, state, direction)
 
 
 @pytest.mark.parametrize("k", [None, 3000.0])

@@ -9,11 +9,12 @@ import math
 
 import numpy as np
 import pytest
-
 import synthetic_dem as S
-from rft_model import design
+
 from rft_model import dem_law as DL
-from rft_model.locomotion import ANCHOR, PENETRATE, Burrower, PairState, split
+from rft_model import dem_tables, design
+from rft_model.halfstroke import ANCHOR, PENETRATE, PairState, split
+from rft_model.locomotion import Burrower
 
 D45 = design("45-FJ")
 LAWS = {"nominal": S.NOMINAL, "rising": {**S.NOMINAL, "penetrate_N": [2.2, -1.1]},
@@ -29,16 +30,16 @@ def _law(which):
 def _tables(which, st, mode):
     """The same half-stroke twice: one computed whole at once, one as far as used."""
     law = _law(which)
-    whole = DL.TabulatedHalfStroke(law, st, mode, +1)
+    whole = dem_tables.TabulatedHalfStroke(law, st, mode, +1)
     whole.r_n                                        # computes every node
-    return whole, DL.TabulatedHalfStroke(law, st, mode, +1)
+    return whole, dem_tables.TabulatedHalfStroke(law, st, mode, +1)
 
 
 def test_linspace_is_numpys():
     rng = np.random.default_rng(3)
     for a, b in [(0.0, 0.0), (0.0, 1e-300), (0.15, 0.15), *rng.uniform(0, 2, (200, 2))]:
-        for n in (DL.GRID_NODES, DL.TAIL_NODES, 2):
-            assert np.array_equal(DL._linspace(float(a), float(b), n), np.linspace(a, b, n))
+        for n in (dem_tables.GRID_NODES, dem_tables.TAIL_NODES, 2):
+            assert np.array_equal(dem_tables._linspace(float(a), float(b), n), np.linspace(a, b, n))
 
 
 @pytest.mark.parametrize("which", sorted(LAWS))
@@ -68,7 +69,7 @@ def test_split_tables_is_split_at_every_travel(which):
             for orient in (+1, -1):
                 hf, hr = law.start(st_f, +1, orient), law.start(st_r, -1, orient)
                 u = np.concatenate([[0.0], np.sort(rng.uniform(0.0, 0.12, 60)), [hf.s_cap + hr.s_cap]])
-                sf, sr, F = DL.split_tables(hf, hr, u)
+                sf, sr, F = dem_tables.split_tables(hf, hr, u)
                 for k, uk in enumerate(u):
                     a = split(hf, hr, float(uk))
                     assert (sf[k] == 0.0) == (a[0] == 0.0) and (sr[k] == 0.0) == (a[1] == 0.0), (which, uk)

@@ -5,12 +5,13 @@ import math
 import pytest
 
 from rft_model import designs as D
+from rft_model import halfstroke
 from rft_model import locomotion as L
 
 
 def test_external_force_law_holds_the_pair_until_the_force_is_reached():
     d = D.DESIGNS["45-FJ"]
-    b = L.Burrower(d, law=L.PerPairLaw(d, 0.0, None, 50.0))     # rear: 50 N, far above the front's RFT force
+    b = L.Burrower(d, law=halfstroke.PerPairLaw(d, 0.0, None, 50.0))     # rear: 50 N, far above the front's RFT force
     b.begin_half(+1)
     b.move_to(0.02)
     assert b.x_rear == 0.0 and b.x_front == pytest.approx(0.02)   # the rear does not move
@@ -30,8 +31,8 @@ def test_refusals_name_what_is_wrong():
     with pytest.raises(ValueError, match="waveform must be one of triangle, sine, got 'square'"):
         L.burrow(d, 0.1, waveform="square")
     with pytest.raises(ValueError, match="give either law or front_force_N"):
-        L.burrow(d, 0.1, law=L.PerPairLaw(d), front_force_N=1.0)
-    b = L.Burrower(d, law=L.PerPairLaw(d, 0.0, None, 3.0))
+        L.burrow(d, 0.1, law=halfstroke.PerPairLaw(d), front_force_N=1.0)
+    b = L.Burrower(d, law=halfstroke.PerPairLaw(d, 0.0, None, 3.0))
     with pytest.raises(ValueError, match="the front pair has no external force"):
         b.set_external_force("front", 1.0)
 

@@ -59,7 +59,7 @@ def test_a_changed_file_stales_exactly_the_results_it_shapes(today, checkout, re
     # the same by each archive's hash, whether or not its results are fresh today
     coupled = bool(shaped(today) & COUPLED)
     assert (hybrid_archive.code_hash(checkout) != hybrid_archive.code_hash()) == coupled
-    assert (archives.study_code_hash(checkout) != archives.study_code_hash()) == coupled
+    assert (hybrid_archive.study_code_hash(checkout) != hybrid_archive.study_code_hash()) == coupled
     for case in plan("all"):
         changed = dem_archive.run_code_hash(case, case.seeds[0], checkout) != \
             dem_archive.run_code_hash(case, case.seeds[0])

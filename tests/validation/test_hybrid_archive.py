@@ -6,7 +6,7 @@ import json
 import pandas as pd
 import pytest
 
-from validation.records import archives, hybrid_archive
+from validation.records import hybrid_archive
 
 
 def test_every_archived_heavy_run_carries_its_provenance_and_freshness():
@@ -70,12 +70,12 @@ def test_the_archived_step_study_is_flagged_stale_when_its_code_changed(tmp_path
     study = report.load()
     if study is None:
         pytest.skip("no step study archived yet (make hybrid-study)")
-    today = dict(study, provenance=dict(study["provenance"], code_hash=archives.study_code_hash()))
-    assert archives.study_status(today) == "fresh" and "STALE" not in report.html_tables(today)
+    today = dict(study, provenance=dict(study["provenance"], code_hash=hybrid_archive.study_code_hash()))
+    assert hybrid_archive.study_status(today) == "fresh" and "STALE" not in report.html_tables(today)
     for prov in (dict(study["provenance"], code_hash="0" * 16),
                  {k: v for k, v in study["provenance"].items() if k != "code_hash"}):
         old = dict(study, provenance=prov)
-        assert archives.study_status(old) == "stale" and "STALE" in report.html_tables(old)
+        assert hybrid_archive.study_status(old) == "stale" and "STALE" in report.html_tables(old)
     # the hash covers the FMU's C sources: a changed source gives another hash
     copy = tmp_path / "repo"
     for rel in (*hybrid_archive.CODE, "validation/hybrid_study.py", "validation/scenes/hybrid-test.json"):
@@ -83,9 +83,9 @@ def test_the_archived_step_study_is_flagged_stale_when_its_code_changed(tmp_path
         (copy / rel).write_bytes((hybrid_archive.REPO / rel).read_bytes())
     monkeypatch.setattr(hybrid_archive, "REPO", copy)
     monkeypatch.setattr(hybrid_study, "REPO", copy)
-    same = archives.study_code_hash()
+    same = hybrid_archive.study_code_hash()
     (copy / "fmu/src/model.c").write_text((copy / "fmu/src/model.c").read_text() + "\n/* changed */\n")
-    assert same == today["provenance"]["code_hash"] and archives.study_code_hash() != same
+    assert same == today["provenance"]["code_hash"] and hybrid_archive.study_code_hash() != same
 
 
 def test_a_record_carries_the_provenance_its_run_started_with(tmp_path, monkeypatch):

@@ -52,21 +52,10 @@ def coupled_results(root: Path = REPO) -> list[tuple[str, str, str, str]]:
     return [(st, "coupled", name, "-") for name, st in hybrid_archive.status(root).items()]
 
 
-def study_code_hash(root: Path = REPO) -> str:
-    """Provenance hash of the coupled study: the recipe "coupled-study"."""
-    return recipe_digest("coupled-study", root)
-
-
-def study_status(study: dict, root: Path = REPO) -> str:
-    """"fresh" when the archived study's provenance hash is today's, else "stale" (also when it has none)."""
-    stored = (study.get("provenance") or {}).get("code_hash")
-    return "fresh" if matches("coupled-study/hybrid-test", stored, study_code_hash(root)) else "stale"
-
-
 def coupled_study_results(path: Path = HYBRID_STUDY, root: Path = REPO) -> list[tuple[str, str, str, str]]:
     if not path.exists():
         return [("missing", "coupled-study", "hybrid-test", "-")]
-    return [(study_status(json.loads(path.read_text()), root), "coupled-study", "hybrid-test", "-")]
+    return [(hybrid_archive.study_status(json.loads(path.read_text()), root), "coupled-study", "hybrid-test", "-")]
 
 
 def calibration_status(cal: dict, runs: Path, root: Path = REPO) -> str:

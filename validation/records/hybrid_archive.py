@@ -33,6 +33,17 @@ def code_hash(root: Path = REPO) -> str:
     return recipe_digest("coupled-run", root)
 
 
+def study_code_hash(root: Path = REPO) -> str:
+    """Provenance hash of the coupled study: the recipe "coupled-study"."""
+    return recipe_digest("coupled-study", root)
+
+
+def study_status(study: dict, root: Path = REPO) -> str:
+    """"fresh" when the archived study's provenance hash is today's, else "stale" (also when it has none)."""
+    stored = (study.get("provenance") or {}).get("code_hash")
+    return "fresh" if matches("coupled-study/hybrid-test", stored, study_code_hash(root)) else "stale"
+
+
 def heavy_scenes() -> dict:
     return {n: s for n, s in shipped_scenes().items() if s.kind == "hybrid-burrow" and s.heavy}
 

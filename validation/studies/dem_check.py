@@ -39,7 +39,7 @@ from rft_model.dem_law import (
     load_calibration,
     predict,
 )
-from rft_model.locomotion import ANCHOR, PENETRATE, PairState, RftPairLaw
+from rft_model.halfstroke import ANCHOR, PENETRATE, PairState, RftPairLaw
 from rft_model.readme_block import ReadmeBlock, ReadmeBlockMissing
 from rft_model.references import paper_period_s
 from validation.analysis.compare import REVERSAL_WINDOW_MM, align, reversal_discrepancy

@@ -32,8 +32,8 @@ from fmu.harness import FmiCallError as FmiRefused
 from fmu.variables import dyn_stable_step_s
 from rft_model.designs import design
 from validation.paths import HYBRID_STUDY, REPO
-from validation.records.archives import study_code_hash
 from validation.records.atomic import write_json
+from validation.records.hybrid_archive import study_code_hash
 from validation.records.provenance import provenance
 from validation.run.coupled import (
     Diverged,
