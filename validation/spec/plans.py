@@ -1,7 +1,9 @@
 """TODO docstring."""
 from __future__ import annotations
 
+import json
 import math
+import re
 from dataclasses import dataclass, replace
 
 from rft_model.dem_law import CalibrationMissing, law_sets, load_calibration
@@ -9,7 +11,18 @@ from rft_model.designs import DEM_BED, design
 from rft_model.locomotion import burrow, pair_motion
 from rft_model.references import paper_period_s
 from rft_model.references import value as ref_value
-from validation.spec.dem import PACKING_ESTIMATE, TINY_BED, BedSpec, FootScene
+from validation.paths import PLAN_DIR, SCENE_DIR
+from validation.spec.dem import (
+    DRIVES,
+    HINGES,
+    MAX_LEGS,
+    PACKING_ESTIMATE,
+    TINY_BED,
+    BedSpec,
+    FootScene,
+    dem_specs,
+)
+from validation.spec.scenes import load_scene
 
 #: Primes for the pours (in.bed's insertion seed: a prime > 10000, none of the deck's own template seeds).
 SEEDS = (15485863, 49979687, 67867979, 86028121, 104395301, 122949829)
@@ -274,14 +287,16 @@ CASE_PREFIX = "check-calibrated"
 CHECK_CASE = f"{CASE_PREFIX}-{CHECK_DESIGN}-{CHECK_STROKE_MM:g}mm-buried-d4"
 
 
-def predicted_motion(calibration: dict | None = None) -> dict:
+def predicted_motion(calibration: dict | None = None, motion: dict | None = None) -> dict:
     """rft_model's pair_motion of the check (CHECK_*) with the central calibrated law, legs rounded."""
+    mo = motion or {"design": CHECK_DESIGN, "stroke_mm": CHECK_STROKE_MM, "cycles": CHECK_CYCLES,
+                    "pair": CHECK_PAIR, "leg_round_digits": LEG_ROUND_DIGITS}
     cal = calibration if calibration is not None else load_calibration()
-    d = design(CHECK_DESIGN)
+    d = design(mo["design"])
     central, _ = law_sets(cal, d)
-    r = burrow(d, CHECK_STROKE_MM * 1e-3, paper_period_s(CHECK_STROKE_MM), law=central)
-    m = pair_motion(r, CHECK_PAIR, CHECK_CYCLES)
-    m["legs_m"] = [round(x, LEG_ROUND_DIGITS) for x in m["legs_m"]]
+    r = burrow(d, mo["stroke_mm"] * 1e-3, paper_period_s(mo["stroke_mm"]), law=central)
+    m = pair_motion(r, mo["pair"], mo["cycles"])
+    m["legs_m"] = [round(x, mo["leg_round_digits"]) for x in m["legs_m"]]
     m["theta_start_deg"] = round(m["theta_start_deg"], 6)
     m["calibration_archive_digest"] = cal["archive_digest"]
     return m
@@ -305,3 +320,260 @@ def check_cases(ref_bed, grain_d_m: float = 0.004, calibration: dict | None = No
                    note=f"the calibrated model's {CHECK_PAIR} pair at {CHECK_STROKE_MM:g} mm, {CHECK_CYCLES} "
                         f"cycles: legs {legs_txt} mm from {m['theta_start_deg']:.1f} deg "
                         f"(calibration {m['calibration_archive_digest']})")]
+
+
+# ---- the plans as data: validation/plans/*.json, read and checked whole by one loader -------------------
+
+STUDIES = ("reference", "gap", "cost", "grain", "ladder", "calibration", "check", "tiny")
+#: The bed recipes a case may name: buried_bed at its grain, the paper's box with "2 mm" read as the radius,
+#: the tests' tiny bed.
+BEDS = ("buried", "paper-reading", "tiny")
+_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,79}$")
+_CASE_KEYS = {"name", "study", "reference", "design", "drive", "depth", "bed", "grain_d_mm", "gap_mm",
+              "active_zone", "legs_mm", "seeds", "ranks", "scene_overrides", "bed_overrides", "scene_file",
+              "overrides_why", "note"}
+#: A scene override: its key in the plan, the FootScene field, its kind and range (in the plan's units).
+_SCENE_OVERRIDES = {"stroke_mm": ("stroke_m", "mm", 1.0, 1000.0), "speed_mm_s": ("speed_m_s", "mm", 0.1, 500.0),
+                    "theta_start_deg": ("theta_start_deg", "number", 0.0, 90.0),
+                    "hinge": ("hinge", "choice", HINGES, None), "steps_per_call": ("steps_per_call", "int", 1, 1000),
+                    "hinge_locked": ("hinge_locked", "bool", None, None)}
+#: A bed override; a cut box keeps the bed's depth, so its sphere count follows the footprint.
+_BED_OVERRIDES = {"dt_fraction": ("dt_fraction", "number", 0.01, DEM_BED.max_time_step_fraction_of_rayleigh),
+                  "box_x_mm": ("box_x_m", "mm", 20.0, 1000.0), "box_y_mm": ("box_y_m", "mm", 20.0, 1000.0)}
+_PLAN_KEYS = {"description", "cases", "include", "study_order", "build_first", "motion"}
+_MOTION_KEYS = {"design": "text", "stroke_mm": "number", "cycles": "int", "pair": "text", "leg_round_digits": "int"}
+
+
+def _fail(where: str, what: str):
+    raise ValueError(f"{where} {what}")
+
+
+def _keys(where: str, d, allowed) -> dict:
+    if not isinstance(d, dict):
+        _fail(where, "must be a JSON object")
+    extra = sorted(set(d) - set(allowed))
+    if extra:
+        _fail(where, f"has unknown key {extra[0]!r}; allowed: {', '.join(sorted(allowed))}")
+    return d
+
+
+def _number(where: str, v, lo: float, hi: float, unit: str = "") -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not lo <= v <= hi:
+        _fail(where, f"must be a number in [{lo:g}, {hi:g}]{unit}, got {v!r}")
+    return float(v)
+
+
+def _int(where: str, v, lo: int, hi: int) -> int:
+    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+        _fail(where, f"must be a whole number in [{lo}, {hi}], got {v!r}")
+    return v
+
+
+def _text(where: str, v, allowed=None) -> str:
+    if not isinstance(v, str):
+        _fail(where, f"must be a string, got {v!r}")
+    if allowed is not None and v not in allowed:
+        _fail(where, f"must be one of {', '.join(allowed)}, got {v!r}")
+    return v
+
+
+def _bool(where: str, v) -> bool:
+    if not isinstance(v, bool):
+        _fail(where, f"must be true or false, got {v!r}")
+    return v
+
+
+def _m(mm: float) -> float:
+    """mm to m, correctly rounded (a whole number of mm gives the same double as its literal in m)."""
+    return mm / 1000.0
+
+
+def _overrides(where: str, d, table: dict) -> dict:
+    """The dataclass changes of a scene or bed override object, each checked against its table row."""
+    out = {}
+    for key, v in _keys(where, d, table).items():
+        field, kind, lo, hi = table[key]
+        w = f"{where}.{key}"
+        if kind == "mm":
+            out[field] = _m(_number(w, v, lo, hi, " mm"))
+        elif kind == "number":
+            out[field] = _number(w, v, lo, hi)
+        elif kind == "int":
+            out[field] = _int(w, v, lo, hi)
+        elif kind == "bool":
+            out[field] = _bool(w, v)
+        else:
+            out[field] = _text(w, v, lo)
+    return out
+
+
+def shipped_dem_scene(name: str) -> tuple[FootScene, BedSpec]:
+    """The DEM foot and bed of the shipped foot-drag scene validation/scenes/<name>.json (its one definition)."""
+    sc = load_scene(SCENE_DIR / f"{name}.json")
+    if "dem" not in sc.fidelities:
+        raise ValueError(f"scene {name} has no DEM run")
+    foot, bed = dem_specs(sc)
+    if foot.theta_start_deg is not None:
+        foot = replace(foot, theta_start_deg=float(foot.theta_start_deg))
+    return foot, bed
+
+
+def _case(where: str, d: dict, motion: dict | None, calibration: dict | None) -> Case:
+    """One case of a plan file, checked whole, as the Case the runs are built from."""
+    _keys(where, d, _CASE_KEYS)
+    for key in ("name", "study", "depth") + (() if "scene_file" in d else ("design", "drive", "bed")):
+        if key not in d:
+            _fail(where, f"needs {key!r}")
+    name = _text(f"{where}.name", d["name"])
+    if not _NAME.match(name):
+        _fail(f"{where}.name", f"must be letters, digits, '.', '_' or '-' (at most 80), got {name!r}")
+    where = f"{where} ({name})"
+    study = _text(f"{where}.study", d["study"], STUDIES)
+    depth = _text(f"{where}.depth", d["depth"], DEPTHS)
+    seeds = _int(f"{where}.seeds", d.get("seeds", 1), 1, len(SEEDS))
+    ranks = _int(f"{where}.ranks", d.get("ranks", 1), 1, 64)
+    reference = _bool(f"{where}.reference", d.get("reference", False))
+    note = _text(f"{where}.note", d.get("note", ""))
+    changes = _overrides(f"{where}.scene_overrides", d.get("scene_overrides", {}), _SCENE_OVERRIDES)
+    bed_changes = _overrides(f"{where}.bed_overrides", d.get("bed_overrides", {}), _BED_OVERRIDES)
+    if "scene_file" in d:
+        for key in ("design", "drive", "bed", "grain_d_mm", "gap_mm", "active_zone", "legs_mm"):
+            if key in d:
+                _fail(where, f"takes {key!r} from its scene_file; set a difference in scene_overrides")
+        if changes and not _text(f"{where}.overrides_why", d.get("overrides_why", "")):
+            _fail(where, "needs 'overrides_why': why it differs from its scene_file")
+        try:
+            sc, bed = shipped_dem_scene(_text(f"{where}.scene_file", d["scene_file"]))
+        except ValueError as e:
+            _fail(f"{where}.scene_file", str(e))
+        return Case(name, replace(sc, **changes), replace(bed, **bed_changes), depth, study, reference=reference,
+                    seeds=SEEDS[:seeds], ranks=ranks, note=note)
+    if "overrides_why" in d:
+        _fail(where, "has 'overrides_why' but no scene_file")
+    base = _text(f"{where}.bed", d["bed"], BEDS)
+    if base == "buried":
+        if "grain_d_mm" not in d:
+            _fail(where, "needs 'grain_d_mm' for the buried bed")
+        grain_d_m = _m(_number(f"{where}.grain_d_mm", d["grain_d_mm"], 0.5, 10.0, " mm"))
+        bed = buried_bed(grain_d_m)
+    else:
+        if "grain_d_mm" in d:
+            _fail(f"{where}.grain_d_mm", f"is fixed by the {base} bed; only the buried bed takes one")
+        bed = BedSpec.paper_reading() if base == "paper-reading" else TINY_BED
+        grain_d_m = bed.grain_d_m
+    if {"box_x_m", "box_y_m"} & set(bed_changes):
+        x, y = bed_changes.get("box_x_m", bed.box_x_m), bed_changes.get("box_y_m", bed.box_y_m)
+        bed_changes["n_spheres"] = int(round(bed.n_spheres * x * y / (bed.box_x_m * bed.box_y_m), -2))
+    bed = replace(bed, **bed_changes)
+    design_name = _text(f"{where}.design", d["design"])
+    try:
+        design(design_name)
+    except ValueError as e:
+        _fail(f"{where}.design", str(e))
+    drive = _text(f"{where}.drive", d["drive"], DRIVES + (("predicted",) if motion else ()))
+    legs = d.get("legs_mm")
+    if legs == "predicted" or drive == "predicted":
+        if not motion or legs != "predicted" or drive != "predicted":
+            _fail(where, "takes drive and legs_mm 'predicted' together, in a plan with a 'motion'")
+        try:
+            m = predicted_motion(calibration, motion)
+        except CalibrationMissing:
+            _fail(where, "drives the legs the DEM-calibrated law predicts, so it needs the calibration first: "
+                  "rft_model/calibration/dem_calibrated.json is absent; archive the calibration runs "
+                  "(`make dem-reference`) and fit them with `make dem-calibration`")
+        drive = "closing" if m["first_dir"] > 0 else "opening"     # the foot points +x: +x penetrates
+        changes.update(legs_m=tuple(m["legs_m"]), theta_start_deg=m["theta_start_deg"])
+        if not note:
+            legs_txt = "/".join(f"{x * 1e3:.1f}" for x in m["legs_m"])
+            note = (f"the calibrated model's {motion['pair']} pair at {motion['stroke_mm']:g} mm, {motion['cycles']} "
+                    f"cycles: legs {legs_txt} mm from {m['theta_start_deg']:.1f} deg "
+                    f"(calibration {m['calibration_archive_digest']})")
+    elif legs is not None:
+        if not isinstance(legs, list) or not 1 <= len(legs) <= MAX_LEGS:
+            _fail(f"{where}.legs_mm", f"must be a list of 1 to {MAX_LEGS} leg lengths in mm, got {legs!r}")
+        changes["legs_m"] = tuple(_m(_number(f"{where}.legs_mm[{k}]", x, 1.0, 1000.0, " mm"))
+                                  for k, x in enumerate(legs))
+    active = _bool(f"{where}.active_zone", d.get("active_zone", False))
+    gap = d.get("gap_mm")
+    if gap == "design":
+        sc = reference_scene(design_name, grain_d_m, depth=depth, drive=drive, active=active, **changes)
+    else:
+        if gap is not None:
+            changes["gap_m"] = _m(_number(f"{where}.gap_mm", gap, 0.0, 20.0, " mm (or \"design\")"))
+        if active:
+            changes["active_margin_m"] = ACTIVE_MARGIN_GRAINS * grain_d_m
+        sc = FootScene(design_name=design_name, drive=drive, foot_top_depth_m=_top_depth(depth, design(design_name).h_m),
+                       **changes)
+    try:
+        sc.validate(bed)
+    except ValueError as e:
+        _fail(where, f"does not make a DEM run: {e}")
+    return Case(name, sc, bed, depth, study, reference=reference, seeds=SEEDS[:seeds], ranks=ranks, note=note)
+
+
+def _read(name: str) -> tuple[str, dict]:
+    path = PLAN_DIR / f"{name}.json"
+    where = f"validation/plans/{name}.json"
+    try:
+        data = json.loads(path.read_text())
+    except OSError:
+        raise ValueError(f"plan must be one of {', '.join(plan_names())}; got {name!r}") from None
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{where} is not valid JSON: {e.msg} at line {e.lineno}") from None
+    return where, _keys(where, data, _PLAN_KEYS)
+
+
+def plan_names() -> list[str]:
+    return sorted(p.stem for p in PLAN_DIR.glob("*.json"))
+
+
+def _motion(where: str, data: dict) -> dict | None:
+    if "motion" not in data:
+        return None
+    m = _keys(f"{where}: motion", data["motion"], _MOTION_KEYS)
+    for key, kind in _MOTION_KEYS.items():
+        if key not in m:
+            _fail(f"{where}: motion", f"needs {key!r}")
+        w = f"{where}: motion.{key}"
+        {"text": lambda: _text(w, m[key]), "number": lambda: _number(w, m[key], 1.0, 500.0, " mm"),
+         "int": lambda: _int(w, m[key], 1, 20)}[kind]()
+    return m
+
+
+def load_plan(name: str, calibration: dict | None = None, _seen: tuple = ()) -> list[Case]:
+    """The cases of validation/plans/<name>.json, checked whole: ValueError naming the file, the field and
+    what is allowed."""
+    where, data = _read(name)
+    if _text(f"{where}: description", data.get("description", "")) == "":
+        _fail(f"{where}:", "needs a 'description'")
+    if ("cases" in data) == ("include" in data):
+        _fail(f"{where}:", "needs either 'cases' or 'include'")
+    if "include" in data:
+        names = data["include"]
+        if not isinstance(names, list) or not names:
+            _fail(f"{where}: include", f"must be a list of plan names, got {names!r}")
+        cases = []
+        for k, n in enumerate(names):
+            if _text(f"{where}: include[{k}]", n, [p for p in plan_names() if p not in _seen + (name,)]):
+                cases += load_plan(n, calibration, _seen + (name,))
+        order = data.get("study_order", [])
+        if not isinstance(order, list):
+            _fail(f"{where}: study_order", f"must be a list of studies, got {order!r}")
+        for k, s in enumerate(order):
+            _text(f"{where}: study_order[{k}]", s, STUDIES)
+        rank = {s: k for k, s in enumerate(order)}
+        missing = sorted({c.study for c in cases} - set(rank))
+        if missing:
+            _fail(f"{where}: study_order", f"must name every study it includes; {missing[0]!r} is missing")
+        cases = sorted(cases, key=lambda c: rank[c.study])
+    else:
+        if not isinstance(data["cases"], list) or not data["cases"]:
+            _fail(f"{where}: cases", "must be a non-empty list")
+        motion = _motion(where, data)
+        cases = [_case(f"{where}: cases[{k}]", d, motion, calibration) for k, d in enumerate(data["cases"])]
+    seen = set()
+    for c in cases:
+        if c.name in seen:
+            _fail(f"{where}:", f"names case {c.name!r} twice")
+        seen.add(c.name)
+    return cases

@@ -1,0 +1,125 @@
+"""The DEM plans as data (validation/plans/*.json): one loader that checks a plan whole, and cases that are
+field for field those the Python plans built, so that every archived run keeps its provenance hash."""
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from rft_model.dem_law import CALIBRATION_FILE, load_calibration
+from tests.support.plan_snapshot import case_record
+from validation.paths import PLAN_DIR
+from validation.records.dem_archive import run_code_hash
+from validation.spec import plans
+
+REPO = Path(__file__).resolve().parents[2]
+SNAPSHOT = json.loads((REPO / "tests" / "fixtures" / "plan_cases.json").read_text())
+
+
+@pytest.mark.parametrize("which", ["all", "check", "tiny"])
+def test_json_plans_build_the_python_plans_cases(which):
+    """Every case of the JSON plans equals, field for field (type and repr of each), the case the Python plans
+    built (tests/fixtures/plan_cases.json, written from them before they were removed)."""
+    if which == "check":
+        if not CALIBRATION_FILE.exists():
+            pytest.skip("the check plan needs rft_model/calibration/dem_calibrated.json")
+        if load_calibration()["archive_digest"] != SNAPSHOT["calibration_archive_digest"]:
+            pytest.skip("the calibration was refitted since the snapshot: the check's legs differ by design")
+    built = [case_record(c) for c in plans.load_plan(which)]
+    assert [c["name"] for c in built] == [c["name"] for c in SNAPSHOT["plans"][which]]
+    for new, old in zip(built, SNAPSHOT["plans"][which]):
+        assert new == old, new["name"]
+
+
+def test_json_plans_equal_todays_python_plans():
+    """While both exist: the loader's cases equal plan()'s, dataclasses and provenance hashes."""
+    for which in ("all", "check", "tiny", "reference", "studies", "calibration"):
+        old, new = plans.plan(which), plans.load_plan(which)
+        assert [c.name for c in new] == [c.name for c in old]
+        for a, b in zip(old, new):
+            assert (a.name, a.seeds, a.ranks, a.study, a.depth, a.note, a.reference, a.scene, a.bed) == \
+                   (b.name, b.seeds, b.ranks, b.study, b.depth, b.note, b.reference, b.scene, b.bed)
+            assert case_record(a) == case_record(b)
+            assert a.as_dict() == b.as_dict()
+            assert [run_code_hash(a, s) for s in a.seeds] == [run_code_hash(b, s) for s in b.seeds]
+
+
+def test_every_shipped_plan_loads():
+    names = plans.plan_names()
+    assert {"all", "reference", "studies", "calibration", "check", "tiny"} <= set(names)
+    for name in names:
+        if name == "check" and not CALIBRATION_FILE.exists():
+            continue
+        assert plans.load_plan(name), name
+
+
+@pytest.fixture
+def plan_dir(tmp_path, monkeypatch):
+    """A copy of the shipped plans the loader reads instead of validation/plans/."""
+    d = tmp_path / "plans"
+    shutil.copytree(PLAN_DIR, d)
+    monkeypatch.setattr(plans, "PLAN_DIR", d)
+    return d
+
+
+def _edit(plan_dir: Path, name: str, change):
+    path = plan_dir / f"{name}.json"
+    data = json.loads(path.read_text())
+    change(data)
+    path.write_text(json.dumps(data))
+
+
+@pytest.mark.parametrize("change, message", [
+    (lambda d: d["cases"][0].update(colour="red"),
+     "validation/plans/calibration.json: cases[0] has unknown key 'colour'; allowed: "),
+    (lambda d: d["cases"][0].update(legs_mm=[40, -80]),
+     "validation/plans/calibration.json: cases[0] (cal-locked-10deg-45-FJ-buried-d4).legs_mm[1] must be a number "
+     "in [1, 1000] mm, got -80"),
+    (lambda d: d["cases"][0].update(seeds="4"),
+     "validation/plans/calibration.json: cases[0] (cal-locked-10deg-45-FJ-buried-d4).seeds must be a whole number "
+     "in [1, 6], got '4'"),
+    (lambda d: d["cases"][0].update(depth="deep"),
+     "validation/plans/calibration.json: cases[0] (cal-locked-10deg-45-FJ-buried-d4).depth must be one of surface, "
+     "buried, got 'deep'"),
+    (lambda d: d["cases"][0]["scene_overrides"].update(theta_start_deg=True),
+     "validation/plans/calibration.json: cases[0] (cal-locked-10deg-45-FJ-buried-d4).scene_overrides."
+     "theta_start_deg must be a number in [0, 90], got True"),
+    (lambda d: d["cases"][1].update(name=d["cases"][0]["name"]),
+     "validation/plans/calibration.json: names case 'cal-locked-10deg-45-FJ-buried-d4' twice"),
+])
+def test_a_bad_plan_is_refused_in_one_line(plan_dir, change, message):
+    _edit(plan_dir, "calibration", change)
+    with pytest.raises(ValueError) as err:
+        plans.load_plan("calibration")
+    assert str(err.value).startswith(message) and "\n" not in str(err.value)
+
+
+def test_a_case_that_makes_no_dem_run_is_refused(plan_dir):
+    """Beyond its own ranges, a case is checked as the DEM run it makes (FootScene.validate)."""
+    _edit(plan_dir, "reference", lambda d: d["cases"][0].update(legs_mm=[150, 150]))
+    with pytest.raises(ValueError, match=r"^validation/plans/reference.json: cases\[0\] \(ref-45-FJ-reversal-buried-d4\) "
+                                         r"does not make a DEM run: the path's excursion must be at most"):
+        plans.load_plan("reference")
+
+
+def test_a_scene_file_difference_must_say_why(plan_dir):
+    _edit(plan_dir, "tiny", lambda d: d["cases"][0].pop("overrides_why"))
+    with pytest.raises(ValueError, match=r"tiny-45-FJ-reversal\) needs 'overrides_why'"):
+        plans.load_plan("tiny")
+
+
+def test_an_unknown_plan_names_the_shipped_ones():
+    with pytest.raises(ValueError, match=r"^plan must be one of all, calibration, check, reference, studies, tiny; "
+                                         r"got 'nope'$"):
+        plans.load_plan("nope")
+
+
+def test_the_tiny_plan_is_the_tiny_scene_with_shorter_legs():
+    """One definition of the tiny reversal: the plan's case is the shipped scene's DEM run, its one named
+    difference the stroke."""
+    scene, bed = plans.shipped_dem_scene("45FJ_reversal_tiny")
+    (case,) = plans.load_plan("tiny")
+    assert case.bed == bed and scene.stroke_m == 0.035 and case.scene.stroke_m == 0.030
+    assert case.scene == plans.replace(scene, stroke_m=0.030)
