@@ -1,4 +1,4 @@
-"""Issue 10, item 4: the DEM check of the calibrated law (validation.studies.dem_check), defined, not run here.
+"""The DEM check of the calibrated law (validation.studies.dem_check), defined, not run here.
 
 The analysis is held to SYNTHETIC runs (tests/support/synthetic_dem.py; not DEM): tables made of the calibrated
 law's own history on the predicted legs (so E must vanish for it), one seed with a known offset in one
@@ -21,7 +21,6 @@ from rft_model.dem_law import CALIBRATION_FILE
 from validation.studies import dem_check as C
 from validation.studies import dem_reference as R
 from validation.spec import plans
-from validation.spec import plans
 
 REPO = Path(__file__).resolve().parents[2]
 FIX = json.loads((REPO / "tests" / "fixtures" / "dem_calibrated_synthetic.json").read_text())
@@ -36,7 +35,7 @@ def synthetic_check(tmp_path_factory):
     s_at = [np.arange(1, int(round(L / S.STEP_M)) + 1) * S.STEP_M for L in m["legs_m"]]
     s_at = [np.append(s[s < L - 1e-9], L) for s, L in zip(s_at, m["legs_m"])]
     hist = C.law_history(law, m["legs_m"], m["first_dir"], math.radians(m["theta_start_deg"]), s_at)
-    case = f"{plans.CASE_PREFIX}-45-FJ-30mm-buried-d4"
+    case = plans.CHECK_CASE
     scene = {"legs_m": m["legs_m"], "first_dir": m["first_dir"], "theta_start_deg": m["theta_start_deg"]}
     for j, seed in enumerate((11, 13)):
         legs = [{"direction": m["first_dir"] * (-1) ** k, "s_m": h["s_m"], "theta_rad": h["theta_rad"],
@@ -46,7 +45,7 @@ def synthetic_check(tmp_path_factory):
 
 
 def test_the_check_drives_the_predicted_legs_in_the_calibration_configuration():
-    case = plans.check_cases(plans.buried_bed(0.004), calibration=FIX)[0]
+    case = plans.check_cases(calibration=FIX)[0]
     m = plans.predicted_motion(FIX)
     assert case.study == "check" and len(case.seeds) == plans.CHECK_SEEDS == 4
     assert list(case.scene.legs) == m["legs_m"] and len(m["legs_m"]) == 2 * plans.CHECK_CYCLES

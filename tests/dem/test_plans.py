@@ -11,7 +11,6 @@ import pytest
 from rft_model.dem_law import CALIBRATION_FILE, load_calibration
 from tests.support.plan_snapshot import case_record
 from validation.paths import PLAN_DIR
-from validation.records.dem_archive import run_code_hash
 from validation.spec import plans
 
 REPO = Path(__file__).resolve().parents[2]
@@ -33,17 +32,13 @@ def test_json_plans_build_the_python_plans_cases(which):
         assert new == old, new["name"]
 
 
-def test_json_plans_equal_todays_python_plans():
-    """While both exist: the loader's cases equal plan()'s, dataclasses and provenance hashes."""
-    for which in ("all", "check", "tiny", "reference", "studies", "calibration"):
-        old, new = plans.plan(which), plans.load_plan(which)
-        assert [c.name for c in new] == [c.name for c in old]
-        for a, b in zip(old, new):
-            assert (a.name, a.seeds, a.ranks, a.study, a.depth, a.note, a.reference, a.scene, a.bed) == \
-                   (b.name, b.seeds, b.ranks, b.study, b.depth, b.note, b.reference, b.scene, b.bed)
-            assert case_record(a) == case_record(b)
-            assert a.as_dict() == b.as_dict()
-            assert [run_code_hash(a, s) for s in a.seeds] == [run_code_hash(b, s) for s in b.seeds]
+def test_plan_runs_follow_build_first():
+    """The all plan's build_first runs come first, then seed-major within each study, each run once."""
+    runs = plans.plan_runs(plans.plan("all"))
+    assert [(c.name, s) for c, s in runs[:3]] == [("gap-0mm-45-closing-surface-d4", plans.SEEDS[0]),
+                                                  ("gap-1mm-45-closing-surface-d4", plans.SEEDS[0]),
+                                                  ("ref-45-FJ-reversal-buried-d4", plans.SEEDS[0])]
+    assert len(runs) == len(set((c.name, s) for c, s in runs)) == sum(len(c.seeds) for c in plans.plan("all"))
 
 
 def test_every_shipped_plan_loads():

@@ -1,4 +1,7 @@
-"""TODO docstring."""
+"""The DEM runs to archive, as data: each plan is a JSON file of validation/plans/ (its cases in mm, grain
+diameters, depths, seeds and overrides), read by one loader that checks it whole and builds the Case objects;
+the helpers here (buried_bed, reference_scene) turn a case's recipe into the bed and foot specs.  The DEM
+check's legs are computed from the calibration (predicted_motion); its fixed settings are its plan's."""
 from __future__ import annotations
 
 import json
@@ -54,8 +57,9 @@ class Case:
     """One DEM case of the reference set or of a study: a foot scene on a bed recipe, run for several seeds.
 
     ``study``: "reference", "gap" (theta_min against the gap-to-grain ratio), "grain" (resolution), "cost"
-    (each cost-cutting effect against the full bed), "ladder" (the cost ladder's settings), "calibration" (the reversal physics of issue 10) or
-    "tiny" (the test configuration)."""
+    (each cost-cutting effect against the full bed), "ladder" (the cost ladder's settings), "calibration" (the
+    reversal physics the calibrated law is fitted to), "check" (the calibrated law's DEM check) or "tiny" (the
+    test configuration)."""
 
     name: str
     scene: FootScene
@@ -110,218 +114,6 @@ def reference_scene(name: str, grain_d_m: float, depth: str = "buried", drive: s
                      active_margin_m=ACTIVE_MARGIN_GRAINS * grain_d_m if active else 0.0, **changes)
 
 
-def plan(which: str = "all") -> list[Case]:
-    """The cases of ``which`` ("reference", "studies", "calibration", "all", "tiny" or "check": issue 10's DEM
-    check of the calibrated law, validation.studies.dem_check, in none of the others), in the order they should be
-    built."""
-    if which == "tiny":
-        sc = FootScene(design_name="45-FJ", drive="reversal", stroke_m=0.030, speed_m_s=0.040,
-                       theta_start_deg=25.0)
-        return [Case("tiny-45-FJ-reversal", sc, TINY_BED, "surface", "tiny", seeds=SEEDS[:2])]
-    d4 = 0.004
-    ref_bed = buried_bed(d4)
-    surface_bed = BedSpec.paper_reading()
-    ref = [Case(f"ref-{n}-reversal-buried-d4", reference_scene(n, d4), ref_bed, "buried", "reference",
-                reference=True, seeds=SEEDS[:4]) for n in ("45-FJ", "45-noFJ")]
-    gap = [Case(f"gap-{g_mm:g}mm-45-closing-surface-d4",
-                FootScene(design_name="45-FJ", drive="closing", stroke_m=0.080, gap_m=g_mm * 1e-3),
-                surface_bed, "surface", "gap", note="gap-to-grain study: closing from 45 deg at the surface")
-           for g_mm in (0.0, 1.0, 2.0, 5.0, 8.0)]
-    cost_scene = reference_scene("45-FJ", d4, drive="closing", active=False, stroke_m=0.080)
-    cost = [
-        Case("cost-full-45-FJ-closing-buried-d4", cost_scene, ref_bed, "buried", "cost", note="full bed"),
-        Case("cost-active-45-FJ-closing-buried-d4", replace(cost_scene, active_margin_m=ACTIVE_MARGIN_GRAINS * d4),
-             ref_bed, "buried", "cost", note="active zone: grains 3 d outside the swept volume frozen"),
-        Case("cost-cut-45-FJ-closing-buried-d4", cost_scene,
-             replace(ref_bed, box_x_m=0.16, box_y_m=0.086, n_spheres=int(round(ref_bed.n_spheres * 0.16 * 0.086 / 0.02, -2))),
-             "buried", "cost", note="domain cut to 16 x 8.6 cm (walls 3 d from the swept volume)"),
-        Case("cost-mpi2-45-FJ-closing-buried-d4", cost_scene, ref_bed, "buried", "cost", ranks=2,
-             note="full bed on 2 MPI ranks"),
-    ]
-    grain = [Case(f"grain-45-FJ-reversal-buried-d{d * 1e3:g}", reference_scene("45-FJ", d), buried_bed(d),
-                  "buried", "grain", note="grain-size study, reference drag") for d in (0.006, 0.005)]
-    ladder = ladder_cases()
-    groups = {"reference": ref, "studies": gap + cost + grain + ladder, "calibration": calibration_cases(ref_bed)}
-    if which == "check":
-        return check_cases(ref_bed)
-    if which == "all":
-        # the gap study first (it argues the reference configuration), then the reference seeds
-        return gap + ref + cost + grain + ladder + groups["calibration"]
-    if which not in groups:
-        raise ValueError(f"plan must be one of all, {', '.join(groups)}, tiny, check; got {which!r}")
-    return groups[which]
-
-
-#: Coupling intervals of the library-loop hinge on the cost ladder (LIGGGHTS steps between hinge updates); 30
-#: brackets the stability limit between the stable 1 and the unstable 100 (the 10-step run stopped itself: two
-#: grains pinched and thrown out of the box at the closing foot, some two thirds into the closing leg, where the
-#: 2-rank run lost one: most likely a contact artefact, not the hinge).
-LADDER_LIBRARY_STEPS = (1, 10, 30, 100)
-
-
-def ladder_cases(grain_d_m: float = 0.006) -> list[Case]:
-    """The cost ladder's DEM settings on the reference drag at the coarse grain of the grain study (issue 13):
-    each beside that grain case (time step 0.2 t_R, active zone on, deck hinge, one rank): a halved time
-    step, the active zone off, 2 MPI ranks, and the library-loop hinge at LADDER_LIBRARY_STEPS coupling
-    intervals (its stability).  The domain cut is not on it: the reversal's 110 mm excursion needs nearly
-    the whole box (it is measured on the closing drag of the cost study)."""
-    tag = f"45-FJ-reversal-buried-d{grain_d_m * 1e3:g}"
-    bed = buried_bed(grain_d_m)
-    sc = reference_scene("45-FJ", grain_d_m)
-    out = [Case(f"ladder-dt0.1-{tag}", sc, buried_bed(grain_d_m, dt_fraction=0.1), "buried", "ladder",
-                note="time step 0.1 t_R (half the reference's)"),
-           Case(f"ladder-full-{tag}", replace(sc, active_margin_m=0.0), bed, "buried", "ladder",
-                note="active zone off: every grain integrated"),
-           Case(f"ladder-mpi2-{tag}", sc, bed, "buried", "ladder", ranks=2, note="2 MPI ranks")]
-    out += [Case(f"ladder-lib{k}-{tag}", replace(sc, hinge="library-overdamped", steps_per_call=k), bed, "buried",
-                 "ladder", note=f"library-loop hinge, updated every {k} step(s)") for k in LADDER_LIBRARY_STEPS]
-    return out
-
-
-#: Angles of the locked-foot calibration runs, deg (issue: at least 10, 20, 30 and 45).
-CALIBRATION_LOCKED_DEG = (10.0, 20.0, 30.0, 45.0)
-
-
-#: Locked-foot legs (m): anchoring in -x over a fresh bed, then penetrating in +x back through the wake and on
-#: over as much fresh bed again: a steady anchoring branch, a reversal at a fixed angle, a steady penetrating
-#: branch (the paper's forces converge within about 20 mm, Sec. 4.2).
-CALIBRATION_LOCKED_LEGS_M = (0.040, 0.080)
-
-
-#: The reversal matrix's legs (m), for a run that starts anchoring and one that starts penetrating.  Each
-#: reversal's pre-travel is the leg before it and its window the leg after it (every window at least 20 mm).
-#: The legs alternate direction, so the run that starts anchoring reverses from anchoring to penetrating
-#: after legs 0 and 2 and the other way after legs 1 and 3; the run that starts penetrating gives the other
-#: kind after each.  Together: both kinds after each of the four pre-travels, each in the wake the foot made,
-#: as a reciprocating robot's feet reverse (choice of this project, a quarter of the cost of one fresh bed
-#: per reversal).
-CALIBRATION_MATRIX_LEGS_M = (0.010, 0.070, 0.040, 0.020, 0.040)
-
-
-#: The calibration runs integrate every grain: in the cost study (summary.json, "cost_study") the active
-#: zone's frozen grains three diameters out nearly double the steady penetrating force of the closing drag,
-#: many times the reference set's seed scatter of that force, while its angle facts stay near that
-#: scatter; forces are what the calibration measures (choice of this project, at a third more CPU time).
-CALIBRATION_ACTIVE_ZONE = False
-
-
-def calibration_cases(ref_bed: BedSpec, grain_d_m: float = 0.004) -> list[Case]:
-    """The reversal-physics calibration runs (issue 10) in the reference configuration (its bed, gap, depth,
-    speed and pours), four seeds each, on the full bed (CALIBRATION_ACTIVE_ZONE)."""
-    tag = f"45-FJ-buried-d{grain_d_m * 1e3:g}"
-    legs_txt = "/".join(f"{x * 1e3:g}" for x in CALIBRATION_MATRIX_LEGS_M)
-    locked = [Case(f"cal-locked-{a:g}deg-{tag}",
-                   reference_scene("45-FJ", grain_d_m, drive="opening", legs_m=CALIBRATION_LOCKED_LEGS_M,
-                                   hinge_locked=True, theta_start_deg=a, active=CALIBRATION_ACTIVE_ZONE),
-                   ref_bed, "buried", "calibration", seeds=SEEDS[:4],
-                   note=f"hinge locked at {a:g} deg: anchoring, then penetrating "
-                        f"({', '.join(f'{x * 1e3:g}' for x in CALIBRATION_LOCKED_LEGS_M)} mm)")
-              for a in CALIBRATION_LOCKED_DEG]
-    matrix = [Case(f"cal-matrix-anchor-first-{tag}",
-                   reference_scene("45-FJ", grain_d_m, drive="opening", legs_m=CALIBRATION_MATRIX_LEGS_M,
-                                   active=CALIBRATION_ACTIVE_ZONE),
-                   ref_bed, "buried", "calibration", seeds=SEEDS[:4],
-                   note=f"free hinge, anchoring first; legs {legs_txt} mm"),
-              Case(f"cal-matrix-penetrate-first-{tag}",
-                   reference_scene("45-FJ", grain_d_m, drive="closing", legs_m=CALIBRATION_MATRIX_LEGS_M,
-                                   active=CALIBRATION_ACTIVE_ZONE),
-                   ref_bed, "buried", "calibration", seeds=SEEDS[:4],
-                   note=f"free hinge, penetrating first (from theta_max); legs {legs_txt} mm")]
-    return locked + matrix
-
-
-#: The build order of the whole plan (name prefix, seed index): a partial build (a session's worth) should
-#: hold the reference pair and the gap study's extremes before the further seeds and the studies.
-BUILD_ORDER = (("gap-0mm", 0), ("gap-1mm", 0), ("ref-45-FJ-", 0), ("ref-45-noFJ-", 0), ("gap-5mm", 0),
-               ("gap-8mm", 0), ("ref-45-FJ-", 1), ("ref-45-noFJ-", 1), ("gap-2mm", 0))
-
-
-def plan_runs(cases: list[Case]) -> list[tuple[Case, int]]:
-    """(case, seed) pairs: first those BUILD_ORDER names, then seed-major within each study so that partial
-    builds cover every case early."""
-    first = []
-    for prefix, i in BUILD_ORDER:
-        first += [(c, c.seeds[i]) for c in cases if c.name.startswith(prefix) and i < len(c.seeds)]
-    return first + [r for r in _seed_major(cases) if r not in first]
-
-
-def _seed_major(cases: list[Case]) -> list[tuple[Case, int]]:
-    out = []
-    by_study: dict[str, list[Case]] = {}
-    for c in cases:
-        by_study.setdefault(c.study, []).append(c)
-    for study_cases in by_study.values():
-        n = max(len(c.seeds) for c in study_cases)
-        for i in range(n):
-            out += [(c, c.seeds[i]) for c in study_cases if i < len(c.seeds)]
-    return out
-
-
-# ---- the DEM check of the calibrated law: the legs the calibrated model predicts
-
-#: The predicted motion the check drives (issue 10, item 4): 45-FJ, 30 mm stroke, three cycles, front pair.
-CHECK_DESIGN = "45-FJ"
-
-
-CHECK_STROKE_MM = 30.0
-
-
-CHECK_CYCLES = 3
-
-
-CHECK_PAIR = "front"
-
-
-CHECK_SEEDS = 4
-
-
-#: Leg lengths (m) are rounded to this many decimals (1 um) before they become deck variables: the plan is
-#: reproducible to the digit whatever the platform's last bits.
-LEG_ROUND_DIGITS = 6
-
-
-CASE_PREFIX = "check-calibrated"
-
-
-#: The check's case at the reference grain (check_cases names it the same way for any grain).
-CHECK_CASE = f"{CASE_PREFIX}-{CHECK_DESIGN}-{CHECK_STROKE_MM:g}mm-buried-d4"
-
-
-def predicted_motion(calibration: dict | None = None, motion: dict | None = None) -> dict:
-    """rft_model's pair_motion of the check (CHECK_*) with the central calibrated law, legs rounded."""
-    mo = motion or {"design": CHECK_DESIGN, "stroke_mm": CHECK_STROKE_MM, "cycles": CHECK_CYCLES,
-                    "pair": CHECK_PAIR, "leg_round_digits": LEG_ROUND_DIGITS}
-    cal = calibration if calibration is not None else load_calibration()
-    d = design(mo["design"])
-    central, _ = law_sets(cal, d)
-    r = burrow(d, mo["stroke_mm"] * 1e-3, paper_period_s(mo["stroke_mm"]), law=central)
-    m = pair_motion(r, mo["pair"], mo["cycles"])
-    m["legs_m"] = [round(x, mo["leg_round_digits"]) for x in m["legs_m"]]
-    m["theta_start_deg"] = round(m["theta_start_deg"], 6)
-    m["calibration_archive_digest"] = cal["archive_digest"]
-    return m
-
-
-def check_cases(ref_bed, grain_d_m: float = 0.004, calibration: dict | None = None) -> list:
-    """The check's case (a list of one), in the calibration runs' configuration; ValueError in one line
-    when the calibration is not fitted yet."""
-    try:
-        m = predicted_motion(calibration)
-    except CalibrationMissing:
-        raise ValueError("the DEM check drives the legs the DEM-calibrated law predicts, so it needs the "
-                         "calibration first: rft_model/calibration/dem_calibrated.json is absent; archive the "
-                         "calibration runs (`make dem-reference`) and fit them with `make dem-calibration`") from None
-    drive = "closing" if m["first_dir"] > 0 else "opening"     # the foot points +x: +x penetrates
-    sc = reference_scene(CHECK_DESIGN, grain_d_m, drive=drive, legs_m=tuple(m["legs_m"]),
-                           theta_start_deg=m["theta_start_deg"], active=CALIBRATION_ACTIVE_ZONE)
-    name = f"{CASE_PREFIX}-{CHECK_DESIGN}-{CHECK_STROKE_MM:g}mm-buried-d{grain_d_m * 1e3:g}"
-    legs_txt = "/".join(f"{x * 1e3:.1f}" for x in m["legs_m"])
-    return [Case(name, sc, ref_bed, "buried", "check", seeds=SEEDS[:CHECK_SEEDS],
-                   note=f"the calibrated model's {CHECK_PAIR} pair at {CHECK_STROKE_MM:g} mm, {CHECK_CYCLES} "
-                        f"cycles: legs {legs_txt} mm from {m['theta_start_deg']:.1f} deg "
-                        f"(calibration {m['calibration_archive_digest']})")]
-
-
 # ---- the plans as data: validation/plans/*.json, read and checked whole by one loader -------------------
 
 STUDIES = ("reference", "gap", "cost", "grain", "ladder", "calibration", "check", "tiny")
@@ -340,8 +132,8 @@ _SCENE_OVERRIDES = {"stroke_mm": ("stroke_m", "mm", 1.0, 1000.0), "speed_mm_s": 
 #: A bed override; a cut box keeps the bed's depth, so its sphere count follows the footprint.
 _BED_OVERRIDES = {"dt_fraction": ("dt_fraction", "number", 0.01, DEM_BED.max_time_step_fraction_of_rayleigh),
                   "box_x_mm": ("box_x_m", "mm", 20.0, 1000.0), "box_y_mm": ("box_y_m", "mm", 20.0, 1000.0)}
-_PLAN_KEYS = {"description", "cases", "include", "study_order", "build_first", "motion"}
-_MOTION_KEYS = {"design": "text", "stroke_mm": "number", "cycles": "int", "pair": "text", "leg_round_digits": "int"}
+_PLAN_KEYS = {"description", "cases", "include", "study_order", "build_first", "build_first_why", "motion"}
+_MOTION_KEYS = ("design", "stroke_mm", "cycles", "pair", "leg_round_digits")
 
 
 def _fail(where: str, what: str):
@@ -528,16 +320,18 @@ def plan_names() -> list[str]:
 
 
 def _motion(where: str, data: dict) -> dict | None:
+    """A plan's "motion" (the check's predicted pair motion), checked: design, stroke_mm, cycles, pair and
+    leg_round_digits."""
     if "motion" not in data:
         return None
     m = _keys(f"{where}: motion", data["motion"], _MOTION_KEYS)
-    for key, kind in _MOTION_KEYS.items():
-        if key not in m:
-            _fail(f"{where}: motion", f"needs {key!r}")
-        w = f"{where}: motion.{key}"
-        {"text": lambda: _text(w, m[key]), "number": lambda: _number(w, m[key], 1.0, 500.0, " mm"),
-         "int": lambda: _int(w, m[key], 1, 20)}[kind]()
-    return m
+    missing = sorted(set(_MOTION_KEYS) - set(m))
+    if missing:
+        _fail(f"{where}: motion", f"needs {missing[0]!r}")
+    w = f"{where}: motion."
+    return {"design": _text(w + "design", m["design"]), "stroke_mm": _number(w + "stroke_mm", m["stroke_mm"], 1.0, 500.0, " mm"),
+            "cycles": _int(w + "cycles", m["cycles"], 1, 20), "pair": _text(w + "pair", m["pair"], ("front", "rear")),
+            "leg_round_digits": _int(w + "leg_round_digits", m["leg_round_digits"], 3, 9)}
 
 
 def load_plan(name: str, calibration: dict | None = None, _seen: tuple = ()) -> list[Case]:
@@ -577,3 +371,85 @@ def load_plan(name: str, calibration: dict | None = None, _seen: tuple = ()) -> 
             _fail(f"{where}:", f"names case {c.name!r} twice")
         seen.add(c.name)
     return cases
+
+
+def plan(which: str = "all") -> list[Case]:
+    """The cases of plan ``which`` (validation/plans/<which>.json: "all", "reference", "studies",
+    "calibration", "check" or "tiny"), in the order they should be built."""
+    return load_plan(which)
+
+
+def _build_first() -> tuple[tuple[str, int], ...]:
+    """The all plan's build_first: (name prefix, seed index) pairs a partial build (a session's worth) does
+    first, so that it holds the reference pair and the gap study's extremes before the further seeds."""
+    where, data = _read("all")
+    rows = data.get("build_first", [])
+    if not isinstance(rows, list) or not all(isinstance(r, list) and len(r) == 2 for r in rows):
+        _fail(f"{where}: build_first", f"must be a list of [name prefix, seed index] pairs, got {rows!r}")
+    return tuple((_text(f"{where}: build_first[{k}][0]", p), _int(f"{where}: build_first[{k}][1]", i, 0, len(SEEDS) - 1))
+                 for k, (p, i) in enumerate(rows))
+
+
+def plan_runs(cases: list[Case]) -> list[tuple[Case, int]]:
+    """(case, seed) pairs: first those the all plan's build_first names, then seed-major within each study so
+    that partial builds cover every case early."""
+    first = []
+    for prefix, i in _build_first():
+        first += [(c, c.seeds[i]) for c in cases if c.name.startswith(prefix) and i < len(c.seeds)]
+    return first + [r for r in _seed_major(cases) if r not in first]
+
+
+def _seed_major(cases: list[Case]) -> list[tuple[Case, int]]:
+    out = []
+    by_study: dict[str, list[Case]] = {}
+    for c in cases:
+        by_study.setdefault(c.study, []).append(c)
+    for study_cases in by_study.values():
+        n = max(len(c.seeds) for c in study_cases)
+        for i in range(n):
+            out += [(c, c.seeds[i]) for c in study_cases if i < len(c.seeds)]
+    return out
+
+
+# ---- the DEM check of the calibrated law: the legs the calibrated model predicts, its settings its plan's
+
+def _check_settings() -> tuple[dict, dict]:
+    where, data = _read("check")
+    cases = data.get("cases")
+    if not isinstance(cases, list) or len(cases) != 1 or not isinstance(cases[0], dict):
+        _fail(f"{where}: cases", "must hold the one case of the check")
+    motion = _motion(where, data)
+    if motion is None:
+        _fail(f"{where}:", "needs the check's 'motion'")
+    return motion, cases[0]
+
+
+_CHECK_MOTION, _CHECK_CASE = _check_settings()
+CHECK_DESIGN = _CHECK_MOTION["design"]
+CHECK_STROKE_MM = _CHECK_MOTION["stroke_mm"]
+CHECK_CYCLES = _CHECK_MOTION["cycles"]
+CHECK_PAIR = _CHECK_MOTION["pair"]
+CHECK_SEEDS = _CHECK_CASE.get("seeds", 1)
+CHECK_CASE = _CHECK_CASE.get("name", "")
+
+
+def predicted_motion(calibration: dict | None = None, motion: dict | None = None) -> dict:
+    """rft_model's pair_motion of the check (its plan's motion) with the central calibrated law, legs rounded
+    to the plan's leg_round_digits (so that the plan is reproducible to the digit whatever the platform's last
+    bits)."""
+    mo = motion or _CHECK_MOTION
+    cal = calibration if calibration is not None else load_calibration()
+    d = design(mo["design"])
+    central, _ = law_sets(cal, d)
+    r = burrow(d, mo["stroke_mm"] * 1e-3, paper_period_s(mo["stroke_mm"]), law=central)
+    m = pair_motion(r, mo["pair"], mo["cycles"])
+    m["legs_m"] = [round(x, mo["leg_round_digits"]) for x in m["legs_m"]]
+    m["theta_start_deg"] = round(m["theta_start_deg"], 6)
+    m["calibration_archive_digest"] = cal["archive_digest"]
+    return m
+
+
+def check_cases(calibration: dict | None = None) -> list[Case]:
+    """The check's case (a list of one) with the legs ``calibration`` (default: the archived one) predicts;
+    ValueError in one line when the calibration is not fitted yet."""
+    return load_plan("check", calibration)
