@@ -4,11 +4,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from validation.studies.dem_runs import TINY_SCENE
+from validation.spec.plans import shipped_dem_scene
 from validation.run.liggghts import run_scene
 from validation.spec.dem import TINY_BED, FootScene
 from validation.analysis import dem_facts
 
+#: The tiny reversal of the tests and `make dem-smoke` (validation/scenes/45FJ_reversal_tiny.json).
+TINY_SCENE, _ = shipped_dem_scene("45FJ_reversal_tiny")
 LEGS_M = (0.012, 0.024, 0.006)
 
 

@@ -15,7 +15,10 @@ import pytest
 from validation.run.liggghts import ensure_bed, run_scene
 from validation.spec.dem import TINY_BED
 from validation.analysis import compare as analysis
-from validation.studies.dem_runs import TINY_SCENE
+from validation.spec.plans import shipped_dem_scene
+
+#: The tiny reversal of the tests and `make dem-smoke` (validation/scenes/45FJ_reversal_tiny.json).
+TINY_SCENE, _ = shipped_dem_scene("45FJ_reversal_tiny")
 
 pytestmark = pytest.mark.dem
 

@@ -1,12 +1,12 @@
 """Command line of the DEM runs (used by mk/dem.mk):
 
-  python -m validation dem smoke  [--out build/dem-smoke]    tiny opening-then-reversal scene, summary.json
-  python -m validation dem paper  [--out build/dem-paper] [--jobs 2]   paper-scale 45-FJ / 45-noFJ runs
+  python -m validation dem smoke  [--out build/dem-smoke]    the tiny scene 45FJ_reversal_tiny, summary.json
+  python -m validation dem paper  [--out build/dem-paper] [--jobs 2]   the paper suite's DEM runs
                                   [--summarise]  rebuild summary.json / summary.csv from finished runs
   python -m validation dem bench  [--out build/bench-dem]    particle-steps/s on 1 and 2 ranks, hinge cost
   python -m validation dem run    --design 45-FJ --drive opening [--stroke-mm ...] ...   one scene
   python -m validation dem meshes DIR                        the foot's STL files, for running decks by hand
-  python -m validation dem reference [--plan all|reference|studies|calibration|tiny] [--jobs 2] [--max-runs N]
+  python -m validation dem reference [--plan all|reference|studies|calibration|check|tiny] [--jobs 2] [--max-runs N]
                                   [--rerun-stale] [--retry-failed] [--status] [--archive DIR]
                                   build or resume the archived DEM reference set (make dem-reference)
 
@@ -42,6 +42,7 @@ from validation.run.liggghts import (
 from validation.run.meshes import write_foot_meshes
 from validation.spec import plans
 from validation.spec.dem import TINY_BED, BedSpec, FootScene
+from validation.spec.scenes import load_suites
 from validation.studies import dem_reference as reference
 
 #: Published figures to compare with (Sec. 4.2; rft_model.references).
@@ -49,9 +50,11 @@ PAPER_DEM_OPEN_CLOSE_MM = published("open_close_distance_dem_mm").value   # the 
 PAPER_EXP_OPEN_MM = published("open_distance_45FJ_mm").value              # experiment, 45-FJ, fully open
 PAPER_EXP_CLOSE_MM = published("close_distance_45FJ_mm").value            # experiment, 45-FJ, fully closed
 
-#: The tiny scene: 5 mm grains open slowly from a nearly closed foot, so it starts at 25 deg and is dragged at
-#: 40 mm/s over 35 mm per leg (choice of this project, to keep the test suite short).
-TINY_SCENE = FootScene(design_name="45-FJ", drive="reversal", stroke_m=0.035, speed_m_s=0.040, theta_start_deg=25.0)
+#: The smoke run's scene (its one definition: 5 mm grains open slowly from a nearly closed foot, so it starts
+#: at 25 deg and is dragged at 40 mm/s over 35 mm per leg, to keep the test suite short).
+TINY_SCENE_FILE = "45FJ_reversal_tiny"
+#: The suite of the paper-scale runs (Sec. 3.3.2): its scenes are the paper command's.
+PAPER_SUITE = "paper"
 
 
 def _json_default(o):
@@ -91,9 +94,10 @@ def smoke_summary(df, scene: FootScene) -> dict:
 def cmd_smoke(args) -> int:
     out = Path(args.out)
     t0 = time.monotonic()
-    bed = ensure_bed(TINY_BED, timeout_s=args.timeout)
-    df = run_scene(TINY_SCENE, TINY_BED, out / "reversal", timeout_s=args.timeout)
-    summary = smoke_summary(df, TINY_SCENE)
+    scene, tiny_bed = plans.shipped_dem_scene(TINY_SCENE_FILE)
+    bed = ensure_bed(tiny_bed, timeout_s=args.timeout)
+    df = run_scene(scene, tiny_bed, out / "reversal", timeout_s=args.timeout)
+    summary = smoke_summary(df, scene)
     summary["bed_key"] = bed.folder.name
     summary["total_wall_s"] = time.monotonic() - t0
     write_json(out / "summary.json", summary)
@@ -101,15 +105,17 @@ def cmd_smoke(args) -> int:
     return 0
 
 
-def paper_scenes() -> dict[str, FootScene]:
-    """The paper-scale runs (Sec. 3.3.2: 10 cm at 20 mm/s): opening and closing of 45-FJ and 45-noFJ, and a
-    45-FJ reversal (opening, then back over the same stroke)."""
-    scenes = {}
-    for name in ("45-FJ", "45-noFJ"):
-        scenes[f"{name}_opening"] = FootScene(design_name=name, drive="opening")
-        scenes[f"{name}_closing"] = FootScene(design_name=name, drive="closing")
-    scenes["45-FJ_reversal"] = FootScene(design_name="45-FJ", drive="reversal")
-    return scenes
+def paper_scenes() -> tuple[dict[str, FootScene], BedSpec]:
+    """The DEM runs of the paper suite's scenes (validation/suites.json; Sec. 3.3.2: 10 cm at 20 mm/s), named
+    <design>_<drive>, and their one bed."""
+    runs = {}
+    for name in load_suites()[PAPER_SUITE]["scenes"]:
+        foot, bed = plans.shipped_dem_scene(name)
+        runs[f"{foot.design_name}_{foot.drive}"] = (foot, bed)
+    beds = {bed for _, bed in runs.values()}
+    if len(beds) != 1:
+        raise ValueError(f"the {PAPER_SUITE} suite's scenes must share one DEM bed, got {len(beds)}")
+    return {k: foot for k, (foot, _) in runs.items()}, beds.pop()
 
 
 def paper_row(name: str, scene: FootScene, df) -> dict:
@@ -140,10 +146,9 @@ def paper_row(name: str, scene: FootScene, df) -> dict:
 
 def cmd_paper(args) -> int:
     out = Path(args.out)
-    bed = BedSpec.paper_reading()
+    scenes, bed = paper_scenes()
     t0 = time.monotonic()
     cached = ensure_bed(bed, ranks=args.ranks, timeout_s=args.timeout)
-    scenes = paper_scenes()
     if args.only:
         scenes = {k: v for k, v in scenes.items() if k in args.only.split(",")}
     rows, errors = {}, {}
@@ -308,7 +313,7 @@ def main(argv=None) -> int:
     s.add_argument("--timeout", type=float, default=None)
     s.add_argument("--out", default=str(REPO / "build" / "dem-run"))
     s = sub.add_parser("reference")
-    s.add_argument("--plan", default="all", choices=("all", "reference", "studies", "calibration", "tiny", "check"))
+    s.add_argument("--plan", default="all", choices=plans.plan_names())
     s.add_argument("--archive", default=None)
     s.add_argument("--jobs", type=int, default=2)
     s.add_argument("--max-runs", type=int, default=None)
