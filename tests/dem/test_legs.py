@@ -52,7 +52,7 @@ def test_bad_leg_lists_are_refused():
 
 
 def test_the_locked_foot_resists_both_ways_in_fresh_grains(locked):
-    """The calibration facts of a locked run (issue 10): past 20 mm of fresh travel a locked foot resists
+    """The calibration facts of a locked run: past 20 mm of fresh travel a locked foot resists
     its motion in either direction, so both steady resistances are positive.  The tiny legs reach no fresh
     grains 20 mm out, so the window is shortened here to 3 mm."""
     scene = replace(TINY_SCENE, legs_m=LEGS_M, hinge_locked=True, theta_start_deg=25.0)
@@ -64,7 +64,7 @@ def test_the_locked_foot_resists_both_ways_in_fresh_grains(locked):
 
 def test_a_run_records_its_own_cpu_time_and_peak_memory(locked):
     """wait4(2) on the LIGGGHTS child: one rank cannot use more CPU than its wall time, and a LIGGGHTS process
-    with a bed loaded holds tens of MB (the figures the cost ladder of issue 13 reports)."""
+    with a bed loaded holds tens of MB (the figures the cost ladder reports)."""
     cpu, wall = locked.attrs["cpu_s"], locked.attrs["wall_s"]
     assert 0 < cpu <= wall * 1.05
     assert 10.0 < locked.attrs["peak_rss_mb"] < 4096.0

@@ -116,6 +116,7 @@ def reference_scene(name: str, grain_d_m: float, depth: str = "buried", drive: s
 
 # ---- the plans as data: validation/plans/*.json, read and checked whole by one loader -------------------
 
+#: The studies a case may belong to (Case says what each is); validation/plans/README.md describes the keys.
 STUDIES = ("reference", "gap", "cost", "grain", "ladder", "calibration", "check", "tiny")
 #: The bed recipes a case may name: buried_bed at its grain, the paper's box with "2 mm" read as the radius,
 #: the tests' tiny bed.
@@ -187,7 +188,7 @@ def _overrides(where: str, d, table: dict) -> dict:
         field, kind, lo, hi = table[key]
         w = f"{where}.{key}"
         if kind == "mm":
-            out[field] = _m(_number(w, v, lo, hi, " mm"))
+            out[field] = _m(_number(w, v, lo, hi, " mm/s" if key.endswith("_mm_s") else " mm"))
         elif kind == "number":
             out[field] = _number(w, v, lo, hi)
         elif kind == "int":
