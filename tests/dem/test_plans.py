@@ -118,3 +118,18 @@ def test_the_tiny_plan_is_the_tiny_scene_with_shorter_legs():
     (case,) = plans.load_plan("tiny")
     assert case.bed == bed and scene.stroke_m == 0.035 and case.scene.stroke_m == 0.030
     assert case.scene == plans.replace(scene, stroke_m=0.030)
+
+
+def test_every_shipped_ladder_loads_and_a_bad_one_is_refused(plan_dir):
+    for name in ("reversal", "burrow-30mm"):
+        assert plans.load_ladder(name)["description"]
+    assert plans.load_ladder("burrow-30mm")["fmu_steps_per_period"] == (20, 100, 1000)
+    path = plan_dir / "ladders" / "burrow-30mm.json"
+    data = json.loads(path.read_text())
+    path.write_text(json.dumps({**data, "fmu_steps_per_period": [20, -1]}))
+    with pytest.raises(ValueError, match=r"^validation/plans/ladders/burrow-30mm.json: fmu_steps_per_period\[1\] must be "
+                                         r"a whole number in \[1, 100000\], got -1$"):
+        plans.load_ladder("burrow-30mm")
+    path.write_text(json.dumps({**data, "colour": "red"}))
+    with pytest.raises(ValueError, match=r"burrow-30mm.json: has unknown key 'colour'"):
+        plans.load_ladder("burrow-30mm")

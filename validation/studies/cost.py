@@ -1,12 +1,12 @@
 """What accuracy costs in time: one scene at every fidelity and setting, each point's cost beside its error,
-and the Pareto front (issue 13).
+and the Pareto front.
 
-Two ladders, each a scene of kind "cost":
+Two ladders, each a scene of kind "cost", each with its settings in validation/plans/ladders/<ladder>.json:
 
 * ``reversal``: the DEM reference drag of 45-FJ (opened, then closed through the loading reversal over
-  validation.studies.dem_reference.REFERENCE_LEGS_M, buried at the single-foot experiments' depth, Sec. 3.1, 3.3.2):
+  validation.spec.plans.REFERENCE_LEGS_M, buried at the single-foot experiments' depth, Sec. 3.1, 3.3.2):
   rft_model with the paper's law and with one mobilisation length (fresh runs), and every archived DEM
-  setting of that drag (validation.studies.dem_reference: the grain sizes and the cost ladder's settings).
+  setting of that drag (the DEM plans' grain sizes and the cost ladder's settings).
   Error against the finest DEM (the reference set's mean over its pours) as the RMS of E = S - D of the
   mean plate angle and of the resistance, separately in the reversal window (REVERSAL_WINDOW_MM after the
   reversal, Sec. 4.2) and on the steady branches (the rest of the path); error against the published
@@ -49,26 +49,26 @@ from validation.run.fidelities import FMU_PATHS
 from validation.run.lifecycle import Child
 from validation.spec import plans
 from validation.spec.dem import FootScene
-from validation.spec.plans import plan
+from validation.spec.plans import load_ladder, plan
 from validation.spec.scenes import LADDERS
 from validation.studies.hybrid_study import DEM_HALVING_TOL
 
+REVERSAL = load_ladder("reversal")
+BURROW = load_ladder("burrow-30mm")
 #: The finest DEM of the reversal ladder: the reference set's 45-FJ case (several pours).
-FINEST_DEM_CASE = "ref-45-FJ-reversal-buried-d4"
+FINEST_DEM_CASE = REVERSAL["finest_dem_case"]
 #: The published points of the reversal ladder: (fact, reference id) (Sec. 4.1, 4.2).
-REVERSAL_FACTS = (("opening_distance_mm", "open_distance_45FJ_mm"), ("closing_distance_mm", "close_distance_45FJ_mm"),
-                  ("theta_min_deg", "theta_min_FJ_deg"))
+REVERSAL_FACTS = REVERSAL["published_facts"]
 #: The burrower ladder's published point.
-BURROW_RT_ID = "RT_45FJ_30mm_pct"
-#: The archived heavy coupled scenes on the burrower ladder (validation.records.hybrid_archive): the 30 mm burrower at its
-#: default communication step and at twice it (the same scene otherwise).
-COUPLED_SCENES = ("hybrid-45fj-30mm", "hybrid-45fj-30mm-step12")
+BURROW_RT_ID = BURROW["published"]
+#: The archived heavy coupled scenes on the burrower ladder (validation.records.hybrid_archive), finest first.
+COUPLED_SCENES = BURROW["coupled_scenes"]
 #: The FMU's communication steps on the burrower ladder, as fractions of the drive period.
-FMU_STEPS_PER_PERIOD = (20, 100, 1000)
+FMU_STEPS_PER_PERIOD = BURROW["fmu_steps_per_period"]
 #: The mobilisation length of the ladders' second RFT rung: the shipped mobilised burrower scene's (one source).
 MOBILISED_SCENE = SCENE_DIR / "45FJ_burrow_100mm_mobilised.json"
 #: Grid of the curve comparison along the path, mm.
-GRID_STEP_MM = 0.5
+GRID_STEP_MM = REVERSAL["grid_step_mm"]
 
 
 def mobilisation_mm() -> float:
@@ -157,16 +157,17 @@ def _work(spec: dict) -> dict:
         table = _rft_reversal_table(spec["mobilisation_mm"] * 1e-3)
         facts = run_facts(table, case.scene)
         return {"table": table.to_dict(orient="list"), "facts": facts}
-    period = value("period_45FJ_30mm_s")
+    period = value(BURROW["period_reference"])
+    foot, stroke_m, cycles = design(BURROW["design"]), BURROW["stroke_mm"] / 1000.0, BURROW["n_cycles"]
     if spec["fidelity"] == "rft" and spec.get("law") == "dem-calibrated":
-        r, extra = predict(design("45-FJ"), 0.030, period)
+        r, extra = predict(foot, stroke_m, period)
         return {"translation_ratio": r.translation_ratio, "translation_ratio_u": extra["translation_ratio_u"]}
     if spec["fidelity"] == "rft":
-        r = burrow(design("45-FJ"), 0.030, period, mobilisation_m=spec["mobilisation_mm"] * 1e-3, n_cycles=8)
+        r = burrow(foot, stroke_m, period, mobilisation_m=spec["mobilisation_mm"] * 1e-3, n_cycles=cycles)
         return {"translation_ratio": r.translation_ratio}
     from fmpy import simulate_fmu
-    res = simulate_fmu(str(FMU_PATHS[2]), start_time=0.0, stop_time=8 * period, output_interval=period / spec["steps_per_period"],
-                       start_values={"design": 1 + _design_index("45-FJ"), "stroke_m": 0.030, "period_s": period},
+    res = simulate_fmu(str(FMU_PATHS[2]), start_time=0.0, stop_time=cycles * period, output_interval=period / spec["steps_per_period"],
+                       start_values={"design": 1 + _design_index(BURROW["design"]), "stroke_m": stroke_m, "period_s": period},
                        output=["translation_ratio"])
     return {"translation_ratio": float(res["translation_ratio"][-1])}
 
@@ -235,13 +236,14 @@ def _finest(archive: Path):
 def _dem_points(summary: dict, archive: Path, finest: pd.DataFrame, pours: list, reversal_mm: float) -> list[dict]:
     """Every archived DEM case of the reference drag (45-FJ reversal, buried) as a ladder point."""
     planned = {c.name: c for c in plans.plan("all")}
+    fin = planned[FINEST_DEM_CASE]
     # the seed scatter as the error bar: the sd over the finest case's pours of each pour's error against
     # their mean (for one pour of a coarser case the same spread is what a second pour would show)
     floor = [curve_errors(p, finest, reversal_mm) for p in pours]
     points = []
     for c in summary["cases"]:
-        if not (c["design"] == "45-FJ" and c["drag"] == "reversal" and c["depth"] == "buried"
-                and c["study"] in ("reference", "grain", "ladder")):
+        if not (c["design"] == fin.scene.design_name and c["drag"] == fin.scene.drive and c["depth"] == fin.depth
+                and c["study"] in REVERSAL["dem_studies"]):
             continue
         case = planned[c["name"]]
         if c["name"] == FINEST_DEM_CASE:
@@ -277,15 +279,14 @@ def _dem_points(summary: dict, archive: Path, finest: pd.DataFrame, pours: list,
     return points
 
 
-#: The library-loop hinge counts as stable at a coupling interval when its angle stays within this many
-#: times the finest DEM's seed scatter of the angle of the deck hinge's run at the same grain (choice of
-#: this project: a coupling error the size of a second pour's difference is no error).
-STABILITY_SCATTER_FACTOR = 2.0
+#: The library-loop hinge's stability tolerance, in the finest DEM's seed scatters (its ladder's
+#: hinge_stability_why says why).
+STABILITY_SCATTER_FACTOR = REVERSAL["hinge_stability_scatter_factor"]
 
 
 def hinge_stability(summary: dict, archive: Path, floor_theta_deg: float | None) -> dict:
     """The library-loop hinge at each coupling interval of the ladder against the deck hinge at the same
-    grain (issue 13, item 4): RMS differences of angle and resistance, its wall time as a ratio, and whether
+    grain: RMS differences of angle and resistance, its wall time as a ratio, and whether
     it stays within the tolerance; the default interval's margin to the largest stable one."""
     planned = {c.name: c for c in plans.plan("all")}
     lib = [c for c in planned.values() if c.study == "ladder" and c.scene.hinge != "deck"]
@@ -373,7 +374,7 @@ def burrow_ladder() -> dict:
         points.append(_burrow_point("rft", label, r, ref))
         if dm:
             points[-1]["note"] = (f"d_m {dm:g} mm is the shipped mobilised scene's round value, from neither DEM nor an "
-                                  "R_T: no single d_m meets the robot's R_T at both strokes (issue 10), so this "
+                                  "R_T: no single d_m meets the robot's R_T at both strokes, so this "
                                   "point's closeness at 30 mm is not a prediction; the calibrated law's is")
     for k in FMU_STEPS_PER_PERIOD:
         r = run_fresh({"ladder": "burrow-30mm", "fidelity": "fmu", "steps_per_period": k})
