@@ -30,23 +30,19 @@ from validation.spec.scenes import load_scene
 #: Primes for the pours (in.bed's insertion seed: a prime > 10000, none of the deck's own template seeds).
 SEEDS = (15485863, 49979687, 67867979, 86028121, 104395301, 122949829)
 
-
 #: Foot centroid depth of the single-foot experiments (Sec. 3.1).
 EXPERIMENT_CENTROID_DEPTH_M = ref_value("single_foot_depth_mm")
 
-
+#: Where a case's foot is: top edges level with the surface, or at the experiments' depth (_top_depth).
 DEPTHS = ("surface", "buried")
-
 
 #: Grains more than this many diameters outside the swept volume are frozen in the reference set.
 ACTIVE_MARGIN_GRAINS = 3.0
-
 
 #: Time step of the buried beds, as a fraction of the Rayleigh time: the decks' upper limit (choice of this
 #: project, to keep a paper-scale buried run near a quarter of an hour on one core; the surface gap study
 #: keeps the default fraction).
 REFERENCE_DT_FRACTION = DEM_BED.max_time_step_fraction_of_rayleigh
-
 
 #: Bed depth under a buried foot's bottom edge, in grain diameters (choice of this project).
 FLOOR_CLEARANCE_GRAINS = 3.0
@@ -118,8 +114,7 @@ def reference_scene(name: str, grain_d_m: float, depth: str = "buried", drive: s
 
 #: The studies a case may belong to (Case says what each is); validation/plans/README.md describes the keys.
 STUDIES = ("reference", "gap", "cost", "grain", "ladder", "calibration", "check", "tiny")
-#: The bed recipes a case may name: buried_bed at its grain, the paper's box with "2 mm" read as the radius,
-#: the tests' tiny bed.
+#: The bed recipes of a case: buried_bed at its grain, the paper's box ("2 mm" read as the radius), the tiny bed.
 BEDS = ("buried", "paper-reading", "tiny")
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,79}$")
 _CASE_KEYS = {"name", "study", "reference", "design", "drive", "depth", "bed", "grain_d_mm", "gap_mm",
@@ -480,8 +475,7 @@ CHECK_DESIGN = _CHECK_MOTION["design"]
 CHECK_STROKE_MM = _CHECK_MOTION["stroke_mm"]
 CHECK_CYCLES = _CHECK_MOTION["cycles"]
 CHECK_PAIR = _CHECK_MOTION["pair"]
-CHECK_SEEDS = _CHECK_CASE.get("seeds", 1)
-CHECK_CASE = _CHECK_CASE.get("name", "")
+CHECK_SEEDS, CHECK_CASE = _CHECK_CASE.get("seeds", 1), _CHECK_CASE.get("name", "")
 
 
 def predicted_motion(calibration: dict | None = None, motion: dict | None = None) -> dict:

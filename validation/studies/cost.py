@@ -53,8 +53,7 @@ from validation.spec.plans import load_ladder, plan
 from validation.spec.scenes import LADDERS
 from validation.studies.hybrid_study import DEM_HALVING_TOL
 
-REVERSAL = load_ladder("reversal")
-BURROW = load_ladder("burrow-30mm")
+REVERSAL, BURROW = load_ladder("reversal"), load_ladder("burrow-30mm")
 #: The finest DEM of the reversal ladder: the reference set's 45-FJ case (several pours).
 FINEST_DEM_CASE = REVERSAL["finest_dem_case"]
 #: The published points of the reversal ladder: (fact, reference id) (Sec. 4.1, 4.2).
