@@ -9,18 +9,18 @@ import pandas as pd
 
 from rft_model.references import published
 from validation.analysis.compare import REVERSAL_WINDOW_MM
+from validation.spec.plans import load_ladder
 
 #: The published points of the reversal ladder: (fact, reference id) (Sec. 4.1, 4.2).
-REVERSAL_FACTS = (("opening_distance_mm", "open_distance_45FJ_mm"), ("closing_distance_mm", "close_distance_45FJ_mm"),
-                  ("theta_min_deg", "theta_min_FJ_deg"))
+REVERSAL_FACTS = tuple(tuple(f) for f in load_ladder("reversal")["published_facts"])
 
 
 #: The burrower ladder's published point.
-BURROW_RT_ID = "RT_45FJ_30mm_pct"
+BURROW_RT_ID = load_ladder("burrow-30mm")["published"]
 
 
 #: Grid of the curve comparison along the path, mm.
-GRID_STEP_MM = 0.5
+GRID_STEP_MM = load_ladder("reversal")["grid_step_mm"]
 
 
 def drag_curve(table: pd.DataFrame, first_dir: int) -> pd.DataFrame:
