@@ -33,6 +33,7 @@ import numpy as np
 
 from rft_model.dem_tables import TabulatedHalfStroke, split_tables
 from rft_model.halfstroke import ANCHOR, PENETRATE, PairState
+from rft_model.locomotion import burrow
 
 CALIBRATION_FILE = Path(__file__).resolve().parent / "calibration" / "dem_calibrated.json"
 
@@ -162,7 +163,6 @@ def predict(design, stroke_m: float, period_s: float, compliance_n_per_m: float 
     standard uncertainties: translation_ratio_u, translation_ratio_paper_window_u, the seeds' R_T, the
     calibration's archive digest).  u = the sample standard deviation of the runs with each seed's
     parameters over sqrt(n)."""
-    from .locomotion import burrow
     cal = calibration if calibration is not None else load_calibration()
     central, per_seed = law_sets(cal, design)
     run = lambda law: burrow(design, stroke_m, period_s, law=law, compliance_n_per_m=compliance_n_per_m)

@@ -41,7 +41,7 @@ from validation.run.liggghts import (
 from validation.run.meshes import write_foot_meshes
 from validation.spec import plans
 from validation.spec.dem import TINY_BED, BedSpec, FootScene
-from validation.spec.scenes import load_suites
+from validation.spec.suites import load_suites
 from validation.studies import dem_reference as reference
 
 #: Published figures to compare with (Sec. 4.2; rft_model.references).
