@@ -6,7 +6,8 @@ import json
 import sys
 from pathlib import Path
 
-from reports.scene_report import write_figures, write_index
+from reports.figures import write_figures
+from reports.scene_report import write_index
 
 
 def main(argv=None) -> int:

@@ -96,8 +96,8 @@ def test_histories_lay_the_legs_end_to_end_and_the_generating_law_meets_the_synt
         assert dem_leg["r_N"][-1] == pytest.approx(law_leg["r_N"][-1], abs=1e-9)
         assert dem_leg["theta_rad"][-1] == pytest.approx(law_leg["theta_rad"][-1], abs=1e-9)
     assert C.histories(tmp_path / "none", calibration=FIX) == {}
-    from reports.scene_report import _fig_dem_check
-    _fig_dem_check(tmp_path / "check.png", h)
+    from reports.figures import fig_dem_check
+    fig_dem_check(tmp_path / "check.png", h)
     assert (tmp_path / "check.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
@@ -139,19 +139,19 @@ def test_kinematics_sensitivity_maps_the_dem_facts_into_the_design_in_si():
 def test_the_reports_dem_check_section_is_computed_once_per_state_of_its_inputs(tmp_path, monkeypatch):
     """The report caches the section by the sha256 of its inputs and code: a second report reads it, a changed
     input or a cache written for other inputs recomputes it.  (The section's content is the stub here.)"""
-    from reports import scene_report as R
+    from reports import sections as R
     calls = []
     monkeypatch.setattr(R, "_dem_check_parts", lambda: (calls.append(1), ("<section>stub", b"png-bytes"))[1])
     monkeypatch.setattr(R, "REPORT_CACHE", tmp_path / "cache")
     data = tmp_path / "table.csv.gz"
     data.write_bytes(b"1")
     monkeypatch.setattr(C, "inputs", lambda runs=None: [data])
-    first = R._dem_check_section(tmp_path)
+    first = R.dem_check_section(tmp_path)
     assert first.startswith("<section>stub") and first.endswith("</section>") and len(calls) == 1
     assert (tmp_path / "dem_check.png").read_bytes() == b"png-bytes"
-    assert R._dem_check_section(tmp_path) == first and len(calls) == 1          # read from the cache
+    assert R.dem_check_section(tmp_path) == first and len(calls) == 1          # read from the cache
     data.write_bytes(b"2")
-    R._dem_check_section(tmp_path)
+    R.dem_check_section(tmp_path)
     assert len(calls) == 2                                                      # an input changed
     (R.REPORT_CACHE / "dem-check.json").write_text(json.dumps({"key": "0" * 64, "html": "<section>other", "png": None}))
-    assert R._dem_check_section(None) == "<section>stub</section>" and len(calls) == 3
+    assert R.dem_check_section(None) == "<section>stub</section>" and len(calls) == 3

@@ -42,7 +42,7 @@ def test_a_changed_scene_makes_its_archived_run_stale(tmp_path, monkeypatch):
 
 def test_a_stale_heavy_run_is_flagged_in_the_report(tmp_path, monkeypatch):
     """Whatever the archive's state, the report's archived-runs table marks a stale record as failed."""
-    from reports import scene_report
+    from reports import sections
     name = next(iter(hybrid_archive.heavy_scenes()))
     src = hybrid_archive.ARCHIVE / name
     if not (src / "run.json").exists():
@@ -52,7 +52,7 @@ def test_a_stale_heavy_run_is_flagged_in_the_report(tmp_path, monkeypatch):
     (tmp_path / name).mkdir()
     (tmp_path / name / "run.json").write_text(json.dumps(rec))
     monkeypatch.setattr(hybrid_archive, "ARCHIVE", tmp_path)
-    html_text = scene_report._hybrid_archive_section()
+    html_text = sections.hybrid_archive_section()
     assert f'<tr class="fail"><td>{name}</td><td>stale</td>' in html_text
 
 

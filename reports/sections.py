@@ -1,0 +1,293 @@
+"""The report's sections: one per scene (its figure, tables and checks), the RFT predictions, and the archive
+sections (the DEM reference set, the DEM check of the calibrated law, the archived coupled runs)."""
+from __future__ import annotations
+
+import base64
+import hashlib
+import html
+import io
+import json
+import os
+from pathlib import Path
+
+import pandas as pd
+
+from rft_model import prediction
+from validation.records import hybrid_archive
+from validation.spec import plans
+from validation.studies import dem_check as check
+
+from . import cost_report, dem_reference
+from .cells import FIDELITY_NAMES, KIND_LABEL, STATUS_TEXT, cell, img, num, table, text_cell
+from .figures import fig_dem_check
+from .tables import hybrid_tables, lab_table, per_leg_table, published_table, reversal_table
+
+
+def _rft_section(folder: Path, m: dict) -> str:
+    wm = m["work_map"]
+    t = {k: pd.read_csv(folder / f"{k}.csv") for k in ("translation_ratios", "mobilisation_calibration", "designs")}
+    rt = t["translation_ratios"]
+    rows = []
+    for (dname, stroke), g in rt.groupby(["design", "stroke_mm"], sort=False):
+        cells = [text_cell(dname), cell(stroke, 3, "mm")]
+        for dm in sorted(rt.mobilisation_mm.unique()):
+            v = g[g.mobilisation_mm == dm].translation_ratio
+            cells.append(cell(100 * float(v.iloc[0]) if len(v) else None, 3, "%", "not run"))
+        paper = g.paper_translation_ratio.dropna()
+        cells.append(cell(100 * float(paper.iloc[0]) if len(paper) else None, 3, "%", "the paper reports 45-FJ only"))
+        rows.append("<tr>" + "".join(cells) + "</tr>")
+    dms = sorted(rt.mobilisation_mm.unique())
+    rt_table = table(["design", "stroke"] + [("d_m = 0 (off)" if dm == 0 else f"d_m = {dm:g} mm") for dm in dms] + ["robot (Sec. 4.3)"], rows)
+    cal_rows = ["<tr>" + cell(r.stroke_mm, 3, "mm") + cell(100 * r.paper_translation_ratio, 3, "%")
+                + cell(r.mobilisation_mm_reproducing_it, 3, "mm", "no d_m in 5-50 mm reproduces it") + "</tr>"
+                for r in t["mobilisation_calibration"].itertuples()]
+    kin_rows = ["<tr>" + text_cell(r.design) + cell(r.theta_min_deg, 3, "deg") + cell(r.theta_max_deg, 3, "deg")
+                + cell(r.opening_distance_mm, 3, "mm") + cell(r.closing_distance_mm, 3, "mm")
+                + text_cell("published" if r.distances_published else "scaled (assumption)")
+                + cell(r.RF2_open_pair_N, 3, "N") + cell(r.RF4_closed_pair_N, 3, "N") + cell(r.F_c_foot_N, 3, "N") + "</tr>"
+                for r in t["designs"].itertuples()]
+    return (f"<p>Optimum theta_max at a 60 mm stroke: <b>{html.escape(num(wm['optimal_theta_max_at_60mm_deg'], 3, 'deg'))}</b> "
+            f"(the paper's RFT: about {html.escape(num(wm['paper_optimal_theta_max_at_60mm_deg'], 3, 'deg'))}); theta_max 60 beats 45 "
+            f"above <b>{html.escape(num(wm['stroke_where_60_beats_45_mm'], 3, 'mm'))}</b> (the paper: about "
+            f"{html.escape(num(wm['paper_stroke_where_60_beats_45_mm'], 3, 'mm'))}).</p>"
+            f"<p><b>Assumption:</b> {html.escape(m['kinematics']['assumption'])}</p>"
+            + img(folder / "workmap.png", "Net work of one foot per cycle (cf. the paper's Fig. 11)")
+            + img(folder / "stage_forces.png", "Kinematics and stage forces of 45-FJ (cf. Fig. 10)")
+            + "<h4>Designs: kinematics and stage forces</h4>" + table(
+                ["design", "theta_min", "theta_max", "opening distance", "closing distance", "distances", "RF_2 open pair",
+                 "RF_4 closed pair", "F_c one foot"], kin_rows)
+            + img(folder / "translation_ratio.png", "Translation ratio R_T of the quasi-static burrower (cf. Fig. 12)")
+            + "<h4>R_T of the quasi-static burrower</h4>" + rt_table
+            + "<h4>The mobilisation length that reproduces each published R_T</h4>"
+            + table(["stroke", "robot's R_T", "d_m reproducing it"], cal_rows)
+            + _effects_table(folder)
+            + _prediction_section(m)
+            + img(folder / "trajectory.png", "The paper's 8-cycle run in the RFT burrower (cf. Fig. 13 A)"))
+
+
+def _prediction_section(m: dict) -> str:
+    """The prediction table of issue 10, item 5, as the scene's metrics hold it (rft_model.prediction made
+    it; the README shows the same cells)."""
+    block = m.get("prediction_table")
+    if not block:
+        return ""
+    pred = prediction.from_metrics(block)
+    head, rows = prediction.grid(pred)
+    ohead, orows = prediction.ordering_grid(pred)
+    tr = lambda r: "<tr>" + "".join(text_cell(c) for c in r) + "</tr>"
+    return ("<h4>The prediction table (issue 10, item 5): R_T from every force law beside the paper</h4>"
+            f"<p>{html.escape(prediction.intro(pred))}</p>" + table(head, [tr(r) for r in rows])
+            + f"<p>{html.escape(prediction.ORDERING_INTRO)}</p>" + table(ohead, [tr(r) for r in orows]))
+
+
+def _effects_table(folder: Path) -> str:
+    """R_T of 45-FJ with the optional effects (compliance band, the paper's window from rest) and the
+    DEM-calibrated law, as validation.studies.rft_predictions.effects_table wrote it."""
+    path = folder / "effects_45FJ.csv"
+    if not path.exists():
+        return ""
+    rows = []
+    for r in pd.read_csv(path, keep_default_na=True).itertuples():
+        note = r.note if isinstance(r.note, str) else ""
+        law = r.law + ("" if r.law != "paper" else (" rigid-plastic" if r.mobilisation_mm == 0 else f", d_m = {r.mobilisation_mm:g} mm"))
+        rows.append("<tr>" + text_cell(law) + cell(r.stroke_mm, 3, "mm")
+                    + cell(r.compliance_n_per_m, 5, "N/m", "rigid") + cell(100 * r.translation_ratio, 3, "%", note or "not computed")
+                    + cell(100 * r.translation_ratio_paper_window, 3, "%", note or "not computed")
+                    + cell(100 * r.translation_ratio_u, 2, "%", note or "no seeds")
+                    + cell(100 * r.paper_translation_ratio, 3, "%") + "</tr>")
+    return ("<h4>R_T of 45-FJ with the optional effects (issue 10): series compliance (a stated band, the paper "
+            "gives no stiffness), the paper's cycle window from rest, the DEM-calibrated law</h4>"
+            + table(["law", "stroke", "compliance per pair", "R_T periodic", "R_T cycles 1-8 from rest",
+                      "u (seeds)", "robot (Sec. 4.3)"], rows))
+
+
+def scene_section(root: Path, name: str, e: dict) -> str:
+    folder = root / "scenes" / name
+    status = e["status"]
+    cached = (" &middot; <span class=\"cached\">cached: " + html.escape(", ".join(e.get("cached_fidelities", [])))
+              + " (this run's wall time is the cache read; the original run's: "
+              + html.escape(", ".join(f"{f} {num(v, 3, 's')}" for f, v in (e.get("cached_run_wall_s") or {}).items()))
+              + ")</span>") if e.get("cached") else ""
+    out = [f"<section id=\"scene-{html.escape(name)}\" class=\"scene\"><h3>{html.escape(name)} "
+           f"<span class=\"badge {status}\">{STATUS_TEXT.get(status, status)}</span></h3>",
+           f"<p>{html.escape(e.get('description', ''))}</p>",
+           f"<p class=\"meta\">fidelities: {html.escape(', '.join(FIDELITY_NAMES.get(f, f) for f in e['fidelities']))} &middot; "
+           f"wall time {html.escape(num(e.get('wall_s'), 3, 's'))}{cached} &middot; effects simulated: "
+           f"{html.escape(', '.join(e.get('effects_simulated', [])) or 'none')}</p>"]
+    if status == "error":
+        out.append(f"<p class=\"fail\">The simulation failed: {html.escape(e.get('error', ''))}"
+                   + (f" (log kept in the output folder: <code>{html.escape(e['log'])}</code>)" if e.get("log") else "") + "</p>")
+        return "".join(out) + "</section>"
+    m = e["metrics"]
+    for w in m.get("warnings", []):
+        out.append(f"<p class=\"warning\">&#9888; {html.escape(w)}</p>")
+    if e["kind"] == "rft-predictions":
+        out.append(_rft_section(folder, m))
+    elif e["kind"] == "dem-reference":
+        out.append("<p>The archived runs and their facts are in the DEM reference set's section below "
+                   "(<a href=\"#dem-reference\">DEM reference set</a>).</p>")
+    elif e["kind"] == "cost":
+        out.append(cost_report.section(folder, m, img))
+    else:
+        out.append(img(folder / "figure.png", f"{name}: every fidelity and every reference"))
+    if e["kind"] == "hybrid-burrow":
+        out.append(hybrid_tables(m))
+    c = m.get("comparison") or {}
+    if e["kind"] == "foot-drag" and c.get("per_leg"):
+        out.append("<h4>E = S - D per leg (S RFT, D DEM)</h4>" + per_leg_table(c))
+    if c.get("reversal"):
+        out.append("<h4>The loading reversal</h4>" + reversal_table(c["reversal"], m.get("stroke_mm")))
+    if e["kind"] == "burrow" and "worst" in c:
+        rows = [f"<tr><td><code>{html.escape(k)}</code></td>" + cell(v, 2) + "</tr>"
+                for k, v in sorted((c.get("max_rel_error") or {}).items())]
+        out.append(f"<h4>FMU against rft_model (its reference): worst relative error {html.escape(num(c['worst'], 2))}</h4>"
+                   + table(["output", "max |FMU - rft_model| / max |rft_model|"], rows))
+    pp = m.get("published_points") or {}
+    if pp:
+        out.append("<h4>Against the paper's published points (E = S - D, u_D the point's tolerance)</h4>"
+                   + published_table(pp, [f for f in e["fidelities"]]))
+    checks = m.get("published_checks") or {}
+    if checks:
+        rows = [f"<tr class=\"{'pass' if c['holds'] else 'fail' if c['holds'] is False else ''}\"><td>{html.escape(c['quantity'])}</td>"
+                f"<td>{html.escape(c['form'])}, {html.escape(KIND_LABEL.get(c['kind'], c['kind']))}</td>"
+                f"<td><b>{'holds' if c['holds'] else 'does not hold' if c['holds'] is False else 'not evaluated'}</b></td>"
+                f"<td>{html.escape(c['observed'])}</td><td><q>{html.escape(c['sentence'])}</q> (Sec. {html.escape(c['section'])})</td></tr>"
+                for c in checks.values()]
+        out.append("<h4>Orderings and shapes the paper states, as checks</h4>"
+                   + table(["check", "form", "here", "observed", "the paper's sentence"], rows))
+    labs = m.get("lab_references") or {}
+    if labs:
+        out.append("<h4>Against the lab data sets the scene names</h4>" + lab_table(labs))
+    return "".join(out) + "</section>"
+
+
+def hybrid_archive_section() -> str:
+    """The archived heavy coupled-burrower runs (validation/reference-data/hybrid/runs), read, not rerun."""
+    runs = hybrid_archive.load()
+    if not runs:
+        return ""
+    rows = []
+    for r in runs:
+        m, prov = r["metrics"], r["provenance"]
+        b = m.get("beside") or {}
+        slips = m.get("slip_at_reversals")
+        rows.append(f"<tr class=\"{'fail' if r['freshness'] == 'stale' else ''}\"><td>{html.escape(r['scene'])}</td>"
+                    f"<td>{html.escape(r['freshness'])}</td>" + cell(m.get("translation_ratio"), 3)
+                    + cell(b.get("rft_dynamic_translation_ratio"), 3) + cell(b.get("rft_quasi_static_translation_ratio"), 3)
+                    + cell(b.get("paper_translation_ratio"), 3) + cell(prov.get("wall_s"), 4, "s")
+                    + f"<td>{html.escape(', '.join(num(x['slip_mm'], 3) for x in slips)) + ' mm' if slips else ''}</td>"
+                    f"<td><code>{html.escape(str(prov.get('commit', ''))[:10])}</code></td></tr>")
+    return ("<section id=\"hybrid-archive\" class=\"scene\"><h2>Coupled burrower: archived heavy runs</h2>"
+            "<p>Run by <code>make hybrid-heavy</code>, archived in validation/reference-data/hybrid/runs (read, not "
+            "rerun here; stale when the scene or the code that shapes it changed since).</p>"
+            + table(["scene", "archive", "R_T coupled", "R_T RFT-only (same FMU)", "R_T rft_model quasi-static",
+                      "R_T paper", "wall time", "slip of the anchoring pair, each half-stroke", "commit"], rows) + "</section>")
+
+
+def _dem_check_parts() -> tuple[str, bytes | None]:
+    """The DEM check's section without its closing tag, and its figure's PNG (None until it has run)."""
+
+    res = check.analyse()
+    head = "<section id=\"dem-check\" class=\"scene\"><h3>DEM check of the calibrated law</h3>"
+    about = (f"<p>One DEM foot pair driven through the legs the DEM-calibrated model predicts for the "
+             f"{plans.CHECK_PAIR} pair of {plans.CHECK_DESIGN} at a {plans.CHECK_STROKE_MM:g} mm stroke over "
+             f"{plans.CHECK_CYCLES} cycles; E = S - D of the resistance and the angle, S the law (calibrated or "
+             f"the paper's) on the same legs from rest, D the DEM, in each window of "
+             f"{check.REVERSAL_WINDOW_MM:g} mm after a reversal (clipped to the leg; the leg length is the "
+             f"DEM's, first seed). Both laws move the foot by the paper's kinematics theta(x), so their angle E is "
+             f"the same.</p>")
+    if res["status"] != "done":
+        return head + about + f"<p><b>Not run yet</b>: {html.escape(res['note'])}.</p>", None
+    rows = []
+    for r in check.as_frame(res).itertuples():
+        rows.append("<tr>" + text_cell(r.law) + text_cell(f"{r.leg} ({r.kind}, {r.mode})")
+                    + f"<td class=\"n\">{r.leg_mm:.1f} mm</td><td class=\"n\">{r.window_mm:.1f} mm</td>"
+                    + cell(r.force_N_E_at_reversal_mean, 3, "N")
+                    + cell(r.force_N_mean_E_in_window_mean, 3, "N") + cell(r.force_N_mean_E_in_window_sd, 2, "N", "one seed")
+                    + cell(r.theta_deg_mean_E_in_window_mean, 3, "deg")
+                    + cell(r.theta_deg_mean_E_in_window_sd, 2, "deg", "one seed") + "</tr>")
+    legs = ", ".join(f"{x * 1e3:.1f}" for x in res["motion"]["legs_m"])
+    png = io.BytesIO()
+    fig_dem_check(png, check.histories())
+    closer = ("<p>Mean |E| of the force over the reversal windows (legs 1 on): "
+              + "; ".join(f"{html.escape(law)} {html.escape(num(v, 3, 'N'))}" for law, v in check.mean_abs_force_E(res).items())
+              + ".</p>")
+    sens = check.kinematics_sensitivity()
+    sens_rows = ["<tr>" + text_cell(r["kinematics"]) + cell(r["theta_min_deg"], 3, "deg")
+                 + cell(r["opening_distance_mm"], 3, "mm") + cell(r["closing_distance_mm"], 3, "mm")
+                 + cell(r["stroke_mm"], 3, "mm") + cell(100 * r["translation_ratio"], 3, "%")
+                 + cell(None if r["translation_ratio_u"] is None else 100 * r["translation_ratio_u"], 2, "%", "one seed")
+                 + "</tr>" for r in sens]
+    closer += ("<p>R_T of 45-FJ with the calibrated law on the experiment's kinematics (the prediction table's) and "
+               "on the DEM reference's own (the foot the calibration's forces were measured on):</p>"
+               + table(["kinematics", "theta_min", "opening distance", "closing distance", "stroke", "R_T (periodic)",
+                         "u over seeds"], sens_rows))
+    return (head + about + f"<p>Case {html.escape(res['case'])}: legs {html.escape(legs)} mm from "
+            f"{html.escape(num(res['motion']['theta_start_deg'], 3, 'deg'))}; seeds "
+            f"{len(res['seeds'])} of {res['seeds_planned']}; calibration {html.escape(str(res['calibration_archive_digest']))}.</p>"
+            + table(["law", "leg", "leg length", "window", "E force at the reversal", "mean E force in window",
+                      "sd over seeds", "mean E angle in window", "sd over seeds"], rows) + closer), png.getvalue()
+
+
+REPO = Path(__file__).resolve().parents[1]
+#: A cache, not data: each archive section of the report as computed from its inputs and code (keyed by the
+#: sha256 of their bytes), so that every report after the first costs a file read, not seconds of re-analysis
+#: and figures; safe to delete.
+REPORT_CACHE = REPO / "build" / "report-cache"
+#: The code every cached section depends on, besides its own inputs (globs under the repository).
+SECTION_CODE = ("rft_model/*.py", "validation/compare.py", "validation/dem/*.py", "reports/*.py", "liggghts_inputs/*")
+
+
+def _cached_section(name: str, inputs: list[Path], compute) -> tuple[str, bytes | None]:
+    """compute() -> (html, png or None), once per state of inputs and SECTION_CODE (REPORT_CACHE/name.json)."""
+    h = hashlib.sha256()
+    code = sorted(p for g in SECTION_CODE for p in REPO.glob(g) if p.is_file())
+    for p in code + list(inputs):
+        h.update(str(Path(p).resolve()).encode())
+        h.update(p.read_bytes() if p.exists() else b"absent")
+    key = h.hexdigest()
+    path = REPORT_CACHE / f"{name}.json"
+    try:
+        cached = json.loads(path.read_text())
+    except (OSError, ValueError):
+        cached = {}
+    if cached.get("key") == key:
+        return cached["html"], (base64.b64decode(cached["png"]) if cached.get("png") else None)
+    text, png = compute()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps({"key": key, "html": text,
+                                   "png": base64.b64encode(png).decode("ascii") if png else None}))
+        os.replace(tmp, path)
+    except OSError:
+        pass                                         # a read-only tree: the section is still right, only slower
+    return text, png
+
+
+def dem_check_section(root: Path | None = None) -> str:
+    """Issue 10, item 4: the DEM check of the calibrated law (validation.studies.dem_check), from the archive; it
+    says "not run yet" until its runs are archived.  With root, its figure is written there.  Computed once
+    per state of its inputs and code (_cached_section)."""
+    text, png = _cached_section("dem-check", check.inputs(), _dem_check_parts)
+    fig = ""
+    if root is not None and png:
+        (Path(root) / "dem_check.png").write_bytes(png)
+        fig = img(Path(root) / "dem_check.png", "DEM check: force and angle histories of every seed against "
+                   "the calibrated and the paper law on the same legs")
+    return text + fig + "</section>"
+
+
+def dem_reference_section() -> str:
+    """The archived DEM reference set (validation/reference-data/dem), when it holds cases: read, not rerun
+    (computed once per state of the archive and the code, _cached_section)."""
+
+    def compute():
+        try:
+            summary = json.loads((dem_reference.ARCHIVE / "summary.json").read_text())
+        except (OSError, ValueError):
+            return "", None
+        if not summary.get("cases"):
+            return "", None
+        return "<section id=\"dem-reference\" class=\"scene\">" + dem_reference.section(summary, dem_reference.ARCHIVE) + "</section>", None
+    return _cached_section("dem-reference", sorted(p for p in Path(dem_reference.ARCHIVE).rglob("*") if p.is_file()), compute)[0]
