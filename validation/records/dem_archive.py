@@ -24,9 +24,7 @@ from validation.paths import DECK_DIR, DEM_ARCHIVE, REPO
 from validation.records.atomic import json_safe
 from validation.records.provenance import files_digest, recipe_digest
 from validation.records.rekey import matches
-from validation.run.liggghts import (
-    TABLE_COLUMNS,
-)
+from validation.spec.dem import TABLE_COLUMNS
 from validation.spec.plans import Case, plan
 
 ARCHIVE_DIR = DEM_ARCHIVE

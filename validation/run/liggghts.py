@@ -25,29 +25,12 @@ import pandas as pd
 from validation.paths import DECK_DIR, DEM_CACHE
 from validation.run.lifecycle import Child, make_temp_dir
 from validation.run.meshes import write_foot_meshes
-from validation.spec.dem import BedSpec, FootScene, _check
+from validation.spec.dem import TABLE_COLUMNS, BedSpec, FootScene, _check
 
 CACHE_DIR = DEM_CACHE
 LIGGGHTS = "liggghts"
 CACHE_FORMAT = 1
 BED_SETTLE_KE = 1e-6     # in.bed's settle_ke: a bed still moving above this is refused
-
-TABLE_COLUMNS = {
-    # deck column -> (DataFrame column, factor to the unit in the name)
-    "time_s": ("time_s", 1.0),
-    "path_m": ("displacement_mm", 1e3),
-    "x_m": ("x_mm", 1e3),
-    "theta_left_deg": ("theta_left_deg", 1.0),
-    "theta_right_deg": ("theta_right_deg", 1.0),
-    "force_x_plate_left_N": ("force_x_plate_left_N", 1.0),
-    "force_x_plate_right_N": ("force_x_plate_right_N", 1.0),
-    "force_x_intruder_N": ("force_x_intruder_N", 1.0),
-    "force_x_total_N": ("force_x_total_N", 1.0),
-    "hinge_torque_left_Nm": ("hinge_torque_left_Nm", 1.0),
-    "hinge_torque_right_Nm": ("hinge_torque_right_Nm", 1.0),
-    "leg": ("leg", 1.0),
-    "n_atoms": ("n_spheres", 1.0),
-}
 
 
 class LiggghtsError(RuntimeError):

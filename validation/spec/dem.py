@@ -21,6 +21,24 @@ MAX_LEGS = 8
 #: The seeds in.bed gives its particle templates and distribution (a pour seed must differ from each).
 DECK_TEMPLATE_SEEDS = (15485867, 32452843, 32452867)
 
+#: The table in.foot writes, as the runner reads it: deck column -> (DataFrame column, factor to the unit in
+#: its name); part of what shapes an archived run (records.dem_archive).
+TABLE_COLUMNS = {
+    "time_s": ("time_s", 1.0),
+    "path_m": ("displacement_mm", 1e3),
+    "x_m": ("x_mm", 1e3),
+    "theta_left_deg": ("theta_left_deg", 1.0),
+    "theta_right_deg": ("theta_right_deg", 1.0),
+    "force_x_plate_left_N": ("force_x_plate_left_N", 1.0),
+    "force_x_plate_right_N": ("force_x_plate_right_N", 1.0),
+    "force_x_intruder_N": ("force_x_intruder_N", 1.0),
+    "force_x_total_N": ("force_x_total_N", 1.0),
+    "hinge_torque_left_Nm": ("hinge_torque_left_Nm", 1.0),
+    "hinge_torque_right_Nm": ("hinge_torque_right_Nm", 1.0),
+    "leg": ("leg", 1.0),
+    "n_atoms": ("n_spheres", 1.0),
+}
+
 
 def _check(name: str, value, lo, hi, lo_open=False, hi_open=False, unit=""):
     """Raise ValueError naming the parameter and its allowed range."""
