@@ -29,5 +29,7 @@ FMU_DIR = BUILD / "fmu"
 FMU_PATHS = {2: FMU_DIR / "OrigamiBurrower.fmu", 3: FMU_DIR / "OrigamiBurrower_fmi3.fmu"}
 DEM_CACHE = BUILD / "dem-cache"
 DEM_RUN_CACHE = DEM_CACHE / "runs"
-REPORT_CACHE = BUILD / "report-cache"
+#: Results that depend only on their inputs, computed once per state of those inputs and of their code
+#: (validation.records.cache): a cache, safe to delete.
+RESULT_CACHE = BUILD / "result-cache"
 HISTORY_DB = BUILD / "history.sqlite"

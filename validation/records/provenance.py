@@ -125,7 +125,8 @@ RECIPES = {
                             "the coupled burrower's stability and step-convergence study"),
     "calibration": Recipe(("rft_model.dem_fit", "validation.studies.calibration"), (),
                           "the DEM-calibrated force law fitted to the archived calibration runs"),
-    "report-section": Recipe(("reports.scene_report",), (), "a cached section of the report"),
+    "dem-check": Recipe(("validation.studies.dem_check",), (),
+                        "the DEM check of the calibrated law, read off its archived runs (records.cache)"),
 }
 
 
