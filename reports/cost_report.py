@@ -1,6 +1,6 @@
-"""A cost ladder's part of the report (validation.studies.cost, issue 13): error against wall time, log-log, one marker
-per fidelity, each point numbered by its row of the table, the front drawn, and the points' table (cost, error,
-fresh or archived)."""
+"""A cost ladder's part of the report: error against wall time, log-log, one marker per fidelity, each point
+numbered by its row of the table, the front drawn, and the points' table (cost, error, fresh or archived).
+Each panel's errors and front are the scene's metrics (validation.studies.cost.panels)."""
 from __future__ import annotations
 
 import html
@@ -8,9 +8,6 @@ import math
 from pathlib import Path
 
 import matplotlib
-
-from validation.studies import cost
-from validation.studies.cost import pareto_front
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -24,32 +21,21 @@ def _num(v, digits=3, unit=""):
     return f"{v:.{digits}g}" + (f" {unit}" if unit else "")
 
 
-def _axes(metrics: dict):
-    """(label, scalar of a point, error bar of a point) per panel of the ladder's figure."""
-    if metrics["ladder"] == "reversal":
-        return [("resistance: RMS of E against the finest DEM, N", cost.scalar_reversal,
-                 lambda p: (p.get("error_bar") or {}).get("force_rms_N")),
-                ("published points: RMS of E / u_D", cost.scalar_published, lambda p: None)]
-    bar = lambda p: (p.get("error_bar") or {}).get("translation_ratio_pct")     # the seeds' u, where there is one
-    return [("|R_T - published R_T|, points", cost.scalar_burrow, bar),
-            (f"|R_T - R_T of {cost.COUPLED_SCENES[0]}|, points", cost.scalar_burrow_vs_coupled, bar)]
-
-
 def figure(folder: Path, metrics: dict) -> Path:
     """folder/pareto.png: each panel's points by fidelity and its Pareto front."""
-    panels = _axes(metrics)
+    panels = metrics["panels"]
     fig, axes = plt.subplots(1, len(panels), figsize=(6.2 * len(panels), 4.4), squeeze=False)
     pts = metrics["pareto"]
-    for ax, (label, scalar, bar) in zip(axes[0], panels):
+    for ax, panel in zip(axes[0], panels):
+        errors, bars = panel["error"], panel["error_bar"]
         seen, placed = set(), []
-        floor = min((scalar(p) for p in pts if scalar(p)), default=1e-3) / 10
-        for number, p in enumerate(pts, 1):
-            e = scalar(p)
+        floor = min((e for e in errors if e), default=1e-3) / 10
+        for number, (p, e, bar) in enumerate(zip(pts, errors, bars), 1):
             if e is None or not p.get("wall_s"):
                 continue
             m, col = MARKERS.get(p["fidelity"], ("x", "k"))
             shown = max(e, floor)            # an exact zero cannot sit on a log axis
-            ax.errorbar([p["wall_s"]], [shown], yerr=[[0], [bar(p) or 0]] if bar(p) else None, fmt=m, color=col,
+            ax.errorbar([p["wall_s"]], [shown], yerr=[[0], [bar or 0]] if bar else None, fmt=m, color=col,
                         mfc="none" if not p["fresh"] else col, ms=7, capsize=3,
                         label=p["fidelity"] if p["fidelity"] not in seen else None)
             seen.add(p["fidelity"])
@@ -60,12 +46,12 @@ def figure(folder: Path, metrics: dict) -> Path:
             placed.append(at)
             ax.annotate(str(number), (p["wall_s"], shown), fontsize=7, xytext=(5 + 9 * stack, 2),
                         textcoords="offset points")
-        front = [next(p for p in pts if p["setting"] == s) for s in _front(metrics, scalar)]
+        front = [next(i for i, p in enumerate(pts) if p["setting"] == s) for s in panel["front"]]
         if front:
-            ax.step([p["wall_s"] for p in front], [max(scalar(p), floor) for p in front], where="post", color="0.3",
-                    lw=1, ls="--", label="Pareto front")
+            ax.step([pts[i]["wall_s"] for i in front], [max(errors[i], floor) for i in front], where="post",
+                    color="0.3", lw=1, ls="--", label="Pareto front")
         ax.set_xscale("log"); ax.set_yscale("log")
-        ax.set_xlabel("wall time of the run, s (hollow: archived run, its own time)"); ax.set_ylabel(label)
+        ax.set_xlabel("wall time of the run, s (hollow: archived run, its own time)"); ax.set_ylabel(panel["label"])
         ax.grid(alpha=0.3, which="both"); ax.legend(fontsize=7)
     fig.suptitle(f"Cost ladder {metrics['ladder']}: error against wall time")
     fig.tight_layout()
@@ -75,17 +61,15 @@ def figure(folder: Path, metrics: dict) -> Path:
     return out
 
 
-def _front(metrics: dict, scalar) -> list[str]:
-    return pareto_front(metrics["pareto"], scalar)
-
-
 def section(folder: Path, metrics: dict, img) -> str:
     """The ladder's HTML: its figure and its table."""
-    panels = _axes(metrics)
-    head = ["#", "fidelity", "setting", "wall s", "CPU s", "peak MB", "fresh"] + [p[0] for p in panels] + ["note"]
+    panels = metrics["panels"]
+    head = ["#", "fidelity", "setting", "wall s", "CPU s", "peak MB", "fresh"] + [p["label"] for p in panels] + ["note"]
     rows = []
     for number, p in enumerate(metrics["pareto"], 1):
-        errs = "".join(f"<td class='n'>{_num(s(p))}{(' ± ' + _num(b(p), 2)) if b(p) else ''}</td>" for _, s, b in panels)
+        errs = "".join(f"<td class='n'>{_num(pn['error'][number - 1])}"
+                       f"{(' ± ' + _num(pn['error_bar'][number - 1], 2)) if pn['error_bar'][number - 1] else ''}</td>"
+                       for pn in panels)
         fresh = "fresh" if p["fresh"] else ("archived, STALE" if p.get("stale") else "archived")
         rows.append(f"<tr><td class='n'>{number}</td><td>{html.escape(p['fidelity'])}</td><td>{html.escape(p['setting'])}</td>"
                     f"<td class='n'>{_num(p['wall_s'], 4)}</td><td class='n'>{_num(p['cpu_s'], 4)}</td>"
@@ -94,7 +78,7 @@ def section(folder: Path, metrics: dict, img) -> str:
     out = [img(folder / "pareto.png", f"cost ladder {metrics['ladder']}: error against wall time (each point's "
                "number is its row in the table)"),
            "<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>" + "".join(rows) + "</table>"]
-    fronts = [(label, _front(metrics, s)) for label, s, _ in panels]
+    fronts = [(pn["label"], pn["front"]) for pn in panels]
     out.append("<p>" + "; ".join(f"front of {html.escape(label)}: {html.escape(' → '.join(f))}" for label, f in fronts)
                + "</p>")
     if metrics.get("not_on_the_ladder_yet"):

@@ -84,7 +84,7 @@ def dem_reference(scene: Scene, out_dir: Path, progress: bool) -> dict:
 
 def cost_ladder(scene: Scene, out_dir: Path, progress: bool) -> dict:
     """A cost ladder (validation.studies.cost): its points (fresh RFT and FMU runs, archived DEM runs) with cost and
-    error, and the Pareto front; the points' table as pareto.csv."""
+    error, the Pareto front and its figure's panels (cost.panels); the points' table as pareto.csv."""
     t0 = time.perf_counter()
     metrics = cost.ladder(scene.ladder)
     rows = [{"fidelity": p["fidelity"], "setting": p["setting"], "wall_s": p["wall_s"], "cpu_s": p["cpu_s"],
@@ -94,7 +94,7 @@ def cost_ladder(scene: Scene, out_dir: Path, progress: bool) -> dict:
                                     else cost.scalar_burrow(p))} for p in metrics["pareto"]]
     pd.DataFrame(rows).to_csv(out_dir / "pareto.csv", index=False)
     fids = sorted({p["fidelity"] for p in metrics["pareto"]})
-    metrics.update(scene=scene.name, kind="cost", checks=cost.checks(metrics),
+    metrics.update(scene=scene.name, kind="cost", checks=cost.checks(metrics), panels=cost.panels(metrics),
                    per_fidelity={f: {"wall_s": sum(p["wall_s"] for p in metrics["pareto"] if p["fidelity"] == f),
                                      **({"cached": 1, "run_wall_s": sum(p["wall_s"] for p in metrics["pareto"]
                                                                          if p["fidelity"] == f)}

@@ -1,5 +1,5 @@
 """What accuracy costs in time: one scene at every fidelity and setting, each point's cost beside its error,
-and the Pareto front (issue 13).
+and the Pareto front.
 
 Two ladders, each a scene of kind "cost":
 
@@ -285,7 +285,7 @@ STABILITY_SCATTER_FACTOR = 2.0
 
 def hinge_stability(summary: dict, archive: Path, floor_theta_deg: float | None) -> dict:
     """The library-loop hinge at each coupling interval of the ladder against the deck hinge at the same
-    grain (issue 13, item 4): RMS differences of angle and resistance, its wall time as a ratio, and whether
+    grain: RMS differences of angle and resistance, its wall time as a ratio, and whether
     it stays within the tolerance; the default interval's margin to the largest stable one."""
     planned = {c.name: c for c in plans.plan("all")}
     lib = [c for c in planned.values() if c.study == "ladder" and c.scene.hinge != "deck"]
@@ -373,7 +373,7 @@ def burrow_ladder() -> dict:
         points.append(_burrow_point("rft", label, r, ref))
         if dm:
             points[-1]["note"] = (f"d_m {dm:g} mm is the shipped mobilised scene's round value, from neither DEM nor an "
-                                  "R_T: no single d_m meets the robot's R_T at both strokes (issue 10), so this "
+                                  "R_T: no single d_m meets the robot's R_T at both strokes, so this "
                                   "point's closeness at 30 mm is not a prediction; the calibrated law's is")
     for k in FMU_STEPS_PER_PERIOD:
         r = run_fresh({"ladder": "burrow-30mm", "fidelity": "fmu", "steps_per_period": k})
@@ -471,6 +471,22 @@ def pareto_front(points: list[dict], scalar) -> list[str]:
             front.append(setting)
             best = err
     return front
+
+
+def panels(metrics: dict) -> list[dict]:
+    """The ladder's figure, one entry per panel: its axis label, each point's error and error bar (None where
+    it has none; the bar is the seeds' u) and the settings on its Pareto front, in the points' order."""
+    pts = metrics["pareto"]
+    if metrics["ladder"] == "reversal":
+        axes = [("resistance: RMS of E against the finest DEM, N", scalar_reversal,
+                 lambda p: (p.get("error_bar") or {}).get("force_rms_N")),
+                ("published points: RMS of E / u_D", scalar_published, lambda p: None)]
+    else:
+        bar = lambda p: (p.get("error_bar") or {}).get("translation_ratio_pct")
+        axes = [("|R_T - published R_T|, points", scalar_burrow, bar),
+                (f"|R_T - R_T of {COUPLED_SCENES[0]}|, points", scalar_burrow_vs_coupled, bar)]
+    return [{"label": label, "error": [scalar(p) for p in pts], "error_bar": [bar(p) for p in pts],
+             "front": pareto_front(pts, scalar)} for label, scalar, bar in axes]
 
 
 def checks(metrics: dict) -> dict:
