@@ -1,9 +1,9 @@
 """The DEM reference set's section of the report: the reference facts beside the experiment, the gap-to-grain
-and grain-size studies, the cost of each trick, theta(x) of every seed.  It only plots and tabulates what
-validation.studies.dem_reference computed (validation/reference-data/dem/summary.json); figures are embedded.
+and grain-size studies, the cost of each trick, theta(x) of every pour, as the dem_reference scene summarised
+the archive (validation.job.kinds.dem_reference); and README.md's generated DEM tables.
 
-  python -m reports.dem_reference [--archive DIR] [--out build/dem-reference-report/index.html]
-  python -m reports.dem_reference --readme     # rewrite README.md's generated DEM tables from the summary
+  python -m reports.dem_reference [--scene DIR] [--out build/dem-reference-report/index.html]
+  python -m reports.dem_reference --readme     # rewrite README.md's generated DEM tables from the archive
 """
 from __future__ import annotations
 
@@ -19,17 +19,16 @@ from pathlib import Path
 import matplotlib
 
 from rft_model.references import published
-from validation.records import dem_archive
-from validation.spec import plans
+from validation.paths import BUILD, DEM_ARCHIVE, README
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from rft_model.readme_block import ReadmeBlock  # noqa: E402
 
-REPO = Path(__file__).resolve().parents[1]
-ARCHIVE = REPO / "validation" / "reference-data" / "dem"
-README = REPO / "README.md"
+ARCHIVE = DEM_ARCHIVE
+#: The dem_reference scene's folder of `python -m validation run` into its default output folder.
+SCENE_FOLDER = BUILD / "validate" / "scenes" / "dem_reference"
 README_BLOCK = ReadmeBlock("dem-reference-table")
 
 
@@ -113,22 +112,20 @@ def _fig_grain(study: dict) -> str | None:
     return _png(fig)
 
 
-def _fig_theta(archive: Path, summary: dict) -> str | None:
-    planned = {c.name: c for c in plans.plan("all")}
-    cases = [c for c in summary["cases"] if c["reference"]]
-    if not cases:
+def _fig_theta(theta: list[dict]) -> str | None:
+    """theta(x) of every pour of the reference cases, each leg from its start (theta: what
+    validation.studies.dem_reference.theta_histories wrote)."""
+    if not theta:
         return None
     fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
-    for ax, leg, title in ((axes[0], 0, "opening leg (dragged in -x)"), (axes[1], 1, "closing leg (back, +x)")):
-        for i, c in enumerate(cases):
+    for ax, leg, title in ((axes[0], "0", "opening leg (dragged in -x)"), (axes[1], "1", "closing leg (back, +x)")):
+        for i, c in enumerate(theta):
             for run in c["runs"]:
-                df = dem_archive.read_archived_table(dem_archive.run_dir(archive, planned[c["name"]], run["seed"]))
-                part = df[df["leg"] == leg]
-                if part.empty:
+                part = run["legs"].get(leg)
+                if part is None:
                     continue
-                x = part["displacement_mm"] - part["displacement_mm"].iloc[0]
-                ax.plot(x, 0.5 * (part["theta_left_deg"] + part["theta_right_deg"]), color=f"C{i}", lw=0.9,
-                        alpha=0.7, label=c["design"] if run is c["runs"][0] else None)
+                ax.plot(part["x_mm"], part["theta_deg"], color=f"C{i}", lw=0.9, alpha=0.7,
+                        label=c["design"] if run is c["runs"][0] else None)
         ax.set_title(title, fontsize=9); ax.set_xlabel("displacement in the leg, mm"); ax.set_ylabel("theta, deg")
         ax.grid(alpha=0.3); ax.legend(fontsize=8)
     fig.suptitle("Reference set: mean plate angle of every pour (buried at the experiments' depth)")
@@ -136,8 +133,8 @@ def _fig_theta(archive: Path, summary: dict) -> str | None:
     return _png(fig)
 
 
-def section(summary: dict, archive: Path = ARCHIVE) -> str:
-    """The HTML section (figures embedded)."""
+def section(summary: dict, theta: list[dict]) -> str:
+    """The HTML section (figures embedded) of the reference set's summary and its pours' theta(x)."""
     out = ["<section id='dem-reference'><h2>DEM reference set (LIGGGHTS)</h2>",
            "<p>Archived runs of <code>make dem-reference</code> (validation/reference-data/dem). u_num is the DEM's "
            "numerical uncertainty: the seed scatter of its mean (its standard error), combined with the grain-size "
@@ -178,7 +175,7 @@ def section(summary: dict, archive: Path = ARCHIVE) -> str:
             f"<td>{_mean_sd(f.get('packing_fraction'))}</td><td>{c['n_spheres']} ({c['n_active']})</td>"
             f"<td>{_mean_sd(c['wall_s'])}</td></tr>")
     out.append("</table>")
-    for fig, alt in ((_fig_theta(archive, summary), "theta(x) of every pour of the reference cases"),
+    for fig, alt in ((_fig_theta(theta), "theta(x) of every pour of the reference cases"),
                      (_fig_gap(summary.get("gap_study", []), summary),
                       "closed angle and closing distance against the ratio of joint gap to grain size"),
                      (_fig_grain(summary.get("grain_study", {})), "opening, closing, closed angle and the "
@@ -212,7 +209,7 @@ def section(summary: dict, archive: Path = ARCHIVE) -> str:
         out.append("</table>")
     cal = [c for c in summary["cases"] if c["study"] == "calibration"]
     if cal:
-        out.append("<h3>Calibration runs (reversal physics, issue 10)</h3><p>Locked feet: the steady resistance "
+        out.append("<h3>Calibration runs (reversal physics)</h3><p>Locked feet: the steady resistance "
                    "in fresh grains in each direction. The reversal matrix's tables feed rft_model's calibrated "
                    "law.</p><table><tr><th>case</th><th>seeds</th><th>theta, deg</th><th>anchoring, N</th>"
                    "<th>penetrating, N</th><th>wall s per run</th></tr>")
@@ -284,7 +281,7 @@ def readme_tables(summary: dict) -> str:
                           "end force error, N", "seed sd"], rows)
     cal = [c for c in summary["cases"] if c["study"] == "calibration"]
     if cal:
-        out += ["", "Calibration runs (issue 10; locked feet: steady resistance in fresh grains, N):", ""]
+        out += ["", "Calibration runs (locked feet: steady resistance in fresh grains, N):", ""]
         rows = [[c["name"], f"{c['n_seeds']}/{c['n_seeds_planned']}", _md_mean_sd(c["facts"].get("theta_locked_deg")),
                  _md_mean_sd(c["facts"].get("force_anchoring_steady_N")),
                  _md_mean_sd(c["facts"].get("force_penetrating_steady_N")), _md_mean_sd(c["wall_s"], 4)]
@@ -305,15 +302,19 @@ def update_readme(summary: dict, readme: Path = README) -> bool:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m reports.dem_reference", description=__doc__.splitlines()[0])
-    p.add_argument("--archive", default=str(ARCHIVE))
-    p.add_argument("--out", default=str(REPO / "build" / "dem-reference-report" / "index.html"))
+    p.add_argument("--scene", default=str(SCENE_FOLDER),
+                   help="a validation run's dem_reference scene folder (python -m validation run dem_reference)")
+    p.add_argument("--archive", default=str(ARCHIVE), help="the archive whose summary --readme reads")
+    p.add_argument("--out", default=str(BUILD / "dem-reference-report" / "index.html"))
     p.add_argument("--readme", action="store_true", help="rewrite README.md's generated DEM tables instead")
     args = p.parse_args(argv)
-    path = Path(args.archive) / "summary.json"
+    path = Path(args.archive) / "summary.json" if args.readme else Path(args.scene) / "dem_reference_summary.json"
     try:
         summary = json.loads(path.read_text())
+        theta = [] if args.readme else json.loads((Path(args.scene) / "dem_reference_theta.json").read_text())
     except (OSError, ValueError) as exc:
-        print(f"error: {path}: no readable DEM reference summary ({exc}); run make dem-reference", file=sys.stderr)
+        print(f"error: {path}: no readable DEM reference summary ({exc}); run make dem-reference, then "
+              "python -m validation run dem_reference", file=sys.stderr)
         return 2
     if args.readme:
         print(f"{README}: {'rewritten' if update_readme(summary) else 'unchanged'}")
@@ -321,7 +322,7 @@ def main(argv=None) -> int:
     page = ("<!doctype html><html><head><meta charset='utf-8'><title>DEM reference set</title><style>"
             "body{font-family:sans-serif;margin:2em;max-width:1200px} table{border-collapse:collapse;font-size:13px}"
             "td,th{border:1px solid #ccc;padding:3px 6px} .warn{color:#a00}</style></head><body>"
-            + section(summary, Path(args.archive)) + "</body></html>")
+            + section(summary, theta) + "</body></html>")
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_suffix(".tmp")

@@ -3,6 +3,7 @@ and F(x) of every fidelity against every reference, the loading reversal zoomed,
 burrower, the DEM check's histories."""
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import matplotlib
@@ -184,8 +185,11 @@ def write_figures(root: Path, summary: dict):
         if e["status"] == "error":
             continue
         m = e["metrics"]
-        if e["kind"] == "dem-reference":
-            continue                      # its figures are the archived reference set's section
+        if e["kind"] == "dem-reference":          # the reference set's figures are drawn in its section
+            check = json.loads((folder / "dem_check.json").read_text()) if (folder / "dem_check.json").exists() else {}
+            if check.get("histories"):
+                fig_dem_check(folder / "dem_check.png", check["histories"])
+            continue
         if e["kind"] == "cost":
             cost_report.figure(folder, m)
             continue
@@ -204,19 +208,21 @@ def write_figures(root: Path, summary: dict):
 
 
 def fig_dem_check(path: Path, hist: dict):
-    """The DEM check's histories along the travelled path: every seed's DEM foot pair against both laws on
-    the same legs; a dotted line at each reversal, the leg's mode above it."""
+    """The DEM check's histories along the travelled path (validation.studies.dem_check.histories): every
+    seed's DEM foot pair against both laws on the same legs; a dotted line at each reversal, its mode above."""
     fig, (a, b) = plt.subplots(2, 1, figsize=(9, 6.2), sharex=True)
     for j, (seed, rows) in enumerate(hist["dem"].items()):
         for k, r in enumerate(rows):
             lab = "DEM, each seed" if (j == 0 and k == 0) else None
-            a.plot(r["path_m"] * 1e3, r["r_N"], color="C3", lw=0.7, alpha=0.6, label=lab)
-            b.plot(r["path_m"] * 1e3, np.degrees(r["theta_rad"]), color="C3", lw=0.7, alpha=0.6, label=lab)
+            path_mm = np.asarray(r["path_m"]) * 1e3
+            a.plot(path_mm, r["r_N"], color="C3", lw=0.7, alpha=0.6, label=lab)
+            b.plot(path_mm, np.degrees(r["theta_rad"]), color="C3", lw=0.7, alpha=0.6, label=lab)
     for law, style in (("dem-calibrated", dict(color="C0", lw=1.8)), ("paper", dict(color="k", lw=1.2, ls="--"))):
         for k, r in enumerate(hist["laws"][law]):
             lab = f"law {law}" if k == 0 else None
-            a.plot(r["path_m"] * 1e3, r["r_N"], label=lab, **style)
-            b.plot(r["path_m"] * 1e3, np.degrees(r["theta_rad"]), label=lab, **style)
+            path_mm = np.asarray(r["path_m"]) * 1e3
+            a.plot(path_mm, r["r_N"], label=lab, **style)
+            b.plot(path_mm, np.degrees(r["theta_rad"]), label=lab, **style)
     modes = [r["mode"] for r in hist["laws"]["dem-calibrated"]]
     for x0, mode in zip(hist["travel_m"], modes):
         for ax in (a, b):

@@ -1,19 +1,20 @@
-"""The validation report: one self-contained index.html read from summary.json and the scene folders.
-
-Verdicts first (each scene's status and its gates), then provenance and each key figure's trend, then
-every scene: theta(x) and F(x) of every fidelity beside every reference (the paper's published points with
-their tolerances, a lab's data sets), the loading reversal zoomed with E = S - D shaded, and tables with
-units; last the published points with their sentences.  Figures are PNGs embedded as data URIs, so the
-page is whole when moved alone and needs no network.  It plots and lays out what validation computed; it
-computes nothing of its own.
-"""
+"""The validation report's page: one self-contained index.html from summary.json and the scene folders:
+verdicts and gates first, then provenance, each key figure's trend, every scene's section and the published
+points with their sentences.  Figures are embedded as data URIs, so the page needs nothing outside itself;
+it lays out what the job wrote and computes nothing."""
 from __future__ import annotations
 
 import html
 from pathlib import Path
 
 from .cells import EXIT_TEXT, KIND_LABEL, STATUS_TEXT, cell, num, table
-from .sections import dem_check_section, dem_reference_section, hybrid_archive_section, scene_section
+from .sections import (
+    dem_check_section,
+    dem_reference_folder,
+    dem_reference_section,
+    hybrid_archive_section,
+    scene_section,
+)
 from .tables import gate_rows, trend_svg
 
 
@@ -91,8 +92,10 @@ def write_index(root: Path, summary: dict):
             f"{html.escape(EXIT_TEXT.get(exit_status, ''))}.</b> "
             + ", ".join(f"{n} {STATUS_TEXT.get(s, s)}" for s, n in sorted(counts.items())) + " of "
             f"{len(scenes)} scenes; {html.escape(num(summary.get('wall_s'), 3, 's'))}.</p>")
-    sections = ("".join(scene_section(root, n, e) for n, e in scenes.items()) + dem_reference_section()
-                + dem_check_section(root) + hybrid_archive_section())
+    archive = dem_reference_folder(root, summary)          # the DEM archive's sections, as its scene wrote them
+    sections = ("".join(scene_section(root, n, e) for n, e in scenes.items())
+                + (dem_reference_section(archive) + dem_check_section(archive) if archive else "")
+                + hybrid_archive_section())
     page = f"""<!doctype html><html lang="en"><head><meta charset="utf-8">
 <title>Burrower validation report: {html.escape(str(summary.get('suite', '')))}</title><style>{CSS}</style></head><body>
 <h1>Burrower validation report: suite {html.escape(str(summary.get('suite', '')))}</h1>

@@ -2,24 +2,19 @@
 sections (the DEM reference set, the DEM check of the calibrated law, the archived coupled runs)."""
 from __future__ import annotations
 
-import base64
-import hashlib
 import html
-import io
 import json
-import os
 from pathlib import Path
 
 import pandas as pd
 
 from rft_model import prediction
+from validation.analysis.compare import REVERSAL_WINDOW_MM
 from validation.records import hybrid_archive
 from validation.spec import plans
-from validation.studies import dem_check as check
 
 from . import cost_report, dem_reference
 from .cells import FIDELITY_NAMES, KIND_LABEL, STATUS_TEXT, cell, img, num, table, text_cell
-from .figures import fig_dem_check
 from .tables import hybrid_tables, lab_table, per_leg_table, published_table, reversal_table
 
 
@@ -66,7 +61,7 @@ def _rft_section(folder: Path, m: dict) -> str:
 
 
 def _prediction_section(m: dict) -> str:
-    """The prediction table of issue 10, item 5, as the scene's metrics hold it (rft_model.prediction made
+    """The prediction table, as the scene's metrics hold it (rft_model.prediction made
     it; the README shows the same cells)."""
     block = m.get("prediction_table")
     if not block:
@@ -75,7 +70,7 @@ def _prediction_section(m: dict) -> str:
     head, rows = prediction.grid(pred)
     ohead, orows = prediction.ordering_grid(pred)
     tr = lambda r: "<tr>" + "".join(text_cell(c) for c in r) + "</tr>"
-    return ("<h4>The prediction table (issue 10, item 5): R_T from every force law beside the paper</h4>"
+    return ("<h4>The prediction table: R_T from every force law beside the paper</h4>"
             f"<p>{html.escape(prediction.intro(pred))}</p>" + table(head, [tr(r) for r in rows])
             + f"<p>{html.escape(prediction.ORDERING_INTRO)}</p>" + table(ohead, [tr(r) for r in orows]))
 
@@ -95,7 +90,7 @@ def _effects_table(folder: Path) -> str:
                     + cell(100 * r.translation_ratio_paper_window, 3, "%", note or "not computed")
                     + cell(100 * r.translation_ratio_u, 2, "%", note or "no seeds")
                     + cell(100 * r.paper_translation_ratio, 3, "%") + "</tr>")
-    return ("<h4>R_T of 45-FJ with the optional effects (issue 10): series compliance (a stated band, the paper "
+    return ("<h4>R_T of 45-FJ with the optional effects: series compliance (a stated band, the paper "
             "gives no stiffness), the paper's cycle window from rest, the DEM-calibrated law</h4>"
             + table(["law", "stroke", "compliance per pair", "R_T periodic", "R_T cycles 1-8 from rest",
                       "u (seeds)", "robot (Sec. 4.3)"], rows))
@@ -184,110 +179,76 @@ def hybrid_archive_section() -> str:
                       "R_T paper", "wall time", "slip of the anchoring pair, each half-stroke", "commit"], rows) + "</section>")
 
 
-def _dem_check_parts() -> tuple[str, bytes | None]:
-    """The DEM check's section without its closing tag, and its figure's PNG (None until it has run)."""
+DEM_CHECK_ALT = ("DEM check: force and angle histories of every seed against the calibrated and the paper law on "
+                 "the same legs")
 
-    res = check.analyse()
+
+def dem_reference_folder(root: Path, summary: dict) -> Path | None:
+    """The folder of the run's dem-reference scene, which holds what the archive sections show, or None."""
+    for name, e in summary["scenes"].items():
+        if e["kind"] == "dem-reference" and e["status"] != "error":
+            return Path(root) / "scenes" / name
+    return None
+
+
+def dem_check_section(folder: Path) -> str:
+    """The DEM check of the calibrated law as the dem-reference scene wrote it (folder/dem_check.json, from
+    validation.studies.dem_check.result) with its figure; "not run yet" until its runs are archived."""
+    path = folder / "dem_check.json"
+    if not path.exists():
+        return ""
+    data = json.loads(path.read_text())
+    res = data["analysis"]
     head = "<section id=\"dem-check\" class=\"scene\"><h3>DEM check of the calibrated law</h3>"
     about = (f"<p>One DEM foot pair driven through the legs the DEM-calibrated model predicts for the "
              f"{plans.CHECK_PAIR} pair of {plans.CHECK_DESIGN} at a {plans.CHECK_STROKE_MM:g} mm stroke over "
              f"{plans.CHECK_CYCLES} cycles; E = S - D of the resistance and the angle, S the law (calibrated or "
              f"the paper's) on the same legs from rest, D the DEM, in each window of "
-             f"{check.REVERSAL_WINDOW_MM:g} mm after a reversal (clipped to the leg; the leg length is the "
+             f"{REVERSAL_WINDOW_MM:g} mm after a reversal (clipped to the leg; the leg length is the "
              f"DEM's, first seed). Both laws move the foot by the paper's kinematics theta(x), so their angle E is "
              f"the same.</p>")
     if res["status"] != "done":
-        return head + about + f"<p><b>Not run yet</b>: {html.escape(res['note'])}.</p>", None
+        return head + about + f"<p><b>Not run yet</b>: {html.escape(res['note'])}.</p></section>"
     rows = []
-    for r in check.as_frame(res).itertuples():
-        rows.append("<tr>" + text_cell(r.law) + text_cell(f"{r.leg} ({r.kind}, {r.mode})")
-                    + f"<td class=\"n\">{r.leg_mm:.1f} mm</td><td class=\"n\">{r.window_mm:.1f} mm</td>"
-                    + cell(r.force_N_E_at_reversal_mean, 3, "N")
-                    + cell(r.force_N_mean_E_in_window_mean, 3, "N") + cell(r.force_N_mean_E_in_window_sd, 2, "N", "one seed")
-                    + cell(r.theta_deg_mean_E_in_window_mean, 3, "deg")
-                    + cell(r.theta_deg_mean_E_in_window_sd, 2, "deg", "one seed") + "</tr>")
+    for law, legs_ in res["legs"].items():
+        for r in legs_:
+            f, th = r["force_N"], r["theta_deg"]
+            rows.append("<tr>" + text_cell(law) + text_cell(f"{r['leg']} ({r['kind']}, {r['mode']})")
+                        + f"<td class=\"n\">{r['leg_mm']:.1f} mm</td><td class=\"n\">{r['window_mm']:.1f} mm</td>"
+                        + cell(f["E_at_reversal"]["mean"], 3, "N")
+                        + cell(f["mean_E_in_window"]["mean"], 3, "N") + cell(f["mean_E_in_window"]["sd"], 2, "N", "one seed")
+                        + cell(th["mean_E_in_window"]["mean"], 3, "deg")
+                        + cell(th["mean_E_in_window"]["sd"], 2, "deg", "one seed") + "</tr>")
     legs = ", ".join(f"{x * 1e3:.1f}" for x in res["motion"]["legs_m"])
-    png = io.BytesIO()
-    fig_dem_check(png, check.histories())
     closer = ("<p>Mean |E| of the force over the reversal windows (legs 1 on): "
-              + "; ".join(f"{html.escape(law)} {html.escape(num(v, 3, 'N'))}" for law, v in check.mean_abs_force_E(res).items())
+              + "; ".join(f"{html.escape(law)} {html.escape(num(v, 3, 'N'))}" for law, v in data["mean_abs_force_E_N"].items())
               + ".</p>")
-    sens = check.kinematics_sensitivity()
     sens_rows = ["<tr>" + text_cell(r["kinematics"]) + cell(r["theta_min_deg"], 3, "deg")
                  + cell(r["opening_distance_mm"], 3, "mm") + cell(r["closing_distance_mm"], 3, "mm")
                  + cell(r["stroke_mm"], 3, "mm") + cell(100 * r["translation_ratio"], 3, "%")
                  + cell(None if r["translation_ratio_u"] is None else 100 * r["translation_ratio_u"], 2, "%", "one seed")
-                 + "</tr>" for r in sens]
+                 + "</tr>" for r in data["kinematics_sensitivity"]]
     closer += ("<p>R_T of 45-FJ with the calibrated law on the experiment's kinematics (the prediction table's) and "
                "on the DEM reference's own (the foot the calibration's forces were measured on):</p>"
                + table(["kinematics", "theta_min", "opening distance", "closing distance", "stroke", "R_T (periodic)",
-                         "u over seeds"], sens_rows))
+                        "u over seeds"], sens_rows))
     return (head + about + f"<p>Case {html.escape(res['case'])}: legs {html.escape(legs)} mm from "
             f"{html.escape(num(res['motion']['theta_start_deg'], 3, 'deg'))}; seeds "
             f"{len(res['seeds'])} of {res['seeds_planned']}; calibration {html.escape(str(res['calibration_archive_digest']))}.</p>"
             + table(["law", "leg", "leg length", "window", "E force at the reversal", "mean E force in window",
-                      "sd over seeds", "mean E angle in window", "sd over seeds"], rows) + closer), png.getvalue()
+                     "sd over seeds", "mean E angle in window", "sd over seeds"], rows) + closer
+            + img(folder / "dem_check.png", DEM_CHECK_ALT) + "</section>")
 
 
-REPO = Path(__file__).resolve().parents[1]
-#: A cache, not data: each archive section of the report as computed from its inputs and code (keyed by the
-#: sha256 of their bytes), so that every report after the first costs a file read, not seconds of re-analysis
-#: and figures; safe to delete.
-REPORT_CACHE = REPO / "build" / "report-cache"
-#: The code every cached section depends on, besides its own inputs (globs under the repository).
-SECTION_CODE = ("rft_model/*.py", "validation/compare.py", "validation/dem/*.py", "reports/*.py", "liggghts_inputs/*")
-
-
-def _cached_section(name: str, inputs: list[Path], compute) -> tuple[str, bytes | None]:
-    """compute() -> (html, png or None), once per state of inputs and SECTION_CODE (REPORT_CACHE/name.json)."""
-    h = hashlib.sha256()
-    code = sorted(p for g in SECTION_CODE for p in REPO.glob(g) if p.is_file())
-    for p in code + list(inputs):
-        h.update(str(Path(p).resolve()).encode())
-        h.update(p.read_bytes() if p.exists() else b"absent")
-    key = h.hexdigest()
-    path = REPORT_CACHE / f"{name}.json"
-    try:
-        cached = json.loads(path.read_text())
-    except (OSError, ValueError):
-        cached = {}
-    if cached.get("key") == key:
-        return cached["html"], (base64.b64decode(cached["png"]) if cached.get("png") else None)
-    text, png = compute()
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-        tmp.write_text(json.dumps({"key": key, "html": text,
-                                   "png": base64.b64encode(png).decode("ascii") if png else None}))
-        os.replace(tmp, path)
-    except OSError:
-        pass                                         # a read-only tree: the section is still right, only slower
-    return text, png
-
-
-def dem_check_section(root: Path | None = None) -> str:
-    """Issue 10, item 4: the DEM check of the calibrated law (validation.studies.dem_check), from the archive; it
-    says "not run yet" until its runs are archived.  With root, its figure is written there.  Computed once
-    per state of its inputs and code (_cached_section)."""
-    text, png = _cached_section("dem-check", check.inputs(), _dem_check_parts)
-    fig = ""
-    if root is not None and png:
-        (Path(root) / "dem_check.png").write_bytes(png)
-        fig = img(Path(root) / "dem_check.png", "DEM check: force and angle histories of every seed against "
-                   "the calibrated and the paper law on the same legs")
-    return text + fig + "</section>"
-
-
-def dem_reference_section() -> str:
-    """The archived DEM reference set (validation/reference-data/dem), when it holds cases: read, not rerun
-    (computed once per state of the archive and the code, _cached_section)."""
-
-    def compute():
-        try:
-            summary = json.loads((dem_reference.ARCHIVE / "summary.json").read_text())
-        except (OSError, ValueError):
-            return "", None
-        if not summary.get("cases"):
-            return "", None
-        return "<section id=\"dem-reference\" class=\"scene\">" + dem_reference.section(summary, dem_reference.ARCHIVE) + "</section>", None
-    return _cached_section("dem-reference", sorted(p for p in Path(dem_reference.ARCHIVE).rglob("*") if p.is_file()), compute)[0]
+def dem_reference_section(folder: Path) -> str:
+    """The archived DEM reference set as the dem-reference scene summarised it (folder/
+    dem_reference_summary.json, every reference pour's theta(x) in dem_reference_theta.json), when it holds
+    cases."""
+    path = folder / "dem_reference_summary.json"
+    if not path.exists():
+        return ""
+    summary = json.loads(path.read_text())
+    if not summary.get("cases"):
+        return ""
+    theta = json.loads((folder / "dem_reference_theta.json").read_text())
+    return "<section id=\"dem-reference\" class=\"scene\">" + dem_reference.section(summary, theta) + "</section>"

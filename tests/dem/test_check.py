@@ -1,4 +1,4 @@
-"""Issue 10, item 4: the DEM check of the calibrated law (validation.studies.dem_check), defined, not run here.
+"""The DEM check of the calibrated law (validation.studies.dem_check), defined, not run here.
 
 The analysis is held to SYNTHETIC runs (tests/support/synthetic_dem.py; not DEM): tables made of the calibrated
 law's own history on the predicted legs (so E must vanish for it), one seed with a known offset in one
@@ -20,7 +20,6 @@ from tests.support import synthetic_dem as S
 from rft_model.dem_law import CALIBRATION_FILE
 from validation.studies import dem_check as C
 from validation.studies import dem_reference as R
-from validation.spec import plans
 from validation.spec import plans
 
 REPO = Path(__file__).resolve().parents[2]
@@ -97,7 +96,7 @@ def test_histories_lay_the_legs_end_to_end_and_the_generating_law_meets_the_synt
         assert dem_leg["theta_rad"][-1] == pytest.approx(law_leg["theta_rad"][-1], abs=1e-9)
     assert C.histories(tmp_path / "none", calibration=FIX) == {}
     from reports.figures import fig_dem_check
-    fig_dem_check(tmp_path / "check.png", h)
+    fig_dem_check(tmp_path / "check.png", json.loads(json.dumps(C._as_lists(h))))        # as dem_check.json holds it
     assert (tmp_path / "check.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
@@ -136,22 +135,18 @@ def test_kinematics_sensitivity_maps_the_dem_facts_into_the_design_in_si():
         C.dem_kinematics_design({"experiment_comparison": []})
 
 
-def test_the_reports_dem_check_section_is_computed_once_per_state_of_its_inputs(tmp_path, monkeypatch):
-    """The report caches the section by the sha256 of its inputs and code: a second report reads it, a changed
-    input or a cache written for other inputs recomputes it.  (The section's content is the stub here.)"""
-    from reports import sections as R
+def test_the_checks_result_is_computed_once_per_state_of_its_inputs(tmp_path, monkeypatch):
+    """dem_check.result goes through the one cache (validation.records.cache): a second call reads it, a
+    changed input computes it again.  (The result is a stub here.)"""
+    from validation.records import cache
     calls = []
-    monkeypatch.setattr(R, "_dem_check_parts", lambda: (calls.append(1), ("<section>stub", b"png-bytes"))[1])
-    monkeypatch.setattr(R, "REPORT_CACHE", tmp_path / "cache")
+    monkeypatch.setattr(cache, "FOLDER", tmp_path / "cache")
+    monkeypatch.setattr(C, "_result", lambda: (calls.append(1), {"analysis": {"status": "stub", "seeds": (1, 2)}})[1])
     data = tmp_path / "table.csv.gz"
     data.write_bytes(b"1")
     monkeypatch.setattr(C, "inputs", lambda runs=None: [data])
-    first = R.dem_check_section(tmp_path)
-    assert first.startswith("<section>stub") and first.endswith("</section>") and len(calls) == 1
-    assert (tmp_path / "dem_check.png").read_bytes() == b"png-bytes"
-    assert R.dem_check_section(tmp_path) == first and len(calls) == 1          # read from the cache
+    first = C.result()
+    assert first == {"analysis": {"status": "stub", "seeds": [1, 2]}} and len(calls) == 1      # strict JSON
+    assert C.result() == first and len(calls) == 1                                             # read back
     data.write_bytes(b"2")
-    R.dem_check_section(tmp_path)
-    assert len(calls) == 2                                                      # an input changed
-    (R.REPORT_CACHE / "dem-check.json").write_text(json.dumps({"key": "0" * 64, "html": "<section>other", "png": None}))
-    assert R.dem_check_section(None) == "<section>stub</section>" and len(calls) == 3
+    assert C.result() == first and len(calls) == 2                                             # an input changed

@@ -2,7 +2,6 @@
 metrics (everything its gates and the report read).  The registry KINDS is the one place a kind is named."""
 from __future__ import annotations
 
-import json
 import math
 import time
 from pathlib import Path
@@ -18,7 +17,8 @@ from validation.records.atomic import write_json
 from validation.run import coupled
 from validation.run import fidelities as runners
 from validation.spec.scenes import Scene
-from validation.studies import cost
+from validation.studies import cost, dem_check
+from validation.studies import dem_reference as dem_reference_study
 from validation.studies import rft_predictions as rp
 
 #: The runner of each (kind, fidelity) of the fidelity scenes (foot-drag, burrow).
@@ -71,13 +71,21 @@ def dem_reference(scene: Scene, out_dir: Path, progress: bool) -> dict:
     """The archived DEM reference set (validation/reference-data/dem, built by make dem-reference), read
     without rerunning LIGGGHTS: its facts recomputed from the archived tables by today's analysis code, the
     comparison with the experiment, and how many archived runs are stale (their decks or parameters changed).
-    The DEM fidelity counts as cached, with the archived runs' own wall time."""
+    Beside it, what the report draws of the archive: every reference pour's theta(x)
+    (dem_reference_theta.json) and the DEM check of the calibrated law (dem_check.json).  The DEM fidelity
+    counts as cached, with the archived runs' own wall time."""
     t0 = time.perf_counter()
     summary = dem_archive.summarise(dem_archive.ARCHIVE_DIR)
-    (out_dir / "dem_reference_summary.json").write_text(json.dumps(summary, indent=1))
+    write_json(out_dir / "dem_reference_summary.json", summary)
+    write_json(out_dir / "dem_reference_theta.json", dem_reference_study.theta_histories(summary))
+    check = dem_check.result()
+    write_json(out_dir / "dem_check.json", check)
     metrics = dem_facts.harness_metrics(summary)
     run_wall = sum(r["provenance"]["wall_s"] for c in summary["cases"] for r in c["runs"])
     metrics.update(scene="dem_reference", kind="dem-reference",
+                   dem_check={"status": check["analysis"]["status"], "case": check["analysis"].get("case"),
+                              "seeds": len(check["analysis"].get("seeds", [])),
+                              "mean_abs_force_E_N": check.get("mean_abs_force_E_N")},
                    per_fidelity={"dem": {"wall_s": time.perf_counter() - t0, "cached": 1, "run_wall_s": run_wall}})
     return metrics
 

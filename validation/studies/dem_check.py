@@ -1,4 +1,4 @@
-"""Item 4 of issue 10: the DEM check of the calibrated law.  One DEM foot pair is driven through the legs
+"""The DEM check of the calibrated law.  One DEM foot pair is driven through the legs
 that the DEM-calibrated model predicts for a pair of 45-FJ at a 30 mm stroke over its last three periodic
 cycles (``python -m rft_model pair-motion --law dem-calibrated --stroke-mm 30 --cycles 3``: push forward,
 slip back), and its force and angle histories are compared with the calibrated law's and the paper law's
@@ -44,6 +44,7 @@ from rft_model.readme_block import ReadmeBlock, ReadmeBlockMissing
 from rft_model.references import paper_period_s
 from validation.analysis.compare import REVERSAL_WINDOW_MM, align, reversal_discrepancy
 from validation.paths import README
+from validation.records import cache
 from validation.records.dem_archive import ARCHIVE_DIR
 from validation.spec.plans import (
     CHECK_CASE,
@@ -244,6 +245,31 @@ def kinematics_sensitivity(calibration: dict | None = None, summary: dict | None
                         "opening_distance_mm": d.opening_distance_m * 1e3, "closing_distance_mm": d.closing_distance_m * 1e3,
                         "translation_ratio": r.translation_ratio, "translation_ratio_u": u["translation_ratio_u"]})
     return out
+
+
+def _as_lists(hist: dict) -> dict:
+    """histories() with its arrays as lists (strict JSON)."""
+    if not hist:
+        return {}
+    legs_ = lambda rows: [{k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in r.items()} for r in rows]
+    return dict(hist, dem={str(s): legs_(rows) for s, rows in hist["dem"].items()},
+                laws={law: legs_(rows) for law, rows in hist["laws"].items()})
+
+
+def _result() -> dict:
+    res = analyse()
+    out = {"analysis": res}
+    if res["status"] == "done":
+        out.update(mean_abs_force_E_N=mean_abs_force_E(res), histories=_as_lists(histories()),
+                   kinematics_sensitivity=kinematics_sensitivity())
+    return out
+
+
+def result() -> dict:
+    """Everything the report shows of the check, as strict JSON: {"analysis": analyse()} and, once its runs
+    are archived, per law the mean |E| of the force (N), the histories of its figure and the kinematics
+    sensitivity.  Computed once per state of its inputs and code (records.cache)."""
+    return cache.cached("dem-check", inputs(), _result)
 
 
 README_BLOCK_NAME = "dem-check-table"

@@ -33,6 +33,7 @@ import time
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from pathlib import Path
 
+from validation.analysis.compare import mean_theta_deg
 from validation.analysis.dem_facts import FACT_KEYS, run_facts
 from validation.paths import REPO
 from validation.records.atomic import json_safe
@@ -41,6 +42,7 @@ from validation.records.dem_archive import (
     archived_state,
     deck_hash,
     liggghts_version,
+    read_archived_table,
     record_failure,
     run_code_hash,
     run_dir,
@@ -177,3 +179,26 @@ def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_ru
     summary = write_summary(archive, summary_cases)
     summary["errors"] = errors
     return summary
+
+
+def theta_histories(summary: dict, archive: Path | None = None) -> list[dict]:
+    """The mean plate angle (analysis.compare.mean_theta_deg) of every archived pour of the reference cases,
+    per leg against the displacement within that leg (mm): what the report's theta(x) figure plots.
+    [{"name", "design", "runs": [{"seed", "legs": {"0": {"x_mm", "theta_deg"}, "1": ...}}]}]; a leg the
+    run's table lacks is left out."""
+    archive = Path(archive or ARCHIVE_DIR)
+    planned = {c.name: c for c in plan("all")}
+    out = []
+    for c in (c for c in summary["cases"] if c["reference"]):
+        runs = []
+        for run in c["runs"]:
+            df = read_archived_table(run_dir(archive, planned[c["name"]], run["seed"]))
+            legs = {}
+            for leg in (0, 1):
+                part = df[df["leg"] == leg]
+                if not part.empty:
+                    legs[str(leg)] = {"x_mm": (part["displacement_mm"] - part["displacement_mm"].iloc[0]).tolist(),
+                                      "theta_deg": mean_theta_deg(part).tolist()}
+            runs.append({"seed": run["seed"], "legs": legs})
+        out.append({"name": c["name"], "design": c["design"], "runs": runs})
+    return out
