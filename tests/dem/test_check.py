@@ -16,11 +16,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.support import synthetic_dem as S
+from reports.figures import fig_dem_check
+from rft_model import design
 from rft_model.dem_law import CALIBRATION_FILE
-from validation.studies import dem_check as C
-from validation.studies import dem_reference as R
+from rft_model.readme_block import ReadmeBlock
+from tests.support import synthetic_dem as S
+from validation.records import cache
 from validation.spec import plans
+from validation.studies import dem_check as C
 
 REPO = Path(__file__).resolve().parents[2]
 FIX = json.loads((REPO / "tests" / "fixtures" / "dem_calibrated_synthetic.json").read_text())
@@ -95,13 +98,11 @@ def test_histories_lay_the_legs_end_to_end_and_the_generating_law_meets_the_synt
         assert dem_leg["r_N"][-1] == pytest.approx(law_leg["r_N"][-1], abs=1e-9)
         assert dem_leg["theta_rad"][-1] == pytest.approx(law_leg["theta_rad"][-1], abs=1e-9)
     assert C.histories(tmp_path / "none", calibration=FIX) == {}
-    from reports.figures import fig_dem_check
     fig_dem_check(tmp_path / "check.png", json.loads(json.dumps(C._as_lists(h))))        # as dem_check.json holds it
     assert (tmp_path / "check.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_the_readme_block_is_the_archives_and_the_table_shows_the_synthetic_offset(synthetic_check):
-    from rft_model.readme_block import ReadmeBlock
     assert ReadmeBlock(C.README_BLOCK_NAME).read(REPO / "README.md") == C.readme_table().strip()
     runs, m = synthetic_check
     res = C.analyse(runs, calibration=FIX)
@@ -117,7 +118,6 @@ def test_the_readme_block_is_the_archives_and_the_table_shows_the_synthetic_offs
 def test_kinematics_sensitivity_maps_the_dem_facts_into_the_design_in_si():
     """With the experiment's own kinematics written as DEM facts (a SYNTHETIC summary), the 'DEM' rows are the
     experiment's rows exactly (units: deg and mm into rad and m); a smaller closed angle changes R_T."""
-    from rft_model import design
     d = design("45-FJ")
     same = {"experiment_comparison": [
         {"id": "theta_min_45FJ", "S": math.degrees(d.theta_min_rad)},
@@ -138,7 +138,6 @@ def test_kinematics_sensitivity_maps_the_dem_facts_into_the_design_in_si():
 def test_the_checks_result_is_computed_once_per_state_of_its_inputs(tmp_path, monkeypatch):
     """dem_check.result goes through the one cache (validation.records.cache): a second call reads it, a
     changed input computes it again.  (The result is a stub here.)"""
-    from validation.records import cache
     calls = []
     monkeypatch.setattr(cache, "FOLDER", tmp_path / "cache")
     monkeypatch.setattr(C, "_result", lambda: (calls.append(1), {"analysis": {"status": "stub", "seeds": (1, 2)}})[1])
