@@ -17,6 +17,8 @@ REVERSAL_FACTS = tuple(tuple(f) for f in load_ladder("reversal")["published_fact
 
 #: The burrower ladder's published point.
 BURROW_RT_ID = load_ladder("burrow-30mm")["published"]
+#: The finest coupled run of the burrower ladder (its other points are held to it).
+FINEST_COUPLED_SCENE = load_ladder("burrow-30mm")["coupled_scenes"][0]
 
 
 #: Grid of the curve comparison along the path, mm.
@@ -102,3 +104,19 @@ def pareto_front(points: list[dict], scalar) -> list[str]:
             front.append(setting)
             best = err
     return front
+
+
+def panels(metrics: dict) -> list[dict]:
+    """The ladder's figure, one entry per panel: its axis label, each point's error and error bar (None where
+    it has none; the bar is the seeds' u) and the settings on its Pareto front, in the points' order."""
+    pts = metrics["pareto"]
+    if metrics["ladder"] == "reversal":
+        axes = [("resistance: RMS of E against the finest DEM, N", scalar_reversal,
+                 lambda p: (p.get("error_bar") or {}).get("force_rms_N")),
+                ("published points: RMS of E / u_D", scalar_published, lambda p: None)]
+    else:
+        bar = lambda p: (p.get("error_bar") or {}).get("translation_ratio_pct")
+        axes = [("|R_T - published R_T|, points", scalar_burrow, bar),
+                (f"|R_T - R_T of {FINEST_COUPLED_SCENE}|, points", scalar_burrow_vs_coupled, bar)]
+    return [{"label": label, "error": [scalar(p) for p in pts], "error_bar": [bar(p) for p in pts],
+             "front": pareto_front(pts, scalar)} for label, scalar, bar in axes]
