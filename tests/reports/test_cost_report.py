@@ -7,6 +7,7 @@ import json
 from reports import cost_report
 from reports.cells import img
 from validation.analysis import pareto
+from validation.studies import cost
 
 
 def _point(fid, setting, wall_s, force_rms_N, rms_over_u_D, fresh=True):

@@ -23,7 +23,8 @@ from rft_model.designs import DESIGNS, design
 from rft_model.forces import stage_path
 from rft_model.locomotion import burrow
 from validation.analysis.compare import mean_theta_deg
-from validation.paths import DEM_RUN_CACHE, FMU_PATHS, REPO
+from validation.paths import DEM_RUN_CACHE, FMU_PATHS
+from validation.records.provenance import liggghts_package_version, recipe_digest
 from validation.run.lifecycle import make_temp_dir
 from validation.run.liggghts import LiggghtsError, run_scene
 from validation.spec.dem import (
@@ -56,21 +57,14 @@ def rft_drag(scene: Scene) -> pd.DataFrame:
     return df
 
 
-#: Finished DEM foot runs, by a hash of everything that shapes them (an unchanged run is never repeated).
-#: Every file that shapes a cached run: the decks, the meshes, the hinge child, the scene's deck variables, the
-#: foot designs and published points they read, and the runner that reads the deck's table back (the
-#: conversion into what is cached).
-_DEM_SOURCES = ("liggghts_inputs/in.bed", "liggghts_inputs/in.foot", "liggghts_inputs/in.finish",
-                "validation/dem/meshes.py", "validation/dem/hinge.py", "validation/dem/scene.py",
-                "validation/dem/runner.py", "rft_model/designs.py", "rft_model/references.py")
-
-
 def dem_run_key(foot, bed, ranks: int) -> str:
-    h = hashlib.sha256(json.dumps({"foot": foot.as_dict(), "bed": bed.as_dict(), "ranks": ranks},
-                                  sort_keys=True, default=str).encode())
-    for rel in _DEM_SOURCES:
-        h.update((REPO / rel).read_bytes())
-    return h.hexdigest()[:20]
+    """Finished DEM foot runs are cached by everything that shapes them: the recipe "dem-run-library"
+    (validation.records.provenance: the decks and the code a run imports, the hinge child with it), the
+    foot, the bed, the ranks and the LIGGGHTS package's version."""
+    blob = json.dumps({"foot": foot.as_dict(), "bed": bed.as_dict(), "ranks": ranks,
+                       "code": recipe_digest("dem-run-library"), "liggghts": liggghts_package_version()},
+                      sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()[:20]
 
 
 def dem_drag(scene: Scene, out_dir: Path, progress: bool = True) -> pd.DataFrame:
