@@ -325,7 +325,7 @@ def variables() -> list[Var]:
         Var("stable_step_s", "Real", "output", "Dynamic mode: the largest stable communication step, substeps x "
             "2 (sqrt(1 + zeta^2) - zeta) / omega with omega = sqrt(2 k / m), zeta = c / (2 sqrt(k m / 2)); "
             "0 in the quasi-static mode (no limit)", "s"),
-        # the DEM-calibrated law and the optional effects of issue 10 (appended: the references above stay)
+        # the DEM-calibrated law and the optional effects (appended: the references above stay)
         Var("force_law", "Enumeration", "parameter", "Resistance law of the internal (non-external) pairs: paper "
             "(default, Eq. 2-5) or dem_calibrated (the dem_* constants below)", start=1, declared="ForceLaw"),
     ]

@@ -6,7 +6,7 @@
 # make bench-dem : particle-steps/s on 1 and 2 MPI ranks, library-loop vs in-deck hinge -> build/bench-dem/
 # make dem-reference : build or resume the archived DEM reference set and its studies
 #                      -> validation/reference-data/dem/ (each finished run written as it completes)
-# make dem-check : issue 10's DEM check of the calibrated law (needs make dem-calibration first): one foot
+# make dem-check : the DEM check of the calibrated law (needs make dem-calibration first): one foot
 #                  pair driven through the calibrated model's predicted legs, four seeds, archived like the
 #                  reference set; python -m validation check prints the comparison
 .PHONY: dem-smoke dem-paper bench-dem dem-reference dem-check

@@ -5,7 +5,7 @@
 * the translation ratio R_T of the quasi-static burrower (Sec. 4.3): the six designs at 100 mm and 45-FJ
   at 30 mm, mobilisation off and d_m = 5, 10, 20 mm;
 * the mobilisation calibration: the d_m that reproduces each published R_T of 45-FJ;
-* the optional effects of issue 10 on the paper law (45-FJ, 100 and 30 mm): R_T over the paper's cycle
+* the optional effects on the paper law (45-FJ, 100 and 30 mm): R_T over the paper's cycle
   window from rest (d_m 0 and 20 mm), and the periodic and window R_T of the rigid-plastic law with a
   series compliance at each end of the stated band.
 

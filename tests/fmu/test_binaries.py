@@ -1,4 +1,4 @@
-"""Both FMUs (and ForceSignal) carry Linux and Windows x86_64 binaries (issue 12, item 5): the Windows DLLs,
+"""Both FMUs (and ForceSignal) carry Linux and Windows x86_64 binaries: the Windows DLLs,
 cross-built with Debian's mingw-w64, export exactly the FMI functions the Linux libraries export and need
 only Windows system DLLs; the Linux libraries need no glibc symbol version above 2.17, and their floor is the one the documentation
 states."""

@@ -1,4 +1,4 @@
-"""The FMU's dynamic coupling mode (issue 11, item 1), through fmpy with the built FMUs: the quasi-static
+"""The FMU's dynamic coupling mode, through fmpy with the built FMUs: the quasi-static
 mode stays the default; internal-RFT pairs converge to the quasi-static R_T (rft_model.locomotion.burrow)
 in the measured limits; the step past the stable step is refused, the step near it warned about; every
 step balances the pairs' momentum and the actuator's work."""

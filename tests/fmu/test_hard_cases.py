@@ -361,7 +361,7 @@ def test_step_over_many_turning_points_and_too_many():
     c.free()
 
 
-# ---- the DEM-calibrated law (force_law = dem_calibrated) and the series compliance (issue 10) -------------
+# ---- the DEM-calibrated law (force_law = dem_calibrated) and the series compliance -------------
 from rft_model.dem_law import DemCalibratedLaw, DemLawParameters  # noqa: E402
 
 #: the SYNTHETIC calibration of the parity tests (tests/fixtures/dem_calibrated_synthetic.json)

@@ -1,6 +1,6 @@
 """The FMU as an importer nobody here wrote uses it: every declared start value written first, the paper's
 designs as SSP parameter sets, the stop time, the corner cases of doStep, declared bounds, the status
-functions, log categories and the warnings for ignored inputs (issue 12, items 1-3)."""
+functions, log categories and the warnings for ignored inputs."""
 import math
 import zipfile
 

@@ -214,7 +214,7 @@ def test_external_drive_through_simulate_fmu_input_signal():
         assert H.rel_err(r[fk][1:], py[pk]) <= RTOL, fk
 
 
-# ---- the DEM-calibrated law, the series compliance and the paper-window R_T (issue 10) --------------------
+# ---- the DEM-calibrated law, the series compliance and the paper-window R_T --------------------
 from rft_model.dem_law import CALIBRATION_FILE, DemCalibratedLaw, DemLawParameters  # noqa: E402
 
 #: A SYNTHETIC calibration (tests/fixtures/dem_calibrated_synthetic.json says so), set through the FMU's

@@ -85,7 +85,7 @@ def test_coupling_example_matches_rft_model_external_force_law():
 
 
 def test_the_coupled_systems_structure_travels_beside_the_rft_only_system():
-    """Issue 11, item 7: the coupled burrower's structure (which signals cross, at what step) is documented
+    """the coupled burrower's structure (which signals cross, at what step) is documented
     in the SSP beside the RFT-only system fmpy simulates (test_simulate_ssp_runs_each_design)."""
     with zipfile.ZipFile(SSP) as z:
         text = z.read("resources/coupled_system.md").decode()

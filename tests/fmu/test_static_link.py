@@ -1,6 +1,6 @@
 """FMI2_FUNCTION_PREFIX / FMI3_FUNCTION_PREFIX are honoured by the shipped sources: two prefixed copies of the
 FMU, each one translation unit (sources/static_fmi*.c), link statically into one program and run side by side
-with different designs, each reproducing rft_model (issue 12, item 4)."""
+with different designs, each reproducing rft_model."""
 import re
 import subprocess
 import zipfile

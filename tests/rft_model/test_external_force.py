@@ -1,4 +1,4 @@
-"""rft_model's reference for the FMU's coupling inputs and drive (issue 12, item 7): the external-force law,
+"""rft_model's reference for the FMU's coupling inputs and drive: the external-force law,
 the per-pair law, Burrower.set_external_force and the sine drive, and their refusals."""
 import math
 

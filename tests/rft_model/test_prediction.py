@@ -1,4 +1,4 @@
-"""The prediction table of issue 10, item 5 (rft_model.prediction): the README holds the generator's
+"""The prediction table (rft_model.prediction): the README holds the generator's
 table, the calibrated columns work (on a SYNTHETIC calibration fixture: tests/fixtures/
 dem_calibrated_synthetic.json, plausible constants, not DEM) and say so in one cell, never a number, until
 the real calibration is fitted.

@@ -1,4 +1,4 @@
-"""The cost ladders (validation.studies.cost, issue 13): the suite end to end with the real FMU and the archived DEM
+"""The cost ladders (validation.studies.cost): the suite end to end with the real FMU and the archived DEM
 runs, the child's measured cost, the front."""
 import json
 import subprocess

@@ -1,4 +1,4 @@
-"""The coupled burrower (issue 11): ``python -m validation run hybrid-test`` end to end, with the real LIGGGHTS
+"""The coupled burrower: ``python -m validation run hybrid-test`` end to end, with the real LIGGGHTS
 (the front pair's foot in the tiny bed, stepped through the library interface in its child process) and the
 real built FMU (dynamic mode, through fmpy) as master; and the hybrid scene's checks of bad input."""
 import json

@@ -1,4 +1,4 @@
-"""The heavy coupled-burrower runs as archived data (issue 11): each finished heavy hybrid scene's metrics and
+"""The heavy coupled-burrower runs as archived data: each finished heavy hybrid scene's metrics and
 its table, with provenance, in validation/reference-data/hybrid/runs/<scene>/, so that the report shows them
 without rerunning; an archived run whose scene content or code no longer matches is flagged stale.
 

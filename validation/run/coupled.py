@@ -1,4 +1,4 @@
-"""The coupled burrower (issue 11): LIGGGHTS foot pairs co-simulated with the FMU's dynamic burrower, the
+"""The coupled burrower: LIGGGHTS foot pairs co-simulated with the FMU's dynamic burrower, the
 harness acting as FMI master through fmpy.  Motion goes to the granular side, force comes back, every
 communication step (the way DEM is coupled to multibody codes).
 

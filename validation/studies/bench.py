@@ -1,4 +1,4 @@
-"""One benchmark record of this machine (``make bench``, issue 13; benchmarks, never tests): the machine's
+"""One benchmark record of this machine (``make bench``; benchmarks, never tests): the machine's
 description and every part's figures, each comparison a ratio of two runs measured side by side in one
 invocation of its own benchmark.
 

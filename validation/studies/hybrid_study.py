@@ -1,4 +1,4 @@
-"""Stability and step-convergence studies of the coupled burrower (issue 11, item 3), archived as data.
+"""Stability and step-convergence studies of the coupled burrower, archived as data.
 
     python -m validation study hybrid [--out validation/reference-data/hybrid/study.json] [--skip-dem]
     make hybrid-study

@@ -86,7 +86,7 @@ def translation_ratio_table():
 
 
 def prediction_table(rt: pd.DataFrame | None = None) -> dict:
-    """The prediction table of issue 10, item 5 (rft_model.prediction, its one generator) with the
+    """The prediction table (rft_model.prediction, its one generator) with the
     project's own calibration (its calibrated columns a note while the calibration is not fitted).
     rt: translation_ratio_table(), whose paper-law runs (the same calls) are reused."""
     runs = None if rt is None else {
@@ -111,7 +111,7 @@ def prediction_frame(table: dict) -> pd.DataFrame:
 
 
 def effects_table(rt: pd.DataFrame, pred: dict | None = None) -> pd.DataFrame:
-    """R_T of 45-FJ at 30 and 100 mm with the optional effects of issue 10 (periodic and over the paper's
+    """R_T of 45-FJ at 30 and 100 mm with the optional effects (periodic and over the paper's
     cycle window from rest): the paper law rigid-plastic (rigid and at both ends of the stated compliance
     band) and with one d_m; the DEM-calibrated law when its calibration is archived (a row saying it
     is not, otherwise).  rt: translation_ratio_table() (its rigid rows are reused); pred: the prediction
