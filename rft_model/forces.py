@@ -1,18 +1,6 @@
 """Stage forces RF_1..RF_4 of one foot and of a foot pair with its intruder (paper Sec. 3.3.1, Eq. 2-5).
 
-Angle convention (written once, here): theta is the angle between a plate and the direction of travel.
-A plate moving at unit speed has tangential speed v_t = cos(theta) and normal speed v_n = sin(theta), so
-the x-component of the RFT plate force is F_1(v_t) cos(theta) + F_23(v_n) sin(theta).  The paper's
-Eq. 4-5 are written in Treers et al.'s psi = theta + pi/2 (its footnote 1): sin(psi) = cos(theta).
-Read literally with theta they would make a closed foot resist penetration more than an open foot
-anchors (docs/references.md, "Angle convention").
-
-* Anchoring (opening, RF_1 Eq. 2; RF_2 Eq. 3 at theta_max): the resistive plane is the vertical plane
-  through the plates' leading edges, F = alpha_x z h (2 l sin(theta) + w_c).
-* Penetrating (closing, RF_3 Eq. 4; RF_4 Eq. 5 at theta_min): traditional RFT on each plate with
-  F^_1 = z l h f_1 alpha_x |F~1|/|F~23| and F^_23 = z l h f_23 alpha_x, plus the intruder w_c h z alpha_x.
-
-Forces in N, resistive magnitudes (positive, opposing the motion).
+The derivation and the choices behind it: docs/locomotion.md, section rft_model.forces.
 """
 from __future__ import annotations
 

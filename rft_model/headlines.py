@@ -1,20 +1,6 @@
 """The RFT model's headline predictions, pinned by a golden file (README, "Predictions beside the paper").
 
-* the work map (Fig. 11, Sec. 4.2): the optimum theta_max at strokes of 40-80 mm and the stroke above
-  which theta_max 60 deg gives more net work than 45 deg;
-* the translation ratio R_T of the quasi-static burrower (Sec. 4.3): the six designs at 100 mm and 45-FJ
-  at 30 mm, mobilisation off and d_m = 5, 10, 20 mm;
-* the mobilisation calibration: the d_m that reproduces each published R_T of 45-FJ;
-* the optional effects on the paper law (45-FJ, 100 and 30 mm): R_T over the paper's cycle
-  window from rest (d_m 0 and 20 mm), and the periodic and window R_T of the rigid-plastic law with a
-  series compliance at each end of the stated band.
-
-``tests/test_rft_headlines.py`` holds the model to ``golden/headlines.json`` within TOLERANCES.  The file
-changes only by the deliberate command
-
-    python -m rft_model.headlines --write       # (make golden-rft)
-
-never as a side effect of a run: a change of a headline figure is a decision, reviewed as a diff.
+The derivation and the choices behind it: docs/locomotion.md, section rft_model.headlines.
 """
 from __future__ import annotations
 

@@ -1,25 +1,6 @@
 """Quasi-static free locomotion of the two-pair burrower (the paper's future work, Sec. 5; Fig. 4).
 
-Two foot pairs (front, rear) are joined by a linear actuator whose length follows a prescribed stroke.
-No inertia: the actuator pushes both pairs with equal and opposite force, and a pair moves only when that
-force reaches its direction-dependent resistance (rigid-plastic).  During extension the front moves
-forward (+x) and the rear backward; during contraction the reverse.  A pair penetrates when it moves in
-the direction its feet point (its feet close), and anchors when it moves the other way (its feet open).
-
-The stroke split is solved exactly, without stepping.  Within one half-stroke each pair moves in one
-direction only, so its resistance is a function r_i(s_i) of its own displacement s_i in that half-stroke.
-Under a force F a pair sits at s_i(F) = sup{s : max over [0, s] of r_i <= F}, the running-maximum
-envelope; it runs away (takes all further stroke) at its cap c_i = sup r_i.  For an actuator travel u
-the force level solves s_f(F) + s_r(F) = u: below min(c_f, c_r) by one monotone bracketed root (in the
-front displacement, where it is well conditioned), above it analytically (the capped pair takes the
-remainder; equal caps, a tie, split it equally).  Sampling the trajectory never changes the answer.
-
-Optional force mobilisation after a reversal (off by default, ``mobilisation_m = 0``): an elastic-
-perfectly-plastic law in the spirit of elastic RFT.  When a pair starts moving in the direction opposite
-to its last motion, its resistance rises linearly with the displacement since that reversal, with the
-slope K = R(theta_rev)/d_m that brings the RFT value at the reversal angle in over d_m, and is capped by
-the current RFT value: r = min(K s_since_reversal, R(theta)).  The paper's Sec. 4.2 motivates it (after
-the loading reversal the closing force converges to RFT only after about 20 mm).
+The derivation and the choices behind it: docs/locomotion.md, section rft_model.locomotion.
 """
 from __future__ import annotations
 

@@ -40,14 +40,9 @@ def git(*a, cwd=REPO) -> str:
 
 def main(argv=None) -> int:
     from validation.paths import (
-        CALIBRATION_FILE,
         DEM_ARCHIVE,
-        HYBRID_ARCHIVE,
-        HYBRID_STUDY,
     )
-    from validation.records import dem_archive, hybrid_archive
-    from validation.records.hybrid_archive import study_code_hash
-    from validation.records.provenance import recipe_digest
+    from validation.records import dem_archive
     from validation.records.rekey import REKEY_FILE
     from validation.spec.plans import plan
 
@@ -56,7 +51,7 @@ def main(argv=None) -> int:
     p.add_argument("--tiny-check", type=Path, default=None, help="tiny_check.json written beside (the bitwise rerun)")
     a = p.parse_args(argv)
     frm = git("rev-parse", a.from_commit)
-    data = ["validation/reference-data/dem", "validation/reference-data/hybrid", "rft_model/calibration"]
+    data = ["validation/reference-data/dem"]
     if subprocess.run(["git", "diff", "--quiet", frm, "--", *data], cwd=REPO).returncode != 0:
         sys.exit(f"rekey: the archived data differ from {frm[:12]}'s; re-keying is only for unchanged data")
     with tempfile.TemporaryDirectory() as tmp:
@@ -80,18 +75,9 @@ def main(argv=None) -> int:
                 assert stored == old[key]["hash"], key
                 results[key] = {"from": stored, "to": dem_archive.run_code_hash(case, seed),
                                 "old_status": old[key]["status"]}
-    for name, st in hybrid_archive.status().items():
-        key = f"coupled/{name}"
-        if old.get(key, {}).get("status") == "fresh":
-            stored = json.loads((HYBRID_ARCHIVE / name / "run.json").read_text())["provenance"]["code_hash"]
-            results[key] = {"from": stored, "to": hybrid_archive.code_hash(), "old_status": "fresh"}
-    if old.get("coupled-study/hybrid-test", {}).get("status") == "fresh":
-        stored = json.loads(HYBRID_STUDY.read_text())["provenance"]["code_hash"]
-        results["coupled-study/hybrid-test"] = {"from": stored, "to": study_code_hash(), "old_status": "fresh"}
-    cal = json.loads(CALIBRATION_FILE.read_text())
-    results["calibration/dem-calibrated"] = {"from": cal.get("archive_digest"), "to": recipe_digest("calibration"),
-                                            "old_status": "fitted to the archived inputs it lists"}
-    table = {"about": "One-time re-keying of the archives to the derived provenance recipes (docs/records.md; "
+    # the coupled runs, the coupled study and the calibration are not re-keyed: the FMU and the calibrated law
+    # changed beside the move (the runs go stale and are rerun), and the calibration is refitted in seconds
+    table = {"about": "One-time re-keying of the DEM archive to the derived provenance recipes (docs/records.md; "
                       "tools/rekey_archives.py). 'from' is the hash a record stores, 'to' the derived hash at the "
                       "move; a record is fresh while 'to' is today's hash.",
              "from_commit": frm, "to_commit_parent": git("rev-parse", "HEAD"),

@@ -25,6 +25,9 @@ from validation.paths import FMU_PATHS, REPO
 
 #: The packages of this project: an import of one of them is followed, any other is the environment's.
 PROJECT_PACKAGES = ("validation", "rft_model", "fmu", "reports")
+#: Modules that no result depends on for its content, with the reason: the walk neither hashes nor follows
+#: them (the files they point at are hashed where a recipe names them as data).
+NOT_SHAPING = {"validation.paths": "where files live, not what shapes a result"}
 DECKS = ("liggghts_inputs/in.bed", "liggghts_inputs/in.foot", "liggghts_inputs/in.finish")
 FMU_SOURCES = ("fmu/src/*.c", "fmu/src/*.h", "fmu/src/signal/*.c", "fmu/src/signal/*.h")
 
@@ -73,7 +76,7 @@ def imported_files(entries, root: Path = REPO) -> list[Path]:
     todo = list(entries)
     while todo:
         m = todo.pop()
-        if m in seen:
+        if m in seen or m in NOT_SHAPING:
             continue
         f = module_file(m, root)
         if f is None:

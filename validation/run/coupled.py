@@ -2,38 +2,7 @@
 harness acting as FMI master through fmpy.  Motion goes to the granular side, force comes back, every
 communication step (the way DEM is coupled to multibody codes).
 
-Scheme: explicit and staggered, the FMU leading.  Each communication step of H = n DEM steps:
-
-    1. the FMU (coupling_mode = dynamic, substeps = 1) steps from t to t + H with the DEM force of the last
-       step held as its front pair's input: v' = v + H (F_actuator + F_DEM) / m, x' = x + H v';
-    2. the master reads the front pair's velocity v' (the velocity of that whole step, by the FMU's scheme);
-    3. the LIGGGHTS child moves the DEM foot at v' for the same n DEM steps (so the DEM foot and the FMU's
-       front pair stay at one position, to roundoff) and returns the grains' mean x-force over them;
-    4. the master sets that force as the FMU's input for the next step.
-
-The whole system is then integrated by one semi-implicit (symplectic) Euler step per H, the DEM's own
-dynamics substepped inside it, and the DEM force lags by one step.  Why explicit: a LIGGGHTS run cannot be
-stepped back (an iterated or predictor-corrector scheme would have to rerun the grains' steps from a
-restart file every iteration, several times the cost); the explicit scheme's stability is set by the
-FMU's own actuator (stable_step_s, refused past it) and by the grains' contact stiffness, both measured
-(``python -m validation study hybrid``, validation/reference-data/hybrid/).  Why motion out: the grains'
-tangent stiffness jumps between about 1e4 N/m and zero, so a master that split the travel to balance two
-DEM forces would chatter; the FMU's pair masses and its PD actuator take that role.
-
-Scene choice: the front pair in DEM, the rear in RFT (the FMU's internal law at the same depth).  Both
-pairs in DEM is not offered: one bed cannot hold both pairs' tracks at the tiny bed's size (the rear pair
-would run through the grains the front pair just disturbed, 30 mm behind it, in a 100 mm box), and two
-beds double the cost; with one DEM pair the granular physics enters at every reversal of the front pair,
-which is what the translation ratio is most sensitive to.
-
-Checks at every communication step (each a metric with its tolerance, gated by the scene):
-* force balance: m (v' - v) / H against the forces on each pair over the step (the actuator's and the
-  medium's: for the DEM pair the grains' mean force over the step the FMU's motion drove, for the RFT pair
-  the FMU's own); the largest residual, N, and relative to the largest DEM force;
-* the actuator's lost travel (commanded extension - pair separation) against the stroke;
-* divergence: pair speeds against the drive speed, the DEM foot against the FMU's front pair position;
-* energy: the actuator's work on the pairs against the work dissipated in the grains (DEM, from the grains'
-  mean forces) and in the RFT pair plus the change of kinetic energy.
+The derivation and the choices behind it: docs/coupling.md, section validation.run.coupled.
 """
 from __future__ import annotations
 

@@ -1,18 +1,6 @@
 """The library-loop hinge: a hinge law with state between steps, stepped from Python through libliggghts.
 
-Run as a child process (``python -m validation.run.hinge job.json``, started by runner.run_scene): a
-LIGGGHTS ERROR calls exit() and may only kill this child.  The child opens LIGGGHTS through its C library
-interface (ctypes; docs/references.md lists the exported functions and traps: the log and screen go to files,
-values from lammps_extract_variable are malloc'd and handed back to lammps_free), runs in.foot with
-external_hinge = 1 (scene set-up and settling only), then steps the drive itself: every ``steps_per_call``
-steps it reads the hinge torques and angles, advances the law and redefines omega_z_left / omega_z_right.
-
-Laws (theta opening-positive; the left plate turns with omega_z = -omega, the right with +omega):
-  overdamped  omega = w_cap u / (1 + |u|), u = tau / (c w_cap), masked at the stops: the deck's law
-  inertial    I domega/dt = tau - c omega, I = rho_body l h t (l^2 + t^2) / 3 about the hinge (Sec. 3.3.2:
-              body density 470 kg/m3), damping implicit, plastic stop (omega = 0 when pushed past a stop)
-A law is any object with ``step(tau_Nm, theta_rad, dt_s) -> omega_rad_s``; a law delegated to the FMU can
-take the same place.
+The derivation and the choices behind it: docs/dem.md, section validation.run.hinge.
 """
 from __future__ import annotations
 

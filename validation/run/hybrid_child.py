@@ -2,21 +2,7 @@
 the velocity the co-simulation master sends, in a child process of its own (a LIGGGHTS ERROR calls exit()
 and may only kill this child).
 
-    python -m validation.run.hybrid_child job.json      (started by validation.run.coupled, never by hand)
-
-The child opens LIGGGHTS through its library interface (validation.run.hinge.Liggghts), runs in.foot with
-external_hinge = 1 (scene set-up and settling), holds the foot still (``vx`` redefined to 0), and then
-answers the master over its stdin / stdout, one line each way per communication step:
-
-    master: ``step VX``          the foot's x-velocity over the next communication step, m/s
-    child:  ``FXM FX X THL THR``  the grains' mean x-force on the foot over that step (fix ave/time over its
-                                  steps), the force at its end (N), the foot's displacement from its start
-                                  (m), the two plate angles (rad)
-    master: ``end``              in.finish (lost grains are an ERROR), then the child exits
-
-A communication step is ``steps_per_exchange`` DEM steps; the passive hinge (the overdamped law of in.foot,
-validation.run.hinge.OverdampedHinge) is advanced once per communication step.  LIGGGHTS's screen and log go
-to files (stdout carries the protocol).
+The derivation and the choices behind it: docs/coupling.md, section validation.run.hybrid_child.
 """
 from __future__ import annotations
 

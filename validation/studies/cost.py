@@ -1,25 +1,7 @@
 """What accuracy costs in time: one scene at every fidelity and setting, each point's cost beside its error,
 and the Pareto front.
 
-Two ladders, each a scene of kind "cost", each with its settings in validation/plans/ladders/<ladder>.json:
-
-* ``reversal``: the DEM reference drag of 45-FJ (opened, then closed through the loading reversal over
-  validation.spec.plans.REFERENCE_LEGS_M, buried at the single-foot experiments' depth, Sec. 3.1, 3.3.2):
-  rft_model with the paper's law and with one mobilisation length (fresh runs), and every archived DEM
-  setting of that drag (the DEM plans' grain sizes and the cost ladder's settings).
-  Error against the finest DEM (the reference set's mean over its pours) as the RMS of E = S - D of the
-  mean plate angle and of the resistance, separately in the reversal window (REVERSAL_WINDOW_MM after the
-  reversal, Sec. 4.2) and on the steady branches (the rest of the path); error against the published
-  points (opening distance, closing distance, closed angle, Sec. 4.1-4.2) as E and E / u_D.
-* ``burrow-30mm``: the burrower with 45-FJ feet at the paper's 30 mm stroke (Sec. 4.3): rft_model with the
-  paper's law and with one mobilisation length, and the FMU through fmpy at several communication steps
-  (its exact split makes its R_T independent of the step: the cost changes, the error does not).  Error
-  against the published R_T in points.
-
-A fresh point runs in a child process of its own (validation.run.lifecycle.Child): its wall and CPU time are
-measured around the computation inside the child, its peak resident memory is the child's, from wait4(2).
-An archived DEM point is not rerun: it says so (``fresh`` false) and carries the time its run took, and a
-stale one (its provenance no longer matches the decks) is flagged and kept off the front.
+The derivation and the choices behind it: docs/dem.md, section validation.studies.cost.
 """
 from __future__ import annotations
 

@@ -5,18 +5,7 @@ slip back), and its force and angle histories are compared with the calibrated l
 on the same legs: E = S - D (S the law, D the DEM) in each reversal window (validation.analysis.compare's one
 definition: REVERSAL_WINDOW_MM after each reversal, reversal_discrepancy).
 
-* The case (``check_cases``; ``python -m validation dem reference --plan check``, ``make dem-check``) is
-  the reference configuration of the calibration runs (its bed, gap, depth, speed, full bed), four seeds;
-  its legs are read from the calibration file when the plan is made, so a new calibration makes the
-  archived check runs stale (the legs are deck variables of the provenance hash).  Without the
-  calibration the plan refuses in one line naming `make dem-calibration`.  It is not part of the plans
-  'all' or 'calibration'.
-* Both laws start from rest, as the DEM foot does in a fresh bed (the law's first motion counts as a
-  reversal after no travel, rft_model.dem_law), at the angle where the predicted legs start.
-* The analysis (``analyse``) reads the archived tables with rft_model.dem_fit's reader (one reader for
-  the calibration and its check): per seed, leg and law, E of the resistance (N) and of the foot angle
-  (deg) at the reversal, its mean and mean |E| over the window (clipped to the leg: the slip legs of a
-  30 mm stroke are shorter than the window), then the mean and standard deviation over the seeds.
+The derivation and the choices behind it: docs/dem.md, section validation.studies.dem_check.
 """
 from __future__ import annotations
 

@@ -1,22 +1,7 @@
 """The DEM reference set: its plan (cases x seeds), the archive of finished runs with their provenance, the
 per-case facts with mean and spread, and staleness (Kim et al. 2023, Sec. 3.1, 3.3.2, 4.1, 4.2).
 
-Every finished run is written whole into ``validation/reference-data/dem/runs/<case>/<seed>/`` as soon as it
-completes (table, facts, provenance), so that ``make dem-reference`` resumes an interrupted build.  A run's
-provenance hash covers every file that shapes its table (the decks and the DEM runner code); an archived run
-whose hash no longer matches is *stale*: reported as such, reused only when asked, rerun on request.  The
-facts are recomputed from the archived tables each time the summary is built, so the analysis code can
-change without rerunning LIGGGHTS (the summary records its hash).
-
-Reference configuration (choice of this project, argued in liggghts_inputs/README.md from the gap study):
-  * the joints' real widths as the DEM gap: the flexible joint's g = 5 mm, the regular joint's 1 mm
-    (Sec. 2.1), instead of the paper-DEM's 2 mm / 0 emulation (Sec. 3.3.2);
-  * 4 mm grains (the coarse resolution this machine affords; the grain-size study shows the trend);
-  * buried at the single-foot experiments' depth to the foot's vertical centre (Sec. 3.1,
-    rft_model.references "single_foot_depth_mm");
-  * opening then closing over the paper's 10 cm at 20 mm/s (Sec. 3.3.2), from 10 deg;
-  * grains more than three diameters outside the volume the foot sweeps frozen (the active zone);
-  * four or more independent pours (seeds) per case; the seed scatter is the DEM's u_num (ASME V&V 20).
+The derivation and the choices behind it: docs/dem.md, section validation.studies.dem_reference.
 """
 from __future__ import annotations
 

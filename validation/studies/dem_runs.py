@@ -1,16 +1,6 @@
 """Command line of the DEM runs (used by mk/dem.mk):
 
-  python -m validation dem smoke  [--out build/dem-smoke]    the tiny scene 45FJ_reversal_tiny, summary.json
-  python -m validation dem paper  [--out build/dem-paper] [--jobs 2]   the paper suite's DEM runs
-                                  [--summarise]  rebuild summary.json / summary.csv from finished runs
-  python -m validation dem bench  [--out build/bench-dem]    particle-steps/s on 1 and 2 ranks, hinge cost
-  python -m validation dem run    --design 45-FJ --drive opening [--stroke-mm ...] ...   one scene
-  python -m validation dem meshes DIR                        the foot's STL files, for running decks by hand
-  python -m validation dem reference [--plan all|reference|studies|calibration|check|tiny] [--jobs 2] [--max-runs N]
-                                  [--rerun-stale] [--retry-failed] [--status] [--archive DIR]
-                                  build or resume the archived DEM reference set (make dem-reference)
-
-Bad input is one line on stderr and exit status 2; a failed LIGGGHTS run is one line and exit status 1.
+The derivation and the choices behind it: docs/dem.md, section validation.studies.dem_runs.
 """
 from __future__ import annotations
 

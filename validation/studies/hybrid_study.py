@@ -1,21 +1,6 @@
 """Stability and step-convergence studies of the coupled burrower, archived as data.
 
-    python -m validation study hybrid [--out validation/reference-data/hybrid/study.json] [--skip-dem]
-    make hybrid-study
-
-Two studies, both at hybrid-test's burrower and coupling (validation/scenes/hybrid-test.json):
-
-* ``fmu_rft``: the FMU's dynamic mode alone with both pairs internal RFT (no DEM), the scheme's own step
-  behaviour: R_T against the communication step from 2 % to 99 % of the FMU's stable step (past it the FMU
-  refuses the step; the refusal is recorded), the error against a step 200 times shorter, the step where
-  it passes ERROR_TOL, and the change of R_T when the step is halved.
-* ``dem``: the coupled run itself (front pair in the tiny bed) at several communication steps, n DEM steps
-  each, up to the FMU's stable step: R_T, the force-balance and energy residuals, divergence, and the
-  change of R_T when the step is halved.
-
-The default step (hybrid-test's steps_per_exchange) is reported with its margin: the smallest step at which
-the error passes its tolerance or the run diverges, divided by the default step (the largest step studied
-when none does).  Every run's wall time and the machine's load are recorded with the provenance.
+The derivation and the choices behind it: docs/coupling.md, section validation.studies.hybrid_study.
 """
 from __future__ import annotations
 
