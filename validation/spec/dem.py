@@ -360,24 +360,6 @@ class FootScene:
 TINY_BED = BedSpec(grain_d_m=0.005, n_spheres=2000, box_x_m=0.10, box_y_m=0.085, box_z_m=0.08, dt_fraction=0.2)
 
 
-#: The decks' table: deck column -> (DataFrame column, factor to the unit in its name).
-TABLE_COLUMNS = {
-    "time_s": ("time_s", 1.0),
-    "path_m": ("displacement_mm", 1e3),
-    "x_m": ("x_mm", 1e3),
-    "theta_left_deg": ("theta_left_deg", 1.0),
-    "theta_right_deg": ("theta_right_deg", 1.0),
-    "force_x_plate_left_N": ("force_x_plate_left_N", 1.0),
-    "force_x_plate_right_N": ("force_x_plate_right_N", 1.0),
-    "force_x_intruder_N": ("force_x_intruder_N", 1.0),
-    "force_x_total_N": ("force_x_total_N", 1.0),
-    "hinge_torque_left_Nm": ("hinge_torque_left_Nm", 1.0),
-    "hinge_torque_right_Nm": ("hinge_torque_right_Nm", 1.0),
-    "leg": ("leg", 1.0),
-    "n_atoms": ("n_spheres", 1.0),
-}
-
-
 # ---- a foot-drag scene's DEM run -------------------------------------------------------------------------
 def dem_theta_start_deg(scene) -> float | None:
     """The angle the DEM foot starts at, so that RFT starts there too (None for an RFT-only scene)."""
