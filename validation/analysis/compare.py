@@ -39,6 +39,17 @@ def steady_force(force, tail_fraction: float = STEADY_TAIL_FRACTION) -> float:
     return tail_mean(force, tail_fraction)
 
 
+#: The end force of a run: the mean total x-force over the last END_TAIL_FRACTION of its last leg's rows (a
+#: fact of the archived runs; the steady force of a leg is steady_force's longer window).
+END_TAIL_FRACTION = 0.2
+
+
+def end_force(df: pd.DataFrame) -> float:
+    """The end force of a foot run's table (N): mean force_x_total_N over the last leg's END_TAIL_FRACTION."""
+    last = df[df["leg"] == df["leg"].iloc[-1]]
+    return tail_mean(last["force_x_total_N"], END_TAIL_FRACTION)
+
+
 def _clean(x, y):
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)

@@ -56,8 +56,7 @@ def run_facts(df: pd.DataFrame, scene: FootScene) -> dict:
         out["force_sign_change_at_reversal"] = float(rev["force_sign_change_at_reversal"])
         out["force_before_reversal_N"] = rev["force_before_reversal_N"]
         out["force_steady_after_reversal_N"] = rev["force_steady_after_reversal_N"]
-    steady = df[df["leg"] == legs[-1]]
-    out["force_x_total_end_N"] = float(steady["force_x_total_N"].iloc[-max(1, len(steady) // 5):].mean())
+    out["force_x_total_end_N"] = analysis.end_force(df)
     return out
 
 

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 
 from rft_model.references import published
-from validation.analysis.compare import REVERSAL_WINDOW_MM
+from validation.analysis.compare import REVERSAL_WINDOW_MM, mean_theta_deg
 from validation.spec.plans import load_ladder
 
 #: The published points of the reversal ladder: (fact, reference id) (Sec. 4.1, 4.2).
@@ -30,7 +30,7 @@ def drag_curve(table: pd.DataFrame, first_dir: int) -> pd.DataFrame:
     motion)."""
     direction = np.where(table["leg"] % 2 == 0, first_dir, -first_dir)
     return pd.DataFrame({"s_mm": table["displacement_mm"].to_numpy(), "leg": table["leg"].to_numpy(),
-                         "theta_deg": 0.5 * (table["theta_left_deg"] + table["theta_right_deg"]).to_numpy(),
+                         "theta_deg": mean_theta_deg(table).to_numpy(),
                          "resistance_N": (-direction * table["force_x_total_N"]).to_numpy()})
 
 

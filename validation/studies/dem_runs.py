@@ -103,7 +103,7 @@ def paper_row(name: str, scene: FootScene, df) -> dict:
            "theta_start_deg": float(analysis.mean_theta_deg(df).iloc[0]),
            "theta_end_deg": float(analysis.mean_theta_deg(df).iloc[-1]),
            "theta_max_reached_deg": float(df[["theta_left_deg", "theta_right_deg"]].to_numpy().max()),
-           "force_x_total_end_N": float(df["force_x_total_N"].iloc[-max(1, len(df) // 10):].mean())}
+           "force_x_total_end_N": analysis.end_force(df)}
     leg0 = df[df["leg"] == 0]
     if scene.drive in ("opening", "reversal"):
         row["opening_distance_mm"] = analysis.opening_distance_mm(leg0, theta_max)
