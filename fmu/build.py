@@ -20,6 +20,8 @@ import sys
 import zipfile
 from pathlib import Path
 
+from fmu import descriptions, variables
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 from . import generate
@@ -68,7 +70,7 @@ def copy_fmi_header(name: str, dest: Path):
 
 def stage_sources(version: str, gen: Path, dest: Path):
     dest.mkdir(parents=True, exist_ok=True)
-    for f in generate.SOURCES + [f"{version}.c", f"static_{version}.c"] + ["burrower.h", "cosim.h", "model.h"]:
+    for f in variables.SOURCES + [f"{version}.c", f"static_{version}.c"] + ["burrower.h", "cosim.h", "model.h"]:
         shutil.copy2(SRC / f, dest / f)
     for f in ("model_vars.h", "rft_constants.h"):
         shutil.copy2(gen / "include" / f, dest / f)
@@ -96,8 +98,8 @@ def windows_cc() -> str | None:
 
 
 def copy_license(stage: Path):
-    """The project's LICENSE into the archive, where every license attribute points (generate.LICENSE_FILE)."""
-    dest = stage / generate.LICENSE_FILE
+    """The project's LICENSE into the archive, where every license attribute points (variables.LICENSE_FILE)."""
+    dest = stage / variables.LICENSE_FILE
     dest.parent.mkdir(parents=True, exist_ok=True)
     shutil.copy2(ROOT / "LICENSE", dest)
 
@@ -133,9 +135,9 @@ def build_burrower(out: Path, gen: Path, version: str, cc: str, wcc: str | None)
     for csv in sorted(GOLDEN.glob("*.csv")):       # the reference outputs travel with the FMU
         shutil.copy2(csv, stage / "documentation" / "golden" / csv.name)
     copy_license(stage)
-    so = build_binaries(stage, version, generate.MODEL_NAME, generate.SOURCES + [f"{version}.c"], cc, wcc)
+    so = build_binaries(stage, version, variables.MODEL_NAME, variables.SOURCES + [f"{version}.c"], cc, wcc)
     (out / "lib").mkdir(exist_ok=True)
-    shutil.copy2(so, out / "lib" / f"{generate.MODEL_NAME}_{version}.so")
+    shutil.copy2(so, out / "lib" / f"{variables.MODEL_NAME}_{version}.so")
     zip_dir(stage, out / FMU_NAME[version])
     print(f"built {out / FMU_NAME[version]}")
 
@@ -157,17 +159,17 @@ def build_signal(out: Path, gen: Path, cc: str, wcc: str | None):
         copy_fmi_header(f, src)
     shutil.copy2(gen / "signal" / "modelDescription.xml", stage / "modelDescription.xml")
     copy_license(stage)
-    build_binaries(stage, "fmi2", generate.SIGNAL_NAME, generate.SIGNAL_SOURCES, cc, wcc)
-    zip_dir(stage, out / f"{generate.SIGNAL_NAME}.fmu")
-    print(f"built {out / generate.SIGNAL_NAME}.fmu")
+    build_binaries(stage, "fmi2", variables.SIGNAL_NAME, variables.SIGNAL_SOURCES, cc, wcc)
+    zip_dir(stage, out / f"{variables.SIGNAL_NAME}.fmu")
+    print(f"built {out / variables.SIGNAL_NAME}.fmu")
 
 
 def build_ssps(out: Path, gen: Path):
     """OrigamiBurrower.ssp (the FMI 2.0 FMU, the six designs' parameter sets, a default experiment) and
     OrigamiBurrower_coupling.ssp (ForceSignal driving the rear pair's force input)."""
-    fmus = {"OrigamiBurrower.fmu": out / FMU_NAME["fmi2"], "ForceSignal.fmu": out / f"{generate.SIGNAL_NAME}.fmu"}
-    for ssp, members in ((generate.SSP_BURROWER, ["OrigamiBurrower.fmu"]),
-                         (generate.SSP_COUPLING, ["ForceSignal.fmu", "OrigamiBurrower.fmu"])):
+    fmus = {"OrigamiBurrower.fmu": out / FMU_NAME["fmi2"], "ForceSignal.fmu": out / f"{variables.SIGNAL_NAME}.fmu"}
+    for ssp, members in ((descriptions.SSP_BURROWER, ["OrigamiBurrower.fmu"]),
+                         (descriptions.SSP_COUPLING, ["ForceSignal.fmu", "OrigamiBurrower.fmu"])):
         stage = out / f"stage_{ssp}"
         if stage.exists():
             shutil.rmtree(stage)

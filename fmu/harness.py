@@ -12,11 +12,11 @@ from pathlib import Path
 
 import numpy as np
 
+from fmu import variables
 from rft_model import halfstroke
 from rft_model import locomotion as L
 from rft_model.designs import DESIGNS
 
-from . import generate
 from .generate import DEM_PARAMETERS
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -28,7 +28,7 @@ OUTPUTS = ("x_front_m", "x_rear_m", "x_body_m", "theta_front_rad", "theta_rear_r
 
 
 def _design_parameters() -> tuple:
-    return tuple(v.name for v in generate.variables() if v.design_field)
+    return tuple(v.name for v in variables.variables() if v.design_field)
 
 
 #: The design parameters (the design fields of fmu/generate.py's variable table): what a parameter set sets
