@@ -1,44 +1,19 @@
-"""Fit the DEM-calibrated force law (rft_model.dem_law) to the archived DEM calibration runs (issue 10).
+"""Fit the DEM-calibrated force law (rft_model.dem_law) to the DEM calibration runs handed to it.
 
-Inputs: only the DEM archive, ``validation/reference-data/dem/runs/<case>/<seed>/{table.csv.gz,run.json}``
-(tests/test_dem_law.py guards that nothing else is read: no published translation ratio, no other file).
-This module imports nothing from the project for that reason.
-
-* Steady curves: feet locked at fixed angles (LOCKED_ANGLES_DEG); the anchoring force is the mean over
-  the second half of the fresh anchoring leg (STEADY_ANCHOR_WINDOW_M), the penetrating force the mean
-  over the end of the penetrating leg (STEADY_PENETRATE_WINDOW_M: its second half runs through fresh bed);
-  c0 + c1 sin(theta) by linear least squares.
-* Mobilisation: every leg of every calibration run (and of the reference reversal runs) gives one point
-  (side, previous travel s_prev, d): d minimises the squared misfit of min(K s, R(theta(s))), K =
-  R(theta at the reversal) / d, over the leg's first MOBILISATION_WINDOW_M, with the measured angle; the first leg of a
-  run is a start from rest (s_prev = 0).  Per side, (d_0, d_inf, lambda) of d_0 + (d_inf - d_0)
-  (1 - exp(-s_prev / lambda)) by bounded least squares: the hypothesis the fit tests (its rms residual is
-  written beside the rms of its null, one d whatever s_prev).
-* Uncertainty: the same fit for each seed alone; the parameters' standard uncertainty is the seeds'
-  standard deviation over sqrt(n); the central parameters are the fit to all seeds pooled.
-
-    python -m rft_model.dem_fit            # print the fit (JSON), write nothing
-    python -m rft_model.dem_fit --write    # write rft_model/calibration/dem_calibrated.json (make dem-calibration)
-    python -m rft_model.dem_fit --write --provisional   # the same from one seed of each case, marked provisional
+A run is a dict of arrays (SI: m, rad, N) with its scene, as validation.records.dem_archive.read_run gives
+it; this module opens no file and imports nothing from the project, so nothing but the runs enters the fit
+(tests/rft_model/test_dem_law.py guards both).  Steady curves c0 + c1 sin(theta) from feet locked at fixed
+angles (the mean force in STEADY_*_WINDOW_M of each leg); a mobilisation length d per leg, then per side
+d(s_prev) = d_0 + (d_inf - d_0) (1 - exp(-s_prev / lambda)) by bounded least squares, beside its null (one
+d whatever s_prev); the uncertainty is the seeds' scatter over sqrt(n), the central values the pooled fit.
+``python -m validation calibrate`` reads the archive, hands the runs here and writes the result.
 """
 from __future__ import annotations
 
-import argparse
-import csv
-import gzip
-import hashlib
-import io
-import json
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 from scipy.optimize import least_squares, minimize_scalar
-
-REPO = Path(__file__).resolve().parents[1]
-ARCHIVE_RUNS = REPO / "validation" / "reference-data" / "dem" / "runs"
-OUT_FILE = Path(__file__).resolve().parent / "calibration" / "dem_calibrated.json"
 
 LOCKED_ANGLES_DEG = (10, 20, 30, 45)
 LOCKED_CASES = {f"cal-locked-{a}deg-45-FJ-buried-d4": a for a in LOCKED_ANGLES_DEG}
@@ -65,35 +40,35 @@ D_BOUNDS_M = (0.0, 0.3)
 LAMBDA_BOUNDS_M = (1e-3, 1.0)
 
 
-# --- reading the archive ---------------------------------------------------------------------------
-def _seeds(runs: Path, case: str) -> list[int]:
-    folder = Path(runs) / case
-    if not folder.is_dir():
-        return []
-    return sorted(int(p.name) for p in folder.iterdir()
-                  if p.name.isdigit() and (p / "run.json").exists() and (p / "table.csv.gz").exists())
+# --- which runs a fit uses --------------------------------------------------------------------------
+def missing_cases(archived: dict, min_seeds: int = MIN_SEEDS) -> list[tuple[str, int, int]]:
+    """(case, seeds archived, seeds planned) of every calibration case with fewer than min_seeds seeds;
+    archived: {case: [seed, ...]}."""
+    return [(c, len(archived.get(c, ())), PLANNED_SEEDS) for c in CALIBRATION_CASES
+            if len(archived.get(c, ())) < min_seeds]
 
 
-def missing_cases(runs: Path = ARCHIVE_RUNS, min_seeds: int = MIN_SEEDS) -> list[tuple[str, int, int]]:
-    """(case, seeds archived, seeds planned) of every calibration case with fewer than min_seeds seeds."""
-    return [(c, len(_seeds(runs, c)), PLANNED_SEEDS) for c in CALIBRATION_CASES if len(_seeds(runs, c)) < min_seeds]
+def complete_seeds(archived: dict) -> list[int]:
+    """The seeds archived for every calibration case (those a fit can use); archived: {case: [seed, ...]}."""
+    return sorted(set.intersection(*(set(archived.get(c, ())) for c in CALIBRATION_CASES)))
 
 
-def complete_seeds(runs: Path = ARCHIVE_RUNS) -> list[int]:
-    """The seeds archived for every calibration case (those a fit can use)."""
-    return sorted(set.intersection(*(set(_seeds(runs, c)) for c in CALIBRATION_CASES)))
-
-
-def read_run(folder: Path) -> dict:
-    """One archived run: its scene and its table as float arrays (SI: m, rad, N)."""
-    meta = json.loads((folder / "run.json").read_text())
-    with gzip.open(folder / "table.csv.gz", "rt") as f:
-        rows = list(csv.reader(io.StringIO(f.read())))
-    head, body = rows[0], np.array(rows[1:], dtype=float)
-    col = {h: body[:, i] for i, h in enumerate(head)}
-    return {"scene": meta["case_spec"]["scene"], "s_m": col["displacement_mm"] * 1e-3, "x_m": col["x_mm"] * 1e-3,
-            "theta_rad": np.radians(0.5 * (col["theta_left_deg"] + col["theta_right_deg"])),
-            "force_N": col["force_x_total_N"], "leg": col["leg"].astype(int)}
+def select_seeds(archived: dict, provisional: bool = False) -> dict:
+    """{case: [seed, ...]} a fit uses of the archived ones ({case: [seed, ...]}): the seeds complete over
+    the calibration cases, and the extra reversal cases that have one of them.  ValueError (one line: what
+    is missing, which command builds it) when they do not suffice."""
+    need = MIN_SEEDS_PROVISIONAL if provisional else MIN_SEEDS
+    missing = missing_cases(archived, need)
+    if missing:
+        raise ValueError("the DEM calibration runs are not archived yet: missing "
+                         + ", ".join(f"{c} ({n} of {need} seeds)" for c, n, need in missing)
+                         + "; build them with `make dem-reference`")
+    seeds = complete_seeds(archived)
+    if len(seeds) < need:
+        raise ValueError(f"the DEM calibration needs {need} or more seeds with every calibration case, "
+                         f"found {len(seeds)}; build them with `make dem-reference`")
+    extra = [c for c in EXTRA_REVERSAL_CASES if set(seeds) & set(archived.get(c, ()))]
+    return {c: [s for s in seeds if s in set(archived.get(c, ()))] for c in list(CALIBRATION_CASES) + extra}
 
 
 def legs(run: dict) -> list[dict]:
@@ -115,26 +90,12 @@ def legs(run: dict) -> list[dict]:
     return out
 
 
-def _inputs(runs: Path, cases_seeds: dict) -> tuple[str, list[dict]]:
-    h, listing = hashlib.sha256(), []
-    for case in sorted(cases_seeds):
-        for seed in sorted(cases_seeds[case]):
-            for name in ("run.json", "table.csv.gz"):
-                p = Path(runs) / case / str(seed) / name
-                data = p.read_bytes()
-                rel = f"runs/{case}/{seed}/{name}"
-                h.update(rel.encode())
-                h.update(data)
-                listing.append({"path": rel, "sha256": hashlib.sha256(data).hexdigest()[:16]})
-    return h.hexdigest()[:16], listing
-
-
 # --- the fits --------------------------------------------------------------------------------------
-def steady_points(runs: Path, seed: int) -> dict:
-    """{mode: [(theta_rad, force_N)]} of the locked runs of one seed."""
+def steady_points(runs: dict, seed: int) -> dict:
+    """{mode: [(theta_rad, force_N)]} of the locked runs of one seed; runs: {case: {seed: run}}."""
     pts = {ANCHOR: [], PENETRATE: []}
     for case in LOCKED_CASES:
-        for lg in legs(read_run(Path(runs) / case / str(seed))):
+        for lg in legs(runs[case][seed]):
             lo, hi = STEADY_ANCHOR_WINDOW_M if lg["mode"] == ANCHOR else STEADY_PENETRATE_WINDOW_M
             w = (lg["s_m"] >= lo) & (lg["s_m"] <= hi)
             if lg["leg"] <= 1 and w.sum() >= 3:
@@ -163,13 +124,12 @@ def fit_leg_d(leg: dict, curve: tuple) -> tuple[float, float]:
     return d, math.sqrt(sse(d) / len(s))
 
 
-def mobilisation_points(runs: Path, seed: int, curves: dict, cases) -> list[dict]:
+def mobilisation_points(runs: dict, seed: int, curves: dict, cases) -> list[dict]:
     pts = []
     for case in cases:
-        folder = Path(runs) / case / str(seed)
-        if not (folder / "run.json").exists():
+        if seed not in runs.get(case, {}):
             continue
-        for lg in legs(read_run(folder)):
+        for lg in legs(runs[case][seed]):
             d, rms = fit_leg_d(lg, curves[lg["mode"]])
             pts.append({"case": case, "seed": seed, "leg": lg["leg"], "mode": lg["mode"],
                         "s_prev_mm": lg["s_prev_m"] * 1e3, "d_mm": d * 1e3, "rms_N": rms})
@@ -195,7 +155,7 @@ def fit_mobilisation(points: list[dict], mode: str) -> tuple[tuple, float]:
     return tuple(float(v) for v in res.x), float(np.sqrt(np.mean(res.fun ** 2)))
 
 
-def _fit(runs: Path, seeds: list[int], extra: list[str]) -> tuple[dict, dict]:
+def _fit(runs: dict, seeds: list[int], extra: list[str]) -> tuple[dict, dict]:
     steady = {ANCHOR: [], PENETRATE: []}
     for seed in seeds:
         for k, v in steady_points(runs, seed).items():
@@ -220,23 +180,13 @@ def _fit(runs: Path, seeds: list[int], extra: list[str]) -> tuple[dict, dict]:
     return params, quality
 
 
-def calibrate(runs: Path = ARCHIVE_RUNS, provisional: bool = False) -> dict:
-    """The fitted law with its uncertainty and provenance (the content of the generated file).  provisional:
-    accept MIN_SEEDS_PROVISIONAL seeds (no uncertainty: ``u`` is None, ``provisional`` True)."""
-    runs = Path(runs)
-    need = MIN_SEEDS_PROVISIONAL if provisional else MIN_SEEDS
-    missing = missing_cases(runs, need)
-    if missing:
-        raise ValueError("the DEM calibration runs are not archived yet: missing "
-                         + ", ".join(f"{c} ({n} of {need} seeds)" for c, n, need in missing)
-                         + "; build them with `make dem-reference`")
-    seeds = complete_seeds(runs)
-    if len(seeds) < need:
-        raise ValueError(f"the DEM calibration needs {need} or more seeds with every calibration case, "
-                         f"found {len(seeds)}; build them with `make dem-reference`")
-    extra = [c for c in EXTRA_REVERSAL_CASES if set(seeds) & set(_seeds(runs, c))]
-    used = {c: [s for s in seeds if s in _seeds(runs, c)] for c in list(CALIBRATION_CASES) + extra}
-    digest, inputs = _inputs(runs, used)
+def calibrate(runs: dict, archive_digest: str, inputs: list[dict], provisional: bool = False) -> dict:
+    """The fitted law with its uncertainty (the content of the generated file) from runs {case: {seed:
+    run}}; archive_digest and inputs (the digest and listing of the runs' files) are recorded beside it.
+    provisional: accept MIN_SEEDS_PROVISIONAL seeds (no uncertainty: ``u`` is None, ``provisional`` True)."""
+    used = select_seeds({c: sorted(v) for c, v in runs.items()}, provisional)
+    seeds = used[CALIBRATION_CASES[0]]
+    extra = [c for c in used if c not in CALIBRATION_CASES]
     central, quality = _fit(runs, seeds, extra)
     per_seed = {str(s): _fit(runs, [s], extra)[0] for s in seeds}
     n = len(seeds)
@@ -249,7 +199,7 @@ def calibrate(runs: Path = ARCHIVE_RUNS, provisional: bool = False) -> dict:
         "forms": {"steady": "R(theta) = c0 + c1 sin(theta), N (per side, the pair with its intruder)",
                   "mobilisation": "d(s_prev) = d_0 + (d_inf - d_0) (1 - exp(-s_prev / lambda)), m; "
                                   "r = min(R(theta_rev) / d * s, R(theta(s)))"},
-        "archive_digest": digest, "inputs": inputs, "seeds": seeds, "n_seeds": n, "provisional": n < MIN_SEEDS,
+        "archive_digest": archive_digest, "inputs": inputs, "seeds": seeds, "n_seeds": n, "provisional": n < MIN_SEEDS,
         "parameters": central, "u": u, "per_seed": per_seed, "fit_quality": quality,
     }
 
@@ -259,16 +209,15 @@ def calibrate(runs: Path = ARCHIVE_RUNS, provisional: bool = False) -> dict:
 PARTIAL_STEADY_WINDOW_M = (0.020, 0.090)
 
 
-def partial_reversal_fit(runs: Path = ARCHIVE_RUNS, case: str = EXTRA_REVERSAL_CASES[0]) -> dict:
-    """PARTIAL: what the archived reference reversal runs alone say (one kind of reversal, anchoring ->
-    penetrating, after one pre-travel): the penetrating steady curve from the leg's own later part
-    (PARTIAL_STEADY_WINDOW_M, a narrow range of angles) and per seed the mobilisation length after the
+def partial_reversal_fit(runs: dict, case: str = EXTRA_REVERSAL_CASES[0]) -> dict:
+    """PARTIAL: what the reference reversal runs alone say ({seed: run} of ``case``; one kind of reversal,
+    anchoring -> penetrating, after one pre-travel): the penetrating steady curve from the leg's own later
+    part (PARTIAL_STEADY_WINDOW_M, a narrow range of angles) and per seed the mobilisation length after the
     reversal against it.  Never written to the calibration file."""
-    seeds = _seeds(runs, case)
+    seeds = sorted(runs)
     if not seeds:
         raise ValueError(f"no archived run of {case}; build it with `make dem-reference`")
-    pen = {seed: [lg for lg in legs(read_run(Path(runs) / case / str(seed))) if lg["mode"] == PENETRATE][0]
-           for seed in seeds}
+    pen = {seed: [lg for lg in legs(runs[seed]) if lg["mode"] == PENETRATE][0] for seed in seeds}
     pts = []
     for lg in pen.values():
         w = (lg["s_m"] >= PARTIAL_STEADY_WINDOW_M[0]) & (lg["s_m"] <= PARTIAL_STEADY_WINDOW_M[1])
@@ -286,43 +235,3 @@ def partial_reversal_fit(runs: Path = ARCHIVE_RUNS, case: str = EXTRA_REVERSAL_C
             "steady_theta_range_deg": [math.degrees(th.min()), math.degrees(th.max())],
             "per_seed": per, "d_mm_mean": float(ds.mean()),
             "d_mm_u": float(ds.std(ddof=1) / math.sqrt(len(ds))) if len(ds) > 1 else math.nan}
-
-
-def write(cal: dict, path: Path = OUT_FILE) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(cal, indent=1) + "\n")
-    tmp.replace(path)
-    return path
-
-
-def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m rft_model.dem_fit", description=__doc__.splitlines()[0])
-    p.add_argument("--archive", type=Path, default=ARCHIVE_RUNS, help="the archive's runs/ folder")
-    p.add_argument("--write", action="store_true", help="write the generated calibration file")
-    p.add_argument("--out", type=Path, default=OUT_FILE, help="where --write writes it")
-    p.add_argument("--provisional", action="store_true",
-                   help=f"fit with {MIN_SEEDS_PROVISIONAL} seed(s) of every case (central values, no uncertainty; "
-                        "marked provisional)")
-    p.add_argument("--partial", action="store_true",
-                   help="print the PARTIAL fit of the reference reversal runs alone (writes nothing)")
-    a = p.parse_args(argv)
-    try:
-        if a.partial:
-            print(json.dumps(partial_reversal_fit(a.archive), indent=1))
-            return 0
-        cal = calibrate(a.archive, provisional=a.provisional)
-    except ValueError as e:
-        print(f"python -m rft_model.dem_fit: error: {e}", file=sys.stderr)
-        return 2
-    if a.write:
-        print(f"wrote {write(cal, a.out)} (archive digest {cal['archive_digest']}, {cal['n_seeds']} seeds"
-              + (", PROVISIONAL: no uncertainty)" if cal["provisional"] else ")"))
-    else:
-        print(json.dumps({k: cal[k] for k in ("archive_digest", "seeds", "parameters", "u")}, indent=1))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

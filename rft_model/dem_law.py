@@ -1,4 +1,4 @@
-"""The DEM-calibrated force law of a foot pair (issue 10), beside the paper's RFT law (``RftPairLaw``).
+"""The DEM-calibrated force law of a foot pair, beside the paper's RFT law (``RftPairLaw``).
 
 Per side (anchoring: the pair moves against its feet and they open; penetrating: with them, they close)
 the law has two parts, both fitted to the archived DEM calibration runs by ``rft_model.dem_fit``:
@@ -17,7 +17,7 @@ tabulated once, at the half-stroke's start, on a fixed grid of displacements tha
 pair's state (never on the drive's sampling), with the kinks as nodes; the law is the linear interpolant
 of that table, and its running-maximum envelope, the envelope's inverse and the work integral are exact
 for it.  The fitted parameters live in one generated file, ``calibration/dem_calibrated.json`` (written by
-``python -m rft_model.dem_fit --write``, ``make dem-calibration``), with the DEM archive's digest.
+``python -m validation calibrate --write``, ``make dem-calibration``), with the DEM archive's digest.
 """
 from __future__ import annotations
 
@@ -29,10 +29,11 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import brentq
 
+from .dem_fit import CALIBRATION_CASES
 from .locomotion import ANCHOR, PENETRATE, PairState
 
 CALIBRATION_FILE = Path(__file__).resolve().parent / "calibration" / "dem_calibrated.json"
-#: The one design the DEM calibration runs are made with (validation/reference-data/dem, 45-FJ geometry).
+#: The one design the DEM calibration runs are made with (45-FJ geometry).
 CALIBRATED_DESIGN = "45-FJ"
 #: ASSUMPTION (the one wording; README "rft_model" section): why the 45-FJ calibration serves all designs.
 DESIGN_TRANSFER_ASSUMPTION = (
@@ -100,20 +101,15 @@ class DemLawParameters:
         return d0 + (dinf - d0) * (1.0 - math.exp(-max(0.0, s_prev_m) / lam))
 
 
-def load_calibration(path: Path | None = None, archive: Path | None = None) -> dict:
+def load_calibration(path: Path | None = None) -> dict:
     """The generated calibration file as a dict; CalibrationMissing (one line: what is missing, which
-    command builds it) if it is not there.  archive: the DEM archive's runs/ folder (default the repo's)."""
+    commands build it) if it is not there.  What the DEM archive holds is the caller's to say
+    (validation.records.dem_archive.load_calibration)."""
     path = Path(path or CALIBRATION_FILE)
     if not path.exists():
-        from .dem_fit import ARCHIVE_RUNS, missing_cases
-        missing = missing_cases(archive or ARCHIVE_RUNS)
-        if missing:
-            raise CalibrationMissing(
-                "the DEM calibration runs are not archived yet: missing "
-                + ", ".join(f"{c} ({n} of {need} seeds)" for c, n, need in missing)
-                + "; build them with `make dem-reference`, then fit with `make dem-calibration`")
-        raise CalibrationMissing(f"the DEM calibration runs are archived but not fitted: {path.name} is absent; "
-                                 "write it with `make dem-calibration`")
+        raise CalibrationMissing(f"the DEM calibration is not fitted: {path.name} is absent; archive its runs "
+                                 f"({', '.join(CALIBRATION_CASES)}) with `make dem-reference`, then fit them "
+                                 "with `make dem-calibration`")
     return json.loads(path.read_text())
 
 

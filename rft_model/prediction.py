@@ -30,6 +30,7 @@ from pathlib import Path
 
 from .designs import DESIGNS, design
 from .readme_block import ReadmeBlock, ReadmeBlockMissing
+from .dem_fit import MIN_SEEDS
 from .dem_law import CALIBRATION_FILE, CalibrationMissing, load_calibration, predict
 from .headlines import DEM_REVERSAL_MOBILISATION_MM
 from .locomotion import COMPLIANCE_BAND_N_PER_M, burrow
@@ -65,15 +66,17 @@ PAPER_LAWS = tuple(k for k, v in LAWS.items() if v[1] == "paper")
 CALIBRATED_LAWS = tuple(k for k, v in LAWS.items() if v[1] == "dem-calibrated")
 
 
-def calibration_status(path: Path | None = None, archive: Path | None = None) -> tuple[dict | None, str]:
-    """(the calibration, "") when fitted, else (None, one short cell: what is missing)."""
-    from .dem_fit import ARCHIVE_RUNS, MIN_SEEDS, complete_seeds
+def calibration_status(path: Path | None = None, archived_seeds: int | None = None) -> tuple[dict | None, str]:
+    """(the calibration, "") when fitted, else (None, one short cell: what is missing).  archived_seeds: how
+    many seeds the DEM archive holds for every calibration case, when the caller knows (rft_model reads no
+    archive; validation.records.dem_archive.calibration_status passes it)."""
     try:
-        return load_calibration(path or CALIBRATION_FILE, archive=archive), ""
+        return load_calibration(path or CALIBRATION_FILE), ""
     except CalibrationMissing:
-        n = len(complete_seeds(archive or ARCHIVE_RUNS))
-        if n < MIN_SEEDS:
-            return None, f"calibration not archived: {n} of {MIN_SEEDS} seeds"
+        if archived_seeds is None:
+            return None, "calibration not fitted: make dem-reference, then make dem-calibration"
+        if archived_seeds < MIN_SEEDS:
+            return None, f"calibration not archived: {archived_seeds} of {MIN_SEEDS} seeds"
         return None, "calibration archived, not fitted: make dem-calibration"
 
 

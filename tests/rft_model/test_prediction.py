@@ -15,6 +15,7 @@ import pytest
 
 from tests.support import synthetic_dem as S
 from rft_model import prediction as P
+from validation.records import dem_archive
 
 REPO = Path(__file__).resolve().parents[2]
 FIXTURE = REPO / "tests" / "fixtures" / "dem_calibrated_synthetic.json"
@@ -31,7 +32,7 @@ def test_readme_prediction_table_is_the_generators():
     state.  Cost: the paper-law columns are computed in full (seconds); with a fitted calibration its
     columns are recomputed for 45-FJ at 100 mm only (each takes seconds per seed: the full table is a
     command, not a test), the other calibrated cells are held to be numbers with an uncertainty."""
-    cal, status = P.calibration_status()
+    cal, status = dem_archive.calibration_status()
     sub = None if cal is None else [("45-FJ", 100.0)]
     table = P.prediction_table(cal, status, calibrated_rows=sub)
     want, got = _grid(P.markdown(table)), _grid(P.readme_block())
@@ -75,11 +76,14 @@ def test_calibrated_columns_on_a_synthetic_calibration_with_the_seeds_uncertaint
 
 
 def test_without_a_calibration_the_calibrated_columns_are_one_note_never_a_number(tmp_path):
-    cal, status = P.calibration_status(tmp_path / "absent.json", archive=tmp_path / "runs")
+    cal, status = dem_archive.calibration_status(tmp_path / "absent.json", runs=tmp_path / "runs")
     assert cal is None and status == "calibration not archived: 0 of 2 seeds"
     S.write_archive(tmp_path / "runs", seeds=(11, 13))          # archived (synthetic), not fitted
-    assert P.calibration_status(tmp_path / "absent.json", archive=tmp_path / "runs")[1] == \
+    assert dem_archive.calibration_status(tmp_path / "absent.json", runs=tmp_path / "runs")[1] == \
         "calibration archived, not fitted: make dem-calibration"
+    # rft_model alone reads no archive: it says what to run
+    assert P.calibration_status(tmp_path / "absent.json") == \
+        (None, "calibration not fitted: make dem-reference, then make dem-calibration")
     t = P.prediction_table(None, status, laws=list(P.CALIBRATED_LAWS), rows=[("45-FJ", 30.0)])
     cells = P._row_cells(t, t["rows"][0])
     assert cells[2:2 + len(P.CALIBRATED_LAWS)] == [status] + [""] * (len(P.CALIBRATED_LAWS) - 1)

@@ -1,4 +1,7 @@
-"""TODO docstring."""
+"""The DEM archive (validation/reference-data/dem): its runs' provenance and freshness, its summary, and the
+one reader of its archived runs (tables, run.json, the seeds archived per case, the digest of the files a
+result was made from), which the calibration, its check, the cost study and the reports all use.
+"""
 from __future__ import annotations
 
 import gzip
@@ -9,8 +12,13 @@ import platform
 import time
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
+from rft_model import dem_fit
+from rft_model.dem_law import CalibrationMissing
+from rft_model.dem_law import load_calibration as _load_calibration_file
+from rft_model.prediction import calibration_status as _calibration_status
 from validation.analysis.dem_facts import (
     FACT_KEYS,
     _stats,
@@ -20,7 +28,7 @@ from validation.analysis.dem_facts import (
     grain_study,
     run_facts,
 )
-from validation.paths import DECK_DIR, DEM_ARCHIVE, REPO
+from validation.paths import CALIBRATION_FILE, DECK_DIR, DEM_ARCHIVE, DEM_ARCHIVE_RUNS, REPO
 from validation.records.atomic import json_safe
 from validation.records.provenance import files_digest, recipe_digest
 from validation.records.rekey import matches
@@ -82,8 +90,94 @@ def run_dir(archive: Path, case: Case, seed: int) -> Path:
 
 
 def read_archived_table(folder: Path) -> pd.DataFrame:
-    with gzip.open(folder / "table.csv.gz", "rt") as f:
+    """One archived run's table (the columns of validation.run.liggghts.TABLE_COLUMNS)."""
+    with gzip.open(Path(folder) / "table.csv.gz", "rt") as f:
         return pd.read_csv(f)
+
+
+# --- the archived runs as the fits read them ------------------------------------------------------------
+RUN_FILES = ("run.json", "table.csv.gz")
+
+
+def archived_seeds(runs: Path, case: str) -> list[int]:
+    """The seeds of ``case`` with a finished run (run.json and its table) under the archive's runs/ folder."""
+    folder = Path(runs) / case
+    if not folder.is_dir():
+        return []
+    return sorted(int(p.name) for p in folder.iterdir()
+                  if p.name.isdigit() and all((p / name).exists() for name in RUN_FILES))
+
+
+def seeds_by_case(runs: Path, cases) -> dict[str, list[int]]:
+    """{case: its archived seeds} of the given cases."""
+    return {c: archived_seeds(runs, c) for c in cases}
+
+
+def read_run(folder: Path) -> dict:
+    """One archived run as arrays: its scene, and per row the displacement s_m, the position x_m, the mean
+    plate angle theta_rad, the x-force force_N and the leg (SI: m, rad, N)."""
+    meta = json.loads((Path(folder) / "run.json").read_text())
+    df = read_archived_table(folder)
+    col = {h: df[h].to_numpy(dtype=float) for h in df.columns}
+    return {"scene": meta["case_spec"]["scene"], "s_m": col["displacement_mm"] * 1e-3, "x_m": col["x_mm"] * 1e-3,
+            "theta_rad": np.radians(0.5 * (col["theta_left_deg"] + col["theta_right_deg"])),
+            "force_N": col["force_x_total_N"], "leg": col["leg"].astype(int)}
+
+
+def read_runs(runs: Path, cases_seeds: dict) -> dict[str, dict[int, dict]]:
+    """{case: {seed: read_run}} of the given {case: [seed, ...]}."""
+    return {c: {s: read_run(Path(runs) / c / str(s)) for s in seeds} for c, seeds in cases_seeds.items()}
+
+
+def inputs_digest(runs: Path, cases_seeds: dict) -> tuple[str, list[dict]]:
+    """(digest, listing) of the files of the given runs: the sha256 over each file's path (relative to the
+    archive, runs/<case>/<seed>/<file>) and bytes, and per file its path and sha256, as a result made from
+    them records."""
+    h, listing = hashlib.sha256(), []
+    for case in sorted(cases_seeds):
+        for seed in sorted(cases_seeds[case]):
+            for name in RUN_FILES:
+                data = (Path(runs) / case / str(seed) / name).read_bytes()
+                rel = f"runs/{case}/{seed}/{name}"
+                h.update(rel.encode())
+                h.update(data)
+                listing.append({"path": rel, "sha256": hashlib.sha256(data).hexdigest()[:16]})
+    return h.hexdigest()[:16], listing
+
+
+def calibration_fit(runs: Path = DEM_ARCHIVE_RUNS, provisional: bool = False) -> dict:
+    """The DEM-calibrated law fitted (rft_model.dem_fit) to the archived calibration runs; ValueError in one
+    line when they do not suffice."""
+    archived = seeds_by_case(runs, dem_fit.CALIBRATION_CASES + dem_fit.EXTRA_REVERSAL_CASES)
+    used = dem_fit.select_seeds(archived, provisional)
+    digest, listing = inputs_digest(runs, used)
+    return dem_fit.calibrate(read_runs(runs, used), digest, listing, provisional=provisional)
+
+
+def partial_reversal_fit(runs: Path = DEM_ARCHIVE_RUNS, case: str = dem_fit.EXTRA_REVERSAL_CASES[0]) -> dict:
+    """rft_model.dem_fit.partial_reversal_fit of the archived runs of ``case``."""
+    return dem_fit.partial_reversal_fit(read_runs(runs, {case: archived_seeds(runs, case)})[case], case)
+
+
+def load_calibration(path: Path = CALIBRATION_FILE, runs: Path = DEM_ARCHIVE_RUNS) -> dict:
+    """The generated calibration file; CalibrationMissing naming what the archive lacks when it is absent."""
+    if Path(path).exists():
+        return _load_calibration_file(path)
+    missing = dem_fit.missing_cases(seeds_by_case(runs, dem_fit.CALIBRATION_CASES))
+    if missing:
+        raise CalibrationMissing(
+            "the DEM calibration runs are not archived yet: missing "
+            + ", ".join(f"{c} ({n} of {need} seeds)" for c, n, need in missing)
+            + "; build them with `make dem-reference`, then fit with `make dem-calibration`")
+    raise CalibrationMissing(f"the DEM calibration runs are archived but not fitted: {Path(path).name} is absent; "
+                             "write it with `make dem-calibration`")
+
+
+def calibration_status(path: Path = CALIBRATION_FILE, runs: Path = DEM_ARCHIVE_RUNS) -> tuple[dict | None, str]:
+    """rft_model.prediction.calibration_status with the number of seeds the archive holds for every
+    calibration case."""
+    n = len(dem_fit.complete_seeds(seeds_by_case(runs, dem_fit.CALIBRATION_CASES)))
+    return _calibration_status(path, archived_seeds=n)
 
 
 FAILED_FILE = "failed.json"
@@ -206,3 +300,4 @@ def archive_digest(archive: Path | None = None) -> str:
         h.update(str(path.relative_to(folder)).encode())
         h.update(path.read_bytes())
     return h.hexdigest()[:16]
+

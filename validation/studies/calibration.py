@@ -1,5 +1,6 @@
-"""The DEM-calibrated force law fitted to the archived calibration runs (rft_model.dem_fit does the fit; this
-study hands it the archive and writes its one source, rft_model/calibration/dem_calibrated.json).
+"""The DEM-calibrated force law fitted to the archived calibration runs: validation.records.dem_archive reads
+the runs, rft_model.dem_fit fits them, and this command prints the fit or writes its one source,
+rft_model/calibration/dem_calibrated.json, with its provenance.
 
     python -m validation calibrate [--write [--provisional] | --partial]     (make dem-calibration writes it)
 """
@@ -12,6 +13,8 @@ from pathlib import Path
 
 from rft_model import dem_fit
 from validation.paths import CALIBRATION_FILE, DEM_ARCHIVE_RUNS
+from validation.records import dem_archive
+from validation.records.atomic import write_text
 from validation.records.provenance import provenance, recipe_digest
 
 
@@ -28,15 +31,16 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
     try:
         if a.partial:
-            print(json.dumps(dem_fit.partial_reversal_fit(a.archive), indent=1))
+            print(json.dumps(dem_archive.partial_reversal_fit(a.archive), indent=1))
             return 0
-        cal = dem_fit.calibrate(a.archive, provisional=a.provisional)
+        cal = dem_archive.calibration_fit(a.archive, provisional=a.provisional)
     except ValueError as e:
         print(f"{p.prog}: error: {e}", file=sys.stderr)
         return 2
     if a.write:
         cal["provenance"] = provenance(code_hash=recipe_digest("calibration"))
-        print(f"wrote {dem_fit.write(cal, a.out)} (archive digest {cal['archive_digest']}, {cal['n_seeds']} seeds"
+        write_text(a.out, json.dumps(cal, indent=1) + "\n")
+        print(f"wrote {a.out} (archive digest {cal['archive_digest']}, {cal['n_seeds']} seeds"
               + (", PROVISIONAL: no uncertainty)" if cal["provisional"] else ")"))
     else:
         print(json.dumps({k: cal[k] for k in ("archive_digest", "seeds", "parameters", "u")}, indent=1))

@@ -1,4 +1,4 @@
-"""Item 4 of issue 10: the DEM check of the calibrated law.  One DEM foot pair is driven through the legs
+"""The DEM check of the calibrated law.  One DEM foot pair is driven through the legs
 that the DEM-calibrated model predicts for a pair of 45-FJ at a 30 mm stroke over its last three periodic
 cycles (``python -m rft_model pair-motion --law dem-calibrated --stroke-mm 30 --cycles 3``: push forward,
 slip back), and its force and angle histories are compared with the calibrated law's and the paper law's
@@ -13,9 +13,9 @@ definition: REVERSAL_WINDOW_MM after each reversal, reversal_discrepancy).
   'all' or 'calibration'.
 * Both laws start from rest, as the DEM foot does in a fresh bed (the law's first motion counts as a
   reversal after no travel, rft_model.dem_law), at the angle where the predicted legs start.
-* The analysis (``analyse``) reads the archived tables with rft_model.dem_fit's reader (one reader for
-  the calibration and its check): per seed, leg and law, E of the resistance (N) and of the foot angle
-  (deg) at the reversal, its mean and mean |E| over the window (clipped to the leg: the slip legs of a
+* The analysis (``analyse``) reads the archived runs with validation.records.dem_archive (the one reader,
+  as for the calibration) and cuts them into legs with rft_model.dem_fit.legs: per seed, leg and law, E
+  of the resistance (N) and of the foot angle (deg) at the reversal, its mean and mean |E| over the window (clipped to the leg: the slip legs of a
   30 mm stroke are shorter than the window), then the mean and standard deviation over the seeds.
 """
 from __future__ import annotations
@@ -31,20 +31,14 @@ import numpy as np
 import pandas as pd
 
 from rft_model import design
-from rft_model.dem_fit import ARCHIVE_RUNS, legs, read_run
-from rft_model.dem_law import (
-    CALIBRATION_FILE,
-    CalibrationMissing,
-    law_sets,
-    load_calibration,
-    predict,
-)
+from rft_model.dem_fit import legs
+from rft_model.dem_law import CalibrationMissing, law_sets, predict
 from rft_model.locomotion import ANCHOR, PENETRATE, PairState, RftPairLaw
 from rft_model.readme_block import ReadmeBlock, ReadmeBlockMissing
 from rft_model.references import paper_period_s
 from validation.analysis.compare import REVERSAL_WINDOW_MM, align, reversal_discrepancy
-from validation.paths import README
-from validation.records.dem_archive import ARCHIVE_DIR
+from validation.paths import CALIBRATION_FILE, DEM_ARCHIVE, DEM_ARCHIVE_RUNS, README
+from validation.records.dem_archive import archived_seeds, load_calibration, read_run
 from validation.spec.plans import (
     CHECK_CASE,
     CHECK_DESIGN,
@@ -87,7 +81,7 @@ def laws_for(calibration: dict):
 
 # --- the analysis ----------------------------------------------------------------------------------------------
 def compare_run(dem_legs: list[dict], law_hists: dict) -> dict:
-    """E per leg and law for one archived run (dem_legs: rft_model.dem_fit.legs of its table; law_hists: each
+    """E per leg and law for one archived run (dem_legs: rft_model.dem_fit.legs of the run; law_hists: each
     law's law_history on the check's legs)."""
     out = {}
     for name, hist in law_hists.items():
@@ -112,26 +106,18 @@ def compare_run(dem_legs: list[dict], law_hists: dict) -> dict:
 def inputs(runs: Path | None = None) -> list[Path]:
     """Every file the check's analysis, histories and kinematics_sensitivity read: the calibration, the DEM
     reference summary, and the check case's archived runs (what a cache of their results is keyed on)."""
-    folder = Path(runs or ARCHIVE_RUNS) / CHECK_CASE
+    folder = Path(runs or DEM_ARCHIVE_RUNS) / CHECK_CASE
     runs_files = sorted(p for p in folder.glob("*/*") if p.name in ("run.json", "table.csv.gz")) if folder.is_dir() else []
-    return [Path(CALIBRATION_FILE), ARCHIVE_DIR / "summary.json", *runs_files]
-
-
-def _runs_of(runs: Path, case: str) -> list[int]:
-    folder = Path(runs) / case
-    if not folder.is_dir():
-        return []
-    return sorted(int(p.name) for p in folder.iterdir()
-                  if p.name.isdigit() and (p / "run.json").exists() and (p / "table.csv.gz").exists())
+    return [Path(CALIBRATION_FILE), DEM_ARCHIVE / "summary.json", *runs_files]
 
 
 def _archived(runs: Path | None, cal: dict, case: str | None) -> dict:
     """What analyse and histories both read: the predicted motion, the case, its archived seeds, each seed's
     DEM legs, and each law's history on those legs from rest (computed once per law, not per seed)."""
-    runs = Path(runs or ARCHIVE_RUNS)
+    runs = Path(runs or DEM_ARCHIVE_RUNS)
     motion = predicted_motion(cal)
     name = case or CHECK_CASE
-    seeds = _runs_of(runs, name)
+    seeds = archived_seeds(runs, name)
     th0 = math.radians(motion["theta_start_deg"])
     return {"motion": motion, "case": name, "seeds": seeds,
             "dem": {s: legs(read_run(runs / name / str(s))) for s in seeds},
@@ -207,7 +193,7 @@ def mean_abs_force_E(result: dict) -> dict:
             for law, rows in (result.get("legs") or {}).items()}
 
 
-#: The DEM reference's own kinematics of 45-FJ (validation/reference-data/dem/summary.json,
+#: The DEM reference's own kinematics of 45-FJ (the DEM archive's summary.json,
 #: experiment_comparison: the mean over its pours), as design fields: (row id, factor to SI).
 DEM_KINEMATICS = {"theta_min_rad": ("theta_min_45FJ", math.pi / 180.0),
                   "opening_distance_m": ("opening_distance_45FJ", 1e-3),
@@ -221,7 +207,7 @@ def dem_kinematics_design(summary: dict | None = None):
     """45-FJ with the kinematics the DEM reference measured (theta_min, opening and closing distance) in place
     of the experiment's (rft_model.designs): the foot the calibration's forces were measured on."""
 
-    summary = summary if summary is not None else json.loads((ARCHIVE_DIR / "summary.json").read_text())
+    summary = summary if summary is not None else json.loads((DEM_ARCHIVE / "summary.json").read_text())
     rows = {r["id"]: r for r in summary.get("experiment_comparison", [])}
     missing = [rid for rid, _ in DEM_KINEMATICS.values() if rows.get(rid, {}).get("S") is None]
     if missing:

@@ -28,6 +28,7 @@ from rft_model.workmap import (
     optimum_at,
     optimum_theta_max,
 )
+from validation.records import dem_archive
 
 #: Published points this fidelity is held against, each with its sentence (rft_model.references; the raw
 #: curves are not published).  Kim et al. 2023.
@@ -86,13 +87,12 @@ def translation_ratio_table():
 
 
 def prediction_table(rt: pd.DataFrame | None = None) -> dict:
-    """The prediction table of issue 10, item 5 (rft_model.prediction, its one generator) with the
-    project's own calibration (its calibrated columns a note while the calibration is not fitted).
+    """The prediction table (rft_model.prediction, its one generator) with the project's own calibration (its calibrated columns a note while the calibration is not fitted).
     rt: translation_ratio_table(), whose paper-law runs (the same calls) are reused."""
     runs = None if rt is None else {
         (r.design, float(r.stroke_mm), round(float(r.mobilisation_mm), 9)):
             (float(r.translation_ratio), float(r.translation_ratio_paper_window)) for r in rt.itertuples()}
-    return prediction.prediction_table(*prediction.calibration_status(), paper_runs=runs)
+    return prediction.prediction_table(*dem_archive.calibration_status(), paper_runs=runs)
 
 
 def prediction_frame(table: dict) -> pd.DataFrame:
