@@ -3,7 +3,6 @@ and grain-size studies, the cost of each trick, theta(x) of every seed.  It only
 validation.studies.dem_reference computed (validation/reference-data/dem/summary.json); figures are embedded.
 
   python -m reports.dem_reference [--archive DIR] [--out build/dem-reference-report/index.html]
-  python -m reports.dem_reference --readme     # rewrite README.md's generated DEM tables from the summary
 """
 from __future__ import annotations
 
@@ -25,12 +24,8 @@ from validation.spec import plans
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from rft_model.readme_block import ReadmeBlock  # noqa: E402
-
 REPO = Path(__file__).resolve().parents[1]
 ARCHIVE = REPO / "validation" / "reference-data" / "dem"
-README = REPO / "README.md"
-README_BLOCK = ReadmeBlock("dem-reference-table")
 
 
 def _png(fig) -> str:
@@ -227,87 +222,10 @@ def section(summary: dict, archive: Path = ARCHIVE) -> str:
     return "\n".join(out)
 
 
-def _md_mean_sd(stats: dict | None, digits=3) -> str:
-    if not stats or stats.get("mean") is None:
-        return ""
-    return _num(stats["mean"], digits) + (f" ± {_num(stats['sd'], 2)}" if stats.get("sd") is not None else "")
-
-
-def _md_table(head: list[str], rows: list[list[str]]) -> list[str]:
-    return ["| " + " | ".join(head) + " |", "| " + " | ".join("---" for _ in head) + " |"] + \
-        ["| " + " | ".join(r) + " |" for r in rows]
-
-
-def readme_tables(summary: dict) -> str:
-    """README.md's generated block: every case, the comparison with the experiment, the cost study and the
-    calibration runs, as Markdown from summary.json (the one source; a test holds the README to it)."""
-    out = ["Generated from `validation/reference-data/dem/summary.json` by `python -m reports.dem_reference "
-           "--readme`; mean ± sd over the pours; wall time per run on one core (two on 2 MPI ranks), with the "
-           "machine's 1-minute load average at each run's end.", ""]
-    cases = [c for c in summary["cases"] if c["study"] != "calibration"]
-    rows = []
-    for c in cases:
-        f = c["facts"]
-        loads = [round(r["provenance"].get("load_average_1min_start_end", [None, None])[1] or 0, 1)
-                 for r in c["runs"]]
-        rows.append([c["name"], f"{c['n_seeds']}/{c['n_seeds_planned']}",
-                     _md_mean_sd(f.get("opening_distance_mm")), _md_mean_sd(f.get("closing_distance_mm")),
-                     _md_mean_sd(f.get("theta_min_deg")), _md_mean_sd(f.get("opening_O1_deg_per_mm2"), 2),
-                     _md_mean_sd(f.get("packing_fraction")), f"{c['n_spheres']} ({c['n_active']})",
-                     _md_mean_sd(c["wall_s"], 4) + f" ({', '.join(f'{x:g}' for x in loads)})"])
-    out += _md_table(["case", "pours", "opening distance, mm", "closing distance, mm", "theta_min, deg",
-                      "O1, deg/mm²", "packing", "spheres (active)", "wall s per run (load)"], rows)
-    out += ["", "The reference configuration against the experiment (E = S - D; u_num the standard error over "
-            "the pours combined with the grain-size study's GCI / 1.25 where its trend is monotone, u_D the "
-            "published point's tolerance; within when |E| <= sqrt(u_num² + u_D²); the `dem_reference` scene "
-            "gates these):", ""]
-    rows = []
-    for r in summary.get("experiment_comparison", []):
-        d = "" if r.get("D") is None else _num(r["D"]) + (f" ± {_num(r['u_D'])}" if r.get("u_D") else "")
-        verdict = r["verdict"] + (f" by {_num(r['missed_by'], 2)}" if r.get("missed_by") else "")
-        rows.append([r["check"], _num(r.get("S")), _num(r.get("sd"), 2), str(r.get("n") or ""),
-                     _num(r.get("u_num"), 2) + (" (grid " + _num(r["u_num_grid"], 2) + ")" if r.get("u_num_grid") else ""),
-                     d, _num(r.get("E")), verdict])
-    out += _md_table(["check", "DEM S", "seed sd", "n", "u_num", "published D ± u_D", "E", "verdict"], rows)
-    cost = summary.get("cost_study", [])
-    if cost:
-        out += ["", "Cost of each trick against the full bed (45-FJ closing 80 mm, buried, one seed; errors against "
-                "the full bed beside the reference set's seed sd):", ""]
-        rows = [[r["note"], f"{r['n_spheres']} ({r['n_active']})", str(r["ranks"]), _num(r["wall_s"], 4),
-                 _num(r["wall_ratio_to_full"], 2), _num(r.get("cpu_s"), 4), _num(r.get("cpu_ratio_to_full"), 2),
-                 _num(r.get("theta_min_deg_error_vs_full"), 2), _num(r.get("theta_min_deg_seed_sd"), 2),
-                 _num(r.get("closing_distance_mm_error_vs_full"), 2), _num(r.get("closing_distance_mm_seed_sd"), 2),
-                 _num(r.get("force_x_total_end_N_error_vs_full"), 2), _num(r.get("force_x_total_end_N_seed_sd"), 2)]
-                for r in cost]
-        out += _md_table(["run", "spheres (active)", "ranks", "wall s", "wall / full", "CPU s (all ranks)", "CPU / full",
-                          "theta_min error, deg", "seed sd", "closing distance error, mm", "seed sd",
-                          "end force error, N", "seed sd"], rows)
-    cal = [c for c in summary["cases"] if c["study"] == "calibration"]
-    if cal:
-        out += ["", "Calibration runs (issue 10; locked feet: steady resistance in fresh grains, N):", ""]
-        rows = [[c["name"], f"{c['n_seeds']}/{c['n_seeds_planned']}", _md_mean_sd(c["facts"].get("theta_locked_deg")),
-                 _md_mean_sd(c["facts"].get("force_anchoring_steady_N")),
-                 _md_mean_sd(c["facts"].get("force_penetrating_steady_N")), _md_mean_sd(c["wall_s"], 4)]
-                for c in cal]
-        out += _md_table(["case", "pours", "theta, deg", "anchoring, N", "penetrating, N", "wall s per run"], rows)
-    failed = summary.get("failed_runs") or []
-    if failed:
-        out += ["", "Runs that failed by themselves with today's decks (archived as `failed.json`, skipped by the build "
-                "while their provenance matches; `--retry-failed` reruns them):", ""]
-        out += _md_table(["case", "seed", "what the run said"], [[f["case"], str(f["seed"]), f["error"]] for f in failed])
-    return "\n".join(out)
-
-
-def update_readme(summary: dict, readme: Path = README) -> bool:
-    """Replace README's generated block; True when it changed."""
-    return README_BLOCK.write(readme, readme_tables(summary))
-
-
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m reports.dem_reference", description=__doc__.splitlines()[0])
     p.add_argument("--archive", default=str(ARCHIVE))
     p.add_argument("--out", default=str(REPO / "build" / "dem-reference-report" / "index.html"))
-    p.add_argument("--readme", action="store_true", help="rewrite README.md's generated DEM tables instead")
     args = p.parse_args(argv)
     path = Path(args.archive) / "summary.json"
     try:
@@ -315,9 +233,6 @@ def main(argv=None) -> int:
     except (OSError, ValueError) as exc:
         print(f"error: {path}: no readable DEM reference summary ({exc}); run make dem-reference", file=sys.stderr)
         return 2
-    if args.readme:
-        print(f"{README}: {'rewritten' if update_readme(summary) else 'unchanged'}")
-        return 0
     page = ("<!doctype html><html><head><meta charset='utf-8'><title>DEM reference set</title><style>"
             "body{font-family:sans-serif;margin:2em;max-width:1200px} table{border-collapse:collapse;font-size:13px}"
             "td,th{border:1px solid #ccc;padding:3px 6px} .warn{color:#a00}</style></head><body>"

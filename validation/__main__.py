@@ -1,15 +1,16 @@
 """``python -m validation``: the one command line of the suite; each command dispatches to the layer that
 does the work (validation.job for list and run, validation.studies for the DEM, check and study commands,
-validation.records for the archives).
+validation.records for the archives and the README's generated blocks).
 
   python -m validation list                          one line per shipped scene and suite, its name first
   python -m validation run NAME|PATH ... [--out DIR] [--jobs N] [--dask ADDRESS] [--history DB]
                                                      [--compare-history | --no-compare-history]
   python -m validation dem {smoke,paper,bench,run,meshes,reference} ...   the DEM runs and the archived reference
-  python -m validation check [--readme]              the DEM check of the calibrated law, from the archive
+  python -m validation check                         the DEM check of the calibrated law, from the archive
   python -m validation study hybrid ...              the coupled burrower's stability and step study
-  python -m validation archive {status,add,readme}   every archived result: fresh / stale / failed / missing
+  python -m validation archive {status,add}          every archived result: fresh / stale / failed / missing
   python -m validation calibrate [--write]           fit the DEM-calibrated law to the archived runs
+  python -m validation readme [--check]              rewrite (or check) every generated block of README.md
   python -m validation import DATASET.json           import a lab data set to a CSV
   python -m validation bench                         the benchmark record of this machine (make bench)
 
@@ -25,15 +26,21 @@ import sys
 
 from validation.job.estimate import rough_cost_s
 from validation.job.pipeline import validate
-from validation.records import archives
+from validation.records import archives, dem_archive, hybrid_archive, readme
 from validation.run.lifecycle import Interrupted
 from validation.spec import importers
 from validation.spec.scenes import load_suites, shipped_scenes
-from validation.studies import bench, calibration, dem_check, dem_runs, hybrid_study
+from validation.studies import bench, calibration, dem_check, dem_runs, hybrid_study, rft_predictions
 
+#: README.md's generated blocks: block name -> the function that makes its text from today's data.
+README_BLOCKS = {"dem-check-table": dem_check.readme_table, "prediction-table": rft_predictions.readme_text,
+                 "dem-reference-table": dem_archive.readme_text,
+                 "hybrid-archive-table": hybrid_archive.readme_table,
+                 "hybrid-study-table": hybrid_archive.study_markdown}
 #: Commands whose arguments their own module parses (the rest of argv is handed on whole).
 DELEGATED = {"dem": dem_runs.main, "check": dem_check.main, "import": importers.main, "bench": bench.main,
-             "archive": archives.main, "calibrate": calibration.main}
+             "archive": archives.main, "calibrate": calibration.main,
+             "readme": lambda argv: readme.main(argv, README_BLOCKS)}
 STUDIES = {"hybrid": hybrid_study.main}
 
 
@@ -89,9 +96,10 @@ def main(argv=None) -> int:
     sub.add_parser("list", help="the shipped scenes and suites, one a line")
     for name, help_ in (("dem", "the DEM runs and the archived DEM reference set"),
                         ("check", "the DEM check of the calibrated law"), ("study", "a study: hybrid"),
-                        ("archive", "every archived result's status; add or readme for the coupled runs"),
+                        ("archive", "every archived result's status; add for the coupled runs"),
                         ("import", "import a lab data set"), ("bench", "the benchmark record"),
-                        ("calibrate", "fit the DEM-calibrated law to the archived calibration runs")):
+                        ("calibrate", "fit the DEM-calibrated law to the archived calibration runs"),
+                        ("readme", "rewrite (or --check) every generated block of README.md")):
         sub.add_parser(name, help=help_, add_help=False)
     r = sub.add_parser("run", help="run scenes and suites and write their report")
     r.add_argument("targets", nargs="+", metavar="NAME|PATH", help="a shipped scene or suite, or a scene file")

@@ -1,4 +1,4 @@
-"""Issue 10, item 4: the DEM check of the calibrated law (validation.studies.dem_check), defined, not run here.
+"""The DEM check of the calibrated law (validation.studies.dem_check), defined, not run here.
 
 The analysis is held to SYNTHETIC runs (tests/support/synthetic_dem.py; not DEM): tables made of the calibrated
 law's own history on the predicted legs (so E must vanish for it), one seed with a known offset in one
@@ -101,9 +101,7 @@ def test_histories_lay_the_legs_end_to_end_and_the_generating_law_meets_the_synt
     assert (tmp_path / "check.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_the_readme_block_is_the_archives_and_the_table_shows_the_synthetic_offset(synthetic_check):
-    from rft_model.readme_block import ReadmeBlock
-    assert ReadmeBlock(C.README_BLOCK_NAME).read(REPO / "README.md") == C.readme_table().strip()
+def test_the_readme_table_shows_the_synthetic_offset(synthetic_check):
     runs, m = synthetic_check
     res = C.analyse(runs, calibration=FIX)
     text = C.readme_table(res, sensitivity=[])

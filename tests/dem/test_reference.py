@@ -102,14 +102,6 @@ def test_committed_archive_has_schema_and_provenance():
                 assert math.isfinite(stats["mean"]), name
 
 
-def test_readme_tables_are_the_committed_summary():
-    """README.md's DEM tables are generated from summary.json (one source): after the archive changes,
-    `python -m reports.dem_reference --readme` must be rerun, or this fails."""
-    from reports import dem_reference
-    summary = json.loads((REPO / "validation" / "reference-data" / "dem" / "summary.json").read_text())
-    assert dem_reference.README_BLOCK.read(REPO / "README.md") == dem_reference.readme_tables(summary).strip()
-
-
 def test_a_pour_seed_equal_to_a_deck_template_seed_is_refused():
     """LIGGGHTS refuses an insertion whose seeds are not all different (found building the reference set)."""
     from validation.spec.dem import DECK_TEMPLATE_SEEDS, BedSpec

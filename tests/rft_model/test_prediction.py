@@ -1,5 +1,5 @@
-"""The prediction table of issue 10, item 5 (rft_model.prediction): the README holds the generator's
-table, the calibrated columns work (on a SYNTHETIC calibration fixture: tests/fixtures/
+"""The prediction table (rft_model.prediction; tests/validation/test_readme.py holds the README's block to
+it): the calibrated columns work (on a SYNTHETIC calibration fixture: tests/fixtures/
 dem_calibrated_synthetic.json, plausible constants, not DEM) and say so in one cell, never a number, until
 the real calibration is fitted.
 """
@@ -19,37 +19,6 @@ from validation.records import dem_archive
 
 REPO = Path(__file__).resolve().parents[2]
 FIXTURE = REPO / "tests" / "fixtures" / "dem_calibrated_synthetic.json"
-
-
-def _grid(md: str) -> list[list[str]]:
-    """The Markdown block as lines; table lines split into cells."""
-    return [[c.strip() for c in ln.strip().strip("|").split("|")] if ln.startswith("|") else [ln]
-            for ln in md.strip().splitlines()]
-
-
-def test_readme_prediction_table_is_the_generators():
-    """README.md's block is what `python -m rft_model.prediction --readme` writes from today's calibration
-    state.  Cost: the paper-law columns are computed in full (seconds); with a fitted calibration its
-    columns are recomputed for 45-FJ at 100 mm only (each takes seconds per seed: the full table is a
-    command, not a test), the other calibrated cells are held to be numbers with an uncertainty."""
-    cal, status = dem_archive.calibration_status()
-    sub = None if cal is None else [("45-FJ", 100.0)]
-    table = P.prediction_table(cal, status, calibrated_rows=sub)
-    want, got = _grid(P.markdown(table)), _grid(P.readme_block())
-    assert len(want) == len(got), "the README's prediction block has another shape: rerun --readme"
-    n_laws = len(P.LAWS)
-    for w, g in zip(want, got):
-        if cal is None or len(w) == 1:
-            assert w == g, "README prediction table is stale: python -m rft_model.prediction --readme"
-            continue
-        for j, (a, b) in enumerate(zip(w, g)):
-            calibrated_col = 2 <= j < 2 + n_laws and list(P.LAWS)[j - 2] in P.CALIBRATED_LAWS
-            if a == "n/a" and w[0] not in {d for d, _ in P.ROWS}:
-                continue                      # an ordering of the calibrated law over rows not recomputed here
-            if a or not calibrated_col:
-                assert a == b, (w[:2], j)
-            elif w[0] in {d for d, _ in P.ROWS}:
-                assert "±" in b, (w[:2], j)            # a calibrated number with its seeds' uncertainty
 
 
 def test_calibrated_columns_on_a_synthetic_calibration_with_the_seeds_uncertainty_and_orderings():
@@ -91,11 +60,11 @@ def test_without_a_calibration_the_calibrated_columns_are_one_note_never_a_numbe
     assert all(v is None for v in t["minus_published_points"]["dem_calibrated"].values())
 
 
-def test_cli_readme_refuses_another_calibration_in_one_line():
-    p = subprocess.run([sys.executable, "-m", "rft_model.prediction", "--readme", "--calibration", str(FIXTURE)],
+def test_cli_refuses_a_missing_calibration_file_in_one_line(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "rft_model.prediction", "--calibration", str(tmp_path / "absent.json")],
                        capture_output=True, text=True, cwd=REPO, timeout=60)
     assert p.returncode == 2 and p.stdout == "" and len(p.stderr.strip().splitlines()) == 1
-    assert "--readme" in p.stderr and "Traceback" not in p.stderr
+    assert "absent.json" in p.stderr and "Traceback" not in p.stderr
 
 
 def test_no_gate_holds_a_fitted_parameter_to_the_published_R_T_it_was_fitted_to():

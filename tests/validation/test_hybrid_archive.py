@@ -56,12 +56,6 @@ def test_a_stale_heavy_run_is_flagged_in_the_report(tmp_path, monkeypatch):
     assert f'<tr class="fail"><td>{name}</td><td>stale</td>' in html_text
 
 
-def test_readme_table_is_the_archive():
-    """README.md's table of the archived heavy runs is generated from the archive (python -m
-    validation.records.hybrid_archive readme): a figure typed by hand or left behind by a new run fails here."""
-    assert hybrid_archive.README_BLOCK.read(hybrid_archive.README) == hybrid_archive.readme_table().strip()
-
-
 def test_the_archived_step_study_is_flagged_stale_when_its_code_changed(tmp_path, monkeypatch):
     """The stability and step-convergence study (study.json) carries the provenance hash of the coupled code
     and its own; the report says fresh for today's hash and STALE for any other (also a study with none)."""

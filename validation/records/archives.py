@@ -7,7 +7,6 @@ archived.  A stale result is reported, never reused silently; it is rerun on req
 
     python -m validation archive status             one line per result: <status> <archive> <case> <seed>
     python -m validation archive add DIR            archive the heavy coupled scenes of a harness output DIR
-    python -m validation archive readme             rewrite README.md's table of the archived coupled runs
 """
 from __future__ import annotations
 
@@ -100,14 +99,10 @@ def main(argv=None) -> int:
     sub.add_parser("status", help="one line per archived result: <status> <archive> <case> <seed>")
     a = sub.add_parser("add", help="archive the heavy coupled scenes of a harness output folder")
     a.add_argument("out_dir")
-    sub.add_parser("readme", help="rewrite README.md's table of the archived coupled runs")
     args = p.parse_args(argv)
     if args.cmd == "status":
         for st, archive, case, seed in results():
             print(f"{st} {archive} {case} {seed}")
-        return 0
-    if args.cmd == "readme":
-        print("README.md " + ("rewritten" if hybrid_archive.update_readme() else "already up to date"))
         return 0
     try:
         names = hybrid_archive.add(Path(args.out_dir))

@@ -1,12 +1,11 @@
-"""The heavy coupled-burrower runs as archived data (issue 11): each finished heavy hybrid scene's metrics and
-its table, with provenance, in validation/reference-data/hybrid/runs/<scene>/, so that the report shows them
-without rerunning; an archived run whose scene content or code no longer matches is flagged stale.
+"""The coupled burrower's archives: the heavy runs (each finished heavy hybrid scene's metrics and table, with
+provenance, in validation/reference-data/hybrid/runs/<scene>/; flagged stale when its scene or code no longer
+matches) and the stability and step study (hybrid/study.json), with the README's tables of both.
 
   python -m validation archive add DIR        # archive the heavy hybrid scenes of a harness output DIR
   python -m validation archive status         # fresh / stale / missing per heavy hybrid scene
-  python -m validation archive readme         # rewrite README.md's generated table of the archived runs
 
-``make hybrid-heavy`` runs the heavy scenes and archives them.
+``make hybrid-heavy`` runs the heavy scenes and archives them; ``python -m validation readme`` writes the tables.
 """
 from __future__ import annotations
 
@@ -19,8 +18,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from rft_model.readme_block import ReadmeBlock
-from validation.paths import HYBRID_ARCHIVE, README, REPO
+from validation.paths import HYBRID_ARCHIVE, HYBRID_STUDY, REPO
 from validation.records.atomic import json_safe
 from validation.records.environment import liggghts_version
 from validation.records.provenance import recipe_digest
@@ -115,9 +113,6 @@ def load() -> list[dict]:
     return runs
 
 
-README_BLOCK = ReadmeBlock("hybrid-archive-table")
-
-
 def readme_table(runs: list[dict] | None = None) -> str:
     """README.md's generated table of the archived heavy runs (the archive is its one source; a test holds
     the README to it): R_T of the last cycle beside the RFT-only run of the same FMU, rft_model's
@@ -141,9 +136,65 @@ def readme_table(runs: list[dict] | None = None) -> str:
     return "\n".join(rows)
 
 
-def update_readme(readme: Path = README) -> bool:
-    """Replace README's generated block; True when it changed."""
-    return README_BLOCK.write(readme, readme_table())
+def load_study(path: Path = HYBRID_STUDY) -> dict | None:
+    """The archived stability and step study (written by ``python -m validation study hybrid``), or None."""
+    try:
+        return json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def _g(v, digits=3):
+    return "" if v is None else (f"{v:.{digits}g}" if isinstance(v, float) else str(v))
+
+
+def study_tables(study: dict) -> dict:
+    """Header and rows of the step study's tables, and its summary sentence, as strings (the README's
+    block and the report's section show these)."""
+    f, d, s, p = study["fmu_rft"], study.get("dem") or {"runs": []}, study["summary"], study["provenance"]
+    fmu = [[_g(r["fraction_of_stable"], 2), _g(r["comm_step_s"] * 1e3), _g(r["translation_ratio"], 4),
+            _g(r["error"], 2), _g(r["halved_change"], 2)] for r in f["runs"]]
+    dem = [[str(r["steps_per_exchange"]), _g(r["comm_step_s"] * 1e3), _g(r.get("fraction_of_stable"), 2),
+            _g(r.get("translation_ratio"), 3), _g(r.get("force_balance_residual_max_rel"), 2),
+            _g(r.get("force_balance_residual_median_rel"), 2), _g(r.get("energy_residual"), 2),
+            _g(r.get("lost_travel_max_fraction"), 2), "yes" if r.get("past_tolerance") else "no",
+            _g(r.get("wall_s"), 3)] for r in d["runs"]]
+    halving = ", ".join(f"{h['steps'][0]} -> {h['steps'][1]} DEM steps: {_g(h['change'], 2)}" for h in d.get("halving", []))
+    summary = (f"Default: {s['default_steps_per_exchange']} DEM steps per communication step, "
+               f"{_g(s['default_comm_step_s'] * 1e3)} ms. Limit: {_g(s['limit_step_s'] * 1e3)} ms ({s['limit_is']}), "
+               f"margin {_g(s['margin'], 3)}; the coupled runs first go past a tolerance at "
+               f"{_g((s.get('dem_first_step_past_tolerance_s') or float('nan')) * 1e3)} ms (margin {_g(s.get('dem_margin'), 3)}). "
+               f"Halving the default step changes R_T by {_g(s['fmu_halving_change_at_default'], 2)} (FMU alone, tolerance "
+               f"{_g(f['halving_tolerance'])}) and {_g(s['dem_halving_change_at_default'], 2)} (coupled, tolerance "
+               f"{_g(d.get('halving_tolerance'))}); coupled halvings: {halving}. Three pours of the bed at the default step "
+               f"span {_g(s.get('dem_seed_scatter_at_default'), 2)} in R_T, at its half {_g(s.get('dem_seed_scatter_at_half'), 2)}; "
+               f"the pours' means differ by {_g(s.get('dem_halving_change_of_pour_means'), 2)} (means "
+               + ", ".join(f"{k} DEM steps {_g(v['mean'], 3)} +- {_g(v['standard_error'], 2)} (standard error, {v['pours']} pours)"
+                           for k, v in (s.get("dem_pour_means") or {}).items()) + "). FMU stable step "
+               f"{_g(f['stable_step_s'] * 1e3)} ms; a step of 1.01 times it: refused. Provenance: commit "
+               f"{p['commit'][:10]}{' (dirty)' if p['dirty'] else ''}, {p['date_utc']}, {p['machine']}, load "
+               f"{_g(p['load_1min_start'], 2)}-{_g(p.get('load_1min_end'), 2)} (the machine was shared).")
+    return {"fmu_head": ["step / stable", "step, ms", "R_T", f"|R_T - R_T(ref)| (tol {_g(f['error_tolerance'])})",
+                         "change when halved"], "fmu": fmu,
+            "dem_head": ["DEM steps", "step, ms", "step / stable", "R_T", "force residual max / F_max",
+                         "median", "energy residual", "lost travel / stroke", "past a tolerance", "wall s"],
+            "dem": dem, "summary": summary}
+
+
+def study_markdown(study: dict | None = None) -> str:
+    """README.md's generated block of the step study (the archived study.json is its one source)."""
+    study = load_study() if study is None else study
+    if study is None:
+        return "(no step study archived yet: make hybrid-study)"
+    t = study_tables(study)
+
+    def md(head, rows):
+        return "\n".join(["| " + " | ".join(head) + " |", "| " + " | ".join("---" for _ in head) + " |"]
+                         + ["| " + " | ".join(r) + " |" for r in rows])
+    return "\n\n".join(["FMU alone, both pairs RFT (the scheme's own step error; reference step 0.2 % of the stable step):",
+                        md(t["fmu_head"], t["fmu"]),
+                        "Coupled runs (hybrid-test's burrower, front pair in the tiny bed):",
+                        md(t["dem_head"], t["dem"]), t["summary"]])
 
 
 def main(argv=None) -> int:
@@ -152,11 +203,7 @@ def main(argv=None) -> int:
     a = sub.add_parser("add")
     a.add_argument("out_dir")
     sub.add_parser("status")
-    sub.add_parser("readme")
     args = p.parse_args(argv)
-    if args.cmd == "readme":
-        print("README.md " + ("rewritten" if update_readme() else "already up to date"))
-        return 0
     if args.cmd == "status":
         for name, s in status().items():
             print(f"{s:8s} {name}")

@@ -95,6 +95,11 @@ def prediction_table(rt: pd.DataFrame | None = None) -> dict:
     return prediction.prediction_table(*dem_archive.calibration_status(), paper_runs=runs)
 
 
+def readme_text() -> str:
+    """README.md's generated block of the prediction table, in full (every cell recomputed)."""
+    return prediction.markdown(prediction_table())
+
+
 def prediction_frame(table: dict) -> pd.DataFrame:
     """The prediction table as one row per (design, stroke, law): the CSV the report reads."""
     rows = []
