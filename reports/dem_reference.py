@@ -207,7 +207,7 @@ def section(summary: dict, archive: Path = ARCHIVE) -> str:
         out.append("</table>")
     cal = [c for c in summary["cases"] if c["study"] == "calibration"]
     if cal:
-        out.append("<h3>Calibration runs (reversal physics, issue 10)</h3><p>Locked feet: the steady resistance "
+        out.append("<h3>Calibration runs (reversal physics)</h3><p>Locked feet: the steady resistance "
                    "in fresh grains in each direction. The reversal matrix's tables feed rft_model's calibrated "
                    "law.</p><table><tr><th>case</th><th>seeds</th><th>theta, deg</th><th>anchoring, N</th>"
                    "<th>penetrating, N</th><th>wall s per run</th></tr>")

@@ -116,7 +116,7 @@ def prediction_frame(table: dict) -> pd.DataFrame:
 
 
 def effects_table(rt: pd.DataFrame, pred: dict | None = None) -> pd.DataFrame:
-    """R_T of 45-FJ at 30 and 100 mm with the optional effects of issue 10 (periodic and over the paper's
+    """R_T of 45-FJ at 30 and 100 mm with the optional effects (periodic and over the paper's
     cycle window from rest): the paper law rigid-plastic (rigid and at both ends of the stated compliance
     band) and with one d_m; the DEM-calibrated law when its calibration is archived (a row saying it
     is not, otherwise).  rt: translation_ratio_table() (its rigid rows are reused); pred: the prediction
