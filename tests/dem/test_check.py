@@ -19,7 +19,6 @@ import pytest
 from reports.figures import fig_dem_check
 from rft_model import design
 from rft_model.dem_law import CALIBRATION_FILE
-from rft_model.readme_block import ReadmeBlock
 from tests.support import synthetic_dem as S
 from validation.records import cache
 from validation.spec import plans
@@ -102,8 +101,7 @@ def test_histories_lay_the_legs_end_to_end_and_the_generating_law_meets_the_synt
     assert (tmp_path / "check.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_the_readme_block_is_the_archives_and_the_table_shows_the_synthetic_offset(synthetic_check):
-    assert ReadmeBlock(C.README_BLOCK_NAME).read(REPO / "README.md") == C.readme_table().strip()
+def test_the_readme_table_shows_the_synthetic_offset(synthetic_check):
     runs, m = synthetic_check
     res = C.analyse(runs, calibration=FIX)
     text = C.readme_table(res, sensitivity=[])

@@ -1,13 +1,22 @@
-"""TODO docstring."""
+"""The DEM archive (validation/reference-data/dem): its runs' provenance and freshness, its summary, and the
+one reader of its archived runs (tables, run.json, the seeds archived per case, the digest of the files a
+result was made from), which the calibration, its check, the cost study and the reports all use.
+"""
 from __future__ import annotations
 
 import gzip
 import hashlib
 import json
+import math
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
+from rft_model import dem_fit
+from rft_model.dem_law import CalibrationMissing
+from rft_model.dem_law import load_calibration as _load_calibration_file
+from rft_model.prediction import calibration_status as _calibration_status
 from validation.analysis.dem_facts import (
     FACT_KEYS,
     _stats,
@@ -17,7 +26,13 @@ from validation.analysis.dem_facts import (
     grain_study,
     run_facts,
 )
-from validation.paths import DECK_DIR, DEM_ARCHIVE, REPO
+from validation.paths import (
+    CALIBRATION_FILE,
+    DECK_DIR,
+    DEM_ARCHIVE,
+    DEM_ARCHIVE_RUNS,
+    REPO,
+)
 from validation.records.atomic import json_safe, write_json
 from validation.records.provenance import files_digest, provenance, recipe_digest
 from validation.records.rekey import matches
@@ -77,8 +92,94 @@ def run_dir(archive: Path, case: Case, seed: int) -> Path:
 
 
 def read_archived_table(folder: Path) -> pd.DataFrame:
-    with gzip.open(folder / "table.csv.gz", "rt") as f:
+    """One archived run's table (the columns of validation.run.liggghts.TABLE_COLUMNS)."""
+    with gzip.open(Path(folder) / "table.csv.gz", "rt") as f:
         return pd.read_csv(f)
+
+
+# --- the archived runs as the fits read them ------------------------------------------------------------
+RUN_FILES = ("run.json", "table.csv.gz")
+
+
+def archived_seeds(runs: Path, case: str) -> list[int]:
+    """The seeds of ``case`` with a finished run (run.json and its table) under the archive's runs/ folder."""
+    folder = Path(runs) / case
+    if not folder.is_dir():
+        return []
+    return sorted(int(p.name) for p in folder.iterdir()
+                  if p.name.isdigit() and all((p / name).exists() for name in RUN_FILES))
+
+
+def seeds_by_case(runs: Path, cases) -> dict[str, list[int]]:
+    """{case: its archived seeds} of the given cases."""
+    return {c: archived_seeds(runs, c) for c in cases}
+
+
+def read_run(folder: Path) -> dict:
+    """One archived run as arrays: its scene, and per row the displacement s_m, the position x_m, the mean
+    plate angle theta_rad, the x-force force_N and the leg (SI: m, rad, N)."""
+    meta = json.loads((Path(folder) / "run.json").read_text())
+    df = read_archived_table(folder)
+    col = {h: df[h].to_numpy(dtype=float) for h in df.columns}
+    return {"scene": meta["case_spec"]["scene"], "s_m": col["displacement_mm"] * 1e-3, "x_m": col["x_mm"] * 1e-3,
+            "theta_rad": np.radians(0.5 * (col["theta_left_deg"] + col["theta_right_deg"])),
+            "force_N": col["force_x_total_N"], "leg": col["leg"].astype(int)}
+
+
+def read_runs(runs: Path, cases_seeds: dict) -> dict[str, dict[int, dict]]:
+    """{case: {seed: read_run}} of the given {case: [seed, ...]}."""
+    return {c: {s: read_run(Path(runs) / c / str(s)) for s in seeds} for c, seeds in cases_seeds.items()}
+
+
+def inputs_digest(runs: Path, cases_seeds: dict) -> tuple[str, list[dict]]:
+    """(digest, listing) of the files of the given runs: the sha256 over each file's path (relative to the
+    archive, runs/<case>/<seed>/<file>) and bytes, and per file its path and sha256, as a result made from
+    them records."""
+    h, listing = hashlib.sha256(), []
+    for case in sorted(cases_seeds):
+        for seed in sorted(cases_seeds[case]):
+            for name in RUN_FILES:
+                data = (Path(runs) / case / str(seed) / name).read_bytes()
+                rel = f"runs/{case}/{seed}/{name}"
+                h.update(rel.encode())
+                h.update(data)
+                listing.append({"path": rel, "sha256": hashlib.sha256(data).hexdigest()[:16]})
+    return h.hexdigest()[:16], listing
+
+
+def calibration_fit(runs: Path = DEM_ARCHIVE_RUNS, provisional: bool = False) -> dict:
+    """The DEM-calibrated law fitted (rft_model.dem_fit) to the archived calibration runs; ValueError in one
+    line when they do not suffice."""
+    archived = seeds_by_case(runs, dem_fit.CALIBRATION_CASES + dem_fit.EXTRA_REVERSAL_CASES)
+    used = dem_fit.select_seeds(archived, provisional)
+    digest, listing = inputs_digest(runs, used)
+    return dem_fit.calibrate(read_runs(runs, used), digest, listing, provisional=provisional)
+
+
+def partial_reversal_fit(runs: Path = DEM_ARCHIVE_RUNS, case: str = dem_fit.EXTRA_REVERSAL_CASES[0]) -> dict:
+    """rft_model.dem_fit.partial_reversal_fit of the archived runs of ``case``."""
+    return dem_fit.partial_reversal_fit(read_runs(runs, {case: archived_seeds(runs, case)})[case], case)
+
+
+def load_calibration(path: Path = CALIBRATION_FILE, runs: Path = DEM_ARCHIVE_RUNS) -> dict:
+    """The generated calibration file; CalibrationMissing naming what the archive lacks when it is absent."""
+    if Path(path).exists():
+        return _load_calibration_file(path)
+    missing = dem_fit.missing_cases(seeds_by_case(runs, dem_fit.CALIBRATION_CASES))
+    if missing:
+        raise CalibrationMissing(
+            "the DEM calibration runs are not archived yet: missing "
+            + ", ".join(f"{c} ({n} of {need} seeds)" for c, n, need in missing)
+            + "; build them with `make dem-reference`, then fit with `make dem-calibration`")
+    raise CalibrationMissing(f"the DEM calibration runs are archived but not fitted: {Path(path).name} is absent; "
+                             "write it with `make dem-calibration`")
+
+
+def calibration_status(path: Path = CALIBRATION_FILE, runs: Path = DEM_ARCHIVE_RUNS) -> tuple[dict | None, str]:
+    """rft_model.prediction.calibration_status with the number of seeds the archive holds for every
+    calibration case."""
+    n = len(dem_fit.complete_seeds(seeds_by_case(runs, dem_fit.CALIBRATION_CASES)))
+    return _calibration_status(path, archived_seeds=n)
 
 
 FAILED_FILE = "failed.json"
@@ -193,3 +294,86 @@ def archive_digest(archive: Path | None = None) -> str:
         h.update(str(path.relative_to(folder)).encode())
         h.update(path.read_bytes())
     return h.hexdigest()[:16]
+
+
+# --- README.md's generated block of the reference set -------------------------------------------------
+def _num(x, digits=3, unit=""):
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return ""
+    return f"{x:.{digits}g}" + (f" {unit}" if unit else "")
+
+
+def _md_mean_sd(stats: dict | None, digits=3) -> str:
+    if not stats or stats.get("mean") is None:
+        return ""
+    return _num(stats["mean"], digits) + (f" ± {_num(stats['sd'], 2)}" if stats.get("sd") is not None else "")
+
+
+def _md_table(head: list[str], rows: list[list[str]]) -> list[str]:
+    return ["| " + " | ".join(head) + " |", "| " + " | ".join("---" for _ in head) + " |"] + \
+        ["| " + " | ".join(r) + " |" for r in rows]
+
+
+def readme_tables(summary: dict) -> str:
+    """README.md's generated block: every case, the comparison with the experiment, the cost study and the
+    calibration runs, as Markdown from summary.json (the one source; a test holds the README to it)."""
+    out = ["Generated from `validation/reference-data/dem/summary.json` by `python -m validation "
+           "readme`; mean ± sd over the pours; wall time per run on one core (two on 2 MPI ranks), with the "
+           "machine's 1-minute load average at each run's end.", ""]
+    cases = [c for c in summary["cases"] if c["study"] != "calibration"]
+    rows = []
+    for c in cases:
+        f = c["facts"]
+        loads = [round(r["provenance"].get("load_average_1min_start_end", [None, None])[1] or 0, 1)
+                 for r in c["runs"]]
+        rows.append([c["name"], f"{c['n_seeds']}/{c['n_seeds_planned']}",
+                     _md_mean_sd(f.get("opening_distance_mm")), _md_mean_sd(f.get("closing_distance_mm")),
+                     _md_mean_sd(f.get("theta_min_deg")), _md_mean_sd(f.get("opening_O1_deg_per_mm2"), 2),
+                     _md_mean_sd(f.get("packing_fraction")), f"{c['n_spheres']} ({c['n_active']})",
+                     _md_mean_sd(c["wall_s"], 4) + f" ({', '.join(f'{x:g}' for x in loads)})"])
+    out += _md_table(["case", "pours", "opening distance, mm", "closing distance, mm", "theta_min, deg",
+                      "O1, deg/mm²", "packing", "spheres (active)", "wall s per run (load)"], rows)
+    out += ["", "The reference configuration against the experiment (E = S - D; u_num the standard error over "
+            "the pours combined with the grain-size study's GCI / 1.25 where its trend is monotone, u_D the "
+            "published point's tolerance; within when |E| <= sqrt(u_num² + u_D²); the `dem_reference` scene "
+            "gates these):", ""]
+    rows = []
+    for r in summary.get("experiment_comparison", []):
+        d = "" if r.get("D") is None else _num(r["D"]) + (f" ± {_num(r['u_D'])}" if r.get("u_D") else "")
+        verdict = r["verdict"] + (f" by {_num(r['missed_by'], 2)}" if r.get("missed_by") else "")
+        rows.append([r["check"], _num(r.get("S")), _num(r.get("sd"), 2), str(r.get("n") or ""),
+                     _num(r.get("u_num"), 2) + (" (grid " + _num(r["u_num_grid"], 2) + ")" if r.get("u_num_grid") else ""),
+                     d, _num(r.get("E")), verdict])
+    out += _md_table(["check", "DEM S", "seed sd", "n", "u_num", "published D ± u_D", "E", "verdict"], rows)
+    cost = summary.get("cost_study", [])
+    if cost:
+        out += ["", "Cost of each trick against the full bed (45-FJ closing 80 mm, buried, one seed; errors against "
+                "the full bed beside the reference set's seed sd):", ""]
+        rows = [[r["note"], f"{r['n_spheres']} ({r['n_active']})", str(r["ranks"]), _num(r["wall_s"], 4),
+                 _num(r["wall_ratio_to_full"], 2), _num(r.get("cpu_s"), 4), _num(r.get("cpu_ratio_to_full"), 2),
+                 _num(r.get("theta_min_deg_error_vs_full"), 2), _num(r.get("theta_min_deg_seed_sd"), 2),
+                 _num(r.get("closing_distance_mm_error_vs_full"), 2), _num(r.get("closing_distance_mm_seed_sd"), 2),
+                 _num(r.get("force_x_total_end_N_error_vs_full"), 2), _num(r.get("force_x_total_end_N_seed_sd"), 2)]
+                for r in cost]
+        out += _md_table(["run", "spheres (active)", "ranks", "wall s", "wall / full", "CPU s (all ranks)", "CPU / full",
+                          "theta_min error, deg", "seed sd", "closing distance error, mm", "seed sd",
+                          "end force error, N", "seed sd"], rows)
+    cal = [c for c in summary["cases"] if c["study"] == "calibration"]
+    if cal:
+        out += ["", "Calibration runs (locked feet: steady resistance in fresh grains, N):", ""]
+        rows = [[c["name"], f"{c['n_seeds']}/{c['n_seeds_planned']}", _md_mean_sd(c["facts"].get("theta_locked_deg")),
+                 _md_mean_sd(c["facts"].get("force_anchoring_steady_N")),
+                 _md_mean_sd(c["facts"].get("force_penetrating_steady_N")), _md_mean_sd(c["wall_s"], 4)]
+                for c in cal]
+        out += _md_table(["case", "pours", "theta, deg", "anchoring, N", "penetrating, N", "wall s per run"], rows)
+    failed = summary.get("failed_runs") or []
+    if failed:
+        out += ["", "Runs that failed by themselves with today's decks (archived as `failed.json`, skipped by the build "
+                "while their provenance matches; `--retry-failed` reruns them):", ""]
+        out += _md_table(["case", "seed", "what the run said"], [[f["case"], str(f["seed"]), f["error"]] for f in failed])
+    return "\n".join(out)
+
+
+def readme_text(archive: Path = ARCHIVE_DIR) -> str:
+    """readme_tables of the archive's committed summary.json."""
+    return readme_tables(json.loads((Path(archive) / "summary.json").read_text()))
