@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-import synthetic_dem as S
+from tests.support import synthetic_dem as S
 
 from rft_model import dem_law as DL
 from rft_model import dem_tables, design
