@@ -9,12 +9,8 @@ SI units inside (m, rad, N, J); units in the names at the edges (``stroke_mm``, 
 from .designs import DESIGNS, FootDesign, design
 from .forces import StageForces
 from .kinematics import FootKinematics, fit_closing, fit_opening
+from .locomotion import BurrowResult, burrow
 from .media import GLASS_BEADS, Medium, alpha_x, alpha_z, f_1, f_23
-
-try:
-    from .locomotion import BurrowResult, burrow
-except ImportError:
-    pass
 
 __all__ = [
     "Medium", "GLASS_BEADS", "alpha_x", "alpha_z", "f_1", "f_23",

@@ -22,6 +22,7 @@ nothing written); 3 a simulation failed; 130 / 143 / 129 interrupted by SIGINT /
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -44,7 +45,8 @@ from validation.studies import (
 
 EXIT_STATUSES = """exit status of run: 0 every gate passed or is a known failure; 1 a gate failed or a figure
 regressed against history; 2 bad input (one line, nothing run, nothing written); 3 a simulation or the
-report failed; 130 / 143 / 129 interrupted by SIGINT / SIGTERM / SIGHUP."""
+report failed; 4 an infrastructure fault (a scheduler not reachable, a full disk: one line, no verdict);
+130 / 143 / 129 interrupted by SIGINT / SIGTERM / SIGHUP."""
 #: README.md's generated blocks: block name -> the function that makes its text from today's data.
 README_BLOCKS = {"dem-check-table": dem_check.readme_table, "prediction-table": rft_predictions.readme_text,
                  "dem-reference-table": dem_archive.readme_text,
@@ -159,6 +161,9 @@ def main(argv=None) -> int:
     except ValueError as e:                   # SceneError, OutputError: bad input, nothing run or written
         print(f"{prog}: error: {e}", file=sys.stderr)
         return 2
+    except OSError as e:                      # the machine, not the model: a scheduler not there, a full disk
+        print(f"{prog}: error: infrastructure: {type(e).__name__}: {e}".splitlines()[0], file=sys.stderr)
+        return 4
     except Interrupted as e:
         print(f"{prog}: interrupted by {e}: children stopped, nothing written", file=sys.stderr)
         return e.exit_status
@@ -180,5 +185,15 @@ def main(argv=None) -> int:
     return summary["exit_status"]
 
 
+def _main() -> int:
+    """main(), and a reader that closes the pipe early (``... | head``) ends the output, not in a traceback."""
+    try:
+        return main()
+    except BrokenPipeError:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())          # the interpreter's last flush must not fail again
+        return 141                                     # 128 + SIGPIPE, as a shell reports it
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(_main())
