@@ -9,12 +9,12 @@ import math
 
 import numpy as np
 import pytest
-from tests.support import synthetic_dem as S
 
 from rft_model import dem_law as DL
 from rft_model import dem_tables, design
 from rft_model.halfstroke import ANCHOR, PENETRATE, PairState, split
 from rft_model.locomotion import Burrower
+from tests.support import synthetic_dem as S
 
 D45 = design("45-FJ")
 LAWS = {"nominal": S.NOMINAL, "rising": {**S.NOMINAL, "penetrate_N": [2.2, -1.1]},

@@ -61,7 +61,7 @@ def test_a_30_percent_stronger_penetration_moves_the_work_map_out_of_tolerance(m
 
 def test_only_the_deliberate_command_writes_the_golden_file():
     p = subprocess.run(["git", "-C", str(ROOT), "grep", "-l", "write_golden("], capture_output=True, text=True)
-    assert set(p.stdout.split()) == {"rft_model/headlines.py", "tests/test_rft_headlines.py"}
+    assert set(p.stdout.split()) == {"rft_model/headlines.py", "tests/rft_model/test_headlines.py"}
 
 
 def test_the_effects_of_issue_10_are_pinned_and_ordered(now):

@@ -20,15 +20,16 @@ from rft_model import designs as D
 from rft_model import references as R
 
 ROOT = Path(__file__).resolve().parents[2]
-HOME = {"rft_model/references.py", "tests/test_references.py"}   # the data, and this test's planted copies
+HOME = {"rft_model/references.py", "tests/rft_model/test_references.py"}   # the data, and this test's planted copies
 #: Values that are also everyday numbers of this code (a stroke of 100 mm, a 10 mm mobilisation length,
 #: 5 cycles, 45 deg designs ...): searched for only where written with their unit as the paper does.
 _EVERYDAY = {0.0, 5.0, 8.0, 10.0, 20.0, 30.0, 40.0, 45.0, 70.0, 90.0, 100.0, 150.0}
 #: (file, text on the line) -> why a hit there is not a copy of a published point.
 ALLOWED = {
     ("liggghts_inputs/in.bed", "see README on the 3.5 cm depth"): "the DEM bed depth of Sec. 3.3.2, not a period",
-    ("tests/test_fmu_parity.py", "np.sin(2 * np.pi * t / 2.3)"): "an arbitrary period of a test signal",
+    ("tests/fmu/test_parity.py", "np.sin(2 * np.pi * t / 2.3)"): "an arbitrary period of a test signal",
     ("tests/fixtures/dem_calibrated_synthetic.json", "2.3,"): "the synthetic penetrating force constant c0, N",
+    ("validation/plans/calibration.json", "legs 10/70/40/20/40 mm"): "the reversal matrix's leg lengths (a plan)",
 }
 
 
@@ -105,9 +106,11 @@ def test_no_published_number_is_typed_outside_the_references_module():
     for f in _tracked():
         if _is_doc(f) or not re.search(r"\.(py|c|h|json|mk|sh)$|(^|/)Makefile$|(^|/)in\.\w+$", f):
             continue
-        if f.startswith(("fmu/golden/", "validation/reference-data/", "rft_model/calibration/")):
-            continue      # generated outputs: the archive records the published value it was compared with;
-                          # the DEM calibration (rft_model.dem_fit) holds the archive's own legs and angles
+        if f.startswith(("fmu/golden/", "rft_model/golden/", "validation/reference-data/", "rft_model/calibration/",
+                          "tests/fixtures/plan_cases.json")):
+            continue      # generated outputs: the archive and the golden files record the published value they
+                          # were computed with; the DEM calibration holds the archive's own legs and angles; the
+                          # plan snapshot is the plans' own notes
         text = (ROOT / f).read_text(errors="replace")
         hits = _hits_python(f, text) if f.endswith(".py") else _hits_text(f, text)
         for line_no, line, rid in hits:
@@ -166,7 +169,7 @@ def test_the_paper_own_R_T_cross_check_is_the_stated_tolerance():
 def test_no_file_points_outside_the_project():
     bad = []
     for f in _tracked():
-        if f == "tests/test_references.py":
+        if f == "tests/rft_model/test_references.py":
             continue
         text = (ROOT / f).read_text(errors="replace")
         for pat in ("REFERENCES.md", "ARCHITECTURE.md", "LIGGGHTS-NOTES", "/work/shared", "../shared"):

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from rft_model.references import published
-from validation.job import pipeline
+from validation.job import kinds
 from validation.spec.gates import SceneError
 from validation.spec.scenes import load_scene, parse_scene
 
@@ -18,7 +18,7 @@ LAB_SCENE = REPO / "validation" / "scenes" / "45FJ_lab_synthetic.json"
 
 
 def test_a_scene_naming_lab_data_runs_and_reports_E_against_each_data_set(tmp_path):
-    m = pipeline.run(load_scene(LAB_SCENE), tmp_path)
+    m = kinds.run(load_scene(LAB_SCENE), tmp_path)
     video = m["lab_references"]["45FJ_video_synthetic"]
     force = m["lab_references"]["45FJ_force_synthetic"]
     assert video["synthetic"] and force["synthetic"]
@@ -31,7 +31,7 @@ def test_a_scene_naming_lab_data_runs_and_reports_E_against_each_data_set(tmp_pa
 
 def test_burrow_scene_E_is_in_the_published_unit_with_u_D(tmp_path):
     sc = parse_scene({"kind": "burrow", "name": "b30", "stroke_mm": 30, "n_cycles": 2, "fidelities": ["rft"]})
-    m = pipeline.run(sc, tmp_path)
+    m = kinds.run(sc, tmp_path)
     e = m["published_points"]["RT_45FJ_30mm_pct"]
     assert e["unit"] == "%" and e["u_D"] == published("RT_45FJ_30mm_pct").tolerance
     assert e["E"]["rft"] == pytest.approx(100 * m["translation_ratio_rft"] - e["D"])

@@ -39,6 +39,9 @@ def _all_dem_runs(today) -> set:
     return {k for k in today if k[0] == "dem"}
 
 
+#: The calibration study reads the archive through records.dem_archive, whose plan of the DEM check imports the
+#: calibrated law and with it the burrower: its recipe holds rft_model/forces.py (conservative, and derived).
+CALIBRATION = {("calibration", "dem-calibrated", "15485863,49979687,67867979,86028121")}
 COUPLED = {("coupled", "hybrid-45fj-30mm", "-"), ("coupled", "hybrid-45fj-100mm", "-"),
            ("coupled", "hybrid-45fj-30mm-step12", "-"), ("coupled-study", "hybrid-test", "-")}
 
@@ -47,7 +50,7 @@ COUPLED = {("coupled", "hybrid-45fj-30mm", "-"), ("coupled", "hybrid-45fj-100mm"
     ("validation/run/hinge.py", lambda today: _library_hinge_runs() | COUPLED),
     ("fmu/generate.py", lambda today: COUPLED),
     ("liggghts_inputs/in.foot", lambda today: _all_dem_runs(today) | COUPLED),
-    ("rft_model/forces.py", lambda today: COUPLED),
+    ("rft_model/forces.py", lambda today: COUPLED | CALIBRATION),
 ])
 def test_a_changed_file_stales_exactly_the_results_it_shapes(today, checkout, rel, shaped):
     with open(checkout / rel, "a") as f:

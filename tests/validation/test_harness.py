@@ -98,7 +98,7 @@ BAD = [
 
 
 @pytest.mark.parametrize("what, change, expect", BAD, ids=[b[0] for b in BAD])
-def test_bad_input_is_one_line_exit_2_and_writes_nothing(tmp_path, capsys, what, change, expect):
+def test_bad_input_is_one_line_exit_2_and_writes_nothing(tmp_path, what, change, expect):
     if isinstance(change, str):
         path = tmp_path / "bad.json"
         path.write_text(change)
@@ -111,26 +111,29 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(tmp_path, capsys, what,
         path = tmp_path / "bad.json"
         path.write_text(json.dumps({k: v for k, v in data.items() if v is not None}))
     out, db = tmp_path / "out", tmp_path / "h.sqlite"
-    assert _cli("run", str(path), "--out", str(out), "--history", str(db)).returncode == 2
-    err = capsys.readouterr().err
+    proc = _cli("run", str(path), "--out", str(out), "--history", str(db))
+    assert proc.returncode == 2
+    err = proc.stderr
     assert len(err.strip().splitlines()) == 1 and expect in err, err
     assert "Traceback" not in err
     assert not out.exists() and not db.exists()
     assert not Path("/tmp/pwned").exists()
 
 
-def test_a_history_file_that_is_not_one_is_refused_before_anything_runs(tmp_path, capsys):
+def test_a_history_file_that_is_not_one_is_refused_before_anything_runs(tmp_path):
     notes = tmp_path / "notes.txt"
     notes.write_text("not a database")
-    assert _cli("run", str(_scene(tmp_path)), "--out", str(tmp_path / "o"), "--history", str(notes)).returncode == 2
-    err = capsys.readouterr().err
+    proc = _cli("run", str(_scene(tmp_path)), "--out", str(tmp_path / "o"), "--history", str(notes))
+    assert proc.returncode == 2
+    err = proc.stderr
     assert len(err.strip().splitlines()) == 1 and "not an SQLite file" in err
     assert notes.read_text() == "not a database" and not (tmp_path / "o").exists()
 
 
-def test_unknown_name_lists_what_exists(tmp_path, capsys):
-    assert _cli("run", "quik", "--out", str(tmp_path / "o"), "--history", str(tmp_path / "h")).returncode == 2
-    err = capsys.readouterr().err
+def test_unknown_name_lists_what_exists(tmp_path):
+    proc = _cli("run", "quik", "--out", str(tmp_path / "o"), "--history", str(tmp_path / "h"))
+    assert proc.returncode == 2
+    err = proc.stderr
     assert len(err.strip().splitlines()) == 1 and "unknown scene or suite 'quik'" in err and "quick" in err
     assert not (tmp_path / "h").exists()
 
@@ -138,12 +141,12 @@ def test_unknown_name_lists_what_exists(tmp_path, capsys):
 # ---------------------------------------------------------------------------------------------------------
 # --out
 
-def test_out_holding_a_users_file_is_refused_and_untouched(tmp_path, capsys):
+def test_out_holding_a_users_file_is_refused_and_untouched(tmp_path):
     out = tmp_path / "notes"
     out.mkdir()
     (out / "my-notes.txt").write_text("do not lose")
-    assert _cli("run", str(_scene(tmp_path)), "--out", str(out), "--history", str(tmp_path / "h")).returncode == 2
-    assert "did not write" in capsys.readouterr().err
+    proc = _cli("run", str(_scene(tmp_path)), "--out", str(out), "--history", str(tmp_path / "h"))
+    assert proc.returncode == 2 and "did not write" in proc.stderr
     assert sorted(p.name for p in out.iterdir()) == ["my-notes.txt"]
     assert (out / "my-notes.txt").read_text() == "do not lose"
 
@@ -273,7 +276,7 @@ def test_history_compares_a_figure_with_the_same_scene_hash_only(tmp_path):
     assert prov[0] and prov[1] in (0, 1) and "numpy" in json.loads(prov[2]) and prov[3] == str(tmp_path / "tiny_burrow.json")
 
 
-def test_a_schema_1_history_is_kept_aside_and_the_run_recorded(tmp_path, capsys):
+def test_a_schema_1_history_is_kept_aside_and_the_run_recorded(tmp_path):
     db = tmp_path / "old.sqlite"
     con = sqlite3.connect(db)
     with con:
@@ -379,7 +382,7 @@ def test_a_signal_during_a_dem_scene_stops_every_child_and_leaves_no_temporary_f
 
 
 @pytest.mark.dem
-def test_sigkill_of_the_harness_kills_its_children_and_the_next_start_sweeps(tmp_path, capsys):
+def test_sigkill_of_the_harness_kills_its_children_and_the_next_start_sweeps(tmp_path):
     proc, kids = _start_dem_run(tmp_path)
     assert any(_comm(k) == "liggghts" for k in kids)
     proc.kill()

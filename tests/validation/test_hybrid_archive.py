@@ -2,10 +2,12 @@
 paper in every record (the report reads them without rerunning)."""
 import gzip
 import json
+import shutil
 
 import pandas as pd
 import pytest
 
+from validation.paths import REPO
 from validation.records import hybrid_archive
 
 
@@ -60,7 +62,6 @@ def test_the_archived_step_study_is_flagged_stale_when_its_code_changed(tmp_path
     """The stability and step-convergence study (study.json) carries the provenance hash of the coupled code
     and its own; the report says fresh for today's hash and STALE for any other (also a study with none)."""
     from reports import hybrid_study as report
-    from validation.studies import hybrid_study
     study = report.load()
     if study is None:
         pytest.skip("no step study archived yet (make hybrid-study)")
@@ -70,16 +71,13 @@ def test_the_archived_step_study_is_flagged_stale_when_its_code_changed(tmp_path
                  {k: v for k, v in study["provenance"].items() if k != "code_hash"}):
         old = dict(study, provenance=prov)
         assert hybrid_archive.study_status(old) == "stale" and "STALE" in report.html_tables(old)
-    # the hash covers the FMU's C sources: a changed source gives another hash
+    # the hash covers the FMU's C sources: a changed source in a copy of the checkout gives another hash
     copy = tmp_path / "repo"
-    for rel in (*hybrid_archive.CODE, "validation/hybrid_study.py", "validation/scenes/hybrid-test.json"):
-        (copy / rel).parent.mkdir(parents=True, exist_ok=True)
-        (copy / rel).write_bytes((hybrid_archive.REPO / rel).read_bytes())
-    monkeypatch.setattr(hybrid_archive, "REPO", copy)
-    monkeypatch.setattr(hybrid_study, "REPO", copy)
-    same = hybrid_archive.study_code_hash()
+    for part in ("validation", "rft_model", "fmu", "reports", "liggghts_inputs"):
+        shutil.copytree(REPO / part, copy / part, ignore=shutil.ignore_patterns("reference-data", "__pycache__"))
+    same = hybrid_archive.study_code_hash(copy)
     (copy / "fmu/src/model.c").write_text((copy / "fmu/src/model.c").read_text() + "\n/* changed */\n")
-    assert same == today["provenance"]["code_hash"] and hybrid_archive.study_code_hash() != same
+    assert same == hybrid_archive.study_code_hash() and hybrid_archive.study_code_hash(copy) != same
 
 
 def test_a_record_carries_the_provenance_its_run_started_with(tmp_path, monkeypatch):

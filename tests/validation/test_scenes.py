@@ -3,7 +3,8 @@ from dataclasses import replace
 
 import pytest
 
-from validation.job import pipeline
+from validation.job import kinds
+from validation.paths import SCENE_DIR
 from validation.spec.gates import SceneError
 from validation.spec.scenes import default_scenes, load_scene, parse_scene
 
@@ -32,10 +33,10 @@ def test_bad_scenes_name_the_field(data, word):
 
 
 def test_only_the_effects_a_scene_calls_for(tmp_path):
-    base = load_scene(pipeline.Path(__file__).parents[2] / "validation" / "scenes" / "45FJ_burrow_100mm.json")
+    base = load_scene(SCENE_DIR / "45FJ_burrow_100mm.json")
     assert base.mobilisation_mm == 0.0            # mobilisation is off unless asked for
-    plain = pipeline.run(replace(base, fidelities=("rft",), n_cycles=3), tmp_path / "a", progress=False)
-    mob = pipeline.run(replace(base, fidelities=("rft",), n_cycles=3, mobilisation_mm=10.0), tmp_path / "b",
+    plain = kinds.run(replace(base, fidelities=("rft",), n_cycles=3), tmp_path / "a", progress=False)
+    mob = kinds.run(replace(base, fidelities=("rft",), n_cycles=3, mobilisation_mm=10.0), tmp_path / "b",
                        progress=False)
     assert mob["translation_ratio_rft"] < plain["translation_ratio_rft"]
     assert (tmp_path / "a" / "rft.csv").exists() and (tmp_path / "a" / "comparison.json").exists()
