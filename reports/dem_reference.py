@@ -11,7 +11,6 @@ import base64
 import html
 import io
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -20,6 +19,8 @@ import matplotlib
 from rft_model.references import published
 from validation.paths import BUILD, DEM_ARCHIVE
 from validation.records.atomic import write_text
+from validation.records.dem_archive import fmt_mean_sd as _mean_sd
+from validation.records.dem_archive import fmt_num as _num
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -34,21 +35,6 @@ def _png(fig) -> str:
     fig.savefig(buf, format="png", dpi=90)
     plt.close(fig)
     return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode()
-
-
-def _num(x, digits=3, unit=""):
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return ""
-    return f"{x:.{digits}g}" + (f" {unit}" if unit else "")
-
-
-def _mean_sd(stats: dict | None, digits=3) -> str:
-    if not stats or stats.get("mean") is None:
-        return ""
-    txt = _num(stats["mean"], digits)
-    if stats.get("sd") is not None:
-        txt += f" ± {_num(stats['sd'], 2)}"
-    return txt + f" (n={stats.get('n', 0)})"
 
 
 def _fig_gap(rows: list[dict], summary: dict) -> str | None:

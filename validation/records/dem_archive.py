@@ -297,16 +297,18 @@ def archive_digest(archive: Path | None = None) -> str:
 
 
 # --- README.md's generated block of the reference set -------------------------------------------------
-def _num(x, digits=3, unit=""):
+def fmt_num(x, digits=3, unit=""):
+    """x to digits significant figures with its unit; "" for a missing or non-finite value."""
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         return ""
     return f"{x:.{digits}g}" + (f" {unit}" if unit else "")
 
 
-def _md_mean_sd(stats: dict | None, digits=3) -> str:
+def fmt_mean_sd(stats: dict | None, digits=3) -> str:
+    """'mean ± sd' of a fact's statistics ("" when it has no mean)."""
     if not stats or stats.get("mean") is None:
         return ""
-    return _num(stats["mean"], digits) + (f" ± {_num(stats['sd'], 2)}" if stats.get("sd") is not None else "")
+    return fmt_num(stats["mean"], digits) + (f" ± {fmt_num(stats['sd'], 2)}" if stats.get("sd") is not None else "")
 
 
 def _md_table(head: list[str], rows: list[list[str]]) -> list[str]:
@@ -327,10 +329,10 @@ def readme_tables(summary: dict) -> str:
         loads = [round(r["provenance"].get("load_average_1min_start_end", [None, None])[1] or 0, 1)
                  for r in c["runs"]]
         rows.append([c["name"], f"{c['n_seeds']}/{c['n_seeds_planned']}",
-                     _md_mean_sd(f.get("opening_distance_mm")), _md_mean_sd(f.get("closing_distance_mm")),
-                     _md_mean_sd(f.get("theta_min_deg")), _md_mean_sd(f.get("opening_O1_deg_per_mm2"), 2),
-                     _md_mean_sd(f.get("packing_fraction")), f"{c['n_spheres']} ({c['n_active']})",
-                     _md_mean_sd(c["wall_s"], 4) + f" ({', '.join(f'{x:g}' for x in loads)})"])
+                     fmt_mean_sd(f.get("opening_distance_mm")), fmt_mean_sd(f.get("closing_distance_mm")),
+                     fmt_mean_sd(f.get("theta_min_deg")), fmt_mean_sd(f.get("opening_O1_deg_per_mm2"), 2),
+                     fmt_mean_sd(f.get("packing_fraction")), f"{c['n_spheres']} ({c['n_active']})",
+                     fmt_mean_sd(c["wall_s"], 4) + f" ({', '.join(f'{x:g}' for x in loads)})"])
     out += _md_table(["case", "pours", "opening distance, mm", "closing distance, mm", "theta_min, deg",
                       "O1, deg/mm²", "packing", "spheres (active)", "wall s per run (load)"], rows)
     out += ["", "The reference configuration against the experiment (E = S - D; u_num the standard error over "
@@ -339,21 +341,21 @@ def readme_tables(summary: dict) -> str:
             "gates these):", ""]
     rows = []
     for r in summary.get("experiment_comparison", []):
-        d = "" if r.get("D") is None else _num(r["D"]) + (f" ± {_num(r['u_D'])}" if r.get("u_D") else "")
-        verdict = r["verdict"] + (f" by {_num(r['missed_by'], 2)}" if r.get("missed_by") else "")
-        rows.append([r["check"], _num(r.get("S")), _num(r.get("sd"), 2), str(r.get("n") or ""),
-                     _num(r.get("u_num"), 2) + (" (grid " + _num(r["u_num_grid"], 2) + ")" if r.get("u_num_grid") else ""),
-                     d, _num(r.get("E")), verdict])
+        d = "" if r.get("D") is None else fmt_num(r["D"]) + (f" ± {fmt_num(r['u_D'])}" if r.get("u_D") else "")
+        verdict = r["verdict"] + (f" by {fmt_num(r['missed_by'], 2)}" if r.get("missed_by") else "")
+        rows.append([r["check"], fmt_num(r.get("S")), fmt_num(r.get("sd"), 2), str(r.get("n") or ""),
+                     fmt_num(r.get("u_num"), 2) + (" (grid " + fmt_num(r["u_num_grid"], 2) + ")" if r.get("u_num_grid") else ""),
+                     d, fmt_num(r.get("E")), verdict])
     out += _md_table(["check", "DEM S", "seed sd", "n", "u_num", "published D ± u_D", "E", "verdict"], rows)
     cost = summary.get("cost_study", [])
     if cost:
         out += ["", "Cost of each trick against the full bed (45-FJ closing 80 mm, buried, one seed; errors against "
                 "the full bed beside the reference set's seed sd):", ""]
-        rows = [[r["note"], f"{r['n_spheres']} ({r['n_active']})", str(r["ranks"]), _num(r["wall_s"], 4),
-                 _num(r["wall_ratio_to_full"], 2), _num(r.get("cpu_s"), 4), _num(r.get("cpu_ratio_to_full"), 2),
-                 _num(r.get("theta_min_deg_error_vs_full"), 2), _num(r.get("theta_min_deg_seed_sd"), 2),
-                 _num(r.get("closing_distance_mm_error_vs_full"), 2), _num(r.get("closing_distance_mm_seed_sd"), 2),
-                 _num(r.get("force_x_total_end_N_error_vs_full"), 2), _num(r.get("force_x_total_end_N_seed_sd"), 2)]
+        rows = [[r["note"], f"{r['n_spheres']} ({r['n_active']})", str(r["ranks"]), fmt_num(r["wall_s"], 4),
+                 fmt_num(r["wall_ratio_to_full"], 2), fmt_num(r.get("cpu_s"), 4), fmt_num(r.get("cpu_ratio_to_full"), 2),
+                 fmt_num(r.get("theta_min_deg_error_vs_full"), 2), fmt_num(r.get("theta_min_deg_seed_sd"), 2),
+                 fmt_num(r.get("closing_distance_mm_error_vs_full"), 2), fmt_num(r.get("closing_distance_mm_seed_sd"), 2),
+                 fmt_num(r.get("force_x_total_end_N_error_vs_full"), 2), fmt_num(r.get("force_x_total_end_N_seed_sd"), 2)]
                 for r in cost]
         out += _md_table(["run", "spheres (active)", "ranks", "wall s", "wall / full", "CPU s (all ranks)", "CPU / full",
                           "theta_min error, deg", "seed sd", "closing distance error, mm", "seed sd",
@@ -361,9 +363,9 @@ def readme_tables(summary: dict) -> str:
     cal = [c for c in summary["cases"] if c["study"] == "calibration"]
     if cal:
         out += ["", "Calibration runs (locked feet: steady resistance in fresh grains, N):", ""]
-        rows = [[c["name"], f"{c['n_seeds']}/{c['n_seeds_planned']}", _md_mean_sd(c["facts"].get("theta_locked_deg")),
-                 _md_mean_sd(c["facts"].get("force_anchoring_steady_N")),
-                 _md_mean_sd(c["facts"].get("force_penetrating_steady_N")), _md_mean_sd(c["wall_s"], 4)]
+        rows = [[c["name"], f"{c['n_seeds']}/{c['n_seeds_planned']}", fmt_mean_sd(c["facts"].get("theta_locked_deg")),
+                 fmt_mean_sd(c["facts"].get("force_anchoring_steady_N")),
+                 fmt_mean_sd(c["facts"].get("force_penetrating_steady_N")), fmt_mean_sd(c["wall_s"], 4)]
                 for c in cal]
         out += _md_table(["case", "pours", "theta, deg", "anchoring, N", "penetrating, N", "wall s per run"], rows)
     failed = summary.get("failed_runs") or []
