@@ -14,7 +14,7 @@ KIND_LABEL = {"experiment": "experiment", "paper-DEM": "the paper's DEM", "paper
 STATUS_TEXT = {"pass": "pass", "fail": "FAIL", "known-fail": "known failure", "error": "ERROR",
                "unexpected-pass": "UNEXPECTED PASS"}
 EXIT_TEXT = {0: "every gate passed or is a known failure", 1: "a gate failed or a figure regressed",
-             2: "bad input", 3: "a simulation failed"}
+             2: "bad input", 3: "a simulation failed or a gate has no figure"}
 
 
 # --- numbers and cells ------------------------------------------------------------------------------------

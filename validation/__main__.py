@@ -45,7 +45,7 @@ from validation.studies import (
 
 EXIT_STATUSES = """exit status of run: 0 every gate passed or is a known failure; 1 a gate failed or a figure
 regressed against history; 2 bad input (one line, nothing run, nothing written); 3 a simulation or the
-report failed; 4 an infrastructure fault (a scheduler not reachable, a full disk: one line, no verdict);
+report failed, or a gate has no finite figure; 4 an infrastructure fault (a scheduler not reachable, a full disk: one line, no verdict);
 130 / 143 / 129 interrupted by SIGINT / SIGTERM / SIGHUP."""
 #: README.md's generated blocks: block name -> the function that makes its text from today's data.
 README_BLOCKS = {"dem-check-table": dem_check.readme_table, "prediction-table": rft_predictions.readme_text,
@@ -86,7 +86,11 @@ def _headlines(summary: dict) -> list[str]:
             if g["verdict"] != "pass":
                 obs = "none" if g["observed"] is None else f"{g['observed']:.6g}"
                 loud = "UNEXPECTED PASS of a known failure: " if g["verdict"] == "unexpected-pass" else ""
-                lines.append(f"  {loud}gate {g['metric']} {g['op']} {g['value']}: observed {obs}, {g['verdict']}")
+                val = f"{g['value']:.4g}" if isinstance(g["value"], float) else g["value"]
+                lines.append(f"  {loud}{'sanity check' if g.get('kind') == 'sanity' else 'gate'} {g['metric']} "
+                             f"{g['op']} {val}: observed {obs}, {g['verdict']}")
+                if g.get("seeds"):
+                    lines.append(f"    the seeds: {g['seeds']}")
         for fig in e.get("regressions", []):
             lines.append(f"  {fig} drifted beyond its tolerance against history")
     return lines

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from validation.analysis import pareto
+from validation.spec.metrics import SCHEMA, allowed, leaf_paths, matches
 from validation.studies import cost
 
 REPO = Path(__file__).resolve().parents[2]
@@ -46,6 +47,10 @@ def test_the_cost_suite_carries_the_contracts_pareto(cost_run):
     burrow = s["scenes"]["cost_burrow_30mm"]["metrics"]
     fmu = [p for p in burrow["pareto"] if p["fidelity"] == "fmu"]
     assert len(fmu) == len(cost.FMU_STEPS_PER_PERIOD)
+    # every figure the ladders write is a path of the cost kind's schema, and every path of it is written
+    written = [p for sc in s["scenes"].values() for p in leaf_paths(sc["metrics"])]
+    assert [p for p in written if not allowed("cost", p)] == []
+    assert [p for p in SCHEMA["cost"] if not any(matches(p, w) for w in written)] == []
     # a finer communication step costs more work per run, never a different R_T
     assert max(p["translation_ratio"] for p in fmu) - min(p["translation_ratio"] for p in fmu) < 1e-12
 

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from validation.spec.gates import SceneError
+from validation.spec.metrics import allowed, leaf_paths
 from validation.spec.scenes import parse_scene
 
 REPO = Path(__file__).resolve().parents[2]
@@ -41,6 +42,8 @@ def test_hybrid_test_scene_runs_end_to_end(tmp_path):
     assert m["energy"]["dem_dissipated_J"] > 0 and m["energy"]["rft_dissipated_J"] > 0
     assert len(m["slip_at_reversals"]) == 4
     assert (tmp_path / "out" / "scenes" / "hybrid-test" / "hybrid.csv").exists()
+    # every figure it writes is a path of its kind's schema (validation.spec.metrics)
+    assert [p for p in leaf_paths(m) if not allowed("hybrid-burrow", p)] == []
 
 
 @pytest.mark.parametrize("change, message", [

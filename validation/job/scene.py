@@ -43,6 +43,10 @@ def scene_entry(scene: Scene, folder: Path, progress: bool = True) -> dict:
             entry["cached_run_wall_s"] = {f: r.get("run_wall_s") for f, r in cached.items()}
         entry["gates"] = [verdict(g, entry["metrics"]) for g in scene.gates]
         entry["status"] = scene_status(entry["gates"])
+        missing = [g["metric"] for g in entry["gates"] if g["verdict"] == "error"]
+        if missing:
+            entry["error"] = (f"gate {missing[0]}: no finite figure at this path"
+                              + (f" (and {len(missing) - 1} more gates)" if len(missing) > 1 else ""))
     entry["wall_s"] = time.perf_counter() - t0
     entry = json_safe(entry)
     write_json(folder / "entry.json", entry)

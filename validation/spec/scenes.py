@@ -36,6 +36,7 @@ from validation.spec.gates import (
     parse_gate,
 )
 from validation.spec.hybrid import BEDS, comm_step_s, spec_of_scene
+from validation.spec.metrics import check_metric
 from validation.spec.importers import DataError, import_dataset, load_dataset
 
 #: The cost ladders (validation.studies.cost builds each).
@@ -234,6 +235,10 @@ def parse_scene(data, source: str = "") -> Scene:
           "heavy": _bool("heavy", data.get("heavy", False)),
           "description": _text("description", data.get("description", "")),
           "gates": tuple(parse_gate(f"gates[{i}]", g) for i, g in enumerate(gates)), "source": source}
+    for i, g in enumerate(kw["gates"]):            # before anything runs: a mistyped metric costs no run
+        wrong = check_metric(f"gates[{i}]", kind, g.metric)
+        if wrong:
+            raise SceneError(wrong)
     if kind in ("rft-predictions", "dem-reference"):
         return Scene(**kw)
     if kind == "cost":
