@@ -118,7 +118,9 @@ def prediction_table(calibration: dict | None = None, status: str = "", laws=Non
                 cells[key] = {"translation_ratio": r.translation_ratio,
                               "translation_ratio_paper_window": r.translation_ratio_paper_window,
                               "translation_ratio_u": u["translation_ratio_u"],
-                              "translation_ratio_paper_window_u": u["translation_ratio_paper_window_u"], "note": ""}
+                              "translation_ratio_paper_window_u": u["translation_ratio_paper_window_u"],
+                              "translation_ratio_per_seed": u["translation_ratio_per_seed"],
+                              "seeds": list(u["calibration_seeds"]), "note": ""}
         out_rows.append({"design": name, "stroke_mm": s_mm, "paper_translation_ratio": _paper_rt(name, s_mm),
                          "laws": cells})
     table = {"rows": out_rows, "laws": {k: LAWS[k][0] for k in laws},

@@ -63,7 +63,9 @@ def rft_predictions(scene: Scene, out_dir: Path, progress: bool) -> dict:
             "published_checks": against.rft_orderings(rt, opt),
             "prediction_table": {k: pred[k] for k in ("calibration", "orderings", "minus_published_points",
                                                      "mobilisation_mm", "compliance_band_n_per_m", "laws")}
-                                | {"rows": {f"{r['design']}_{r['stroke_mm']:.0f}mm": r for r in pred["rows"]}},
+                                | {"rows": {f"{r['design']}_{r['stroke_mm']:.0f}mm": r for r in pred["rows"]},
+                                   "seed_distributions": rp.seed_distributions(pred)},
+            "calibration_fit": rp.calibration_fit(),
             "per_fidelity": {"rft": {"wall_s": time.perf_counter() - t0}}}
 
 

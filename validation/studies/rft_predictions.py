@@ -21,13 +21,14 @@ from rft_model.forces import StageForces, stage_path
 from rft_model.headlines import EFFECTS_MOBILISATION_MM
 from rft_model.locomotion import COMPLIANCE_BAND_N_PER_M, burrow
 from rft_model.prediction import calibrated_key
-from rft_model.references import as_records, paper_period_s, published
+from rft_model.references import BURROWER_RUNS, as_records, paper_period_s, published
 from rft_model.workmap import (
     PAPER_OPTIMUM_60MM_DEG,
     crossover_stroke_mm,
     optimum_at,
     optimum_theta_max,
 )
+from validation.analysis.uncertainty import fit_diagnostics, seed_distribution
 from validation.records import dem_archive
 
 #: Published points this fidelity is held against, each with its sentence (rft_model.references; the raw
@@ -93,6 +94,31 @@ def prediction_table(rt: pd.DataFrame | None = None) -> dict:
         (r.design, float(r.stroke_mm), round(float(r.mobilisation_mm), 9)):
             (float(r.translation_ratio), float(r.translation_ratio_paper_window)) for r in rt.itertuples()}
     return prediction.prediction_table(*dem_archive.calibration_status(), paper_runs=runs)
+
+
+def seed_distributions(table: dict) -> dict:
+    """Each calibrated law's R_T per seed as a distribution ({law: {design_strokemm: ...}}, points of R_T),
+    held against the paper's R_T where the row has one (validation.analysis.uncertainty)."""
+    out = {}
+    for key in table["laws"]:
+        if key not in prediction.CALIBRATED_LAWS:
+            continue
+        for r in table["rows"]:
+            c = r["laws"].get(key)
+            if not c or not c.get("translation_ratio_per_seed"):
+                continue
+            ref = BURROWER_RUNS.get(r["stroke_mm"], (None,))[0] if r["design"] == "45-FJ" else None
+            point = published(ref) if ref else None
+            out.setdefault(key, {})[f"{r['design']}_{r['stroke_mm']:.0f}mm"] = seed_distribution(
+                [100.0 * x for x in c["translation_ratio_per_seed"]], c["seeds"], 100.0 * c["translation_ratio"],
+                reference=ref or "", D_pct=point.value if point else None, u_D_pct=point.tolerance if point else None)
+    return out
+
+
+def calibration_fit() -> dict:
+    """What the archived calibration's fit can say (bounds, exactly determined fits), or its status."""
+    cal, status = dem_archive.calibration_status()
+    return fit_diagnostics(cal) if cal is not None else {"note": status}
 
 
 def readme_text() -> str:
