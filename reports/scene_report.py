@@ -43,13 +43,16 @@ def write_index(root: Path, summary: dict):
     for name, e in scenes.items():
         g = e.get("gates", [])
         tally = ", ".join(f"{sum(1 for x in g if x['verdict'] == v)} {STATUS_TEXT[v]}" for v in
-                          ("pass", "known-fail", "fail", "unexpected-pass") if any(x["verdict"] == v for x in g)) or "no gates"
+                          ("pass", "known-fail", "fail", "unexpected-pass", "error") if any(x["verdict"] == v for x in g)) or "no gates"
         cached = " (cached)" if e.get("cached") else ""
         verdict_rows.append(f"<tr class=\"{e['status']}\"><td><a href=\"#scene-{html.escape(name)}\">{html.escape(name)}</a></td>"
                             f"<td><b>{STATUS_TEXT.get(e['status'], e['status'])}</b></td><td>{html.escape(tally)}</td>"
                             f"<td>{html.escape(', '.join(e['fidelities']))}</td>" + cell(e.get("wall_s"), 3, "s")
                             + f"<td>{html.escape(cached.strip() or 'fresh')}</td><td>{html.escape(e.get('error', ''))}</td></tr>")
-    gate_table = [r for name, e in scenes.items() for r in gate_rows(name, e.get("gates", []), refs)]
+    gate_table = [r for name, e in scenes.items() for r in gate_rows(
+        name, [g for g in e.get("gates", []) if g.get("kind", "validation") != "sanity"], refs)]
+    sanity_table = [r for name, e in scenes.items() for r in gate_rows(
+        name, [g for g in e.get("gates", []) if g.get("kind") == "sanity"], refs)]
     versions = prov.get("versions") or {}
     tokens = prov.get("fmu_tokens") or {}
     prov_rows = [f"<tr><td>commit</td><td>{html.escape(str(prov.get('commit') or 'unknown'))}"
@@ -102,12 +105,17 @@ def write_index(root: Path, summary: dict):
 (2023), at three fidelities (RFT, its FMU, LIGGGHTS DEM), each held against the others and against the paper's
 published points and a lab's data sets. E = S - D is the comparison error of ASME V&amp;V 20 (S the simulation,
 D the reference); u_D is the reference's uncertainty (a published point's tolerance: the paper's, or a stated
-reading tolerance); u_num and u_input are not estimated here.</p>
+reading tolerance); u_num is estimated only where a figure is computed per seed (the DEM-calibrated R_T: the seeds'
+standard error, in u_val = sqrt(u_num^2 + u_input^2 + u_D^2)); u_input is not estimated (taken as 0).</p>
 {head}
 <h2 id="verdicts">Verdicts</h2>
 {table(["scene", "status", "gates", "fidelities", "wall time", "run", "error"], verdict_rows)}
 <h2>Gates</h2>
 {table(["scene", "metric", "gate", "observed", "verdict", "reference", "why"], gate_table, "gates") if gate_table else "<p>No gates.</p>"}
+<h2 id="sanity">Sanity checks</h2>
+<p>Bounds a working run can hardly miss (that the run is not broken), not validations: judged the same way, listed
+apart so that no one reads them as agreement with a reference.</p>
+{table(["scene", "metric", "check", "observed", "verdict", "reference", "why"], sanity_table, "gates") if sanity_table else "<p>No sanity checks.</p>"}
 <h2>Provenance</h2>
 {table(["what", "this run"], prov_rows)}
 <h2>History: each key figure's trend (last runs of the same scene content)</h2>

@@ -72,6 +72,8 @@ def _rft_section(folder: Path, m: dict) -> str:
             + table(["stroke", "robot's R_T", "d_m reproducing it"], cal_rows)
             + _effects_table(folder)
             + _prediction_section(m)
+            + _seed_section(m)
+            + _fit_section(m)
             + img(folder / "trajectory.png", "The paper's 8-cycle run in the RFT burrower (cf. Fig. 13 A)"))
 
 
@@ -88,6 +90,50 @@ def _prediction_section(m: dict) -> str:
     return ("<h4>The prediction table: R_T from every force law beside the paper</h4>"
             f"<p>{html.escape(prediction.intro(pred))}</p>" + table(head, [tr(r) for r in rows])
             + f"<p>{html.escape(prediction.ORDERING_INTRO)}</p>" + table(ohead, [tr(r) for r in orows]))
+
+
+def _seed_section(m: dict) -> str:
+    """The calibrated law's R_T per seed at the paper's strokes: each seed, mean, sd, u_num, u_val (the gate's)."""
+    dists = (m.get("prediction_table") or {}).get("seed_distributions") or {}
+    rows = []
+    for law, by_row in dists.items():
+        for row, d in by_row.items():
+            if not d.get("reference"):
+                continue
+            rows.append("<tr>" + text_cell(law) + text_cell(row)
+                        + text_cell(", ".join(f"{s}: {v:.1f}" for s, v in zip(d["seeds"], d["per_seed_pct"])))
+                        + cell(d["mean_pct"], 3) + cell(d["sd_pct"], 3) + cell(d["u_num_pct"], 2)
+                        + cell(d["u_val_pct"], 2) + cell(d["D_pct"], 3) + cell(d["E_mean_pct"], 3)
+                        + text_cell("SEED SPLIT" if d["seed_split"] else f"{d['seeds_within_u_val']} of {d['n']} within u_val")
+                        + "</tr>")
+    if not rows:
+        return ""
+    return ("<h4>The calibrated law's R_T per seed (points of R_T)</h4><p>Each seed's own calibration run through the "
+            "burrower; mean, sd, u_num = sd / sqrt(n), u_val = sqrt(u_num^2 + u_input^2 + u_D^2) (ASME V&amp;V 20, "
+            "u_input 0); a seed split is two clusters of seeds both farther than u_val from the robot's R_T.</p>"
+            + table(["law", "row", "R_T per seed", "mean", "sd", "u_num", "u_val", "robot", "E of the mean", "seeds"], rows))
+
+
+def _fit_section(m: dict) -> str:
+    """What the calibration's fit can say: parameters on a bound (no u quoted), how many levels set them."""
+    fit = m.get("calibration_fit") or {}
+    if not fit.get("parameters"):
+        return f"<p>{html.escape(fit.get('note', ''))}</p>" if fit.get("note") else ""
+    rows = ["<tr>" + text_cell(k) + cell(v["value"], 4) + (cell(v["u"], 2) if v["u_quoted"] else
+                                                          text_cell("not quoted: on a bound"))
+            + text_cell("" if v["bound"] is None else f"{v['bound']:g} ({'pooled' if v['on_bound'] else ''}"
+                        f"{', ' if v['on_bound'] and v['seeds_on_bound'] else ''}"
+                        f"{str(v['seeds_on_bound']) + ' seeds' if v['seeds_on_bound'] else ''})") + "</tr>"
+            for k, v in fit["parameters"].items()]
+    sides = ["<tr>" + text_cell(s) + cell(v["mobilisation_parameters"], 2) + cell(v["mobilisation_levels"], 2)
+             + text_cell(v["mobilisation_determination"])
+             + text_cell(", ".join(f"{seed}: {r['levels']} ({r['determination']})" for seed, r in v["per_seed"].items()))
+             + "</tr>" for s, v in fit["sides"].items()]
+    notes = "".join(f"<li>{html.escape(n)}</li>" for n in fit.get("notes", []))
+    return ("<h4>The calibration's fit: bounds and determination</h4>"
+            + (f"<ul>{notes}</ul>" if notes else "")
+            + table(["parameter (SI)", "pooled value", "u (seeds)", "bound it sits on"], rows)
+            + table(["side", "mobilisation parameters", "travel levels (pooled)", "pooled fit", "per seed"], sides))
 
 
 def _effects_table(folder: Path) -> str:

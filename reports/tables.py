@@ -121,6 +121,8 @@ def gate_rows(name: str, gates: list, refs: dict) -> list[str]:
         val_s = f"[{num(val[0])}, {num(val[1])}]" if isinstance(val, list) else num(val)
         obs = num(g.get("observed"), 4) or "no value"
         why = html.escape(g.get("why", ""))
+        if g.get("seeds"):
+            why += f"<br><b>the seeds:</b> {html.escape(g['seeds'])}"
         if g.get("known_failure"):
             why += f"<br><i>known discrepancy: {html.escape(g['known_failure'])}</i>"
         rows.append(f"<tr class=\"{g['verdict']}\"><td>{html.escape(name)}</td><td><code>{html.escape(g['metric'])}</code></td>"

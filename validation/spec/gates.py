@@ -18,7 +18,17 @@ _METRIC = re.compile(r"^[A-Za-z0-9_%-]+(\.[A-Za-z0-9_%-]+)*$")
 GATE_OPS = ("<", "<=", ">", ">=", "|x| <=", "within")
 
 
-_GATE_KEYS = {"metric", "op", "value", "why", "reference", "tolerance", "known_failure"}
+#: What a gate is: a validation gate holds a figure to a reference within what the evidence allows; a sanity
+#: check only says the run is not broken (a bound the figure can hardly miss), and is listed apart.
+GATE_KINDS = ("validation", "sanity")
+
+
+#: The words a validation gate's ``why`` must hold when its bound is wider than its reference's u_D (the
+#: quantity's own scatter is none for the deterministic fidelities; a per-seed figure's is in u_val).
+WIDER_THAN_U_D = "wider than u_D"
+
+
+_GATE_KEYS = {"metric", "op", "value", "why", "reference", "tolerance", "known_failure", "kind"}
 
 
 class SceneError(ValueError):
@@ -51,7 +61,9 @@ class Gate:
     """A check on one figure of a scene: ``metric`` (a dotted path into the scene's metrics in summary.json)
     ``op`` ``value``; ``why`` says what it stands for; ``reference`` the id of the published point
     (rft_model.references) it holds the figure to, if any; ``tolerance`` the drift allowed against history (absolute, in the metric's unit); a gate with
-    ``known_failure`` (its reason) is a known discrepancy: reported, not counted, and loud when it passes."""
+    ``known_failure`` (its reason) is a known discrepancy: reported, not counted, and loud when it passes.
+    ``kind`` "validation" (the default) or "sanity" (GATE_KINDS).  ``value`` "u_val" holds the mean of a
+    per-seed distribution (validation.analysis.uncertainty) to its own u_val, and fails on a seed split."""
     metric: str
     op: str
     value: object
@@ -59,6 +71,7 @@ class Gate:
     reference: str = ""
     tolerance: float | None = None
     known_failure: str = ""
+    kind: str = "validation"
 
 
 def _bool(where: str, v) -> bool:
@@ -101,6 +114,12 @@ def parse_gate(where: str, g) -> Gate:
             raise SceneError(f"{where}.value 'u_D' (the published point's tolerance) goes with op '|x| <=' and a "
                              "point that states a tolerance")
         value = point.tolerance
+    elif g["value"] == "u_val":
+        ref = g.get("reference", "")
+        if op != "|x| <=" or ref not in REFERENCES or published(ref).tolerance is None:
+            raise SceneError(f"{where}.value 'u_val' (the distribution's own validation uncertainty) goes with op "
+                             "'|x| <=' and a reference naming a published point that states a tolerance")
+        value = "u_val"
     else:
         value = _num(f"{where}.value", g["value"], 0.0 if op == "|x| <=" else -1e300, 1e300)
     tol = g.get("tolerance")
@@ -113,5 +132,11 @@ def parse_gate(where: str, g) -> Gate:
     if ref and ref not in REFERENCES:
         raise SceneError(f"{where}.reference must be the id of a published point in rft_model/references.py "
                          f"(e.g. RT_45FJ_100mm_pct), got {ref!r}")
-    return Gate(metric=metric, op=op, value=value, why=_text(f"{where}.why", g["why"]), reference=ref,
-                tolerance=tol, known_failure=kf)
+    kind = _choice(f"{where}.kind", g.get("kind", "validation"), GATE_KINDS)
+    why = _text(f"{where}.why", g["why"])
+    u_D = published(ref).tolerance if ref else None
+    if (kind == "validation" and op == "|x| <=" and isinstance(value, float) and u_D is not None and value > u_D
+            and WIDER_THAN_U_D not in why):
+        raise SceneError(f"{where}: a validation gate |x| <= {value:g} is wider than u_D {u_D:g} of {ref}: say why "
+                         f"in a sentence of 'why' with the words {WIDER_THAN_U_D!r}, or make it kind 'sanity'")
+    return Gate(metric=metric, op=op, value=value, why=why, reference=ref, tolerance=tol, known_failure=kf, kind=kind)
