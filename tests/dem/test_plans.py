@@ -22,10 +22,11 @@ def test_json_plans_build_the_python_plans_cases(which):
     """Every case of the JSON plans equals, field for field (type and repr of each), the case the Python plans
     built (tests/fixtures/plan_cases.json, written from them before they were removed)."""
     if which == "check":
-        if not CALIBRATION_FILE.exists():
-            pytest.skip("the check plan needs rft_model/calibration/dem_calibrated.json")
-        if load_calibration()["archive_digest"] != SNAPSHOT["calibration_archive_digest"]:
-            pytest.skip("the calibration was refitted since the snapshot: the check's legs differ by design")
+        # the repository ships the calibration and the snapshot of the check plan made from it: a refit to
+        # other runs changes the check's legs by design and must come with a new snapshot
+        assert CALIBRATION_FILE.exists(), "the check plan needs rft_model/calibration/dem_calibrated.json"
+        assert load_calibration()["archive_digest"] == SNAPSHOT["calibration_archive_digest"], \
+            "the calibration was refitted to other runs since tests/fixtures/plan_cases.json was written"
     built = [case_record(c) for c in plans.load_plan(which)]
     assert [c["name"] for c in built] == [c["name"] for c in SNAPSHOT["plans"][which]]
     for new, old in zip(built, SNAPSHOT["plans"][which]):

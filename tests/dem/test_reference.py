@@ -85,8 +85,7 @@ def test_committed_archive_has_schema_and_provenance():
     """The versioned reference set in the repository (make dem-reference): every run carries its provenance,
     every case its facts with mean and spread; stale runs are counted, not hidden."""
     path = REPO / "validation" / "reference-data" / "dem" / "summary.json"
-    if not path.exists():
-        pytest.skip("no archived reference set yet")
+    assert path.exists(), "the repository ships the archived reference set (make dem-reference)"
     summary = json.loads(path.read_text())
     assert summary["schema_version"] == 1
     planned = {c.name: c for c in plans.plan("all")}

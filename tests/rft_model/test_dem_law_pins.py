@@ -26,8 +26,7 @@ spec.loader.exec_module(R)
 
 @pytest.fixture(scope="module")
 def now():
-    if not CALIBRATION_FILE.exists():
-        pytest.skip("the DEM calibration is not fitted (rft_model/calibration/dem_calibrated.json)")
+    assert CALIBRATION_FILE.exists(), "the repository ships the DEM calibration (rft_model/calibration/dem_calibrated.json)"
     return R.record()
 
 

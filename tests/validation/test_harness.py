@@ -406,9 +406,8 @@ def quick(quick_run):
 @pytest.mark.dem
 @pytest.mark.fmu
 def test_quick_suite_end_to_end(quick):
-    base, p, wall = quick
+    base, p, _ = quick             # its wall time is held to a budget by make bench (validation.studies.bench)
     assert p.returncode == 0, p.stdout + p.stderr
-    assert wall < 300
     s = _summary(base / "out")
     assert s["schema_version"] == 2 and s["exit_status"] == 0
     assert set(s["scenes"]) == set(load_suites()["quick"]["scenes"])

@@ -13,8 +13,7 @@ def test_every_archived_heavy_run_carries_its_provenance_and_freshness():
     """A stale archived run is flagged (the report's row, the cost_burrow_30mm gate on stale points), never a
     failure of the suite: a change of the FMU sources must not wait for 50 CPU-minutes of reruns to land."""
     runs = hybrid_archive.load()
-    if not runs:
-        pytest.skip("no heavy coupled run archived yet (make hybrid-heavy)")
+    assert runs, "the repository ships the heavy coupled runs (make hybrid-heavy)"
     status = hybrid_archive.status()
     for r in runs:
         assert r["freshness"] in ("fresh", "stale") and r["freshness"] == status[r["scene"]]
@@ -45,8 +44,7 @@ def test_a_stale_heavy_run_is_flagged_in_the_report(tmp_path, monkeypatch):
     from reports import sections
     name = next(iter(hybrid_archive.heavy_scenes()))
     src = hybrid_archive.ARCHIVE / name
-    if not (src / "run.json").exists():
-        pytest.skip("no heavy coupled run archived yet (make hybrid-heavy)")
+    assert (src / "run.json").exists(), "the repository ships the heavy coupled runs (make hybrid-heavy)"
     rec = json.loads((src / "run.json").read_text())
     rec["provenance"]["code_hash"] = "0" * 16
     (tmp_path / name).mkdir()
@@ -62,8 +60,7 @@ def test_the_archived_step_study_is_flagged_stale_when_its_code_changed(tmp_path
     from reports import hybrid_study as report
     from validation.studies import hybrid_study
     study = report.load()
-    if study is None:
-        pytest.skip("no step study archived yet (make hybrid-study)")
+    assert study is not None, "the repository ships the step study (make hybrid-study)"
     today = dict(study, provenance=dict(study["provenance"], code_hash=hybrid_archive.study_code_hash()))
     assert hybrid_archive.study_status(today) == "fresh" and "STALE" not in report.html_tables(today)
     for prov in (dict(study["provenance"], code_hash="0" * 16),

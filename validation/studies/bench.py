@@ -7,7 +7,10 @@ coupled burrower's own benchmark (hybrid-test through the harness: the coupled r
 invocation, the same burrower with both pairs RFT in the same FMU) and writes build/bench/bench.json.  A part
 whose benchmark is missing is listed as missing, never filled in.
 
-  python -m validation bench [--build build] [--no-coupled]
+Also the quick suite's wall time against its budget (QUICK_BUDGET_S; a benchmark, not a test: a machine shared
+with long DEM jobs must not fail the test suite): over the budget, the command exits 1.
+
+  python -m validation bench [--build build] [--no-coupled] [--no-quick]
 """
 from __future__ import annotations
 
@@ -25,7 +28,9 @@ from validation.records.atomic import write_json
 from validation.records.provenance import provenance
 
 PARTS = {"rft_model": "bench/rft.json", "fmu": "fmu/bench.json", "dem": "bench-dem/bench.json",
-         "coupled": "bench/coupled.json"}
+         "coupled": "bench/coupled.json", "quick": "bench/quick.json"}
+#: The quick suite's wall-time budget on two cores, s (the README's "a few minutes").
+QUICK_BUDGET_S = 300.0
 #: The coupled burrower's benchmark scene (tiny bed, two cycles: about half a minute).
 COUPLED_SCENE = "hybrid-test"
 
@@ -55,6 +60,23 @@ def coupled_bench(build: Path) -> Path:
            "other_share_of_coupled_wall": 1.0 - (c["liggghts_run_s"] + c["python_s"]) / c["wall_s"]}
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(rec, indent=1) + "\n")
+    return path
+
+
+def quick_bench(build: Path) -> Path:
+    """Run the quick suite through the harness on two workers and write bench/quick.json: its wall time and
+    whether it is within QUICK_BUDGET_S."""
+    out = build / "bench" / "quick"
+    path = build / PARTS["quick"]
+    path.unlink(missing_ok=True)
+    t0 = time.monotonic()
+    p = subprocess.run([sys.executable, "-m", "validation", "run", "quick", "--out", str(out), "--jobs", "2",
+                        "--history", str(build / "bench" / "quick-history.sqlite"), "--quiet"], cwd=REPO,
+                       check=False, stdout=subprocess.DEVNULL)
+    wall = time.monotonic() - t0
+    rec = {"suite": "quick", "jobs": 2, "exit_status": p.returncode, "wall_s": wall, "budget_s": QUICK_BUDGET_S,
+           "within_budget": wall < QUICK_BUDGET_S, "load_average_1min": os.getloadavg()[0]}
+    write_json(path, rec)
     return path
 
 
@@ -100,6 +122,8 @@ def collect(build: Path) -> dict:
     coupled = out["parts"].get("coupled") or {}
     headline.update({k: coupled.get(k) for k in ("coupled_s_per_simulated_s", "rft_only_s_per_simulated_s",
                                                   "coupled_over_rft_only", "master_share_of_coupled_wall")})
+    quick = out["parts"].get("quick") or {}
+    headline.update(quick_suite_wall_s=quick.get("wall_s"), quick_suite_within_budget=quick.get("within_budget"))
     out["headline"] = headline
     return out
 
@@ -108,6 +132,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m validation bench", description=__doc__.splitlines()[0])
     ap.add_argument("--build", default=str(REPO / "build"))
     ap.add_argument("--no-coupled", action="store_true", help="collect only; do not run the coupled benchmark")
+    ap.add_argument("--no-quick", action="store_true", help="do not time the quick suite")
     a = ap.parse_args(argv)
     build = Path(a.build)
     if not a.no_coupled:
@@ -115,6 +140,8 @@ def main(argv=None) -> int:
             coupled_bench(build)
         except (OSError, ValueError, KeyError) as exc:
             print(f"coupled benchmark: no result ({exc})", file=sys.stderr)
+    if not a.no_quick:
+        quick_bench(build)
     rec = collect(build)
     path = build / "bench" / "bench.json"
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -123,6 +150,11 @@ def main(argv=None) -> int:
     if rec["missing"]:
         print("missing: " + "; ".join(rec["missing"]), file=sys.stderr)
     print(path)
+    quick = rec["parts"].get("quick")
+    if quick and not quick["within_budget"]:
+        print(f"quick suite: {quick['wall_s']:.0f} s, over its budget of {quick['budget_s']:.0f} s "
+              f"(load {quick['load_average_1min']:.1f})", file=sys.stderr)
+        return 1
     return 0
 
 
