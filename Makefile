@@ -35,7 +35,7 @@ validate: setup fmu $(VALIDATE_DEPS)
 	$(VPY) -m validation run $(SUITE) --out $(OUT)
 
 test: setup $(TEST_DEPS)
-	$(VPY) -m pytest -q -rs $(PYTEST_ARGS)
+	$(VPY) -m pytest -q -rfEs $(PYTEST_ARGS)
 
 bench: setup $(BENCH_DEPS)
 	$(VPY) -m rft_model.bench --out build/bench/rft.json

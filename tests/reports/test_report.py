@@ -79,9 +79,12 @@ def test_verdicts_come_first_and_equal_summary_json(report):
     assert verdicts[0][:2] == ["scene", "status"]
     shown = {r[0]: r[1] for r in verdicts[1:]}
     assert shown == {n: STATUS_TEXT[e["status"]] for n, e in s["scenes"].items()}
-    gates = page.tables[1]
-    want = [(n, g["metric"], STATUS_TEXT[g["verdict"]]) for n, e in s["scenes"].items() for g in e["gates"]]
-    assert [(r[0], r[1], r[4]) for r in gates[1:]] == want
+    # the validation gates, then the sanity checks apart (validation.spec.gates.GATE_KINDS)
+    assert raw.index("<h2>Gates") < raw.index('<h2 id="sanity">Sanity checks') < raw.index("Provenance")
+    for table_at, kind in ((1, "validation"), (2, "sanity")):
+        want = [(n, g["metric"], STATUS_TEXT[g["verdict"]]) for n, e in s["scenes"].items() for g in e["gates"]
+                if g.get("kind", "validation") == kind]
+        assert want and [(r[0], r[1], r[4]) for r in page.tables[table_at][1:]] == want, kind
 
 
 def test_every_scene_and_figure_is_on_the_page(report):

@@ -476,9 +476,9 @@ def _segment(pattern: str, key: str) -> bool:
     return pattern == key
 
 
-def matches(pattern: str, path: str) -> bool:
-    """Whether a dotted path is an instance of a schema pattern."""
-    p, k = pattern.split("."), path.split(".")
+def matches(pattern: str, path) -> bool:
+    """Whether a path (dotted, or a tuple of keys: a key may hold a dot) is an instance of a schema pattern."""
+    p, k = pattern.split("."), (path.split(".") if isinstance(path, str) else list(path))
     return len(p) == len(k) and all(_segment(a, b) for a, b in zip(p, k))
 
 
@@ -501,11 +501,11 @@ def check_metric(where: str, kind: str, path: str) -> str | None:
             + ", ".join(nearest(kind, path)))
 
 
-def leaf_paths(metrics: dict, prefix: str = "") -> list[str]:
-    """Every leaf path of a metrics dict (an empty dict is a leaf)."""
+def leaf_paths(metrics: dict, prefix: tuple = ()) -> list[tuple]:
+    """Every leaf path of a metrics dict as a tuple of keys (an empty dict is a leaf)."""
     out = []
     for k, v in metrics.items():
-        p = f"{prefix}.{k}" if prefix else str(k)
+        p = prefix + (str(k),)
         if isinstance(v, dict) and v:
             out += leaf_paths(v, p)
         else:
