@@ -14,6 +14,7 @@ VALIDATION = REPO / "validation"
 SCENE_DIR = VALIDATION / "scenes"
 SUITES_FILE = VALIDATION / "suites.json"
 PLAN_DIR = VALIDATION / "plans"
+METRIC_SCHEMA_FILE = VALIDATION / "spec" / "metric_schema.json"
 DECK_DIR = REPO / "liggghts_inputs"
 
 # ---- archives: expensive results kept in the repository with their provenance ----------------------------
