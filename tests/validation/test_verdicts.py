@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+from rft_model.references import published
 from validation.analysis.uncertainty import fit_diagnostics, seed_distribution
 from validation.job.gates import exit_status, scene_status, verdict
 from validation.spec.gates import Gate, SceneError, parse_gate
@@ -23,7 +24,11 @@ SPLIT_SEEDS_PCT = [61.2, 25.2, 55.4, 27.6]
 METRIC = "prediction_table.seed_distributions.dem_calibrated.45-FJ_100mm.E_mean_pct"
 
 
-def _dist(values, D=46.8, u_D=1.1, ref="RT_45FJ_100mm_pct"):
+#: The robot's R_T at 100 mm and its tolerance, % (rft_model.references, Sec. 4.3).
+D_PCT, U_D_PCT = published("RT_45FJ_100mm_pct").value, published("RT_45FJ_100mm_pct").tolerance
+
+
+def _dist(values, D=D_PCT, u_D=U_D_PCT, ref="RT_45FJ_100mm_pct"):
     return seed_distribution(values, range(len(values)), reference=ref, D_pct=D, u_D_pct=u_D)
 
 
@@ -68,13 +73,13 @@ def test_the_seed_distribution_of_the_split_calibration():
     d = _dist(SPLIT_SEEDS_PCT)
     assert d["n"] == 4 and d["mean_pct"] == pytest.approx(42.35)
     assert d["sd_pct"] == pytest.approx(18.59, abs=0.01) and d["u_num_pct"] == pytest.approx(d["sd_pct"] / 2)
-    assert d["u_val_pct"] == pytest.approx(math.hypot(d["u_num_pct"], 1.1))
-    assert d["E_mean_pct"] == pytest.approx(42.35 - 46.8)
+    assert d["u_val_pct"] == pytest.approx(math.hypot(d["u_num_pct"], U_D_PCT))
+    assert d["E_mean_pct"] == pytest.approx(42.35 - D_PCT)
     assert d["seed_split"] and d["clusters_pct"] == [[25.2, 27.6], [55.4, 61.2]]
     assert "61.2, 25.2, 55.4, 27.6" in d["summary"] and "split" in d["summary"]
 
 
-@pytest.mark.parametrize("values", [[45.0, 47.0, 48.5, 46.0], [10.8, 2.1, 19.6, 11.6], [30.0, 60.0]])
+@pytest.mark.parametrize("values", [[45.0, 46.5, 48.5, 46.0], [10.8, 2.1, 19.6, 11.6], [30.0, 60.0]])
 def test_no_split_without_two_clusters_of_two(values):
     assert not _dist(values)["seed_split"]
 
@@ -87,7 +92,7 @@ def test_a_split_distribution_is_no_pass_though_its_mean_is_within_u_val():
     assert g["seeds"] == d["summary"]
     assert verdict(_u_val_gate(known_failure="the seeds split"), _metrics(d))["verdict"] == "known-fail"
     # seeds that agree: the same gate passes (and a known failure then passes unexpectedly)
-    ok = _dist([45.0, 47.0, 48.5, 46.0])
+    ok = _dist([45.0, 46.5, 48.5, 46.0])
     assert verdict(_u_val_gate(), _metrics(ok))["verdict"] == "pass"
     assert verdict(_u_val_gate(known_failure="k"), _metrics(ok))["verdict"] == "unexpected-pass"
     # a distribution held to another reference, or without u_val, gives no verdict

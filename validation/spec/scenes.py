@@ -36,8 +36,8 @@ from validation.spec.gates import (
     parse_gate,
 )
 from validation.spec.hybrid import BEDS, comm_step_s, spec_of_scene
-from validation.spec.metrics import check_metric
 from validation.spec.importers import DataError, import_dataset, load_dataset
+from validation.spec.metrics import check_metric
 
 #: The cost ladders (validation.studies.cost builds each).
 LADDERS = ("reversal", "burrow-30mm")
@@ -213,6 +213,18 @@ def _check_dem(kw: dict):
 
 
 def parse_scene(data, source: str = "") -> Scene:
+    """A checked Scene from a decoded JSON object (SceneError names the first thing wrong): its own fields
+    first, then each gate's metric against the metrics its kind writes (before anything runs: a mistyped
+    metric costs no run)."""
+    scene = _parse_fields(data, source)
+    for i, g in enumerate(scene.gates):
+        wrong = check_metric(f"gates[{i}]", scene.kind, g.metric)
+        if wrong:
+            raise SceneError(wrong)
+    return scene
+
+
+def _parse_fields(data, source: str = "") -> Scene:
     """A checked Scene from a decoded JSON object (SceneError names the first thing wrong).  Lab data sets
     named in ``references`` are paths relative to the scene file's folder (source), checked here."""
     if not isinstance(data, dict):
@@ -235,10 +247,6 @@ def parse_scene(data, source: str = "") -> Scene:
           "heavy": _bool("heavy", data.get("heavy", False)),
           "description": _text("description", data.get("description", "")),
           "gates": tuple(parse_gate(f"gates[{i}]", g) for i, g in enumerate(gates)), "source": source}
-    for i, g in enumerate(kw["gates"]):            # before anything runs: a mistyped metric costs no run
-        wrong = check_metric(f"gates[{i}]", kind, g.metric)
-        if wrong:
-            raise SceneError(wrong)
     if kind in ("rft-predictions", "dem-reference"):
         return Scene(**kw)
     if kind == "cost":
