@@ -9,11 +9,9 @@ matches) and the stability and step study (hybrid/study.json), with the README's
 """
 from __future__ import annotations
 
-import argparse
 import gzip
 import json
 import shutil
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -206,28 +204,3 @@ def study_markdown(study: dict | None = None) -> str:
                         md(t["fmu_head"], t["fmu"]),
                         "Coupled runs (hybrid-test's burrower, front pair in the tiny bed):",
                         md(t["dem_head"], t["dem"]), t["summary"]])
-
-
-def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m validation archive", description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="cmd", required=True)
-    a = sub.add_parser("add")
-    a.add_argument("out_dir")
-    sub.add_parser("status")
-    args = p.parse_args(argv)
-    if args.cmd == "status":
-        for name, s in status().items():
-            print(f"{s:8s} {name}")
-        return 0
-    out = Path(args.out_dir)
-    try:
-        names = add(out)
-    except ArchiveInputError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    print(f"archived: {', '.join(names) or 'nothing (no heavy hybrid scene finished there)'}")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
