@@ -10,6 +10,7 @@ import pytest
 
 from rft_model.references import published
 from validation.job import kinds
+from validation.paths import LAB_DATA
 from validation.spec.gates import SceneError
 from validation.spec.scenes import load_scene, parse_scene
 
@@ -51,7 +52,7 @@ def test_a_gate_holding_E_to_u_D_reads_the_tolerance_from_the_references():
 def test_a_scene_naming_a_broken_data_set_is_refused_in_one_line_naming_file_row_column(tmp_path):
     import shutil
     lab = tmp_path / "lab"
-    shutil.copytree(REPO / "tests" / "fixtures" / "lab", lab)
+    shutil.copytree(LAB_DATA, lab)
     f = lab / "video_45FJ_reversal.csv"
     lines = f.read_text().splitlines()
     lines[9] = lines[9].replace(lines[9].split(",")[2], "NaN", 1)
@@ -70,7 +71,7 @@ def test_a_scene_naming_a_broken_data_set_is_refused_in_one_line_naming_file_row
 
 def test_the_lab_data_are_part_of_the_scene_content(tmp_path):
     import shutil
-    shutil.copytree(REPO / "tests" / "fixtures" / "lab", tmp_path / "lab")
+    shutil.copytree(LAB_DATA, tmp_path / "lab")
     data = json.loads(LAB_SCENE.read_text())
     data["references"] = ["lab/video_45FJ_reversal.json"]
     scene = tmp_path / "scene.json"

@@ -23,7 +23,7 @@ import sys
 import time
 from pathlib import Path
 
-from validation.paths import REPO
+from validation.paths import BUILD, REPO
 from validation.records.atomic import write_json
 from validation.records.provenance import provenance
 
@@ -130,7 +130,7 @@ def collect(build: Path) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m validation bench", description=__doc__.splitlines()[0])
-    ap.add_argument("--build", default=str(REPO / "build"))
+    ap.add_argument("--build", default=str(BUILD))
     ap.add_argument("--no-coupled", action="store_true", help="collect only; do not run the coupled benchmark")
     ap.add_argument("--no-quick", action="store_true", help="do not time the quick suite")
     a = ap.parse_args(argv)

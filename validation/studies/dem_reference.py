@@ -17,7 +17,7 @@ from pathlib import Path
 
 from validation.analysis.compare import mean_theta_deg
 from validation.analysis.dem_facts import FACT_KEYS, run_facts
-from validation.paths import REPO
+from validation.paths import BUILD
 from validation.records.atomic import write_gzip, write_json
 from validation.records.dem_archive import (
     ARCHIVE_DIR,
@@ -125,7 +125,7 @@ def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_ru
     if max_runs is not None:
         todo = todo[:max_runs]
     print(f"dem-reference: {len(todo)} run(s) to do, archive {archive}", file=log, flush=True)
-    work = REPO / "build" / "dem-reference-work"
+    work = BUILD / "dem-reference-work"
     work.mkdir(parents=True, exist_ok=True)
     done, errors = 0, []
     t0 = time.monotonic()

@@ -18,7 +18,7 @@ from rft_model.designs import DEM_BED, design
 from rft_model.references import published
 from validation.analysis import compare as analysis
 from validation.analysis import dem_facts
-from validation.paths import REPO
+from validation.paths import BUILD
 from validation.records import dem_archive
 from validation.records.atomic import json_safe, write_json
 from validation.run.liggghts import (
@@ -256,17 +256,17 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m validation dem", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
     s = sub.add_parser("smoke")
-    s.add_argument("--out", default=str(REPO / "build" / "dem-smoke"))
+    s.add_argument("--out", default=str(BUILD / "dem-smoke"))
     s.add_argument("--timeout", type=float, default=600.0)
     s = sub.add_parser("paper")
-    s.add_argument("--out", default=str(REPO / "build" / "dem-paper"))
+    s.add_argument("--out", default=str(BUILD / "dem-paper"))
     s.add_argument("--jobs", type=int, default=2)
     s.add_argument("--ranks", type=int, default=1)
     s.add_argument("--only", default="", help="comma-separated scene names")
     s.add_argument("--summarise", action="store_true", help="rebuild the summary from finished runs, run nothing")
     s.add_argument("--timeout", type=float, default=6 * 3600.0)
     s = sub.add_parser("bench")
-    s.add_argument("--out", default=str(REPO / "build" / "bench-dem"))
+    s.add_argument("--out", default=str(BUILD / "bench-dem"))
     s.add_argument("--stroke-mm", type=float, default=5.0)
     s.add_argument("--timeout", type=float, default=3600.0)
     s = sub.add_parser("run")
@@ -287,7 +287,7 @@ def main(argv=None) -> int:
     s.add_argument("--vtk-every-mm", type=float, default=0.0)
     s.add_argument("--ranks", type=int, default=1)
     s.add_argument("--timeout", type=float, default=None)
-    s.add_argument("--out", default=str(REPO / "build" / "dem-run"))
+    s.add_argument("--out", default=str(BUILD / "dem-run"))
     s = sub.add_parser("reference")
     s.add_argument("--plan", default="all", choices=plans.plan_names())
     s.add_argument("--archive", default=None)
