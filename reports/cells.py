@@ -13,11 +13,34 @@ FIDELITY_NAMES = {"rft": "RFT (rft_model)", "dem": "DEM (LIGGGHTS)", "fmu": "FMU
 KIND_LABEL = {"experiment": "experiment", "paper-DEM": "the paper's DEM", "paper-RFT": "the paper's RFT"}
 STATUS_TEXT = {"pass": "pass", "fail": "FAIL", "known-fail": "known failure", "error": "ERROR",
                "unexpected-pass": "UNEXPECTED PASS"}
+#: The plural of each status's label, for counts ("6 known failures", "1 pass").
+STATUS_PLURAL = {"pass": "passes", "fail": "FAILS", "known-fail": "known failures", "error": "ERRORS",
+                 "unexpected-pass": "UNEXPECTED PASSES"}
 EXIT_TEXT = {0: "every gate passed or is a known failure", 1: "a gate failed or a figure regressed",
              2: "bad input", 3: "a simulation failed or a gate has no figure"}
 
 
 # --- numbers and cells ------------------------------------------------------------------------------------
+def count(n: int, status: str) -> str:
+    """n with the status's label, singular or plural: "1 pass", "6 known failures"."""
+    return f"{n} {STATUS_TEXT.get(status, status) if n == 1 else STATUS_PLURAL.get(status, status)}"
+
+
+def plural(n: int, one: str, many: str | None = None) -> str:
+    return f"{n} {one if n == 1 else (many or one + 's')}"
+
+
+def duration(s) -> str:
+    """A wall time a reader takes in at once: 12.3 s, 4.5 min, 16.5 h ('' for a missing one)."""
+    if s is None or isinstance(s, bool) or not isinstance(s, (int, float)) or not math.isfinite(s):
+        return ""
+    if s < 120:
+        return f"{s:.3g} s"
+    if s < 7200:
+        return f"{s / 60:.3g} min"
+    return f"{s / 3600:.3g} h"
+
+
 def num(v, digits: int = 4, unit: str = "") -> str:
     """A number with sensible digits (never a 16-digit float), or '' for a missing one."""
     if v is None or isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):

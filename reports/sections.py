@@ -19,8 +19,10 @@ from .cells import (
     KIND_LABEL,
     STATUS_TEXT,
     cell,
+    duration,
     img,
     num,
+    plural,
     table,
     text_cell,
 )
@@ -157,12 +159,25 @@ def _effects_table(folder: Path) -> str:
                       "u (seeds)", "robot (Sec. 4.3)"], rows))
 
 
+def reused_lines(e: dict) -> list[str]:
+    """Where each reused result of the scene comes from: its date, commit and engine, as its record holds them
+    (``run --fresh`` makes a cached DEM run again; an archive is rerun by its own command)."""
+    out = []
+    for fid, r in (e.get("reused") or {}).items():
+        out.append(f"<p class=\"meta cached\">{html.escape(FIDELITY_NAMES.get(fid, fid))} reused, not run now: made "
+                   f"{html.escape(r.get('date') or 'at a date not recorded')}, commit "
+                   f"{html.escape(r.get('commit') or 'not recorded')}, engine "
+                   f"{html.escape(r.get('engine') or 'not recorded')}"
+                   + (f" ({html.escape(plural(r['runs'], 'archived run'))})" if r.get("runs") else "") + "</p>")
+    return out
+
+
 def scene_section(root: Path, name: str, e: dict) -> str:
     folder = root / "scenes" / name
     status = e["status"]
-    cached = (" &middot; <span class=\"cached\">cached: " + html.escape(", ".join(e.get("cached_fidelities", [])))
-              + " (this run's wall time is the cache read; the original run's: "
-              + html.escape(", ".join(f"{f} {num(v, 3, 's')}" for f, v in (e.get("cached_run_wall_s") or {}).items()))
+    cached = (" &middot; <span class=\"cached\">reused: " + html.escape(", ".join(e.get("cached_fidelities", [])))
+              + " (this run's wall time is the read; the original run's: "
+              + html.escape(", ".join(f"{f} {duration(v)}" for f, v in (e.get("cached_run_wall_s") or {}).items()))
               + ")</span>") if e.get("cached") else ""
     out = [f"<section id=\"scene-{html.escape(name)}\" class=\"scene\"><h3>{html.escape(name)} "
            f"<span class=\"badge {status}\">{STATUS_TEXT.get(status, status)}</span></h3>",
@@ -170,6 +185,7 @@ def scene_section(root: Path, name: str, e: dict) -> str:
            f"<p class=\"meta\">fidelities: {html.escape(', '.join(FIDELITY_NAMES.get(f, f) for f in e['fidelities']))} &middot; "
            f"wall time {html.escape(num(e.get('wall_s'), 3, 's'))}{cached} &middot; effects simulated: "
            f"{html.escape(', '.join(e.get('effects_simulated', [])) or 'none')}</p>"]
+    out += reused_lines(e)
     if status == "error":
         out.append(f"<p class=\"fail\">The simulation failed: {html.escape(e.get('error', ''))}"
                    + (f" (log kept in the output folder: <code>{html.escape(e['log'])}</code>)" if e.get("log") else "") + "</p>")

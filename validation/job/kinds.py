@@ -30,7 +30,7 @@ def _finite(v):
     return v if isinstance(v, (int, float)) and math.isfinite(v) else None
 
 
-def rft_predictions(scene: Scene, out_dir: Path, progress: bool) -> dict:
+def rft_predictions(scene: Scene, out_dir: Path, progress: bool, fresh: bool = False) -> dict:
     """The RFT fidelity's predictions for the published scenes (work map, stage forces, translation
     ratios, the mobilisation calibration) as CSVs in out_dir; returns their figures (the scene's metrics)."""
     t0 = time.perf_counter()
@@ -69,7 +69,7 @@ def rft_predictions(scene: Scene, out_dir: Path, progress: bool) -> dict:
             "per_fidelity": {"rft": {"wall_s": time.perf_counter() - t0}}}
 
 
-def dem_reference(scene: Scene, out_dir: Path, progress: bool) -> dict:
+def dem_reference(scene: Scene, out_dir: Path, progress: bool, fresh: bool = False) -> dict:
     """The archived DEM reference set (validation/reference-data/dem, built by make dem-reference), read
     without rerunning LIGGGHTS: its facts recomputed from the archived tables by today's analysis code, the
     comparison with the experiment, and how many archived runs are stale (their decks or parameters changed).
@@ -83,16 +83,24 @@ def dem_reference(scene: Scene, out_dir: Path, progress: bool) -> dict:
     check = dem_check.result()
     write_json(out_dir / "dem_check.json", check)
     metrics = dem_facts.harness_metrics(summary)
-    run_wall = sum(r["provenance"]["wall_s"] for c in summary["cases"] for r in c["runs"])
+    runs = [r["provenance"] for c in summary["cases"] for r in c["runs"]]
+    run_wall = sum(r["wall_s"] for r in runs)
+    dates = sorted(r["started_utc"] for r in runs if r.get("started_utc"))
+    engines = sorted({str(r.get("liggghts_version")) for r in runs})
+    commits = sorted({r["commit"] for r in runs if r.get("commit")})
+    made_by = {"run_utc": f"{dates[0]} to {dates[-1]}" if dates else None,
+               "run_commit": ", ".join(commits) if commits else None,
+               "engine": ", ".join(engines) if engines else None, "archived_runs": len(runs)}
     metrics.update(scene="dem_reference", kind="dem-reference",
                    dem_check={"status": check["analysis"]["status"], "case": check["analysis"].get("case"),
                               "seeds": len(check["analysis"].get("seeds", [])),
                               "mean_abs_force_E_N": check.get("mean_abs_force_E_N")},
-                   per_fidelity={"dem": {"wall_s": time.perf_counter() - t0, "cached": 1, "run_wall_s": run_wall}})
+                   per_fidelity={"dem": {"wall_s": time.perf_counter() - t0, "cached": 1, "run_wall_s": run_wall,
+                                         **{k: v for k, v in made_by.items() if v is not None}}})
     return metrics
 
 
-def cost_ladder(scene: Scene, out_dir: Path, progress: bool) -> dict:
+def cost_ladder(scene: Scene, out_dir: Path, progress: bool, fresh: bool = False) -> dict:
     """A cost ladder (validation.studies.cost): its points (fresh RFT and FMU runs, archived DEM runs) with cost and
     error, the Pareto front and its figure's panels (analysis.pareto.panels); the points' table as pareto.csv."""
     t0 = time.perf_counter()
@@ -114,14 +122,14 @@ def cost_ladder(scene: Scene, out_dir: Path, progress: bool) -> dict:
     return metrics
 
 
-def fidelity_scene(scene: Scene, out_dir: Path, progress: bool) -> dict:
+def fidelity_scene(scene: Scene, out_dir: Path, progress: bool, fresh: bool = False) -> dict:
     """A foot-drag or burrow scene: each fidelity's table as <fidelity>.csv, then the fidelities against
     each other and against the published points and lab data sets."""
     dfs, summary = {}, {"scene": scene.name, "kind": scene.kind, "design": scene.design,
                         "description": scene.description, "stroke_mm": scene.stroke_mm, "per_fidelity": {}}
     for fid in scene.fidelities:
         fn = RUNNERS[(scene.kind, fid)]
-        df = fn(scene, out_dir / "dem", progress=progress) if fid == "dem" else fn(scene)
+        df = fn(scene, out_dir / "dem", progress=progress, fresh=fresh) if fid == "dem" else fn(scene)
         dfs[fid] = df
         df.to_csv(out_dir / f"{fid}.csv", index=False)
         summary["per_fidelity"][fid] = {k: v for k, v in df.attrs.items() if isinstance(v, (int, float, str))}
@@ -151,7 +159,7 @@ def fidelity_scene(scene: Scene, out_dir: Path, progress: bool) -> dict:
     return summary
 
 
-def hybrid_burrow(scene: Scene, out_dir: Path, progress: bool) -> dict:
+def hybrid_burrow(scene: Scene, out_dir: Path, progress: bool, fresh: bool = False) -> dict:
     return coupled.scene_metrics(scene, out_dir, progress=progress)
 
 
@@ -160,9 +168,10 @@ KINDS = {"foot-drag": fidelity_scene, "burrow": fidelity_scene, "rft-predictions
          "dem-reference": dem_reference, "cost": cost_ladder, "hybrid-burrow": hybrid_burrow}
 
 
-def run(scene: Scene, out_dir: Path, progress: bool = True) -> dict:
-    """Run and compare one scene into out_dir (its CSVs and comparison.json); returns the scene's metrics."""
+def run(scene: Scene, out_dir: Path, progress: bool = True, fresh: bool = False) -> dict:
+    """Run and compare one scene into out_dir (its CSVs and comparison.json); returns the scene's metrics.
+    fresh: a DEM run is made again even when the DEM run cache holds it."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    metrics = KINDS[scene.kind](scene, out_dir, progress)
+    metrics = KINDS[scene.kind](scene, out_dir, progress, fresh)
     write_json(out_dir / "comparison.json", metrics)
     return metrics

@@ -12,9 +12,10 @@ from validation.run.liggghts import LiggghtsError
 from validation.spec.scenes import Scene
 
 
-def scene_entry(scene: Scene, folder: Path, progress: bool = True) -> dict:
+def scene_entry(scene: Scene, folder: Path, progress: bool = True, fresh: bool = False) -> dict:
     """Run one scene into folder and return its entry of summary.json (status, gates with verdicts,
-    metrics, wall time, cache use, effects).  A failed simulation does not raise: its entry has status
+    metrics, wall time, cache use and where each reused result came from, effects; fresh: rerun what the DEM
+    run cache holds).  A failed simulation does not raise: its entry has status
     "error", the error line and the log (kept inside folder)."""
     folder.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
@@ -23,7 +24,7 @@ def scene_entry(scene: Scene, folder: Path, progress: bool = True) -> dict:
              "effects_skipped": scene.effects_skipped, "scene_hash": scene.content_hash,
              "description": scene.description, "heavy": scene.heavy}
     try:
-        metrics = run(scene, folder, progress=progress)
+        metrics = run(scene, folder, progress=progress, fresh=fresh)
     except LiggghtsError as e:
         entry["error"] = e.error_line
         if e.log_path is not None and Path(e.log_path).exists():
@@ -41,6 +42,9 @@ def scene_entry(scene: Scene, folder: Path, progress: bool = True) -> dict:
         if cached:
             entry["cached_fidelities"] = sorted(cached)
             entry["cached_run_wall_s"] = {f: r.get("run_wall_s") for f, r in cached.items()}
+            entry["reused"] = {f: {"date": r.get("run_utc"), "commit": r.get("run_commit"), "engine": r.get("engine"),
+                                   **({"runs": r["archived_runs"]} if r.get("archived_runs") else {})}
+                               for f, r in cached.items()}
         entry["gates"] = [verdict(g, entry["metrics"]) for g in scene.gates]
         entry["status"] = scene_status(entry["gates"])
         missing = [g["metric"] for g in entry["gates"] if g["verdict"] == "error"]

@@ -23,8 +23,9 @@ from rft_model.designs import DESIGNS, design
 from rft_model.forces import stage_path
 from rft_model.locomotion import burrow
 from validation.analysis.compare import mean_theta_deg
-from validation.paths import DEM_RUN_CACHE, FMU_PATHS
-from validation.records.provenance import liggghts_package_version, recipe_digest
+from validation.paths import DEM_RUN_CACHE, FMU_HINT, FMU_PATHS
+from validation.records.atomic import write_json
+from validation.records.provenance import liggghts_package_version, provenance, recipe_digest
 from validation.run.lifecycle import make_temp_dir
 from validation.run.liggghts import LiggghtsError, run_scene
 from validation.spec.dem import (
@@ -67,29 +68,58 @@ def dem_run_key(foot, bed, ranks: int) -> str:
     return hashlib.sha256(blob.encode()).hexdigest()[:20]
 
 
-def dem_drag(scene: Scene, out_dir: Path, progress: bool = True) -> pd.DataFrame:
+def _made_by() -> dict:
+    """When, from which commit and with which engine a DEM run is made (kept in its cache entry)."""
+    prov = provenance()
+    return {"run_utc": prov["utc"], "run_commit": prov["commit"], "run_dirty": prov["dirty"],
+            "engine": f"LIGGGHTS {prov['versions'].get('liggghts') or 'version unknown'}"}
+
+
+def _cached_attrs(entry: Path) -> dict:
+    """A cache entry's attrs, with its date, commit and engine: an entry written before they were kept gets
+    them now (the date from the entry's file time, the engine from its key, which holds the LIGGGHTS version;
+    the commit unknown) and keeps them."""
+    attrs = json.loads((entry / "attrs.json").read_text())
+    if "run_utc" not in attrs:
+        mtime = (entry / "table.csv").stat().st_mtime
+        attrs.update(run_utc=time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(mtime)), run_commit=None,
+                     run_dirty=None, engine=f"LIGGGHTS {liggghts_package_version() or 'version unknown'}")
+        try:
+            write_json(entry / "attrs.json", attrs, indent=None)
+        except OSError:
+            pass                                 # a read-only cache: the figures are the same
+    return attrs
+
+
+def dem_drag(scene: Scene, out_dir: Path, progress: bool = True, fresh: bool = False) -> pd.DataFrame:
     """LIGGGHTS run of the scene (validation.dem), in a child process; a finished run is cached
-    under build/dem-cache/runs/<hash>/ and reused while nothing that shapes it changes."""
+    under build/dem-cache/runs/<hash>/ and reused while nothing that shapes it changes (fresh: run again,
+    and the new run replaces the entry)."""
     foot, bed = dem_specs(scene)
     foot.validate(bed)
     key = dem_run_key(foot, bed, scene.dem["ranks"])
     cached = DEM_RUN_CACHE / key
     t0 = time.perf_counter()
-    if (cached / "attrs.json").exists() and (cached / "table.csv").exists():
+    if not fresh and (cached / "attrs.json").exists() and (cached / "table.csv").exists():
         raw = pd.read_csv(cached / "table.csv")
-        raw.attrs.update(json.loads((cached / "attrs.json").read_text()))
+        raw.attrs.update(_cached_attrs(cached))
         raw.attrs["cached_run"] = key
     else:
         tmp = make_temp_dir(DEM_RUN_CACHE, key)      # .tmp-<pid>-...: swept once this process is gone
         try:
+            made_by = _made_by()
             raw = run_scene(foot, bed, tmp, ranks=scene.dem["ranks"], timeout_s=scene.dem["timeout_s"],
                             progress=progress)
+            raw.attrs.update(made_by)
             (tmp / "attrs.json").write_text(json.dumps({k: v for k, v in raw.attrs.items()
-                                                        if isinstance(v, (int, float, str))}))
-            try:
-                os.replace(tmp, cached)          # the entry appears whole or not at all
-            except OSError:                      # another run finished the same entry first: keep theirs
-                pass
+                                                        if isinstance(v, (int, float, str, bool)) or v is None}))
+            if fresh and cached.exists():       # the new run replaces the old entry, whole
+                _replace_entry(tmp, cached)
+            else:
+                try:
+                    os.replace(tmp, cached)      # the entry appears whole or not at all
+                except OSError:                  # another run finished the same entry first: keep theirs
+                    pass
         except LiggghtsError as e:
             # keep the failed run's log and screen inside the output folder (the temporary folder goes); a
             # failed bed build hands its log over with the error (runner.ensure_bed)
@@ -123,8 +153,19 @@ def dem_drag(scene: Scene, out_dir: Path, progress: bool = True) -> pd.DataFrame
     df.attrs["cached"] = int(from_cache)
     # wall_s: this run's time; run_wall_s: the LIGGGHTS run's own (an earlier run's when cached)
     df.attrs["run_wall_s"] = raw.attrs["wall_s"]
+    for k in ("run_utc", "run_commit", "engine"):
+        if raw.attrs.get(k) is not None:
+            df.attrs[k] = raw.attrs[k]
     df.attrs["wall_s"] = time.perf_counter() - t0 if from_cache else raw.attrs["wall_s"]
     return df
+
+
+def _replace_entry(new: Path, entry: Path):
+    """Put the finished folder new at the cache entry's place (an old entry is moved aside, then removed)."""
+    old = new.with_name(new.name + "-old")
+    os.replace(entry, old)
+    os.replace(new, entry)
+    shutil.rmtree(old, ignore_errors=True)
 
 
 def rft_burrow(scene: Scene) -> pd.DataFrame:
@@ -148,7 +189,7 @@ def fmu_burrow(scene: Scene, fmi_version: int = 2) -> pd.DataFrame:
     from fmpy import simulate_fmu
     path = FMU_PATHS[fmi_version]
     if not path.exists():
-        raise FileNotFoundError(f"{path} is missing: run `make fmu`")
+        raise FileNotFoundError(f"{path} is missing: {FMU_HINT}")
     t0 = time.perf_counter()
     start = {"design": list(DESIGNS).index(scene.design) + 1, "stroke_m": scene.stroke_mm * 1e-3,
              "period_s": scene.period_s, "mobilisation_length_m": scene.mobilisation_mm * 1e-3,
