@@ -4,7 +4,7 @@ scene name and scene content hash.  Drift compares each figure with the recent r
 (the median of the last DRIFT_RUNS), within the figure's tolerance (its gate's, or the default of
 validation.job.gates); the trend is the last TREND_RUNS values.  Each run is one transaction (BEGIN IMMEDIATE:
 two runs at once queue, and a killed run leaves nothing).  Wall times are recorded as costs, and only for
-fresh runs (a cached DEM run costs nothing now).  Standard library only.
+fresh runs (a cached DEM run costs nothing now); the median of a scene's last ones is its time estimate.  Standard library only.
 """
 from __future__ import annotations
 
@@ -24,6 +24,8 @@ DEFAULT_DB = HISTORY_DB
 SCHEMA_VERSION = 2
 DRIFT_RUNS = 5
 TREND_RUNS = 20
+#: The cost row of a scene's whole wall time (recorded for fresh runs only; the estimates read it).
+SCENE_WALL = "wall_s.scene"
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS run (id INTEGER PRIMARY KEY, started_utc TEXT NOT NULL, ended_utc TEXT NOT NULL,
@@ -68,7 +70,30 @@ def figures_of(scene_name: str, entry: dict, gates) -> list[tuple[str, str, floa
     for fid, r in entry["metrics"].get("per_fidelity", {}).items():
         if not r.get("cached") and isinstance(r.get("wall_s"), (int, float)):
             out.append((f"wall_s.{fid}", "cost", float(r["wall_s"]), None))
+    if not entry.get("cached") and isinstance(entry.get("wall_s"), (int, float)):
+        out.append((SCENE_WALL, "cost", float(entry["wall_s"]), None))
     return out
+
+
+def median_wall_s(db: Path, scene_hash: str, runs: int = DRIFT_RUNS) -> float | None:
+    """The median wall time of the scene over its last ``runs`` fresh runs of this scene hash (nothing
+    reused from a cache), or None when the history holds none; the file is only read, never created."""
+    db = Path(db)
+    if not db.is_file():
+        return None
+    try:
+        con = sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=5)
+    except sqlite3.Error:
+        return None
+    try:
+        past = [r[0] for r in con.execute(
+            "SELECT value FROM figure WHERE scene_hash = ? AND name = ? AND kind = 'cost' ORDER BY run_id DESC "
+            "LIMIT ?", (scene_hash, SCENE_WALL, runs))]
+    except sqlite3.Error:                  # an older schema, or a file being written: no estimate from it
+        return None
+    finally:
+        con.close()
+    return statistics.median(past) if past else None
 
 
 def check_db(db: Path) -> Path:
