@@ -13,10 +13,12 @@ REPO = Path(__file__).resolve().parents[1]
 
 @pytest.fixture(scope="session")
 def quick_run(tmp_path_factory):
-    """``python -m validation run quick`` into a fresh folder: (base, completed process, wall s)."""
+    """``python -m validation run quick`` into a fresh folder, with its JUnit XML as base/junit.xml: (base,
+    completed process, wall s)."""
     base = tmp_path_factory.mktemp("quick")
     t0 = time.monotonic()
     p = subprocess.run([sys.executable, "-m", "validation", "run", "quick", "--out", str(base / "out"),
-                        "--history", str(base / "h.sqlite"), "--jobs", "2"], capture_output=True, text=True,
+                        "--history", str(base / "h.sqlite"), "--jobs", "2", "--junit", str(base / "junit.xml")],
+                       capture_output=True, text=True,
                        cwd=REPO, timeout=900)
     return base, p, time.monotonic() - t0

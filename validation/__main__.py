@@ -5,6 +5,7 @@ validation.records for the archives and the README's generated blocks).
   python -m validation list                          one line per shipped scene and suite, its name first
   python -m validation run NAME|PATH ... [--out DIR] [--jobs N] [--dask ADDRESS] [--history DB]
                                                      [--compare-history | --no-compare-history]
+                                                     [--fresh] [--junit FILE]
   python -m validation dem {smoke,paper,bench,run,meshes,reference} ...   the DEM runs and the archived reference
   python -m validation check                         the DEM check of the calibrated law, from the archive
   python -m validation study hybrid ...              the coupled burrower's stability and step study
@@ -15,9 +16,9 @@ validation.records for the archives and the README's generated blocks).
   python -m validation bench                         the benchmark record of this machine (make bench)
 
 NAME is a shipped scene or suite (quick, paper, nightly, all), PATH a scene file.  Writes DIR/summary.json
-(schema_version 2) and DIR/index.html and says where.  Exit status: 0 every gate passed or is a known
-failure; 1 a gate failed or a figure regressed against history; 2 bad input (one line, nothing run,
-nothing written); 3 a simulation failed; 130 / 143 / 129 interrupted by SIGINT / SIGTERM / SIGHUP.
+(schema_version 2) and DIR/index.html, and its last line is ``report: DIR/index.html``.  The exit statuses
+are EXIT_STATUSES below (``--help`` prints them with the suites).  ``burrower-validate`` (the installed
+console script) is this command line.
 """
 from __future__ import annotations
 
@@ -26,8 +27,9 @@ import os
 import sys
 from pathlib import Path
 
-from validation.job.estimate import rough_cost_s
+from validation.job.estimate import estimate, rough_cost_s
 from validation.job.pipeline import validate
+from validation.paths import HISTORY_DB
 from validation.records import archives, dem_archive, hybrid_archive, readme
 from validation.records.atomic import write_text
 from validation.run.lifecycle import Interrupted
@@ -47,6 +49,8 @@ EXIT_STATUSES = """exit status of run: 0 every gate passed or is a known failure
 regressed against history; 2 bad input (one line, nothing run, nothing written); 3 a simulation or the
 report failed, or a gate has no finite figure; 4 an infrastructure fault (a scheduler not reachable, a full disk: one line, no verdict);
 130 / 143 / 129 interrupted by SIGINT / SIGTERM / SIGHUP."""
+HISTORY_HELP = ("history file (default %s: the checkout's or the installed tree's, wherever --out is)"
+                % HISTORY_DB)
 #: README.md's generated blocks: block name -> the function that makes its text from today's data.
 README_BLOCKS = {"dem-check-table": dem_check.readme_table, "prediction-table": rft_predictions.readme_text,
                  "dem-reference-table": dem_archive.readme_text,
@@ -59,19 +63,44 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+def _plural(n: int, one: str, many: str | None = None) -> str:
+    return f"{n} {one if n == 1 else (many or one + 's')}"
+
+
 def _list() -> int:
     scenes = shipped_scenes()
     suites = load_suites(scenes)
     for name, sc in scenes.items():
+        cost, source = estimate(sc)
         print(f"{name}\tscene\t{sc.kind}\t{','.join(sc.fidelities)}\t{'heavy' if sc.heavy else 'light'}"
-              f"\t~{rough_cost_s(sc):.0f} s")
+              f"\t~{cost:.0f} s ({source})")
     for name, su in suites.items():
         cost = sum(rough_cost_s(scenes[n]) for n in su["scenes"])
         heavy = any(scenes[n].heavy for n in su["scenes"])
         fids = sorted({f for n in su["scenes"] for f in scenes[n].fidelities})
-        print(f"{name}\tsuite\t{len(su['scenes'])} scenes{', compared with history' if su['compare_history'] else ''}"
+        print(f"{name}\tsuite\t{_plural(len(su['scenes']), 'scene')}"
+              f"{', compared with history' if su['compare_history'] else ''}"
               f"\t{','.join(fids)}\t{'heavy' if heavy else 'light'}\t~{cost:.0f} s on one core")
     return 0
+
+
+def _suites_text() -> str:
+    """The shipped suites for --help, one a line (a broken scene file must not stop --help)."""
+    try:
+        suites = load_suites(shipped_scenes())
+    except (ValueError, OSError) as e:
+        return f"suites: unreadable ({e})"
+    return "suites (run NAME; python -m validation list gives every scene):\n" + "\n".join(
+        f"  {name}: {_plural(len(su['scenes']), 'scene')}; {su.get('description', '')}" for name, su in suites.items())
+
+
+def _drift(summary: dict, scene: str, fig: str) -> str:
+    for row in summary.get("history", {}).get("drift", {}).get(scene, []):
+        if row["figure"] == fig:
+            return (f"{fig} drifted beyond its tolerance against history: now {row['now']:.6g}, baseline "
+                    f"{row['baseline']:.6g} (median of the last {_plural(row['runs'], 'run')}), change "
+                    f"{row['change']:+.3g}, tolerance {row['tolerance']:.3g}")
+    return f"{fig} drifted beyond its tolerance against history"
 
 
 def _headlines(summary: dict) -> list[str]:
@@ -92,7 +121,7 @@ def _headlines(summary: dict) -> list[str]:
                 if g.get("seeds"):
                     lines.append(f"    the seeds: {g['seeds']}")
         for fig in e.get("regressions", []):
-            lines.append(f"  {fig} drifted beyond its tolerance against history")
+            lines.append(f"  {_drift(summary, name, fig)}")
     return lines
 
 
@@ -134,7 +163,7 @@ def main(argv=None) -> int:
     p = _Parser(prog="python -m validation", formatter_class=argparse.RawDescriptionHelpFormatter,
                 description="The burrower validation suite: run scenes and suites across the fidelities, the "
                             "DEM runs and studies, and the archives.",
-                epilog=EXIT_STATUSES)
+                epilog=EXIT_STATUSES + "\n\n" + _suites_text())
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
     sub.add_parser("list", help="the shipped scenes and suites, one a line")
     for name, help_ in (("dem", "the DEM runs and the archived DEM reference set"),
@@ -144,24 +173,31 @@ def main(argv=None) -> int:
                         ("calibrate", "fit the DEM-calibrated law to the archived calibration runs"),
                         ("readme", "rewrite (or --check) every generated block of README.md")):
         sub.add_parser(name, help=help_, add_help=False)
-    r = sub.add_parser("run", help="run scenes and suites and write their report")
+    r = sub.add_parser("run", help="run scenes and suites and write their report",
+                       formatter_class=argparse.RawDescriptionHelpFormatter,
+                       epilog=EXIT_STATUSES + "\n\n" + _suites_text())
     r.add_argument("targets", nargs="+", metavar="NAME|PATH", help="a shipped scene or suite, or a scene file")
     r.add_argument("--out", default="build/validate", help="output folder (default build/validate)")
     r.add_argument("--jobs", type=int, default=None, help="local worker processes (default: the core count)")
     r.add_argument("--dask", metavar="ADDRESS", default=None, help="run the scenes on this dask.distributed scheduler")
-    r.add_argument("--history", metavar="DB", default=None, help="history file (default build/history.sqlite)")
+    r.add_argument("--history", metavar="DB", default=None, help=HISTORY_HELP)
     g = r.add_mutually_exclusive_group()
     g.add_argument("--compare-history", dest="compare", action="store_true", default=None,
                    help="a figure drifting beyond its tolerance fails the run (the nightly suite does this)")
     g.add_argument("--no-compare-history", dest="compare", action="store_false")
     r.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    r.add_argument("--fresh", action="store_true",
+                   help="make again every DEM run the DEM run cache holds for these scenes (the new runs replace "
+                        "the cache's entries); archived results are read as they are")
+    r.add_argument("--junit", metavar="FILE", default=None,
+                   help="also write the run as JUnit XML: one testcase per gate (known failures skipped)")
     a = p.parse_args(argv)
     if a.cmd == "list":
         return _list()
     prog = "python -m validation run"
     try:
         summary = validate(a.targets, out=a.out, jobs=a.jobs, dask=a.dask, history_db=a.history,
-                           compare_history=a.compare, progress=not a.quiet)
+                           compare_history=a.compare, progress=not a.quiet, fresh=a.fresh, junit=a.junit)
     except ValueError as e:                   # SceneError, OutputError: bad input, nothing run or written
         print(f"{prog}: error: {e}", file=sys.stderr)
         return 2
@@ -184,8 +220,10 @@ def main(argv=None) -> int:
         print(f"{prog}: error: summary.json written to {summary['out']}, but the report failed: "
               f"{summary['report_error']}", file=sys.stderr)
         return 3
-    print(f"validation: exit status {summary['exit_status']}; report written to {summary['out']}/index.html "
-          f"({summary['wall_s']:.1f} s); history run {summary['history']['run_id']} in {summary['history']['db']}")
+    print(f"validation: exit status {summary['exit_status']} ({summary['wall_s']:.1f} s); history run "
+          f"{summary['history']['run_id']} in {summary['history']['db']}"
+          + (f"; JUnit XML in {summary['junit']}" if summary.get("junit") else ""))
+    print(f"report: {summary['out']}/index.html")
     return summary["exit_status"]
 
 

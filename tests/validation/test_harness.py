@@ -209,6 +209,10 @@ def test_exit_1_from_an_injected_regression(tmp_path):
     rc, out, _ = _run(sc, "--out", tmp_path / "c", "--history", db, "--compare-history")
     assert rc == 1 and "drifted beyond its tolerance" in out
     s = _summary(tmp_path / "c")
+    drift_row = [r for r in s["history"]["drift"]["tiny_burrow"] if r["figure"] == "translation_ratio_rft"][0]
+    line = [ln for ln in out.splitlines() if "drifted" in ln][0]        # the value now and its baseline, in the line
+    assert f"now {drift_row['now']:.6g}" in line and f"baseline {drift_row['baseline']:.6g}" in line, line
+    assert "median of the last 1 run)" in line and "tolerance" in line
     assert s["scenes"]["tiny_burrow"]["status"] == "fail"
     assert s["scenes"]["tiny_burrow"]["regressions"] == ["translation_ratio_rft"]
     assert s["history"]["regressions"] == {"tiny_burrow": ["translation_ratio_rft"]}
@@ -424,7 +428,8 @@ def test_quick_suite_end_to_end(quick):
     kf = [g for g in s["scenes"]["rft_predictions"]["gates"] if g["verdict"] == "known-fail"]
     assert any(g["reference"] == "RT_45FJ_100mm_pct" and g["reference_point"]["kind"] == "experiment" for g in kf)
     assert s["scenes"]["45FJ_burrow_100mm_mobilised"]["effects_simulated"] == ["mobilisation"]
-    assert (base / "out" / "index.html").exists() and "report written to" in p.stdout.splitlines()[-1]
+    assert (base / "out" / "index.html").exists()
+    assert p.stdout.splitlines()[-1] == f"report: {base / 'out'}/index.html"      # the path alone, last
 
 
 @pytest.mark.dem

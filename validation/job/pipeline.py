@@ -16,6 +16,7 @@ from validation.job import execute
 from validation.job.gates import exit_status
 from validation.paths import DEM_CACHE, DEM_RUN_CACHE
 from validation.records import history, output
+from validation.records import junit as junit_xml
 from validation.records.atomic import json_safe, write_json
 from validation.records.dem_archive import archive_digest
 from validation.records.hybrid_archive import code_hash
@@ -48,7 +49,8 @@ def with_archive(scene):
 
 
 def validate(targets: list[str], out="build/validate", jobs: int | None = None, dask: str | None = None,
-             history_db=None, compare_history: bool | None = None, progress: bool = True) -> dict:
+             history_db=None, compare_history: bool | None = None, progress: bool = True, fresh: bool = False,
+             junit=None) -> dict:
     """Run the named scenes and suites (or scene files), hold each to its gates, record the run in history
     and write DIR/summary.json with each scene's folder (the report, DIR/index.html, is rendered from them
     afterwards: python -m reports DIR).  Returns the summary (its "exit_status": 0 every gate
@@ -57,12 +59,17 @@ def validate(targets: list[str], out="build/validate", jobs: int | None = None, 
     Bad input (scenes.SceneError, output.OutputError, both ValueErrors) is raised before anything runs or
     is written.  A SIGINT, SIGTERM or SIGHUP raises lifecycle.Interrupted after every child was stopped and
     the temporary folders removed; nothing is written then.
+
+    fresh: a DEM run the DEM run cache holds is made again (and replaces the entry).  junit: a file to write
+    the run's JUnit XML to (validation.records.junit), after the output folder.
     """
     history_db = Path(history_db) if history_db is not None else history.DEFAULT_DB
     sel = select(list(targets))
     sel = replace(sel, scenes=tuple(with_archive(s) for s in sel.scenes))
     out = output.check_out(Path(out))
     history.check_db(history_db)
+    if junit is not None:
+        junit = junit_xml.check_target(Path(junit))
     if jobs is None:
         jobs = os.cpu_count() or 1
     if isinstance(jobs, bool) or not isinstance(jobs, int) or not 1 <= jobs <= 1024:
@@ -86,11 +93,13 @@ def validate(targets: list[str], out="build/validate", jobs: int | None = None, 
     try:
         scenes = {s.name: s for s in sel.scenes}
         if dask:
-            entries = execute.run_dask(list(sel.scenes), tmp, dask, progress=progress)
+            entries = execute.run_dask(list(sel.scenes), tmp, dask, progress=progress, fresh=fresh,
+                                       history_db=history_db)
         else:
-            entries = execute.run_local(list(sel.scenes), tmp, jobs, progress=progress)
+            entries = execute.run_local(list(sel.scenes), tmp, jobs, progress=progress, fresh=fresh,
+                                        history_db=history_db)
         summary = {"schema_version": SCHEMA_VERSION, "exit_status": None, "suite": sel.label,
-                   "started_utc": started, "compare_history": compare, "scenes": entries,
+                   "started_utc": started, "compare_history": compare, "fresh": fresh, "scenes": entries,
                    "published_references": as_records()}
         if hybrid_hash is not None:
             summary["hybrid_code_hash_at_start"] = hybrid_hash
@@ -109,6 +118,9 @@ def validate(targets: list[str], out="build/validate", jobs: int | None = None, 
             report_error = render_report(tmp)
             output.publish(tmp, out)
         summary["out"] = str(out)
+        if junit is not None:
+            junit_xml.write(junit, summary)
+            summary["junit"] = str(junit)
         if report_error:
             summary["report_error"] = report_error
         if held.caught:            # the signal came while the finished run was being written: it stands
