@@ -7,7 +7,7 @@ from __future__ import annotations
 import html
 from pathlib import Path
 
-from .cells import EXIT_TEXT, KIND_LABEL, STATUS_TEXT, cell, num, table
+from .cells import EXIT_TEXT, KIND_LABEL, STATUS_TEXT, cell, count, num, plural, table
 from .sections import (
     dem_check_section,
     dem_reference_folder,
@@ -42,7 +42,7 @@ def write_index(root: Path, summary: dict):
     verdict_rows = []
     for name, e in scenes.items():
         g = e.get("gates", [])
-        tally = ", ".join(f"{sum(1 for x in g if x['verdict'] == v)} {STATUS_TEXT[v]}" for v in
+        tally = ", ".join(count(sum(1 for x in g if x['verdict'] == v), v) for v in
                           ("pass", "known-fail", "fail", "unexpected-pass", "error") if any(x["verdict"] == v for x in g)) or "no gates"
         cached = " (cached)" if e.get("cached") else ""
         verdict_rows.append(f"<tr class=\"{e['status']}\"><td><a href=\"#scene-{html.escape(name)}\">{html.escape(name)}</a></td>"
@@ -92,8 +92,8 @@ def write_index(root: Path, summary: dict):
     exit_status = summary.get("exit_status")
     head = (f"<p class=\"{'pass' if exit_status == 0 else 'fail'}\" style=\"padding:6px 10px\"><b>Exit status {exit_status}: "
             f"{html.escape(EXIT_TEXT.get(exit_status, ''))}.</b> "
-            + ", ".join(f"{n} {STATUS_TEXT.get(s, s)}" for s, n in sorted(counts.items())) + " of "
-            f"{len(scenes)} scenes; {html.escape(num(summary.get('wall_s'), 3, 's'))}.</p>")
+            + ", ".join(count(n, s) for s, n in sorted(counts.items())) + " of "
+            f"{plural(len(scenes), 'scene')}; {html.escape(num(summary.get('wall_s'), 3, 's'))}.</p>")
     archive = dem_reference_folder(root, summary)          # the DEM archive's sections, as its scene wrote them
     sections = ("".join(scene_section(root, n, e) for n, e in scenes.items())
                 + (dem_reference_section(archive) + dem_check_section(archive) if archive else "")

@@ -4,7 +4,7 @@
 (MARKER) lists every path the harness put there, and a folder holding anything else is refused before
 anything runs, and left untouched.  The new folder is built beside it and swapped in with one atomic
 rename (Linux renameat2 RENAME_EXCHANGE where the C library has it), then the old one is removed; an
-empty folder the user made is filled in place rather than replaced.
+empty folder the user made is filled in place rather than replaced.  The folder is left mode 0755.
 """
 from __future__ import annotations
 
@@ -17,6 +17,8 @@ from pathlib import Path
 from validation.paths import REPO
 
 MARKER = ".burrower-validation"
+#: The output folder's mode: everyone may read it, only its owner write.
+MODE = 0o755
 _RENAME_EXCHANGE = 2
 _AT_FDCWD = -100
 
@@ -93,8 +95,10 @@ def _exchange(a: Path, b: Path) -> bool:
 
 
 def publish(tmp: Path, out: Path):
-    """Put the finished folder tmp at out (checked by check_out before the run)."""
+    """Put the finished folder tmp at out (checked by check_out before the run), readable by others (mode
+    0755, as a web server serving it needs; the temporary folder was made 0700)."""
     write_marker(tmp)
+    os.chmod(tmp, MODE)
     if not out.exists():
         os.replace(tmp, out)
         return

@@ -43,6 +43,18 @@ def load_suites(scenes: dict[str, Scene] | None = None) -> dict[str, dict]:
     return out
 
 
+def _check_json(path: Path):
+    """A scene file that is not JSON is refused with the line and column of the fault (load_scene reads the
+    rest: a file it cannot read, and what the JSON holds)."""
+    try:
+        json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError):
+        return
+    except json.JSONDecodeError as e:
+        where = e.msg if e.msg.endswith(" at") else f"{e.msg} at"      # "Expecting value", "... starting at"
+        raise SceneError(f"scene {path.name} is not valid JSON: {where} line {e.lineno}, column {e.colno}") from None
+
+
 @dataclass(frozen=True)
 class Selection:
     """What a ``run`` was asked for: its label (the suite's name, or the names joined), the scenes in
@@ -68,6 +80,7 @@ def select(targets: list[str]) -> Selection:
         elif t in shipped:
             chosen.setdefault(t, shipped[t])
         elif t.endswith(".json") or "/" in t or Path(t).is_file():
+            _check_json(Path(t))
             sc = load_scene(t)
             if sc.name in chosen and chosen[sc.name] != sc:
                 raise SceneError(f"scene {t}: name {sc.name!r} is already taken by another scene of this run")
