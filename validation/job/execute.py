@@ -39,12 +39,15 @@ class _Progress:
         self.jobs = max(1, jobs)
         self.t0 = time.monotonic()
         self.enabled = enabled
-        self._lock = threading.Lock()
+        self._lock = threading.RLock()
         self._stop = threading.Event()
         self._last = time.monotonic()
         self._thread = threading.Thread(target=self._beat, daemon=True) if enabled else None
 
     def __enter__(self):
+        if self.enabled:
+            self._say(f"validation: [0/{self.total}] starting {self.total} scene{'s' if self.total != 1 else ''} "
+                      f"on {self.jobs} worker{'s' if self.jobs != 1 else ''}, about {self.left_s(time.monotonic()):.0f} s")
         if self._thread is not None:
             self._thread.start()
         return self
@@ -55,14 +58,16 @@ class _Progress:
             self._thread.join(timeout=2.0)
 
     def left_s(self, now: float) -> float:
-        """The estimates of the scenes not finished, less what the running ones have had, over the workers."""
-        left = 0.0
+        """The estimates of the scenes not finished, less what the running ones have had, over the workers
+        they can keep busy."""
+        left, n = 0.0, 0
         for name, cost in self.cost.items():
             if name in self.finished_names:
                 continue
             ran = now - self.running[name] if name in self.running else 0.0
             left += max(0.0, cost - ran)
-        return left / self.jobs
+            n += 1
+        return left / max(1, min(self.jobs, n))
 
     def _say(self, line: str):
         with self._lock:
@@ -72,11 +77,10 @@ class _Progress:
     def _beat(self):
         while not self._stop.wait(0.5):
             now = time.monotonic()
-            with self._lock:
-                quiet = now - self._last >= self.HEARTBEAT_S
-                running = dict(self.running)
-            if quiet and running:
-                what = ", ".join(f"{n} ({now - t:.0f} s of about {self.cost[n]:.0f} s)" for n, t in running.items())
+            with self._lock:                  # the main thread changes what it reads: read it held
+                if now - self._last < self.HEARTBEAT_S or not self.running:
+                    continue
+                what = ", ".join(f"{n} ({now - t:.0f} s of about {self.cost[n]:.0f} s)" for n, t in self.running.items())
                 self._say(f"validation: [{self.done}/{self.total}] running {what}; about {self.left_s(now):.0f} s "
                           f"left, {now - self.t0:.0f} s elapsed")
 
