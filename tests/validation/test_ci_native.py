@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import stat
 import subprocess
 import sys
@@ -19,7 +20,7 @@ import xmlschema
 from reports.cells import count, plural
 from validation.job import estimate
 from validation.records import history, junit
-from validation.run.fidelities import DEM_RUN_CACHE
+from validation.paths import DEM_CACHE
 from validation.spec.scenes import parse_scene, shipped_scenes
 
 REPO = Path(__file__).resolve().parents[2]
@@ -27,9 +28,9 @@ PY = sys.executable
 SCHEMA = REPO / "tests" / "fixtures" / "junit-10.xsd"
 
 
-def _cli(*args, cwd=REPO, timeout=600):
+def _cli(*args, cwd=REPO, timeout=600, env=None):
     return subprocess.run([PY, "-m", "validation", *map(str, args)], capture_output=True, text=True, cwd=cwd,
-                          timeout=timeout)
+                          timeout=timeout, env=env)
 
 
 def _scene(tmp_path, name="tiny_burrow", **over) -> Path:
@@ -172,10 +173,10 @@ def test_every_shipped_scene_has_a_measured_default():
 
 
 # ---- progress during a long scene, --fresh, and where a reused result came from --------------------------
-def _timed_run(*args) -> tuple[int, list[tuple[float, str]], str]:
+def _timed_run(*args, env=None) -> tuple[int, list[tuple[float, str]], str]:
     """The CLI with its stderr lines timed as they arrive: (status, [(t, line)], stdout)."""
     proc = subprocess.Popen([PY, "-m", "validation", *map(str, args)], cwd=REPO, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, env=env)
     lines, out = [], []
     reader = threading.Thread(target=lambda: out.append(proc.stdout.read()))
     reader.start()
@@ -189,8 +190,15 @@ def _timed_run(*args) -> tuple[int, list[tuple[float, str]], str]:
 
 @pytest.mark.dem
 def test_fresh_reruns_the_cached_dem_run_with_progress_every_10_s_and_the_report_says_where_reuse_came_from(tmp_path):
+    # a copy of the DEM cache of its own (BURROWER_BUILD): --fresh replaces an entry, and the other tests read
+    # the checkout's cache as the quick suite left it
+    build = tmp_path / "build"
+    if DEM_CACHE.is_dir():
+        shutil.copytree(DEM_CACHE, build / "dem-cache", ignore=shutil.ignore_patterns(".tmp-*"))
+    env = dict(os.environ, BURROWER_BUILD=str(build))
+    runs = build / "dem-cache" / "runs"
     rc, lines, out = _timed_run("run", "45FJ_reversal_tiny", "--fresh", "--out", tmp_path / "a", "--history",
-                                tmp_path / "h", "--jobs", "1")
+                                tmp_path / "h", "--jobs", "1", env=env)
     assert rc == 0, "\n".join(t for _, t in lines)
     harness = [(t, ln) for t, ln in lines if ln.startswith("validation: [")]       # the harness's own lines
     times = [0.0] + [t for t, _ in harness]
@@ -200,10 +208,10 @@ def test_fresh_reruns_the_cached_dem_run_with_progress_every_10_s_and_the_report
     e = json.loads((tmp_path / "a" / "summary.json").read_text())["scenes"]["45FJ_reversal_tiny"]
     assert e["cached"] is False and "reused" not in e
     key = e["metrics"]["per_fidelity"]["dem"]["dem_run"]
-    attrs = json.loads((DEM_RUN_CACHE / key / "attrs.json").read_text())
+    attrs = json.loads((runs / key / "attrs.json").read_text())
     assert attrs["run_utc"].startswith(time.strftime("%Y-%m-%d", time.gmtime())) and attrs["engine"].startswith("LIGGGHTS")
     # the next run without --fresh reuses it, and says when, from which commit and with which engine it ran
-    p = _cli("run", "45FJ_reversal_tiny", "--out", tmp_path / "b", "--history", tmp_path / "h", "--quiet")
+    p = _cli("run", "45FJ_reversal_tiny", "--out", tmp_path / "b", "--history", tmp_path / "h", "--quiet", env=env)
     assert p.returncode == 0, p.stderr
     e2 = json.loads((tmp_path / "b" / "summary.json").read_text())["scenes"]["45FJ_reversal_tiny"]
     assert e2["cached"] is True

@@ -75,7 +75,7 @@ def test_every_shipped_scene_carries_gates():
 
 
 # ---------------------------------------------------------------------------------------------------------
-# bad input: exit 2, one line, nothing run, nothing written (in-process: nothing can hide in a child)
+# bad input: exit 2, one line, nothing run, nothing written (the child's own stderr, whole)
 
 BAD = [
     ("malformed JSON", "{not json", "not valid JSON"),
