@@ -33,8 +33,6 @@ DEM_ARCHIVE_RUNS = DEM_ARCHIVE / "runs"
 HYBRID_ARCHIVE = REFERENCE_DATA / "hybrid" / "runs"
 HYBRID_STUDY = REFERENCE_DATA / "hybrid" / "study.json"
 CALIBRATION_FILE = REPO / "rft_model" / "calibration" / "dem_calibrated.json"
-#: The lab data sets a scene may name (SYNTHETIC ones, written by tests/support/make_lab_fixtures.py).
-LAB_DATA = REFERENCE_DATA / "lab"
 
 # ---- build products and caches (never data: removable with make clean) ----------------------------------
 FMU_DIR = BUILD / "fmu"

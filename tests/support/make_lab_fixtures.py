@@ -1,4 +1,4 @@
-"""Write the SYNTHETIC lab data sets the importers are tested on (validation/reference-data/lab/).
+"""Write the SYNTHETIC lab data sets the importers are tested on (tests/fixtures/lab/).
 
     python -m tests.support.make_lab_fixtures [OUTDIR]
 
@@ -21,9 +21,9 @@ import numpy as np
 from rft_model.designs import design
 from rft_model.forces import StageForces, stage_path
 from rft_model.references import published
-from validation.paths import LAB_DATA
 
-OUT = LAB_DATA
+HERE = Path(__file__).resolve().parents[1]
+OUT = HERE / "fixtures" / "lab"
 NOTE = ("# SYNTHETIC data written by tests/support/make_lab_fixtures.py from rft_model plus invented lab effects; "
         "not a measurement\n")
 STROKE_MM = published("single_foot_stroke_mm").value

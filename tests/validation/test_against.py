@@ -10,12 +10,13 @@ import pytest
 
 from rft_model.references import published
 from validation.job import kinds
-from validation.paths import LAB_DATA
 from validation.spec.gates import SceneError
 from validation.spec.scenes import load_scene, parse_scene
 
 REPO = Path(__file__).resolve().parents[2]
-LAB_SCENE = REPO / "validation" / "scenes" / "45FJ_lab_synthetic.json"
+#: A scene of a lab's own, on SYNTHETIC data sets (tests/support/make_lab_fixtures.py): test fixtures, not shipped.
+LAB_DATA = REPO / "tests" / "fixtures" / "lab"
+LAB_SCENE = REPO / "tests" / "fixtures" / "scenes" / "45FJ_lab_synthetic.json"
 
 
 def test_a_scene_naming_lab_data_runs_and_reports_E_against_each_data_set(tmp_path):

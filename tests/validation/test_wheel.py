@@ -86,11 +86,15 @@ def test_burrower_validate_lists_and_runs_quick_scenes_outside_the_checkout(inst
     assert p.returncode == 0, p.stderr
     names = [ln.split("\t")[0] for ln in p.stdout.splitlines()]
     assert {"quick", "45FJ_burrow_30mm", "45FJ_reversal_tiny", "dem_reference"} <= set(names)
-    p = _cli(venv, build, away, "run", "45FJ_burrow_30mm", "45FJ_lab_synthetic", "dem_reference", "--out", "out", "--quiet")
+    # a lab's own scene and data sets, in its own folder (SYNTHETIC fixtures of tests/, not shipped)
+    shutil.copytree(REPO / "tests" / "fixtures" / "lab", away / "lab")
+    shutil.copy(REPO / "tests" / "fixtures" / "scenes" / "45FJ_lab_synthetic.json", away / "my_lab_scene.json")
+    (away / "my_lab_scene.json").write_text((away / "my_lab_scene.json").read_text().replace('"../lab/', '"lab/'))
+    p = _cli(venv, build, away, "run", "45FJ_burrow_30mm", "my_lab_scene.json", "dem_reference", "--out", "out", "--quiet")
     assert p.returncode == 0, p.stdout + p.stderr
     assert p.stdout.splitlines()[-1] == f"report: {away / 'out'}/index.html"
     s = json.loads((away / "out" / "summary.json").read_text())
     assert s["scenes"]["45FJ_burrow_30mm"]["gates"][0]["observed"] < 1e-9              # the FMU against rft_model
-    assert s["scenes"]["45FJ_lab_synthetic"]["status"] == "known-fail"                  # the lab data sets shipped
+    assert s["scenes"]["45FJ_lab_synthetic"]["status"] == "known-fail"                  # a user's scene and data
     assert s["scenes"]["dem_reference"]["metrics"]["stale_runs"] == 0                   # same hashes as the checkout
     assert (build / "history.sqlite").exists() and not (venv / "lib" / "build").exists()
