@@ -417,7 +417,7 @@ def test_quick_suite_end_to_end(quick):
     assert p.returncode == 0, p.stdout + p.stderr
     s = _summary(base / "out")
     assert s["schema_version"] == 2 and s["exit_status"] == 0
-    assert set(s["scenes"]) == set(load_suites()["quick"]["scenes"])
+    assert set(s["scenes"]) == set(load_suites()["quick"]["scenes"]) | {"45FJ_lab_synthetic"}    # + the lab scene of tests/
     for name, e in s["scenes"].items():
         for key in ("status", "fidelities", "gates", "metrics", "wall_s", "cached", "effects_simulated"):
             assert key in e, (name, key)
