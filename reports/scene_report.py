@@ -7,6 +7,7 @@ from __future__ import annotations
 import html
 from pathlib import Path
 
+from . import matrix as matrix_report
 from .cells import EXIT_TEXT, KIND_LABEL, STATUS_TEXT, cell, count, num, plural, table
 from .sections import (
     dem_check_section,
@@ -27,7 +28,9 @@ figure{margin:.5em 0} figcaption{font-size:12px;color:#555}
 q{font-style:italic} code{font-size:12px;word-break:break-all}
 table.gates{table-layout:fixed;width:100%} table.gates td{overflow-wrap:anywhere} table.gates th:nth-child(1){width:11%} table.gates th:nth-child(2){width:21%}
 table.gates th:nth-child(3){width:7%} table.gates th:nth-child(4){width:7%} table.gates th:nth-child(5){width:7%}
-table.gates th:nth-child(6){width:17%}"""
+table.gates th:nth-child(6){width:17%} .status{border:1px solid #bbb;padding:6px 10px}
+details summary{cursor:pointer}"""
+CSS = CSS + "\n" + matrix_report.CSS
 
 
 def write_index(root: Path, summary: dict):
@@ -90,10 +93,13 @@ def write_index(root: Path, summary: dict):
                 f"<td>{html.escape(r['section'])}</td><td><q>{html.escape(r['sentence'])}</q></td></tr>"
                 for r in refs.values()]
     exit_status = summary.get("exit_status")
-    head = (f"<p class=\"{'pass' if exit_status == 0 else 'fail'}\" style=\"padding:6px 10px\"><b>Exit status {exit_status}: "
+    # the run's status, not the model's: plain, under the matrix, never a green banner
+    head = (f"<p class=\"status\"><b>Exit status {exit_status}: "
             f"{html.escape(EXIT_TEXT.get(exit_status, ''))}.</b> "
             + ", ".join(count(n, s) for s, n in sorted(counts.items())) + " of "
-            f"{plural(len(scenes), 'scene')}; {html.escape(num(summary.get('wall_s'), 3, 's'))}.</p>")
+            f"{plural(len(scenes), 'scene')}; {html.escape(num(summary.get('wall_s'), 3, 's'))}. This is the run's "
+            "status against its gates (a known failure counts as expected), not a validation of the model: the "
+            "matrix above says what is validated.</p>")
     archive = dem_reference_folder(root, summary)          # the DEM archive's sections, as its scene wrote them
     sections = ("".join(scene_section(root, n, e) for n, e in scenes.items())
                 + (dem_reference_section(archive) + dem_check_section(archive) if archive else "")
@@ -102,13 +108,16 @@ def write_index(root: Path, summary: dict):
 <title>Burrower validation report: {html.escape(str(summary.get('suite', '')))}</title><style>{CSS}</style></head><body>
 <h1>Burrower validation report: suite {html.escape(str(summary.get('suite', '')))}</h1>
 <p>The reciprocating burrower with passive origami feet of Kim, Treers, Huh, Stuart, Front. Robot. AI 10:1214160
-(2023), at three fidelities (RFT, its FMU, LIGGGHTS DEM), each held against the others and against the paper's
-published points and a lab's data sets. E = S - D is the comparison error of ASME V&amp;V 20 (S the simulation,
+(2023), at each fidelity, held against the paper's published points (E = S - D, ASME V&amp;V 20; the vocabulary is
+under the matrix).</p>
+{matrix_report.section(summary.get("validation_matrix"))}
+<p class="meta">The three fidelities (RFT, its FMU, LIGGGHTS DEM) and the coupled burrower are held against each other and
+against the paper's published points and a lab's data sets. E = S - D is the comparison error of ASME V&amp;V 20 (S the simulation,
 D the reference); u_D is the reference's uncertainty (a published point's tolerance: the paper's, or a stated
 reading tolerance); u_num is estimated only where a figure is computed per seed (the DEM-calibrated R_T: the seeds'
 standard error, in u_val = sqrt(u_num^2 + u_input^2 + u_D^2)); u_input is not estimated (taken as 0).</p>
+<h2 id="verdicts">Verdicts: the run's scenes against their gates</h2>
 {head}
-<h2 id="verdicts">Verdicts</h2>
 {table(["scene", "status", "gates", "fidelities", "wall time", "run", "error"], verdict_rows)}
 <h2>Gates</h2>
 {table(["scene", "metric", "gate", "observed", "verdict", "reference", "why"], gate_table, "gates") if gate_table else "<p>No gates.</p>"}

@@ -107,6 +107,29 @@ def lab_table(labs: dict) -> str:
     return table(["data set", "fidelity", "quantity", "u_D", "RMS E", "max |E|", "E at the reversal", "converged after"], rows)
 
 
+def first_sentence(text: str) -> tuple[str, str]:
+    """(the first sentence, the rest) of a reason: the line a reader takes in, and what is behind it."""
+    t = " ".join(text.split())
+    i = t.find(". ")
+    return (t, "") if i < 0 else (t[: i + 1], t[i + 2:])
+
+
+def reason_cell(g: dict) -> str:
+    """A gate's reason as one line, its rest (the rest of the reason, the seeds, the known discrepancy) behind a
+    <details>; a known failure's line is its discrepancy's first sentence."""
+    why, known = g.get("why", ""), g.get("known_failure", "")
+    line, rest = first_sentence(known or why)
+    more = []
+    if rest:
+        more.append(html.escape(rest))
+    if known:
+        more.append(f"<b>the gate:</b> {html.escape(why)}")
+    if g.get("seeds"):
+        more.append(f"<b>the seeds:</b> {html.escape(g['seeds'])}")
+    head = ("<i>known discrepancy:</i> " if known else "") + html.escape(line)
+    return head + (f"<details><summary>more</summary>{'<br>'.join(more)}</details>" if more else "")
+
+
 def gate_rows(name: str, gates: list, refs: dict) -> list[str]:
     rows = []
     for g in gates:
@@ -120,11 +143,7 @@ def gate_rows(name: str, gates: list, refs: dict) -> list[str]:
         val = g["value"]
         val_s = f"[{num(val[0])}, {num(val[1])}]" if isinstance(val, list) else num(val)
         obs = num(g.get("observed"), 4) or "no value"
-        why = html.escape(g.get("why", ""))
-        if g.get("seeds"):
-            why += f"<br><b>the seeds:</b> {html.escape(g['seeds'])}"
-        if g.get("known_failure"):
-            why += f"<br><i>known discrepancy: {html.escape(g['known_failure'])}</i>"
+        why = reason_cell(g)
         rows.append(f"<tr class=\"{g['verdict']}\"><td>{html.escape(name)}</td><td><code>{html.escape(g['metric'])}</code></td>"
                     f"<td class=\"n\">{html.escape(g['op'])} {html.escape(val_s)}</td><td class=\"n\">{html.escape(obs)}</td>"
                     f"<td><b>{STATUS_TEXT.get(g['verdict'], g['verdict'])}</b></td><td>{refcell}</td><td>{why}</td></tr>")

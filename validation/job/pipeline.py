@@ -12,10 +12,11 @@ from dataclasses import replace
 from pathlib import Path
 
 from rft_model.references import as_records
+from validation.analysis.matrix import validation_matrix
 from validation.job import execute
 from validation.job.gates import exit_status
 from validation.paths import DEM_CACHE, DEM_RUN_CACHE
-from validation.records import history, output
+from validation.records import history, hybrid_archive, output
 from validation.records import junit as junit_xml
 from validation.records.atomic import json_safe, write_json
 from validation.records.dem_archive import archive_digest
@@ -103,6 +104,8 @@ def validate(targets: list[str], out="build/validate", jobs: int | None = None, 
                    "published_references": as_records()}
         if hybrid_hash is not None:
             summary["hybrid_code_hash_at_start"] = hybrid_hash
+        # what the run validates, quantity by quantity and fidelity by fidelity (the report opens with it)
+        summary["validation_matrix"] = validation_matrix(entries, hybrid_archive.load())
         # from here to the folder's swap, a signal waits: the run is recorded and written whole or not at all
         with lifecycle.signals_blocked(collect=True) as held:
             rec = history.record_run(history_db, sel.label, started, time.perf_counter() - t0, entries, scenes,

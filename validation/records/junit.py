@@ -1,7 +1,11 @@
 """The run as JUnit XML (``run --junit FILE``), the report CI systems read: one testsuite per scene, one testcase
 per gate (classname the scene, name the metric).  A known failure is a skipped test with its reason, a failed
 or unexpectedly passing gate a failure with the observed value against its bound, a scene whose simulation
-failed one error testcase; a figure that drifted against history fails as its own testcase."""
+failed one error testcase; a figure that drifted against history fails as its own testcase.  The validation
+matrix (summary.json's ``validation_matrix``) is one more testsuite, "validation matrix", one testcase per cell a
+fidelity computes (classname the fidelity, name the quantity): "validated" passes, any other verdict is skipped
+with the verdict, E and u_val as its message (the matrix judges the model, not the run: it never fails a run,
+as the report's matrix does not); the headline is the testsuite's property."""
 from __future__ import annotations
 
 import os
@@ -82,12 +86,45 @@ def document(summary: dict) -> bytes:
             suite.set("time", f"{e['wall_s']:.3f}")
         for k in totals:
             totals[k] += counts[k]
+    matrix = summary.get("validation_matrix")
+    if matrix:
+        counts = _matrix_suite(root, matrix)
+        for k in totals:
+            totals[k] += counts.get(k, 0)
     for k, v in totals.items():
         root.set(k, str(v))
     if summary.get("wall_s") is not None:
         root.set("time", f"{summary['wall_s']:.3f}")
     ET.indent(root)
     return ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"
+
+
+def matrix_message(c: dict) -> str:
+    """A matrix cell in one line: its verdict, E with u_val, and its note (the JUnit skip message)."""
+    unit = f" {c['unit']}" if c.get("unit") else ""
+    nums = (f": E = {_num(c['E'])}{unit}, u_val = {_num(c['u_val'])}{unit}" if c.get("E") is not None
+            and c.get("u_val") is not None else f": S = {_num(c['S'])}{unit}" if c.get("S") is not None else "")
+    return f"{c['verdict']}{nums}" + (f" ({c['note']})" if c.get("note") else "")
+
+
+def _matrix_suite(root: ET.Element, matrix: dict) -> dict:
+    suite = ET.SubElement(root, "testsuite", {"name": "validation matrix"})
+    props = ET.SubElement(suite, "properties")
+    ET.SubElement(props, "property", {"name": "headline", "value": matrix.get("headline", "")})
+    counts = {"tests": 0, "failures": 0, "errors": 0, "skipped": 0}
+    for row in matrix["rows"]:
+        for f in matrix["fidelities"]:
+            c = row["cells"][f["id"]]
+            if c["verdict"] == "not computed":
+                continue
+            case = _case(suite, f["title"], row["quantity"])
+            counts["tests"] += 1
+            if c["verdict"] != "validated":
+                ET.SubElement(case, "skipped", {"message": matrix_message(c)})
+                counts["skipped"] += 1
+    for k, v in counts.items():
+        suite.set(k, str(v))
+    return counts
 
 
 def check_target(path: Path) -> Path:
