@@ -12,6 +12,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from .layout import legend_outside  # noqa: E402
+
 MARKERS = {"rft": ("o", "tab:blue"), "fmu": ("s", "tab:green"), "dem": ("^", "tab:red"), "hybrid": ("D", "tab:purple")}
 
 
@@ -52,7 +54,7 @@ def figure(folder: Path, metrics: dict) -> Path:
                     color="0.3", lw=1, ls="--", label="Pareto front")
         ax.set_xscale("log"); ax.set_yscale("log")
         ax.set_xlabel("wall time of the run, s (hollow: archived run, its own time)"); ax.set_ylabel(panel["label"])
-        ax.grid(alpha=0.3, which="both"); ax.legend(fontsize=7)
+        ax.grid(alpha=0.3, which="both"); legend_outside(ax)
     fig.suptitle(f"Cost ladder {metrics['ladder']}: error against wall time")
     fig.tight_layout()
     out = folder / "pareto.png"

@@ -22,6 +22,8 @@ from validation.records.atomic import write_text
 from validation.records.dem_archive import fmt_mean_sd as _mean_sd
 from validation.records.dem_archive import fmt_num as _num
 
+from .layout import legend_outside
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -41,7 +43,7 @@ def _fig_gap(rows: list[dict], summary: dict) -> str | None:
     rows = [r for r in rows if r.get("theta_min_deg") is not None]
     if not rows:
         return None
-    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6))
+    fig, (a, b) = plt.subplots(1, 2, figsize=(15, 4.0))
     x = [r["gap_to_grain"] for r in rows]
     a.plot(x, [r["theta_min_deg"] for r in rows], "o-", color="C3", label="DEM, surface, one pour each")
     fj, nofj = published("theta_min_FJ_deg"), published("theta_min_45noFJ_deg")
@@ -58,14 +60,14 @@ def _fig_gap(rows: list[dict], summary: dict) -> str | None:
                    color="C2", capsize=3, label="DEM, buried, real 5 mm gap, grains "
                    + "/".join(f"{r[3]:g}" for r in buried) + " mm")
     a.axvline(1.0, color="k", lw=0.8, ls=":")
-    a.set_xlabel("joint gap / grain diameter"); a.set_ylabel("closed angle theta_min, deg"); a.legend(fontsize=7)
+    a.set_xlabel("joint gap / grain diameter, 1"); a.set_ylabel("closed angle theta_min, deg"); legend_outside(a)
     cd = [r.get("closing_distance_mm") for r in rows]
     b.plot([xi for xi, c in zip(x, cd) if c is not None], [c for c in cd if c is not None], "s-", color="C3",
            label="DEM")
     dem = published("open_close_distance_dem_mm")
     b.axhspan(dem.value - dem.tolerance, dem.value + dem.tolerance, color="0.6", alpha=0.3,
               label=f"paper's DEM, about {dem.value:g} mm")
-    b.set_xlabel("joint gap / grain diameter"); b.set_ylabel("closing distance, mm"); b.legend(fontsize=7)
+    b.set_xlabel("joint gap / grain diameter, 1"); b.set_ylabel("closing distance, mm"); legend_outside(b)
     for ax in (a, b):
         ax.grid(alpha=0.3)
     fig.suptitle("Gap-to-grain: 45-FJ closing from 45 deg at the surface (4 mm grains), and the buried grain-size study")
@@ -100,7 +102,7 @@ def _fig_theta(theta: list[dict]) -> str | None:
     validation.studies.dem_reference.theta_histories wrote)."""
     if not theta:
         return None
-    fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
+    fig, axes = plt.subplots(1, 2, figsize=(13, 3.8))
     for ax, leg, title in ((axes[0], "0", "opening leg (dragged in -x)"), (axes[1], "1", "closing leg (back, +x)")):
         for i, c in enumerate(theta):
             for run in c["runs"]:
@@ -110,7 +112,7 @@ def _fig_theta(theta: list[dict]) -> str | None:
                 ax.plot(part["x_mm"], part["theta_deg"], color=f"C{i}", lw=0.9, alpha=0.7,
                         label=c["design"] if run is c["runs"][0] else None)
         ax.set_title(title, fontsize=9); ax.set_xlabel("displacement in the leg, mm"); ax.set_ylabel("theta, deg")
-        ax.grid(alpha=0.3); ax.legend(fontsize=8)
+        ax.grid(alpha=0.3); legend_outside(ax, fontsize=8)
     fig.suptitle("Reference set: mean plate angle of every pour (buried at the experiments' depth)")
     fig.tight_layout()
     return _png(fig)

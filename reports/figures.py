@@ -12,6 +12,7 @@ import numpy as np
 from . import cost_report
 from . import rft_report as R
 from .cells import STYLE, num, ref_label
+from .layout import legend_below, legend_outside
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -39,10 +40,10 @@ def _fig_drag(folder: Path, dfs: dict, m: dict):
     reversal = "reversal" in m.get("scene", "") or rev is not None or any(df.leg.max() > 0 for df in dfs.values())
     n = 2 + bool(force_labs) + bool(reversal)
     if n == 4:
-        fig, grid = plt.subplots(2, 2, figsize=(12, 8.4))
+        fig, grid = plt.subplots(2, 2, figsize=(12, 12))
         axs = list(grid.ravel())
     else:
-        fig, axs = plt.subplots(1, n, figsize=(5.2 * n, 4.2))
+        fig, axs = plt.subplots(1, n, figsize=(5.4 * n, 6.2))
         axs = list(axs)
     a, b = axs[0], axs[1]
     for fid, df in dfs.items():
@@ -81,17 +82,17 @@ def _fig_drag(folder: Path, dfs: dict, m: dict):
                 if ef.exists():
                     e = pd.read_csv(ef)
                     c.plot(e.x, e.S, **STYLE[fid])
-        c.set_ylabel("force of the feet / F_c (intruder removed, Sec. 3.1)"); c.set_title("F(x) / F_c against the lab data")
-    if reversal and x_rev:
-        z = axs[col]
-        _zoom(z, folder, dfs, m, x_rev, force_labs)
+        c.set_ylabel("force of the feet / F_c, 1 (intruder removed, Sec. 3.1)"); c.set_title("F(x) / F_c against the lab data")
+    notes = _zoom(axs[col], folder, dfs, m, x_rev, force_labs) if reversal and x_rev else []
     for ax in axs:
-        ax.set_xlabel("path travelled, mm"); ax.grid(alpha=0.3); ax.legend(fontsize=7, loc="best")
+        ax.set_xlabel("path travelled, mm"); ax.grid(alpha=0.3)
+        legend_below(ax, drop=0.17, notes=notes if ax is axs[-1] and notes else None)
     fig.suptitle(m.get("scene", "")); fig.tight_layout(); fig.savefig(folder / "figure.png", dpi=90); plt.close(fig)
 
 
 def _zoom(z, folder: Path, dfs: dict, m: dict, x_rev: float, force_labs: dict):
-    """The loading reversal: S and D of the resistance over the window after it, E shaded, numbers written."""
+    """The loading reversal: S and D of the resistance over the window after it, E shaded; returns the
+    numbers it judges (written beside the legend, outside the axes)."""
     rev = (m.get("comparison") or {}).get("reversal")
     window = (rev or {}).get("window") or 20.0
     lo, hi = x_rev - 0.25 * window, x_rev + 1.75 * window
@@ -113,7 +114,8 @@ def _zoom(z, folder: Path, dfs: dict, m: dict, x_rev: float, force_labs: dict):
             v = (ml.get(fid) or {}).get("95pct")
             notes.append(f"{fid.upper()} 95 % mobilised after {num(v, 3, 'mm') or 'never'}")
         conv = ((m.get("published_points") or {}).get("reversal_convergence_mm") or {}).get("S", {}).get("rft")
-        notes.append(f"RFT within 10 % of DEM from {num(conv, 3, 'mm') or 'never'} after the reversal")
+        notes.append(f"RFT within 10 % of DEM from {num(conv, 3, 'mm')} after the reversal" if conv is not None
+                     else "RFT never within 10 % of DEM after the reversal (in this leg)")
         z.set_ylabel("resistance, N")
     elif force_labs:
         for name, (block, d) in force_labs.items():
@@ -132,7 +134,7 @@ def _zoom(z, folder: Path, dfs: dict, m: dict, x_rev: float, force_labs: dict):
                 notes.append(f"{fid.upper()}: E at the reversal {num(pf.get('E_at_reversal'), 3)}, mean |E| over "
                              f"{num(window, 3)} mm {num(pf.get('mean_abs_E_in_window'), 3)}, converged after "
                              f"{num(pf.get('convergence_mm'), 3, 'mm') or 'never'}")
-        z.set_ylabel("force / F_c")
+        z.set_ylabel("force / F_c, 1")
     z.axvspan(x_rev, x_rev + window, color="0.9", zorder=0, label=f"{num(window, 3)} mm after the reversal")
     conv_ref = (m.get("published_points") or {}).get("reversal_convergence_mm")
     if conv_ref:
@@ -140,8 +142,7 @@ def _zoom(z, folder: Path, dfs: dict, m: dict, x_rev: float, force_labs: dict):
                   label=f"published convergence {ref_label(conv_ref)}")
     z.set_xlim(lo, hi)
     z.set_title("the loading reversal")
-    z.text(0.02, 0.02, "\n".join(notes), transform=z.transAxes, fontsize=7, va="bottom",
-           bbox=dict(facecolor="white", alpha=0.85, lw=0))
+    return notes
 
 
 def _fig_burrow(folder: Path, dfs: dict, m: dict):
@@ -156,7 +157,7 @@ def _fig_burrow(folder: Path, dfs: dict, m: dict):
                        label=f"published R_T {ref_label(p)} as body travel")
     a.set_ylabel("body position, mm"); b.set_ylabel("front foot angle, deg"); b.set_xlabel("time, s")
     for ax in (a, b):
-        ax.grid(alpha=0.3); ax.legend(fontsize=8)
+        ax.grid(alpha=0.3); legend_outside(ax, fontsize=8)
     fig.suptitle(m.get("scene", "")); fig.tight_layout(); fig.savefig(folder / "figure.png", dpi=90); plt.close(fig)
 
 
@@ -172,7 +173,7 @@ def _fig_hybrid(folder: Path, df: pd.DataFrame, m: dict):
     b.plot(df.time_s, df.actuator_force_N, color="0.4", lw=0.8, label="actuator (on the front pair)")
     b.set_ylabel("force along +x, N"); b.set_xlabel("time, s")
     for ax in (a, b):
-        ax.grid(alpha=0.3); ax.legend(fontsize=8)
+        ax.grid(alpha=0.3); legend_outside(ax, fontsize=8)
     fig.suptitle(f"{m.get('scene', '')}: R_T = {num(m.get('translation_ratio'), 3)}")
     fig.tight_layout(); fig.savefig(folder / "figure.png", dpi=90); plt.close(fig)
 
@@ -227,11 +228,11 @@ def fig_dem_check(path: Path, hist: dict):
     for x0, mode in zip(hist["travel_m"], modes):
         for ax in (a, b):
             ax.axvline(x0 * 1e3, color="0.5", ls=":", lw=0.8)
-        a.annotate(mode, (x0 * 1e3, 1.0), xycoords=("data", "axes fraction"), xytext=(3, -11),
-                   textcoords="offset points", fontsize=8, color="0.3")
+        a.annotate(mode, (x0 * 1e3, 1.0), xycoords=("data", "axes fraction"), xytext=(3, 2),
+                   textcoords="offset points", fontsize=8, color="0.3", va="bottom")      # above the axes
     a.set_ylabel("resistance against the motion, N"); b.set_ylabel("foot angle theta, deg")
     b.set_xlabel("path travelled by the pair since rest, mm (dotted: a reversal)")
     for ax in (a, b):
-        ax.grid(alpha=0.3); ax.legend(fontsize=8, loc="best")
+        ax.grid(alpha=0.3); legend_outside(ax, fontsize=8)
     fig.suptitle(f"DEM check: {hist['case']}, {len(hist['dem'])} seeds")
     fig.tight_layout(); fig.savefig(path, dpi=90); plt.close(fig)

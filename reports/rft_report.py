@@ -13,29 +13,31 @@ import numpy as np  # noqa: E402
 
 from rft_model.references import published  # noqa: E402
 
+from .layout import legend_below, legend_outside  # noqa: E402
+
 
 def _fig_workmap(out: Path, grid, opt, wm):
     th = np.sort(grid.theta_max_deg.unique())
     st = np.sort(grid.stroke_mm.unique())
     W = grid.pivot(index="theta_max_deg", columns="stroke_mm", values="net_work_mJ").loc[th, st].values
-    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, (a, b) = plt.subplots(1, 2, figsize=(14, 4.8))
     m = a.pcolormesh(st, th, W, shading="auto", cmap="viridis")
     fig.colorbar(m, ax=a, label="net work per cycle, mJ (one foot)")
     inside = opt.optimum_inside_grid.values
     a.plot(opt.stroke_mm[inside], opt.optimal_theta_max_deg[inside], "w--", label="optimum theta_max")
     a.plot([60], [wm["paper_optimal_theta_max_at_60mm_deg"]], "r*", ms=12, label=f"paper: ~{wm['paper_optimal_theta_max_at_60mm_deg']:g} deg at 60 mm (Fig. 11)")
-    a.set_xlabel("stroke, mm"); a.set_ylabel("theta_max, deg"); a.legend(loc="lower right", fontsize=8)
+    a.set_xlabel("stroke, mm"); a.set_ylabel("theta_max, deg"); legend_below(a, fontsize=8, facecolor="0.75")      # grey: the optimum's line is white
     a.set_title("RFT net work of one foot (cf. paper Fig. 11)")
     for s in (40, 60, 80, 100, 120):
         j = int(np.argmin(abs(st - s)))
         b.plot(th, W[:, j], label=f"{st[j]:.0f} mm")
     b.axvline(wm["paper_optimal_theta_max_at_60mm_deg"], color="r", lw=0.8, ls=":")
-    b.set_xlabel("theta_max, deg"); b.set_ylabel("net work, mJ"); b.legend(fontsize=8); b.grid(alpha=0.3)
+    b.set_xlabel("theta_max, deg"); b.set_ylabel("net work, mJ"); legend_outside(b, fontsize=8); b.grid(alpha=0.3)
     fig.tight_layout(); fig.savefig(out / "workmap.png", dpi=110); plt.close(fig)
 
 
 def _fig_stage(out: Path, sf):
-    fig, axs = plt.subplots(1, 3, figsize=(13, 4))
+    fig, axs = plt.subplots(1, 3, figsize=(14, 5.2))
     for kind, style in (("opening", "-"), ("closing", "--"), ("reversal", ":")):
         d = sf[sf.drag == kind]
         axs[0].plot(d.displacement_mm, d.theta_deg, style, label=kind)
@@ -45,9 +47,9 @@ def _fig_stage(out: Path, sf):
     axs[0].errorbar([op.value], [45], xerr=[op.tolerance], fmt="ko", label=f"paper: open at {op.label()}")
     axs[0].errorbar([cl.value], [th_c.value], xerr=[cl.tolerance], yerr=[th_c.tolerance], fmt="ks",
                     label=f"paper: closed ~{th_c.value:g} deg at ~{cl.label()}")
-    axs[0].set_ylabel("theta, deg"); axs[1].set_ylabel("force / F_c (one foot)"); axs[2].set_ylabel("pair + intruder force, N")
+    axs[0].set_ylabel("theta, deg"); axs[1].set_ylabel("force / F_c, 1 (one foot)"); axs[2].set_ylabel("pair + intruder force, N")
     for a in axs:
-        a.set_xlabel("displacement, mm"); a.grid(alpha=0.3); a.legend(fontsize=7)
+        a.set_xlabel("displacement, mm"); a.grid(alpha=0.3); legend_below(a, drop=0.14)
     axs[0].set_title("45-FJ kinematics (cf. Fig. 10 A)"); axs[1].set_title("one foot (cf. Fig. 10 B1/B2)")
     axs[2].set_title("foot pair (cf. Fig. 10 B3)")
     fig.tight_layout(); fig.savefig(out / "stage_forces.png", dpi=110); plt.close(fig)
@@ -67,22 +69,25 @@ def _fig_rt(out: Path, rt):
         paper = rt[(rt.stroke_mm == s) & rt.paper_translation_ratio.notna()]
         for _, row in paper.drop_duplicates("design").iterrows():
             xi, yv = names.index(row.design), row.paper_translation_ratio * 100
-            ax.plot(xi, yv, "k*", ms=14, label="paper (experiment, Sec. 4.3)")
-            ax.annotate(f"{yv:.1f} %", (xi, yv), xytext=(8, 4), textcoords="offset points", fontsize=8)
+            ax.plot(xi, yv, "k*", ms=14, label=f"paper (experiment, Sec. 4.3): {yv:.1f} %")
+        ax.set_xlabel("design (Fig. 12)")
         ax.set_xticks(x, names); ax.set_title(f"R_T, stroke {s:.0f} mm"); ax.grid(alpha=0.3, axis="y")
         ax.axhline(0, color="k", lw=0.6)
     axs[0].set_ylabel("translation ratio, %")
-    handles, labels = axs[1].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
+    seen = {}
+    for ax in axs:                      # each stroke's paper point has its own label
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            seen.setdefault(lab, h)
+    fig.legend(list(seen.values()), list(seen), loc="lower center", ncol=len(seen), fontsize=8, frameon=False)
     fig.tight_layout(rect=(0, 0.07, 1, 1)); fig.savefig(out / "translation_ratio.png", dpi=110); plt.close(fig)
 
 
 def _fig_traj(out: Path, tr):
     fig, (a, b) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
     a.plot(tr.time_s, tr.x_front_mm, label="front pair"); a.plot(tr.time_s, tr.x_rear_mm, label="rear pair")
-    a.plot(tr.time_s, tr.x_body_mm, "k--", lw=0.8, label="body"); a.set_ylabel("position, mm"); a.legend(); a.grid(alpha=0.3)
+    a.plot(tr.time_s, tr.x_body_mm, "k--", lw=0.8, label="body"); a.set_ylabel("position, mm"); legend_outside(a, 9); a.grid(alpha=0.3)
     b.plot(tr.time_s, tr.theta_front_deg, label="front"); b.plot(tr.time_s, tr.theta_rear_deg, label="rear")
-    b.set_ylabel("foot angle, deg"); b.set_xlabel("time, s"); b.legend(); b.grid(alpha=0.3)
+    b.set_ylabel("foot angle, deg"); b.set_xlabel("time, s"); legend_outside(b, 9); b.grid(alpha=0.3)
     n, T = published("cycles_45FJ_100mm").value, published("period_45FJ_100mm_s").value
     a.set_title(f"45-FJ, 100 mm stroke, {n:g} cycles of {T:g} s (cf. Fig. 13 A), mobilisation off")
     fig.tight_layout(); fig.savefig(out / "trajectory.png", dpi=110); plt.close(fig)

@@ -72,10 +72,13 @@ def test_the_page_needs_nothing_outside_itself(report):
     assert not re.search(r"url\((?!data:)", raw)
 
 
-def test_verdicts_come_first_and_equal_summary_json(report):
+def test_verdicts_come_after_the_matrix_and_equal_summary_json(report):
     s, page, raw = report
-    assert raw.index("Verdicts") < raw.index("Gates") < raw.index("Provenance") < raw.index("<h2>Scenes")
-    verdicts = page.tables[0]
+    assert raw.index('id="matrix"') < raw.index("Verdicts") < raw.index("Gates") < raw.index("Provenance") \
+        < raw.index("<h2>Scenes")
+    assert page.tables[0][0][0] == "published quantity (D ± u_D)"          # the matrix (tests/reports/test_matrix.py)
+    tables = page.tables[1:]
+    verdicts = tables[0]
     assert verdicts[0][:2] == ["scene", "status"]
     shown = {r[0]: r[1] for r in verdicts[1:]}
     assert shown == {n: STATUS_TEXT[e["status"]] for n, e in s["scenes"].items()}
@@ -84,7 +87,7 @@ def test_verdicts_come_first_and_equal_summary_json(report):
     for table_at, kind in ((1, "validation"), (2, "sanity")):
         want = [(n, g["metric"], STATUS_TEXT[g["verdict"]]) for n, e in s["scenes"].items() for g in e["gates"]
                 if g.get("kind", "validation") == kind]
-        assert want and [(r[0], r[1], r[4]) for r in page.tables[table_at][1:]] == want, kind
+        assert want and [(r[0], r[1], r[4]) for r in tables[table_at][1:]] == want, kind
 
 
 def test_every_scene_and_figure_is_on_the_page(report):

@@ -95,7 +95,9 @@ def test_run_writes_junit_and_a_bad_target_is_exit_2(tmp_path):
     p = _cli("run", sc, "--out", tmp_path / "o", "--history", tmp_path / "h", "--quiet", "--junit", tmp_path / "x" / "j.xml")
     assert p.returncode == 0, p.stderr
     xmlschema.XMLSchema(SCHEMA).validate(tmp_path / "x" / "j.xml")
-    assert [c.get("name") for c in ET.parse(tmp_path / "x" / "j.xml").getroot().iter("testcase")] == ["translation_ratio_rft"]
+    suites = {x.get("name"): x for x in ET.parse(tmp_path / "x" / "j.xml").getroot().iter("testsuite")}
+    assert [c.get("name") for c in suites["tiny_burrow"].iter("testcase")] == ["translation_ratio_rft"]
+    assert set(suites) == {"tiny_burrow", "validation matrix"}       # the matrix: tests/reports/test_matrix.py
     p = _cli("run", sc, "--out", tmp_path / "o2", "--history", tmp_path / "h2", "--quiet", "--junit", tmp_path)
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "--junit" in p.stderr
     assert not (tmp_path / "o2").exists() and not (tmp_path / "h2").exists()
@@ -109,10 +111,11 @@ def test_junit_of_the_quick_suite_has_one_testcase_per_gate(quick_run):
     xmlschema.XMLSchema(SCHEMA).validate(base / "junit.xml")
     summary = json.loads((base / "out" / "summary.json").read_text())
     root = ET.parse(base / "junit.xml").getroot()
-    got = [(c.get("classname"), c.get("name")) for c in root.iter("testcase")]
+    scenes = [x for x in root.iter("testsuite") if x.get("name") != "validation matrix"]   # tests/reports/test_matrix.py
+    got = [(c.get("classname"), c.get("name")) for x in scenes for c in x.iter("testcase")]
     assert got == [(n, g["metric"]) for n, e in summary["scenes"].items() for g in e["gates"]]
     known = sum(g["verdict"] == "known-fail" for e in summary["scenes"].values() for g in e["gates"])
-    assert len(root.findall(".//skipped")) == known > 0 and not root.findall(".//failure")
+    assert sum(len(x.findall(".//skipped")) for x in scenes) == known > 0 and not root.findall(".//failure")
 
 
 # ---- the smaller items -----------------------------------------------------------------------------------
