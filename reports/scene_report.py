@@ -10,6 +10,7 @@ from pathlib import Path
 from . import matrix as matrix_report
 from .cells import EXIT_TEXT, KIND_LABEL, STATUS_TEXT, cell, count, num, plural, table
 from .sections import (
+    claims_section,
     dem_check_section,
     dem_reference_folder,
     dem_reference_section,
@@ -102,7 +103,8 @@ def write_index(root: Path, summary: dict):
             "matrix above says what is validated.</p>")
     archive = dem_reference_folder(root, summary)          # the DEM archive's sections, as its scene wrote them
     sections = ("".join(scene_section(root, n, e) for n, e in scenes.items())
-                + (dem_reference_section(archive) + dem_check_section(archive) if archive else "")
+                + (dem_reference_section(archive) + dem_check_section(archive) + claims_section(archive)
+                   if archive else "")
                 + hybrid_archive_section())
     page = f"""<!doctype html><html lang="en"><head><meta charset="utf-8">
 <title>Burrower validation report: {html.escape(str(summary.get('suite', '')))}</title><style>{CSS}</style></head><body>

@@ -317,6 +317,20 @@ def dem_check_section(folder: Path) -> str:
             + img(folder / "dem_check.png", DEM_CHECK_ALT) + "</section>")
 
 
+def claims_section(folder: Path) -> str:
+    """The claims the archive does not support, each with its corrected sentence, as the dem-reference scene
+    wrote them (folder/claims.json, validation.studies.claims; the README's block "claims" is the same)."""
+    path = folder / "claims.json"
+    if not path.exists():
+        return ""
+    rows = ["<tr><td><s>" + html.escape(claim) + "</s></td><td>" + html.escape(text) + "</td></tr>"
+            for claim, text in json.loads(path.read_text())["sentences"]]
+    return ("<section id=\"claims\" class=\"scene\"><h3>Claims held to the archive</h3><p>Claims this project made "
+            "that its evidence does not support (issue 20), each with its correction; every figure is generated "
+            "from the archive when the run reads it.</p>" + table(["the claim as it stood", "what the archive says"], rows)
+            + "</section>")
+
+
 def dem_reference_section(folder: Path) -> str:
     """The archived DEM reference set as the dem-reference scene summarised it (folder/
     dem_reference_summary.json, every reference pour's theta(x) in dem_reference_theta.json), when it holds

@@ -39,6 +39,7 @@ from validation.spec.suites import load_suites
 from validation.studies import (
     bench,
     calibration,
+    claims,
     dem_check,
     dem_runs,
     hybrid_study,
@@ -55,7 +56,7 @@ HISTORY_HELP = ("history file (default %s: the checkout's or the installed tree'
 README_BLOCKS = {"dem-check-table": dem_check.readme_table, "prediction-table": rft_predictions.readme_text,
                  "dem-reference-table": dem_archive.readme_text,
                  "hybrid-archive-table": hybrid_archive.readme_table,
-                 "hybrid-study-table": hybrid_archive.study_markdown}
+                 "hybrid-study-table": hybrid_archive.study_markdown, "claims": claims.readme_text}
 
 
 class _Parser(argparse.ArgumentParser):

@@ -17,7 +17,7 @@ from validation.records.atomic import write_json
 from validation.run import coupled
 from validation.run import fidelities as runners
 from validation.spec.scenes import Scene
-from validation.studies import cost, dem_check
+from validation.studies import claims, cost, dem_check
 from validation.studies import dem_reference as dem_reference_study
 from validation.studies import rft_predictions as rp
 
@@ -74,7 +74,8 @@ def dem_reference(scene: Scene, out_dir: Path, progress: bool, fresh: bool = Fal
     without rerunning LIGGGHTS: its facts recomputed from the archived tables by today's analysis code, the
     comparison with the experiment, and how many archived runs are stale (their decks or parameters changed).
     Beside it, what the report draws of the archive: every reference pour's theta(x)
-    (dem_reference_theta.json) and the DEM check of the calibrated law (dem_check.json).  The DEM fidelity
+    (dem_reference_theta.json), the DEM check of the calibrated law (dem_check.json) and the corrected claims
+    (claims.json, validation.studies.claims).  The DEM fidelity
     counts as cached, with the archived runs' own wall time."""
     t0 = time.perf_counter()
     summary = dem_archive.summarise(dem_archive.ARCHIVE_DIR)
@@ -82,6 +83,9 @@ def dem_reference(scene: Scene, out_dir: Path, progress: bool, fresh: bool = Fal
     write_json(out_dir / "dem_reference_theta.json", dem_reference_study.theta_histories(summary))
     check = dem_check.result()
     write_json(out_dir / "dem_check.json", check)
+    # the claims the archive corrects (issue 20), figures and sentences, for the report's section
+    facts = claims.facts()
+    write_json(out_dir / "claims.json", {"facts": facts, "sentences": [list(c) for c in claims.sentences(facts)]})
     metrics = dem_facts.harness_metrics(summary)
     runs = [r["provenance"] for c in summary["cases"] for r in c["runs"]]
     run_wall = sum(r["wall_s"] for r in runs)
