@@ -22,7 +22,7 @@ from validation.records.readme import (
 
 REPO = Path(__file__).resolve().parents[2]
 BLOCKS = ("dem-check-table", "prediction-table", "dem-reference-table", "hybrid-archive-table",
-          "hybrid-study-table")
+          "hybrid-study-table", "claims")
 
 
 def _readme(*args: str) -> subprocess.CompletedProcess:
