@@ -16,7 +16,7 @@ from validation.records.junit import matrix_message
 
 pytestmark = [pytest.mark.dem, pytest.mark.fmu]
 CELL = re.compile(r'<td class="[^"]*" data-row="([^"]+)" data-fidelity="([^"]+)" data-verdict="([^"]+)">'
-                  r'<span class="mark">[^<]* ([^<]+)</span>')
+                  r'<span class="mark">\S+ ([^<]+)</span>')
 
 
 @pytest.fixture(scope="module")
