@@ -21,7 +21,7 @@ from rft_model.dem_law import predict
 from rft_model.designs import design
 from rft_model.forces import StageForces
 from rft_model.references import BURROWER_RUNS, paper_period_s, published
-from validation.analysis.uncertainty import seed_distribution
+from validation.analysis.uncertainty import fit_diagnostics, seed_distribution
 from validation.paths import HYBRID_ARCHIVE
 from validation.records import dem_archive, hybrid_archive
 from validation.studies import dem_check
@@ -110,7 +110,6 @@ def _theta_min(summary: dict) -> dict:
 
 
 def _fit(cal: dict, summary: dict) -> dict:
-    from validation.analysis.uncertainty import fit_diagnostics
     diag = fit_diagnostics(cal)
     pts = (cal.get("fit_quality") or {}).get("mobilisation_points") or []
     sides = {s: {"points": sum(p["mode"] == s for p in pts),
