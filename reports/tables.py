@@ -3,6 +3,7 @@ coupled burrower) and of the run (gates, each figure's trend), as HTML from the 
 from __future__ import annotations
 
 import html
+import re
 
 from . import hybrid_study
 from .cells import KIND_LABEL, STATUS_TEXT, cell, num, ref_label, table, text_cell
@@ -107,11 +108,18 @@ def lab_table(labs: dict) -> str:
     return table(["data set", "fidelity", "quantity", "u_D", "RMS E", "max |E|", "E at the reversal", "converged after"], rows)
 
 
+#: Words a full stop follows without ending a sentence ("Fig. 12", "Eq. 2", "Sec. 4.3").
+ABBREVIATIONS = ("Fig", "Figs", "Eq", "Eqs", "Sec", "cf", "e.g", "i.e", "al", "vs")
+
+
 def first_sentence(text: str) -> tuple[str, str]:
     """(the first sentence, the rest) of a reason: the line a reader takes in, and what is behind it."""
     t = " ".join(text.split())
-    i = t.find(". ")
-    return (t, "") if i < 0 else (t[: i + 1], t[i + 2:])
+    for m in re.finditer(r"\. (?=[A-Z(])", t):
+        word = re.search(r"[\w.]*$", t[: m.start()]).group(0)
+        if word not in ABBREVIATIONS:
+            return t[: m.start() + 1], t[m.end():]
+    return t, ""
 
 
 def reason_cell(g: dict) -> str:
