@@ -52,6 +52,10 @@ RAIL_FRICTIONS_N = (0.0, 0.1, 0.3, 1.0, 3.0)
 LOCK_RANGE_DEG = 0.5
 #: The FMU's pair masses studied (kg) with substeps keeping each inside its stable step
 FMU_MASSES = ((0.1, 1), (0.01, 1), (1e-3, 4), (1e-4, 10), (1e-5, 100))
+#: At the scenes' pair mass: more substeps, another damping ratio or actuator stiffness (what does not
+#: explain the dynamic mode's gap)
+FMU_OTHERS = ({"substeps": 10}, {"damping_ratio": 0.05}, {"damping_ratio": 2.0},
+              {"stiffness_N_per_m": 2e5, "substeps": 4})
 HYBRID_SCENES = {30.0: "hybrid-45fj-30mm", 100.0: "hybrid-45fj-100mm"}
 
 
@@ -132,10 +136,11 @@ def margins(study: dict) -> dict:
     return res
 
 
-def fmu_dynamic(spec, pair_mass_kg: float, substeps: int) -> dict:
+def fmu_dynamic(spec, pair_mass_kg: float, substeps: int, **changes) -> dict:
     """The FMU's dynamic mode with both pairs internal RFT at spec's drive and step (the coupled scenes'
-    master without DEM: validation.run.coupled.run_rft_dynamic), at a given pair mass."""
-    spec = _period_on_grid(replace(spec, pair_mass_kg=pair_mass_kg))
+    master without DEM: validation.run.coupled.run_rft_dynamic), at a given pair mass (and other changes
+    of the spec: damping_ratio, stiffness_N_per_m)."""
+    spec = _period_on_grid(replace(spec, pair_mass_kg=pair_mass_kg, **changes))
     d = design(spec.design_name).with_(depth_m=design(spec.design_name).h_m / 2)
     s = Slave(spec.fmi_version, name="burrower")
     s.init(**fmu_design_params(d), coupling_mode="dynamic", stroke_m=spec.stroke_m, period_s=spec.period_s,
@@ -144,7 +149,8 @@ def fmu_dynamic(spec, pair_mass_kg: float, substeps: int) -> dict:
     H = comm_step_s(spec)
     for _ in range(round(spec.n_cycles * spec.period_s / H)):
         s.step(H)
-    out = {"pair_mass_kg": pair_mass_kg, "substeps": substeps, "translation_ratio": s.get("translation_ratio"),
+    out = {"pair_mass_kg": pair_mass_kg, "substeps": substeps, "damping_ratio": spec.damping_ratio,
+           "stiffness_N_per_m": spec.stiffness_N_per_m, "translation_ratio": s.get("translation_ratio"),
            "stable_step_s": s.get("stable_step_s"), "comm_step_s": H, "period_s": spec.period_s,
            "n_cycles": spec.n_cycles}
     s.free()
@@ -160,9 +166,13 @@ def dynamic_study() -> list:
         spec = spec_of_scene(scenes[name])
         d = design(spec.design_name).with_(depth_m=design(spec.design_name).h_m / 2)
         qs = burrow(d, spec.stroke_m, _period_on_grid(spec).period_s, n_cycles=spec.n_cycles).translation_ratio
+        base = {"scene": name, "stroke_mm": stroke, "scene_pair_mass_kg": spec.pair_mass_kg,
+                "rft_quasi_static_translation_ratio": qs}
         for m, sub in FMU_MASSES:
-            rows.append({"scene": name, "stroke_mm": stroke, "scene_pair_mass_kg": spec.pair_mass_kg,
-                         "rft_quasi_static_translation_ratio": qs, **fmu_dynamic(spec, m, sub)})
+            rows.append({**base, **fmu_dynamic(spec, m, sub)})
+        for other in FMU_OTHERS:
+            other = dict(other)
+            rows.append({**base, **fmu_dynamic(spec, spec.pair_mass_kg, other.pop("substeps", 1), **other)})
     return rows
 
 
@@ -184,7 +194,8 @@ def main(argv=None) -> int:
     summary = {"margins": study["master"]["margins"],
                "quasi_static_check": [(r["foot"], r["law"], r["stroke_mm"], round(r["translation_ratio_per_cycle"][-1], 4),
                                        round(r["rft_model_per_cycle"][-1], 4)) for r in study["master"]["quasi_static_check"]],
-               "fmu_dynamic": [(r["scene"], r["pair_mass_kg"], round(r["translation_ratio"], 4),
+               "fmu_dynamic": [(r["scene"], r["pair_mass_kg"], r["substeps"], r["damping_ratio"],
+                                r["stiffness_N_per_m"], round(r["translation_ratio"], 4),
                                 round(r["rft_quasi_static_translation_ratio"], 4)) for r in study["fmu_dynamic"]]}
     print(json.dumps(summary, indent=1))
     print(f"master study written to {out} ({time.perf_counter() - t0:.0f} s)", file=sys.stderr)
