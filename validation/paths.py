@@ -23,6 +23,10 @@ DEM_ARCHIVE = REFERENCE_DATA / "dem"
 DEM_ARCHIVE_RUNS = DEM_ARCHIVE / "runs"
 HYBRID_ARCHIVE = REFERENCE_DATA / "hybrid" / "runs"
 HYBRID_STUDY = REFERENCE_DATA / "hybrid" / "study.json"
+MASTER_STUDY = REFERENCE_DATA / "master" / "study.json"
+#: Checkpoints of DEM runs longer than a sitting (validation.run.resumable): committed while the run is in
+#: progress, one folder per run, removed once the run is archived
+IN_PROGRESS = REFERENCE_DATA / "in-progress"
 CALIBRATION_FILE = REPO / "rft_model" / "calibration" / "dem_calibrated.json"
 
 # ---- build products and caches (never data: removable with make clean) ----------------------------------

@@ -24,7 +24,7 @@ from rft_model.designs import design
 from rft_model.halfstroke import RftPairLaw
 from rft_model.locomotion import burrow
 from rft_model.references import value
-from validation.paths import REFERENCE_DATA
+from validation.paths import MASTER_STUDY
 from validation.records.atomic import write_json
 from validation.records.provenance import provenance
 from validation.run.coupled import _period_on_grid, comm_step_s, spec_of_scene
@@ -36,7 +36,7 @@ from validation.run.quasi_static import (
 )
 from validation.spec.scenes import shipped_scenes
 
-ARCHIVE = REFERENCE_DATA / "master" / "study.json"
+ARCHIVE = MASTER_STUDY
 DESIGN = "45-FJ"
 #: The paper's strokes and their periods (rft_model.references; the master is rate-independent, the
 #: period only enters rft_model's sampling and the FMU's drive)
