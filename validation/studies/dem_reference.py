@@ -5,6 +5,7 @@ The derivation and the choices behind it: docs/dem.md, section validation.studie
 """
 from __future__ import annotations
 
+import gzip
 import io
 import math
 import os
@@ -18,7 +19,7 @@ from pathlib import Path
 from validation.analysis.compare import mean_theta_deg
 from validation.analysis.dem_facts import FACT_KEYS, run_facts
 from validation.paths import REPO
-from validation.records.atomic import write_gzip, write_json
+from validation.records.atomic import write_bytes, write_json
 from validation.records.dem_archive import (
     ARCHIVE_DIR,
     archived_state,
@@ -40,9 +41,10 @@ from validation.run.liggghts import (
 from validation.spec.plans import Case, plan, plan_runs
 
 
-def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float | None = None,
-              progress: bool = True) -> dict:
-    """Run one (case, seed) and write it whole into the archive (temporary folder, then rename)."""
+def run_one(case: Case, seed: int, work: Path, timeout_s: float | None = None, progress: bool = True) -> dict:
+    """Run one (case, seed) in work (where it runs: locally or on a dask worker) and return what the archive
+    keeps of it: {"record", "table_gz"} (the run.json record and the gzip of its table), or {"failure"} for a
+    LIGGGHTS error ({"error_line", "wall_s", "code_hash", "reproducible"})."""
     bed = case.bed_for(seed)
     t_start = time.time()
     load0 = os.getloadavg()[0]
@@ -56,9 +58,9 @@ def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float
     try:
         df = run_scene(case.scene, bed, out, ranks=case.ranks, timeout_s=timeout_s, progress=progress)
     except LiggghtsError as exc:
-        if exc.reproducible:
-            record_failure(archive, case, seed, exc.error_line, time.monotonic() - t0, code_hash=code_hash)
-        raise
+        return {"failure": {"error_line": exc.error_line, "log_path": str(exc.log_path) if exc.log_path else None,
+                            "wall_s": time.monotonic() - t0,
+                            "code_hash": code_hash, "reproducible": exc.reproducible}}
     wall = time.monotonic() - t0
     load1 = os.getloadavg()[0]
     packing = packing_fraction(cached.folder / "bed_atoms.txt", bed.box_x_m, bed.box_y_m, cached.surface_z_m)
@@ -78,13 +80,27 @@ def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float
             started_utc=time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(t_start))),
         "case_spec": case.as_dict(),
     }
+    buf = io.StringIO()
+    df.to_csv(buf, index=False, float_format="%.6g")
+    shutil.rmtree(out, ignore_errors=True)
+    # gzip with no name and mtime 0 (records.atomic.write_gzip's bytes): the same table, the same file
+    return {"record": record, "table_gz": gzip.compress(buf.getvalue().encode(), mtime=0)}
+
+
+def archive_one(result: dict, case: Case, seed: int, archive: Path) -> dict:
+    """Write a run_one result whole into the archive (temporary folder, then rename); a reproducible
+    failure is recorded, and every failure raised as LiggghtsError."""
+    if "failure" in result:
+        f = result["failure"]
+        if f["reproducible"]:
+            record_failure(archive, case, seed, f["error_line"], f["wall_s"], code_hash=f["code_hash"])
+        raise LiggghtsError(f["error_line"], f["log_path"], reproducible=f["reproducible"])
+    record = result["record"]
     dest = run_dir(archive, case, seed)
     dest.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{seed}-", dir=dest.parent))
     try:
-        buf = io.StringIO()
-        df.to_csv(buf, index=False, float_format="%.6g")
-        write_gzip(tmp / "table.csv.gz", buf.getvalue().encode())
+        write_bytes(tmp / "table.csv.gz", result["table_gz"])
         write_json(tmp / "run.json", record)
         if dest.exists():
             old = Path(tempfile.mkdtemp(prefix=".old-", dir=dest.parent))
@@ -94,17 +110,32 @@ def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    shutil.rmtree(out, ignore_errors=True)
     return record
+
+
+def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float | None = None,
+              progress: bool = True) -> dict:
+    """Run one (case, seed) and write it whole into the archive."""
+    return archive_one(run_one(case, seed, work, timeout_s, progress), case, seed, archive)
+
+
+def _dask_run(case: Case, seed: int, timeout_s: float | None, progress: bool) -> dict:
+    """On a dask worker: run_one in a temporary folder of the worker's."""
+    base = Path(tempfile.mkdtemp(prefix="dem-dask-"))
+    try:
+        return run_one(case, seed, base, timeout_s, progress)
+    finally:
+        shutil.rmtree(base, ignore_errors=True)
 
 
 def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_runs: int | None = None,
           rerun_stale: bool = False, timeout_s: float | None = None, progress: bool = True,
-          log=sys.stderr, retry_failed: bool = False) -> dict:
+          log=sys.stderr, retry_failed: bool = False, dask: str | None = None) -> dict:
     """Build (or resume) the set ``which``: run every planned (case, seed) that the archive lacks (or holds
     stale, with ``rerun_stale``; or as a reproducible failure, with ``retry_failed``), at most ``max_runs`` of
-    them, ``jobs`` runs at a time (a run on 2 MPI ranks counts twice); the summary is rewritten after every
-    finished run."""
+    them, ``jobs`` runs at a time (a run on 2 MPI ranks counts twice), or each as a task on the
+    dask.distributed scheduler at address ``dask`` (its workers decide how many run at once; each run is
+    archived here, on the client, as it finishes); the summary is rewritten after every finished run."""
     archive = Path(archive or ARCHIVE_DIR)
     cases = plan(which)
     summary_cases = cases if which == "tiny" else plan("all")     # the summary always covers the whole plan
@@ -129,36 +160,70 @@ def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_ru
     work.mkdir(parents=True, exist_ok=True)
     done, errors = 0, []
     t0 = time.monotonic()
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        running = {}
-        queue = list(todo)
-        busy = 0
-        while queue or running:
-            while queue and (busy == 0 or busy + queue[0][0].ranks <= jobs):
-                case, seed = queue.pop(0)
-                fut = pool.submit(build_one, case, seed, archive, work, timeout_s, progress)
-                running[fut] = (case, seed)
-                busy += case.ranks
-            finished, _ = wait(list(running), return_when=FIRST_COMPLETED)
-            for fut in finished:
-                case, seed = running.pop(fut)
-                busy -= case.ranks
-                try:
-                    rec = fut.result()
-                    done += 1
-                    f = rec["facts"]
-                    print(f"dem-reference: done {case.name} seed {seed} in {rec['provenance']['wall_s']:.0f} s "
-                          f"({done}/{len(todo)}, {time.monotonic() - t0:.0f} s so far): "
-                          + ", ".join(f"{k} {v:.3g}" for k, v in f.items()
-                                      if isinstance(v, float) and math.isfinite(v) and k in FACT_KEYS[:6]),
-                          file=log, flush=True)
-                except LiggghtsError as exc:
-                    errors.append(f"{case.name} seed {seed}: {exc}")
-                    print(f"dem-reference: FAILED {case.name} seed {seed}: {exc}", file=log, flush=True)
-                write_summary(archive, summary_cases)
+
+    def finished(case, seed, record_of):
+        """One run came back: its record (record_of() archives it, or raises its LiggghtsError)."""
+        nonlocal done
+        try:
+            rec = record_of()
+            done += 1
+            f = rec["facts"]
+            print(f"dem-reference: done {case.name} seed {seed} in {rec['provenance']['wall_s']:.0f} s "
+                  f"({done}/{len(todo)}, {time.monotonic() - t0:.0f} s so far): "
+                  + ", ".join(f"{k} {v:.3g}" for k, v in f.items()
+                              if isinstance(v, float) and math.isfinite(v) and k in FACT_KEYS[:6]),
+                  file=log, flush=True)
+        except LiggghtsError as exc:
+            errors.append(f"{case.name} seed {seed}: {exc}")
+            print(f"dem-reference: FAILED {case.name} seed {seed}: {exc}", file=log, flush=True)
+        write_summary(archive, summary_cases)
+
+    if dask is not None:
+        _build_dask(todo, archive, dask, timeout_s, progress, finished)
+    else:
+        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+            running = {}
+            queue = list(todo)
+            busy = 0
+            while queue or running:
+                while queue and (busy == 0 or busy + queue[0][0].ranks <= jobs):
+                    case, seed = queue.pop(0)
+                    fut = pool.submit(build_one, case, seed, archive, work, timeout_s, progress)
+                    running[fut] = (case, seed)
+                    busy += case.ranks
+                done_now, _ = wait(list(running), return_when=FIRST_COMPLETED)
+                for fut in done_now:
+                    case, seed = running.pop(fut)
+                    busy -= case.ranks
+                    finished(case, seed, fut.result)
     summary = write_summary(archive, summary_cases)
     summary["errors"] = errors
     return summary
+
+
+def _build_dask(todo: list, archive: Path, address: str, timeout_s, progress: bool, finished):
+    """Every (case, seed) of todo as a task (_dask_run) on the scheduler at address; each result archived
+    on this client as it comes back (archive_one)."""
+    from distributed import (  # optional: only a --dask run needs a scheduler's client
+        Client,
+        as_completed,
+    )
+    with Client(address, timeout=30) as client:
+        futures = {client.submit(_dask_run, case, seed, timeout_s, progress, pure=False,
+                                 key=f"dem-{case.name}-{seed}-{os.getpid()}"): (case, seed) for case, seed in todo}
+        try:
+            for fut in as_completed(futures):
+                case, seed = futures[fut]
+                try:
+                    result = fut.result()
+                except Exception as e:           # the task itself failed on the worker (not LIGGGHTS)
+                    msg = f"dask task failed: {type(e).__name__}: {e}".splitlines()[0]
+                    result = {"failure": {"error_line": msg, "log_path": None, "wall_s": 0.0, "code_hash": None,
+                                          "reproducible": False}}
+                finished(case, seed, lambda: archive_one(result, case, seed, archive))
+        except BaseException:
+            client.cancel(list(futures))
+            raise
 
 
 def theta_histories(summary: dict, archive: Path | None = None) -> list[dict]:

@@ -239,7 +239,7 @@ def cmd_reference(args) -> int:
         return 0
     summary = reference.build(args.plan, archive, jobs=args.jobs, max_runs=args.max_runs,
                               rerun_stale=args.rerun_stale, timeout_s=args.timeout,
-                              retry_failed=args.retry_failed)
+                              retry_failed=args.retry_failed, dask=args.dask)
     for c in summary["cases"]:
         f = c["facts"]
         txt = ", ".join(f"{k} {v['mean']:.3g}" + (f" +- {v['sd']:.2g}" if v.get("sd") is not None else "")
@@ -293,6 +293,9 @@ def main(argv=None) -> int:
     s.add_argument("--archive", default=None)
     s.add_argument("--jobs", type=int, default=2)
     s.add_argument("--max-runs", type=int, default=None)
+    s.add_argument("--dask", default=None, metavar="ADDRESS",
+                   help="run each (case, seed) as a task on this dask.distributed scheduler (archived here as each "
+                        "finishes); --jobs is then the workers' business")
     s.add_argument("--rerun-stale", action="store_true")
     s.add_argument("--retry-failed", action="store_true",
                    help="rerun the runs archived as failed with today's decks (a failure the run reported itself)")
