@@ -19,6 +19,7 @@ import matplotlib
 from rft_model.references import published
 from validation.paths import BUILD, DEM_ARCHIVE
 from validation.records.atomic import write_text
+from validation.records.dem_archive import FOLD_HEAD, fold_rows
 from validation.records.dem_archive import fmt_mean_sd as _mean_sd
 from validation.records.dem_archive import fmt_num as _num
 
@@ -190,6 +191,21 @@ def section(summary: dict, theta: list[dict]) -> str:
                        f"<td>{_num(r.get('force_x_total_end_N_error_vs_full'), 2)}</td>"
                        f"<td>{_num(r.get('force_x_total_end_N_seed_sd'), 2)}</td></tr>")
         out.append("</table>")
+    fold = summary.get("fold_study") or {}
+    if fold.get("rows"):
+        out.append("<h3>The fold study: theta_min against g/d with the fold closed</h3><p>45-FJ closing from 45 deg "
+                   "over 80 mm at the surface; the flexible joint's margin g = 5 mm (Sec. 2.1) closed at its fold "
+                   "end by a fixed wall, beside its open-slot control on the same graded bed and pour; the zone's "
+                   "grains around the foot's path give g/d. Wall time on one core with the machine's 1-minute load "
+                   "at the run's start and end. " + html.escape(fold["scatter"].capitalize()) + ".</p><table><tr>"
+                   + "".join(f"<th>{html.escape(h)}</th>" for h in FOLD_HEAD) + "</tr>")
+        for row in fold_rows(fold):
+            out.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in row) + "</tr>")
+        out.append("</table>")
+        if fold.get("closed_minus_open"):
+            out.append("<p>theta_min closed minus open: " + ", ".join(
+                f"{_num(d['zone_grain_d_mm'])} mm (g/d {d['g_over_d']:.2f}) {d['theta_min_closed_minus_open_deg']:+.2f} deg"
+                for d in fold["closed_minus_open"]) + " (one pour each).</p>")
     cal = [c for c in summary["cases"] if c["study"] == "calibration"]
     if cal:
         out.append("<h3>Calibration runs (reversal physics)</h3><p>Locked feet: the steady resistance "

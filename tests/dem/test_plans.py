@@ -11,7 +11,7 @@ import pytest
 from rft_model.dem_law import CALIBRATION_FILE, load_calibration
 from tests.support.plan_snapshot import case_record
 from validation.paths import PLAN_DIR
-from validation.spec import plans
+from validation.spec import ladders, plans
 
 REPO = Path(__file__).resolve().parents[2]
 SNAPSHOT = json.loads((REPO / "tests" / "fixtures" / "plan_cases.json").read_text())
@@ -57,6 +57,7 @@ def plan_dir(tmp_path, monkeypatch):
     d = tmp_path / "plans"
     shutil.copytree(PLAN_DIR, d)
     monkeypatch.setattr(plans, "PLAN_DIR", d)
+    monkeypatch.setattr(ladders, "PLAN_DIR", d)
     return d
 
 
@@ -107,7 +108,7 @@ def test_a_scene_file_difference_must_say_why(plan_dir):
 
 
 def test_an_unknown_plan_names_the_shipped_ones():
-    with pytest.raises(ValueError, match=r"^plan must be one of all, calibration, check, reference, studies, tiny; "
+    with pytest.raises(ValueError, match=r"^plan must be one of all, calibration, check, fold-study, reference, studies, tiny; "
                                          r"got 'nope'$"):
         plans.load_plan("nope")
 
@@ -123,14 +124,14 @@ def test_the_tiny_plan_is_the_tiny_scene_with_shorter_legs():
 
 def test_every_shipped_ladder_loads_and_a_bad_one_is_refused(plan_dir):
     for name in ("reversal", "burrow-30mm"):
-        assert plans.load_ladder(name)["description"]
-    assert plans.load_ladder("burrow-30mm")["fmu_steps_per_period"] == (20, 100, 1000)
+        assert ladders.load_ladder(name)["description"]
+    assert ladders.load_ladder("burrow-30mm")["fmu_steps_per_period"] == (20, 100, 1000)
     path = plan_dir / "ladders" / "burrow-30mm.json"
     data = json.loads(path.read_text())
     path.write_text(json.dumps({**data, "fmu_steps_per_period": [20, -1]}))
     with pytest.raises(ValueError, match=r"^validation/plans/ladders/burrow-30mm.json: fmu_steps_per_period\[1\] must be "
                                          r"a whole number in \[1, 100000\], got -1$"):
-        plans.load_ladder("burrow-30mm")
+        ladders.load_ladder("burrow-30mm")
     path.write_text(json.dumps({**data, "colour": "red"}))
     with pytest.raises(ValueError, match=r"burrow-30mm.json: has unknown key 'colour'"):
-        plans.load_ladder("burrow-30mm")
+        ladders.load_ladder("burrow-30mm")

@@ -1,4 +1,5 @@
-"""TODO docstring."""
+"""The facts of the DEM archive: one run's facts off its table, their statistics over the pours, and the studies
+read off the summary (the experiment comparison, the gap, fold, grain-size and cost studies)."""
 from __future__ import annotations
 
 import math
@@ -191,6 +192,39 @@ def gap_study(summary: dict) -> list[dict]:
                     "n_seeds": c["n_seeds"],
                     **{k: c["facts"].get(k, {}).get("mean") for k in ("theta_min_deg", "closing_distance_mm")}}
                    for c in rows), key=lambda r: r["gap_to_grain"])
+
+
+#: What one pour per case cannot tell (the fold study's rows say it beside every difference they show).
+ONE_POUR_NOTE = ("one pour each (seed 15485863): a difference between two rows cannot be told from the "
+                 "pour-to-pour scatter, which these runs do not measure")
+
+
+def fold_study(summary: dict) -> dict:
+    """theta_min against the margin-to-grain ratio g/d with the fold closed, each closed fold beside its
+    open-slot control on the same graded bed and pour (study "fold"): per case its facts, cost (wall time,
+    spheres, particle-steps/s of the drive, the machine's load) and the spheres it lost, from its archived
+    run(s); the closed-minus-open difference of theta_min per zone grain where both are archived."""
+    rows = []
+    for c in (c for c in summary["cases"] if c["study"] == "fold"):
+        d = c.get("d_min_mm") or c["grain_d_mm"]
+        for r in c["runs"]:
+            p, f = r["provenance"], r["facts"]
+            rows.append({"name": c["name"], "fold": c.get("fold"), "zone_grain_d_mm": d, "gap_mm": c["gap_mm"],
+                         "g_over_d": c["gap_mm"] / d, "seed": r["seed"], "status": r["status"],
+                         "theta_min_deg": f.get("theta_min_deg"), "closing_distance_mm": f.get("closing_distance_mm"),
+                         "force_x_total_end_N": f.get("force_x_total_end_N"), "n_spheres": p.get("n_spheres"),
+                         "wall_s": p.get("wall_s"), "steps": p.get("steps"),
+                         "drive_particle_steps_per_s": p.get("drive_particle_steps_per_s"),
+                         "load_average_1min_start_end": p.get("load_average_1min_start_end"),
+                         "spheres_lost": r.get("spheres_lost")})
+    rows.sort(key=lambda r: (-r["zone_grain_d_mm"], r["fold"] != "closed"))
+    diffs = []
+    for d in sorted({r["zone_grain_d_mm"] for r in rows}, reverse=True):
+        pair = {r["fold"]: r["theta_min_deg"] for r in rows if r["zone_grain_d_mm"] == d}
+        if pair.get("closed") is not None and pair.get("open-slot") is not None:
+            diffs.append({"zone_grain_d_mm": d, "g_over_d": rows[0]["gap_mm"] / d,
+                          "theta_min_closed_minus_open_deg": pair["closed"] - pair["open-slot"]})
+    return {"rows": rows, "closed_minus_open": diffs, "scatter": ONE_POUR_NOTE if rows else None}
 
 
 def grain_study(summary: dict) -> dict:

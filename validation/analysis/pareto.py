@@ -9,7 +9,7 @@ import pandas as pd
 
 from rft_model.references import published
 from validation.analysis.compare import REVERSAL_WINDOW_MM, mean_theta_deg
-from validation.spec.plans import load_ladder
+from validation.spec.ladders import load_ladder
 
 #: The published points of the reversal ladder: (fact, reference id) (Sec. 4.1, 4.2).
 REVERSAL_FACTS = tuple(tuple(f) for f in load_ladder("reversal")["published_facts"])

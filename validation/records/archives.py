@@ -20,7 +20,7 @@ from validation.paths import CALIBRATION_FILE, DEM_ARCHIVE, HYBRID_STUDY, REPO
 from validation.records import dem_archive, hybrid_archive
 from validation.records.provenance import recipe_digest
 from validation.records.rekey import matches
-from validation.spec.plans import plan
+from validation.spec.plans import plan, summary_cases
 
 STATUSES = ("fresh", "stale", "failed", "missing")
 
@@ -28,9 +28,9 @@ STATUSES = ("fresh", "stale", "failed", "missing")
 def dem_results(archive: Path = DEM_ARCHIVE, root: Path = REPO) -> list[tuple[str, str, str, str]]:
     """(status, "dem", case, seed) of every planned run and of every archived run no plan names (stale)."""
     out, planned = [], set()
-    for which in ("all", "check"):
+    for which in ("summary", "check"):       # the all plan's and the plans it summarises too, then the check
         try:
-            cases = plan(which)
+            cases = summary_cases() if which == "summary" else plan(which)
         except ValueError:                   # the check's case needs the calibration: none planned without it
             continue
         for case in cases:

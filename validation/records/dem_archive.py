@@ -22,6 +22,7 @@ from validation.analysis.dem_facts import (
     _stats,
     cost_study,
     experiment_comparison,
+    fold_study,
     gap_study,
     grain_study,
     run_facts,
@@ -34,10 +35,10 @@ from validation.paths import (
     REPO,
 )
 from validation.records.atomic import json_safe, write_json
-from validation.records.provenance import files_digest, provenance, recipe_digest
+from validation.records.provenance import FOLD_DECK, ZONE_DECK, files_digest, provenance, recipe_digest
 from validation.records.rekey import matches
 from validation.spec.dem import TABLE_COLUMNS
-from validation.spec.plans import Case, plan
+from validation.spec.plans import Case, summary_cases
 
 ARCHIVE_DIR = DEM_ARCHIVE
 
@@ -57,15 +58,23 @@ def run_recipe(case: "Case") -> str:
 
 def run_code_hash(case: "Case", seed: int, root: Path = REPO) -> str:
     """Provenance hash of one (case, seed): the files its recipe derives, every -var value of bed and foot,
-    the ranks, the hinge coupling and the table's units."""
+    the ranks, the hinge coupling and the table's units; a closed fold's and a graded bed's own deck and values
+    only where they are used (an open-slot run on an ungraded bed hashes as it did before they existed)."""
     bed = case.bed_for(seed)
+    extra = {}
+    if case.scene.fold != "open-slot":
+        extra["fold"] = [case.scene.fold, repr(case.scene.fold_clearance_m),
+                         files_digest([Path(root) / FOLD_DECK], Path(root))]
+    if bed.graded:
+        extra["zone"] = {**{k: repr(v) for k, v in bed.zone_deck_vars().items()},
+                         "deck": files_digest([Path(root) / ZONE_DECK], Path(root))}
     blob = json.dumps({"code": recipe_digest(run_recipe(case), root),
                        "bed": {k: repr(v) for k, v in bed.deck_vars().items()},
                        "foot": {k: repr(v) for k, v in case.scene.deck_vars(bed, 0.0).items()},
                        "foot_top_depth_m": repr(case.scene.foot_top_depth_m), "ranks": case.ranks,
                        "table": repr(sorted(TABLE_COLUMNS.items())),
                        **({"hinge": [case.scene.hinge, case.scene.steps_per_call]} if case.scene.hinge != "deck"
-                          else {})}, sort_keys=True)
+                          else {}), **extra}, sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
@@ -240,7 +249,7 @@ def summarise(archive: Path, cases: list[Case] | None = None, root: Path = REPO)
     """The contract summary of the archive: per case the facts (mean, sd, se over seeds) recomputed from the
     archived tables, with each run's provenance and freshness."""
     archive = Path(archive)
-    cases = cases if cases is not None else plan("all")
+    cases = cases if cases is not None else summary_cases()
     out_cases, failed = [], []
     for case in cases:
         runs = []
@@ -255,7 +264,9 @@ def summarise(archive: Path, cases: list[Case] | None = None, root: Path = REPO)
             df = read_archived_table(folder)
             facts = run_facts(df, case.scene)
             facts["packing_fraction"] = rec["facts"].get("packing_fraction")
-            runs.append({"seed": seed, "status": status, "facts": json_safe(facts), "provenance": rec["provenance"]})
+            lost = int(df["n_spheres"].iloc[0] - df["n_spheres"].min()) if len(df) else None
+            runs.append({"seed": seed, "status": status, "facts": json_safe(facts), "provenance": rec["provenance"],
+                         "spheres_lost": lost})
         if not runs:
             continue
         facts = {k: _stats([r["facts"].get(k) for r in runs]) for k in FACT_KEYS
@@ -265,6 +276,7 @@ def summarise(archive: Path, cases: list[Case] | None = None, root: Path = REPO)
             "name": case.name, "design": case.scene.design_name, "drag": case.scene.drive, "depth": case.depth,
             "grain_d_mm": case.bed.grain_d_m * 1e3, "gap_mm": case.scene.gap * 1e3,
             "gap_to_grain": case.scene.gap / case.bed.grain_d_m, "study": case.study,
+            "fold": case.scene.fold, "d_min_mm": case.bed.d_min_m * 1e3,
             "reference": case.reference, "n_seeds": len(runs), "n_seeds_planned": len(case.seeds),
             "stale_runs": sum(r["status"] == "stale" for r in runs), "note": case.note,
             "facts": facts, "wall_s": _stats(walls), "runs": runs, "ranks": case.ranks,
@@ -273,6 +285,7 @@ def summarise(archive: Path, cases: list[Case] | None = None, root: Path = REPO)
     summary = {"schema_version": SCHEMA_VERSION, "deck_hash": deck_hash(),
                "analysis_hash": analysis_hash(), "cases": out_cases, "failed_runs": failed}
     summary["gap_study"] = gap_study(summary)
+    summary["fold_study"] = fold_study(summary)
     summary["grain_study"] = grain_study(summary)
     summary["experiment_comparison"] = experiment_comparison(summary)     # reads the grain study's GCI
     summary["cost_study"] = cost_study(summary)
@@ -360,6 +373,7 @@ def readme_tables(summary: dict) -> str:
         out += _md_table(["run", "spheres (active)", "ranks", "wall s", "wall / full", "CPU s (all ranks)", "CPU / full",
                           "theta_min error, deg", "seed sd", "closing distance error, mm", "seed sd",
                           "end force error, N", "seed sd"], rows)
+    out += fold_table(summary.get("fold_study") or {})
     cal = [c for c in summary["cases"] if c["study"] == "calibration"]
     if cal:
         out += ["", "Calibration runs (locked feet: steady resistance in fresh grains, N):", ""]
@@ -374,6 +388,40 @@ def readme_tables(summary: dict) -> str:
                 "while their provenance matches; `--retry-failed` reruns them):", ""]
         out += _md_table(["case", "seed", "what the run said"], [[f["case"], str(f["seed"]), f["error"]] for f in failed])
     return "\n".join(out)
+
+
+def fold_rows(study: dict) -> list[list[str]]:
+    """The fold study's rows as text (README and report): zone grain (g/d), fold, spheres, theta_min, closing
+    distance, wall time, particle-steps/s of the drive, the load at start and end, the spheres lost."""
+    rows = []
+    for r in study.get("rows", []):
+        load = r.get("load_average_1min_start_end") or [None, None]
+        rows.append([f"{fmt_num(r['zone_grain_d_mm'])} mm ({r['g_over_d']:.2f})", r["fold"] or "",
+                     str(r["seed"]) + ("" if r["status"] == "fresh" else f" ({r['status']})"),
+                     f"{r['n_spheres']:,}" if r.get("n_spheres") else "", fmt_num(r.get("theta_min_deg")),
+                     fmt_num(r.get("closing_distance_mm")), fmt_num(r.get("wall_s"), 4),
+                     fmt_num(r.get("drive_particle_steps_per_s"), 3),
+                     " / ".join(fmt_num(x, 2) for x in load), "" if r.get("spheres_lost") is None else str(r["spheres_lost"])])
+    return rows
+
+
+FOLD_HEAD = ["zone grain (g/d)", "fold", "seed", "spheres", "theta_min, deg", "closing distance, mm", "wall s",
+             "particle-steps/s (drive)", "load 1 min, start / end", "spheres lost"]
+
+
+def fold_table(study: dict) -> list[str]:
+    """README.md's fold-study block (empty when no fold run is archived)."""
+    if not study.get("rows"):
+        return []
+    out = ["", "The fold study (45-FJ closing from 45 deg over 80 mm at the surface, the margin g = 5 mm closed at "
+           "its fold end beside its open-slot control on the same graded bed and pour; theta_min is the archive's "
+           "fact; wall time on one core with the machine's 1-minute load at the run's start and end, shared with "
+           "other runs; spheres lost over the drive's table, and in.finish refuses a run that lost any):", ""]
+    out += _md_table(FOLD_HEAD, fold_rows(study))
+    diffs = ", ".join(f"{fmt_num(d['zone_grain_d_mm'])} mm {d['theta_min_closed_minus_open_deg']:+.2f} deg"
+                      for d in study.get("closed_minus_open", []))
+    out += ["", (f"theta_min closed minus open: {diffs}. " if diffs else "") + study["scatter"].capitalize() + "."]
+    return out
 
 
 def readme_text(archive: Path = ARCHIVE_DIR) -> str:

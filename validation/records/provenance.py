@@ -29,6 +29,9 @@ PROJECT_PACKAGES = ("validation", "rft_model", "fmu", "reports")
 #: them (the files they point at are hashed where a recipe names them as data).
 NOT_SHAPING = {"validation.paths": "where files live, not what shapes a result"}
 DECKS = ("liggghts_inputs/in.bed", "liggghts_inputs/in.foot", "liggghts_inputs/in.finish")
+#: The decks only some DEM runs read, hashed only for those (records.dem_archive.run_code_hash), so that an
+#: open-slot run on an ungraded bed keeps its hash when they change: the closed fold's, the graded bed's.
+FOLD_DECK, ZONE_DECK = "liggghts_inputs/in.fold", "liggghts_inputs/in.zone"
 FMU_SOURCES = ("fmu/src/*.c", "fmu/src/*.h", "fmu/src/signal/*.c", "fmu/src/signal/*.h")
 
 

@@ -24,7 +24,7 @@ import pandas as pd
 
 from validation.paths import DECK_DIR, DEM_CACHE
 from validation.run.lifecycle import Child, make_temp_dir
-from validation.run.meshes import write_foot_meshes
+from validation.run.meshes import world_boxes, write_closed_intruder, write_foot_meshes
 from validation.spec.dem import TABLE_COLUMNS, BedSpec, FootScene, _check
 
 CACHE_DIR = DEM_CACHE
@@ -221,9 +221,12 @@ class Bed:
 
 
 def bed_key(spec: BedSpec) -> str:
-    """Hash of everything that shapes a bed: its deck variables, the deck's text and the cache format."""
+    """Hash of everything that shapes a bed: its deck variables, the deck's text and the cache format (and a
+    graded bed's zone and in.zone; an ungraded bed keeps the key it had before the zone existed)."""
+    extra = {"zone_vars": {k: _fmt(v) for k, v in spec.zone_deck_vars().items()},
+             "zone_deck_sha256": _sha256(DECK_DIR / "in.zone")} if spec.graded else {}
     blob = json.dumps({"vars": {k: _fmt(v) for k, v in spec.deck_vars().items()},
-                       "deck_sha256": _sha256(DECK_DIR / "in.bed"), "format": CACHE_FORMAT}, sort_keys=True)
+                       "deck_sha256": _sha256(DECK_DIR / "in.bed"), "format": CACHE_FORMAT, **extra}, sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()[:20]
 
 
@@ -235,6 +238,9 @@ def surface_height_m(atoms_file: Path, spec: BedSpec) -> float:
     cell = 2 * spec.grain_d_m
     margin = 2 * spec.grain_d_m
     keep = (x > margin) & (x < spec.box_x_m - margin) & (np.abs(y) < 0.5 * spec.box_y_m - margin)
+    if spec.graded:              # the surface the foot meets: the zone's (its fine grains need not settle level)
+        keep &= (x > spec.zone_x_lo_m + margin) & (x < spec.zone_x_hi_m - margin) & \
+            (np.abs(y) < spec.zone_y_half_m - margin)
     ix = np.floor(x[keep] / cell).astype(int)
     iy = np.floor((y[keep] + 0.5 * spec.box_y_m) / cell).astype(int)
     top = pd.Series(z[keep] + r[keep]).groupby([ix, iy]).max()
@@ -265,8 +271,8 @@ def check_bed(folder: Path) -> Bed:
 
 def ensure_bed(spec: BedSpec, cache_dir: Path | None = None, ranks: int = 1, timeout_s: float | None = None,
                rebuild_corrupt: bool = True, progress: bool = True) -> Bed:
-    """The cached bed for ``spec``, poured and settled by in.bed when the cache misses.  The entry is built in
-    a temporary folder and renamed into place, so no half-written entry survives.  A corrupt entry is
+    """The cached bed for ``spec``, poured and settled by in.bed when the cache misses (a graded bed: the cached
+    ungraded bed, its zone regraded by in.zone).  The entry is built in a temporary folder and renamed into place, so no half-written entry survives.  A corrupt entry is
     rebuilt (``rebuild_corrupt``) or raises CorruptBedError."""
     spec.validate()
     cache_dir = Path(cache_dir or CACHE_DIR).resolve()
@@ -281,22 +287,33 @@ def ensure_bed(spec: BedSpec, cache_dir: Path | None = None, ranks: int = 1, tim
             trash = make_temp_dir(cache_dir, "corrupt")
             os.replace(folder, trash / "entry")
             shutil.rmtree(trash, ignore_errors=True)
+    base = ensure_bed(spec.base(), cache_dir, ranks, timeout_s, rebuild_corrupt, progress) if spec.graded else None
     cache_dir.mkdir(parents=True, exist_ok=True)
     tmp = make_temp_dir(cache_dir, folder.name)     # .tmp-<pid>-...: swept once this process is gone
     try:
         log = tmp / "log.bed"
-        cmd = liggghts_command(DECK_DIR / "in.bed", spec.deck_vars(), log, ranks)   # writes into its cwd, tmp
+        if base is None:
+            cmd = liggghts_command(DECK_DIR / "in.bed", spec.deck_vars(), log, ranks)   # writes into its cwd, tmp
+        else:                    # a graded bed: in.zone regrades the zone of the cached ungraded bed
+            cmd = liggghts_command(DECK_DIR / "in.zone", {**spec.deck_vars(), **spec.zone_deck_vars()}, log, ranks)
+            cmd += ["-var", "base_restart", str(base.restart)]
         wall = run_child(cmd, tmp, log, timeout_s, label="bed", progress=False)
         status = _read_status(tmp / "bed_status.txt")
         if "BED DONE" not in status:
             raise LiggghtsError("in.bed did not finish (no BED DONE in bed_status.txt)", log, reproducible=False)
-        if int(status["n_inserted"]) != spec.n_spheres:
+        if base is not None:
+            if int(status["n_inserted"]) != int(status["n_requested"]):
+                raise LiggghtsError(f"in.zone inserted {int(status['n_inserted'])} of {int(status['n_requested'])} "
+                                    "zone grains (the box above the zone is too small for the pour)", log)
+            if int(status["n_final"]) != int(status["n_base"] - status["n_removed"] + status["n_inserted"]):
+                raise LiggghtsError("spheres left the box while the graded bed settled", log)
+        elif int(status["n_inserted"]) != spec.n_spheres:
             raise LiggghtsError(f"in.bed inserted {int(status['n_inserted'])} of {spec.n_spheres} spheres "
                                 "(the box is too small for the pour)", log)
         if status["ke_ratio"] >= BED_SETTLE_KE:
             raise LiggghtsError(f"the bed did not settle: kinetic energy per grain {status['ke_ratio']:.3g} m g d "
                                 f"after the deck's longest settling (limit {BED_SETTLE_KE:g})", log)
-        if int(status["n_final"]) != int(status["n_inserted"]):
+        if base is None and int(status["n_final"]) != int(status["n_inserted"]):
             raise LiggghtsError(f"{int(status['n_inserted'] - status['n_final'])} spheres left the box while the "
                                 "bed settled", log)
         manifest = {
@@ -305,6 +322,10 @@ def ensure_bed(spec: BedSpec, cache_dir: Path | None = None, ranks: int = 1, tim
             "t_rayleigh_s": status["t_rayleigh_s"], "dt_s": status["dt_s"], "ke_ratio": status["ke_ratio"],
             "build_wall_s": wall, "ranks": ranks, "restart_sha256": _sha256(tmp / "bed.restart"),
         }
+        if base is not None:
+            manifest.update(base_key=base.folder.name, base_build_wall_s=base.manifest.get("build_wall_s"),
+                            base_surface_z_m=base.surface_z_m,
+                            n_zone_removed=int(status["n_removed"]), n_zone_grains=int(status["n_inserted"]))
         (tmp / "manifest.json").write_text(json.dumps(manifest, indent=1))
         try:
             os.rename(tmp, folder)
@@ -358,6 +379,8 @@ def run_scene(scene: FootScene, bed: BedSpec, out_dir: Path, ranks: int = 1, tim
     variables = scene.deck_vars(bed, top_z)
     paths = {"bed_restart": cached.restart, "mesh_dir": out_dir / "meshes", "out_dir": out_dir,
              "deck_dir": DECK_DIR}
+    if scene.fold == "closed":
+        paths["bed_restart"] = _clear_fold(scene, bed, cached, top_z, out_dir, timeout_s)
     (out_dir / "scene.json").write_text(json.dumps({"scene": scene.as_dict(), "bed": bed.as_dict(),
                                                     "bed_key": cached.folder.name, "foot_top_z_m": top_z,
                                                     "bed_packing_fraction": packing_fraction(
@@ -382,9 +405,38 @@ def run_scene(scene: FootScene, bed: BedSpec, out_dir: Path, ranks: int = 1, tim
     wall = run_child(cmd, out_dir, log, timeout_s, label=label, table=out_dir / "foot_table.txt",
                      total_mm=scene.path_m * 1e3, progress=progress, usage=usage)
     (out_dir / "run.json").write_text(json.dumps({"wall_s": wall, "ranks": ranks, **usage}))
+    if scene.fold == "closed":   # the walls were cleared where in.foot put the intruder
+        x_h0 = _read_status(out_dir / "foot_status.txt").get("x_h0_m")
+        if x_h0 is None or abs(x_h0 - scene.hinge_start_x_m(bed)) > 1e-9:
+            raise LiggghtsError(f"in.foot placed the hinges at x = {x_h0} m, in.fold cleared the fold walls at "
+                                f"{scene.hinge_start_x_m(bed)!r} m", log)
     df = load_run(out_dir)
     df.to_csv(out_dir / "table.csv", index=False)
     return df
+
+
+def _clear_fold(scene: FootScene, bed: BedSpec, cached: Bed, top_z: float, out_dir: Path,
+                timeout_s: float | None) -> Path:
+    """The closed fold (Sec. 2.1, validation.run.meshes): write intruder.stl with its fold walls and run in.fold,
+    which deletes the grains the walls overlap; return the restart in.foot reads."""
+    foot = scene.foot
+    walls = scene.fold_walls_m()
+    write_closed_intruder(out_dir / "meshes", foot.l_m, foot.h_m, foot.w_c_m, walls)
+    (lo, hi) = world_boxes(walls, scene.hinge_start_x_m(bed), top_z)[0]
+    names = ("grain_d", "grain_d_min", "density", "youngs", "poisson", "restitution", "friction", "friction_foot",
+             "rolling", "dt_fraction", "box_x", "box_y")
+    full = scene.deck_vars(bed, top_z)
+    variables = {**{k: full[k] for k in names}, "fold_x_lo": lo[0], "fold_x_hi": hi[0], "fold_y_lo": lo[1],
+                 "fold_y_hi": hi[1], "fold_z_lo": lo[2], "fold_z_hi": hi[2]}
+    log = out_dir / "log.fold"
+    restart = out_dir / "fold.restart"
+    cmd = liggghts_command(DECK_DIR / "in.fold", variables, log)
+    cmd += ["-var", "bed_restart", str(cached.restart), "-var", "out_restart", str(restart),
+            "-var", "status_file", str(out_dir / "fold_status.txt")]
+    run_child(cmd, out_dir, log, timeout_s, label="fold", progress=False)
+    if "FOLD DONE" not in _read_status(out_dir / "fold_status.txt"):
+        raise LiggghtsError("in.fold did not finish (no FOLD DONE in fold_status.txt)", log, reproducible=False)
+    return restart
 
 
 def load_run(out_dir: Path) -> pd.DataFrame:

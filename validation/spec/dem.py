@@ -16,6 +16,13 @@ PACKING_ESTIMATE = 0.58
 WALL_CLEARANCE_GRAINS = 3.0
 DRIVES = ("opening", "closing", "reversal")
 HINGES = ("deck", "library-overdamped", "library-inertial")
+#: The fold end of each joint's slot: "open-slot" (three separate boxes: grains pass between intruder and plate)
+#: or "closed" (the film of the flexible joint, Sec. 2.1, as a fixed wall at the fold end; run.meshes).
+FOLDS = ("open-slot", "closed")
+#: The seeds in.zone gives its particle template and distribution (a pour seed must differ from each).
+ZONE_TEMPLATE_SEEDS = (49979693, 67867967)
+#: The graded bed's fields (in.zone), all 0 for a bed of in.bed alone.
+ZONE_FIELDS = ("zone_grain_d_m", "zone_x_lo_m", "zone_x_hi_m", "zone_y_half_m", "zone_z_lo_m")
 #: in.foot's legs: leg_0 ... leg_7.
 MAX_LEGS = 8
 #: The seeds in.bed gives its particle templates and distribution (a pour seed must differ from each).
@@ -101,6 +108,13 @@ class BedSpec:
     seed: int = 15485863
     pour_friction: float = -1.0                # < 0: the bed settles with `friction` only; >= 0: it first
                                                # settles with this friction (denser), then with `friction`
+    # a graded bed (in.zone): the grains of the settled bed with centres in the zone (x, |y|, z from zone_z_lo_m
+    # up) are replaced by grains of zone_grain_d_m of the same solid volume, poured into it and settled
+    zone_grain_d_m: float = 0.0                # 0 = no zone (the bed of in.bed alone)
+    zone_x_lo_m: float = 0.0
+    zone_x_hi_m: float = 0.0
+    zone_y_half_m: float = 0.0
+    zone_z_lo_m: float = 0.0
 
     @classmethod
     def paper_reading(cls, **changes) -> "BedSpec":
@@ -116,7 +130,16 @@ class BedSpec:
 
     @property
     def d_min_m(self) -> float:
-        return self.grain_d_small_m if self.grain_d_small_m > 0 else self.grain_d_m
+        d = self.grain_d_small_m if self.grain_d_small_m > 0 else self.grain_d_m
+        return min(d, self.zone_grain_d_m) if self.zone_grain_d_m > 0 else d
+
+    @property
+    def graded(self) -> bool:
+        return self.zone_grain_d_m > 0
+
+    def base(self) -> "BedSpec":
+        """The bed in.bed pours (a graded bed is this one with its zone regraded by in.zone)."""
+        return replace(self, **{k: 0.0 for k in ZONE_FIELDS})
 
     @property
     def t_rayleigh_s(self) -> float:
@@ -165,6 +188,21 @@ class BedSpec:
         if seed in DECK_TEMPLATE_SEEDS:
             raise ValueError(f"seed must differ from in.bed's own template seeds {DECK_TEMPLATE_SEEDS} (LIGGGHTS "
                              f"requires all seeds of one insertion to differ), got {seed}")
+        if self.graded:
+            _check("zone_grain_d_m", self.zone_grain_d_m, 0.5e-3, self.grain_d_m, hi_open=True,
+                   unit=" m (0 = no zone; else finer than grain_d_m)")
+            if self.grain_d_small_m != 0:
+                raise ValueError("zone_grain_d_m needs a monodisperse bed (grain_d_small_m = 0), got "
+                                 f"grain_d_small_m={self.grain_d_small_m!r}")
+            _check("zone_x_lo_m", self.zone_x_lo_m, 0.0, self.box_x_m, unit=" m")
+            _check("zone_x_hi_m", self.zone_x_hi_m, self.zone_x_lo_m + 4 * self.grain_d_m, self.box_x_m,
+                   unit=" m (at least four grains beyond zone_x_lo_m)")
+            _check("zone_y_half_m", self.zone_y_half_m, 2 * self.grain_d_m, 0.5 * self.box_y_m, unit=" m")
+            _check("zone_z_lo_m", self.zone_z_lo_m, 0.0, self.box_z_m, hi_open=True, unit=" m")
+            if seed in ZONE_TEMPLATE_SEEDS:
+                raise ValueError(f"seed must differ from in.zone's template seeds {ZONE_TEMPLATE_SEEDS}, got {seed}")
+        elif any(getattr(self, k) != 0 for k in ZONE_FIELDS[1:]):
+            raise ValueError("the zone's box needs zone_grain_d_m > 0 (0 = no zone)")
         fill = self.n_spheres * math.pi / 6 * self.grain_d_m ** 3 / (self.box_x_m * self.box_y_m * self.box_z_m)
         if fill > 0.30:
             raise ValueError(f"n_spheres must fill at most 30 % of the box volume for the pour, "
@@ -183,8 +221,19 @@ class BedSpec:
             "pour_friction": self.pour_friction,
         }
 
+    def zone_deck_vars(self) -> dict:
+        """The -var values of in.zone beyond the bed's own (numbers only); empty for an ungraded bed."""
+        if not self.graded:
+            return {}
+        return {"zone_grain_d": self.zone_grain_d_m, "zone_x_lo": self.zone_x_lo_m, "zone_x_hi": self.zone_x_hi_m,
+                "zone_y": self.zone_y_half_m, "zone_z_lo": self.zone_z_lo_m}
+
     def as_dict(self) -> dict:
-        return asdict(self)
+        out = asdict(self)
+        if not self.graded:          # an ungraded bed reads as it did before the zone existed
+            for k in ZONE_FIELDS:
+                out.pop(k)
+        return out
 
 
 @dataclass(frozen=True)
@@ -220,6 +269,9 @@ class FootScene:
     hinge_locked: bool = False                 # True: the plates stay at theta_start (a locked foot, deck hinge)
     active_margin_m: float = 0.0               # > 0: only grains within this of the swept volume move (an
                                                # effect a scene may call for: "active-zone"); 0 = all move
+    fold: str = "open-slot"                    # FOLDS: "closed" = a fixed wall closes each slot at its fold end
+    fold_clearance_m: float = 0.5e-3           # closed fold: room left between the wall and the plate's hinge
+                                               # edge (no pinching), less than the finest grain (none passes)
 
     @property
     def foot(self) -> FootDesign:
@@ -265,6 +317,23 @@ class FootScene:
     def path_m(self) -> float:
         return sum(self.legs)
 
+    def hinge_start_x_m(self, bed: BedSpec) -> float:
+        """x of the hinges at the start: the path centred in the box (in.foot's x_h0)."""
+        lo, hi = self.excursion_m
+        return 0.5 * bed.box_x_m - 0.5 * (lo + hi) + 0.5 * self.foot.l_m + self.x_offset_m
+
+    def fold_walls_m(self) -> list[tuple[tuple, tuple]]:
+        """The closed fold's two walls as boxes (lo, hi) in the intruder's frame (validation.run.meshes): at
+        the fold end (x from -t to 0, the plate thickness t of Sec. 2.1), across each slot from the intruder's
+        side (|y| = w_c/2) to fold_clearance_m short of the hinge axis (|y| = w_c/2 + gap), over the foot's
+        height.  The 25 um Kapton film of Sec. 2.1 closes the margin g there; a fixed, rigid wall is the start
+        (no film stiffness, stretch or tearing).  Empty for the open slot."""
+        if self.fold != "closed":
+            return []
+        f = self.foot
+        y0, y1 = 0.5 * f.w_c_m, 0.5 * f.w_c_m + self.gap - self.fold_clearance_m
+        return [((-f.t_m, y0, -f.h_m), (0.0, y1, 0.0)), ((-f.t_m, -y1, -f.h_m), (0.0, -y0, 0.0))]
+
     def validate(self, bed: BedSpec) -> "FootScene":
         foot = design(self.design_name)                      # ValueError for an unknown design
         if self.drive not in DRIVES:
@@ -292,6 +361,15 @@ class FootScene:
         if hi - lo > room:
             raise ValueError(f"the path's excursion must be at most {room * 1e3:.1f} mm (the box less the foot and "
                              f"{WALL_CLEARANCE_GRAINS:g} grain diameters at each wall), got {(hi - lo) * 1e3:.1f} mm")
+        if self.fold not in FOLDS:
+            raise ValueError(f"fold must be one of {', '.join(FOLDS)}, got {self.fold!r}")
+        if self.fold == "closed":
+            _check("fold_clearance_m", self.fold_clearance_m, 1e-4, bed.d_min_m, hi_open=True,
+                   unit=" m (below the finest grain diameter, so that no grain passes)")
+            _check("gap_m", self.gap, self.fold_clearance_m + 0.2e-3, 0.02,
+                   unit=" m (a closed fold needs a wall of at least 0.2 mm besides fold_clearance_m)")
+            if not self.plates:
+                raise ValueError("fold 'closed' needs the plates (plates=True)")
         if not isinstance(self.hinge_locked, bool):
             raise ValueError(f"hinge_locked must be true or false, got {self.hinge_locked!r}")
         if self.hinge_locked and self.hinge != "deck":
@@ -349,6 +427,9 @@ class FootScene:
 
     def as_dict(self) -> dict:
         out = asdict(self)
+        if self.fold == "open-slot":  # an open-slot scene reads as it did before the fold existed
+            out.pop("fold")
+            out.pop("fold_clearance_m")
         out.update(first_dir=self.first_dir, n_reversals=self.reversals, theta_start_deg=self.theta_start,
                    gap_m=self.gap, legs_m=list(self.legs))
         return out

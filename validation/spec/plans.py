@@ -17,6 +17,7 @@ from rft_model.references import value as ref_value
 from validation.paths import PLAN_DIR, SCENE_DIR
 from validation.spec.dem import (
     DRIVES,
+    FOLDS,
     HINGES,
     MAX_LEGS,
     PACKING_ESTIMATE,
@@ -52,7 +53,8 @@ FLOOR_CLEARANCE_GRAINS = 3.0
 class Case:
     """One DEM case of the reference set or of a study: a foot scene on a bed recipe, run for several seeds.
 
-    ``study``: "reference", "gap" (theta_min against the gap-to-grain ratio), "grain" (resolution), "cost"
+    ``study``: "reference", "gap" (theta_min against the gap-to-grain ratio), "fold" (theta_min against the
+    margin-to-grain ratio with the fold closed, beside its open-slot control), "grain" (resolution), "cost"
     (each cost-cutting effect against the full bed), "ladder" (the cost ladder's settings), "calibration" (the
     reversal physics the calibrated law is fitted to), "check" (the calibrated law's DEM check) or "tiny" (the
     test configuration)."""
@@ -110,25 +112,48 @@ def reference_scene(name: str, grain_d_m: float, depth: str = "buried", drive: s
                      active_margin_m=ACTIVE_MARGIN_GRAINS * grain_d_m if active else 0.0, **changes)
 
 
+def graded_bed(bed: BedSpec, scene: FootScene, zone_grain_d_m: float, margin_m: float,
+               theta_zone_deg: float | None = None) -> BedSpec:
+    """``bed`` with grains of ``zone_grain_d_m`` in a zone around the volume ``scene``'s foot sweeps over its
+    whole path, as wide as the foot open at ``theta_zone_deg`` (None: theta_max), grown by ``margin_m``, from
+    margin_m below the foot's bottom (the bed's estimated depth) up; the same bed when the zone's grain is the
+    bed's own."""
+    if zone_grain_d_m >= bed.grain_d_m:
+        return bed
+    foot = scene.foot
+    x_h0 = scene.hinge_start_x_m(bed)
+    lo, hi = scene.excursion_m
+    theta = foot.theta_max_rad if theta_zone_deg is None else math.radians(theta_zone_deg)
+    half_y = 0.5 * foot.w_c_m + scene.gap + foot.l_m * math.sin(theta) + foot.t_m + margin_m
+    z_lo = max(0.0, bed.estimated_depth_m() - scene.foot_top_depth_m - foot.h_m - margin_m)
+    return replace(bed, zone_grain_d_m=zone_grain_d_m, zone_x_lo_m=round(x_h0 + lo - foot.l_m - margin_m, 9),
+                   zone_x_hi_m=round(x_h0 + hi + margin_m, 9), zone_y_half_m=round(half_y, 9),
+                   zone_z_lo_m=round(z_lo, 9))
+
+
 # ---- the plans as data: validation/plans/*.json, read and checked whole by one loader -------------------
 
 #: The studies a case may belong to (Case says what each is); validation/plans/README.md describes the keys.
-STUDIES = ("reference", "gap", "cost", "grain", "ladder", "calibration", "check", "tiny")
+STUDIES = ("reference", "gap", "fold", "cost", "grain", "ladder", "calibration", "check", "tiny")
 #: The bed recipes of a case: buried_bed at its grain, the paper's box ("2 mm" read as the radius), the tiny bed.
 BEDS = ("buried", "paper-reading", "tiny")
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,79}$")
 _CASE_KEYS = {"name", "study", "reference", "design", "drive", "depth", "bed", "grain_d_mm", "gap_mm",
               "active_zone", "legs_mm", "seeds", "ranks", "scene_overrides", "bed_overrides", "scene_file",
-              "overrides_why", "note"}
+              "overrides_why", "note", "zone"}
+#: A graded bed's zone (graded_bed): its grain, the angle the foot is open at for its width, its margin.
+_ZONE_KEYS = {"grain_d_mm": (0.5, 10.0, " mm"), "open_deg": (0.0, 90.0, " deg"), "margin_mm": (0.0, 50.0, " mm")}
 #: A scene override: its key in the plan, the FootScene field, its kind and range (in the plan's units).
 _SCENE_OVERRIDES = {"stroke_mm": ("stroke_m", "mm", 1.0, 1000.0), "speed_mm_s": ("speed_m_s", "mm", 0.1, 500.0),
                     "theta_start_deg": ("theta_start_deg", "number", 0.0, 90.0),
                     "hinge": ("hinge", "choice", HINGES, None), "steps_per_call": ("steps_per_call", "int", 1, 1000),
-                    "hinge_locked": ("hinge_locked", "bool", None, None)}
+                    "hinge_locked": ("hinge_locked", "bool", None, None),
+                    "fold": ("fold", "choice", FOLDS, None)}
 #: A bed override; a cut box keeps the bed's depth, so its sphere count follows the footprint.
 _BED_OVERRIDES = {"dt_fraction": ("dt_fraction", "number", 0.01, DEM_BED.max_time_step_fraction_of_rayleigh),
                   "box_x_mm": ("box_x_m", "mm", 20.0, 1000.0), "box_y_mm": ("box_y_m", "mm", 20.0, 1000.0)}
-_PLAN_KEYS = {"description", "cases", "include", "study_order", "build_first", "build_first_why", "motion"}
+_PLAN_KEYS = {"description", "cases", "include", "study_order", "build_first", "build_first_why", "motion",
+              "also_summarised", "also_summarised_why"}
 _MOTION_KEYS = ("design", "stroke_mm", "cycles", "pair", "leg_round_digits")
 
 
@@ -292,6 +317,13 @@ def _case(where: str, d: dict, motion: dict | None, calibration: dict | None) ->
             changes["active_margin_m"] = ACTIVE_MARGIN_GRAINS * grain_d_m
         sc = FootScene(design_name=design_name, drive=drive, foot_top_depth_m=_top_depth(depth, design(design_name).h_m),
                        **changes)
+    if "zone" in d:
+        z = _keys(f"{where}.zone", d["zone"], _ZONE_KEYS)
+        for key in ("grain_d_mm", "margin_mm"):
+            if key not in z:
+                _fail(f"{where}.zone", f"needs {key!r}")
+        v = {k: _number(f"{where}.zone.{k}", z[k], *_ZONE_KEYS[k]) for k in z}
+        bed = graded_bed(bed, sc, _m(v["grain_d_mm"]), _m(v["margin_mm"]), v.get("open_deg"))
     try:
         sc.validate(bed)
     except ValueError as e:
@@ -369,60 +401,24 @@ def load_plan(name: str, calibration: dict | None = None, _seen: tuple = ()) -> 
     return cases
 
 
-#: The keys of each cost ladder's settings (validation/plans/ladders/<ladder>.json) and what each must be.
-_LADDER_KEYS = {
-    "reversal": {"description": "text", "finest_dem_case": "text", "dem_studies": "studies",
-                 "published_facts": "facts", "grid_step_mm": "step_mm", "hinge_stability_scatter_factor": "factor",
-                 "hinge_stability_why": "text"},
-    "burrow-30mm": {"description": "text", "design": "text", "stroke_mm": "stroke_mm", "period_reference": "text",
-                    "n_cycles": "cycles", "published": "text", "fmu_steps_per_period": "steps",
-                    "coupled_scenes": "names", "coupled_scenes_why": "text"},
-}
-
-
-def load_ladder(name: str) -> dict:
-    """The settings of cost ladder ``name`` (validation/plans/ladders/<name>.json), checked whole: every key
-    present, none unknown, each of its kind; ValueError naming the file, the field and what is allowed."""
-    if name not in _LADDER_KEYS:
-        raise ValueError(f"ladder must be one of {', '.join(_LADDER_KEYS)}, got {name!r}")
-    where = f"validation/plans/ladders/{name}.json"
-    try:
-        data = json.loads((PLAN_DIR / "ladders" / f"{name}.json").read_text())
-    except (OSError, json.JSONDecodeError) as e:
-        raise ValueError(f"{where} cannot be read as JSON: {e}") from None
-    table = _LADDER_KEYS[name]
-    _keys(where + ":", data, table)
-    out = {}
-    for key, kind in table.items():
-        w = f"{where}: {key}"
-        if key not in data:
-            _fail(w, "is missing")
-        v = data[key]
-        if kind == "text":
-            out[key] = _text(w, v)
-        elif kind == "step_mm":
-            out[key] = _number(w, v, 0.01, 10.0, " mm")
-        elif kind == "stroke_mm":
-            out[key] = _number(w, v, 1.0, 500.0, " mm")
-        elif kind == "factor":
-            out[key] = _number(w, v, 0.1, 100.0)
-        elif kind == "cycles":
-            out[key] = _int(w, v, 1, 100)
-        elif kind == "facts":
-            out[key] = tuple((_text(w, f), _text(f"{w}.{f}", rid)) for f, rid in _keys(w, v, v).items())
-        else:
-            if not isinstance(v, list) or not v:
-                _fail(w, f"must be a non-empty list, got {v!r}")
-            item = {"studies": lambda k, x: _text(f"{w}[{k}]", x, STUDIES), "names": lambda k, x: _text(f"{w}[{k}]", x),
-                    "steps": lambda k, x: _int(f"{w}[{k}]", x, 1, 100_000)}[kind]
-            out[key] = tuple(item(k, x) for k, x in enumerate(v))
-    return out
-
-
 def plan(which: str = "all") -> list[Case]:
     """The cases of plan ``which`` (validation/plans/<which>.json: "all", "reference", "studies",
     "calibration", "check" or "tiny"), in the order they should be built."""
     return load_plan(which)
+
+
+def summary_cases() -> list[Case]:
+    """The cases the archive's summary and status cover: the all plan's, then those of the plans its
+    'also_summarised' names (archived and reported, but built only when asked for by name: their cost)."""
+    where, data = _read("all")
+    names = data.get("also_summarised", [])
+    if not isinstance(names, list):
+        _fail(f"{where}: also_summarised", f"must be a list of plan names, got {names!r}")
+    cases = plan("all")
+    for k, n in enumerate(names):
+        have = {c.name for c in cases}
+        cases += [c for c in plan(_text(f"{where}: also_summarised[{k}]", n, plan_names())) if c.name not in have]
+    return cases
 
 
 def _build_first() -> tuple[tuple[str, int], ...]:

@@ -44,7 +44,8 @@ from validation.run.fidelities import FMU_PATHS
 from validation.run.lifecycle import Child
 from validation.spec import plans
 from validation.spec.dem import FootScene
-from validation.spec.plans import load_ladder, plan
+from validation.spec.ladders import load_ladder
+from validation.spec.plans import plan
 from validation.spec.scenes import LADDERS
 from validation.studies.hybrid_study import DEM_HALVING_TOL
 

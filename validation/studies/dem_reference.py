@@ -37,7 +37,7 @@ from validation.run.liggghts import (
     packing_fraction,
     run_scene,
 )
-from validation.spec.plans import Case, plan, plan_runs
+from validation.spec.plans import Case, plan, plan_runs, summary_cases
 
 
 def build_one(case: Case, seed: int, archive: Path, work: Path, timeout_s: float | None = None,
@@ -107,7 +107,7 @@ def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_ru
     finished run."""
     archive = Path(archive or ARCHIVE_DIR)
     cases = plan(which)
-    summary_cases = cases if which == "tiny" else plan("all")     # the summary always covers the whole plan
+    summarised = cases if which == "tiny" else summary_cases()     # the summary always covers the whole plan
     todo, stale = [], []
     for case, seed in plan_runs(cases):
         st, rec = archived_state(run_dir(archive, case, seed), case, seed)
@@ -155,8 +155,8 @@ def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_ru
                 except LiggghtsError as exc:
                     errors.append(f"{case.name} seed {seed}: {exc}")
                     print(f"dem-reference: FAILED {case.name} seed {seed}: {exc}", file=log, flush=True)
-                write_summary(archive, summary_cases)
-    summary = write_summary(archive, summary_cases)
+                write_summary(archive, summarised)
+    summary = write_summary(archive, summarised)
     summary["errors"] = errors
     return summary
 
