@@ -88,7 +88,7 @@ def test_committed_archive_has_schema_and_provenance():
     assert path.exists(), "the repository ships the archived reference set (make dem-reference)"
     summary = json.loads(path.read_text())
     assert summary["schema_version"] == 1
-    planned = {c.name: c for c in plans.plan("all")}
+    planned = {c.name: c for c in plans.summary_cases()}      # the all plan and the plans it summarises
     for case in summary["cases"]:
         assert case["name"] in planned
         assert case["n_seeds"] == len(case["runs"]) >= 1

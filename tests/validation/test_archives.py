@@ -35,6 +35,12 @@ def _library_hinge_runs() -> set:
     return {("dem", c.name, str(s)) for c in plan("all") for s in c.seeds if c.scene.hinge != "deck"}
 
 
+def _fold_runs(which) -> set:
+    """The fold study's runs that read in.fold (closed) or in.zone (graded)."""
+    return {("dem", c.name, str(s)) for c in plan("fold-study") for s in c.seeds
+            if (c.scene.fold == "closed" if which == "closed" else c.bed.graded)}
+
+
 def _all_dem_runs(today) -> set:
     return {k for k in today if k[0] == "dem"}
 
@@ -50,6 +56,8 @@ COUPLED = {("coupled", "hybrid-45fj-30mm", "-"), ("coupled", "hybrid-45fj-100mm"
     ("validation/run/hinge.py", lambda today: _library_hinge_runs() | COUPLED),
     ("fmu/generate.py", lambda today: COUPLED),
     ("liggghts_inputs/in.foot", lambda today: _all_dem_runs(today) | COUPLED),
+    ("liggghts_inputs/in.fold", lambda today: _fold_runs("closed")),
+    ("liggghts_inputs/in.zone", lambda today: _fold_runs("graded")),
     ("rft_model/forces.py", lambda today: COUPLED | CALIBRATION),
 ])
 def test_a_changed_file_stales_exactly_the_results_it_shapes(today, checkout, rel, shaped):

@@ -392,20 +392,22 @@ def readme_tables(summary: dict) -> str:
 
 def fold_rows(study: dict) -> list[list[str]]:
     """The fold study's rows as text (README and report): zone grain (g/d), fold, spheres, theta_min, closing
-    distance, wall time, particle-steps/s of the drive, the load at start and end, the spheres lost."""
+    distance, the steady penetrating force at the end, wall time, particle-steps/s of the drive, the load at start and end, the spheres lost."""
     rows = []
     for r in study.get("rows", []):
         load = r.get("load_average_1min_start_end") or [None, None]
         rows.append([f"{fmt_num(r['zone_grain_d_mm'])} mm ({r['g_over_d']:.2f})", r["fold"] or "",
                      str(r["seed"]) + ("" if r["status"] == "fresh" else f" ({r['status']})"),
                      f"{r['n_spheres']:,}" if r.get("n_spheres") else "", fmt_num(r.get("theta_min_deg")),
-                     fmt_num(r.get("closing_distance_mm")), fmt_num(r.get("wall_s"), 4),
+                     fmt_num(r.get("closing_distance_mm")), fmt_num(r.get("force_x_total_end_N")),
+                     fmt_num(r.get("wall_s"), 4),
                      fmt_num(r.get("drive_particle_steps_per_s"), 3),
                      " / ".join(fmt_num(x, 2) for x in load), "" if r.get("spheres_lost") is None else str(r["spheres_lost"])])
     return rows
 
 
-FOLD_HEAD = ["zone grain (g/d)", "fold", "seed", "spheres", "theta_min, deg", "closing distance, mm", "wall s",
+FOLD_HEAD = ["zone grain (g/d)", "fold", "seed", "spheres", "theta_min, deg", "closing distance, mm", "end force, N",
+             "wall s",
              "particle-steps/s (drive)", "load 1 min, start / end", "spheres lost"]
 
 
