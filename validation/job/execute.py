@@ -39,6 +39,7 @@ class _Progress:
             wall = entry.get("wall_s")
             print(f"validation: [{self.done}/{self.total}] {scene.name}: {entry['status']}"
                   + (f" ({wall:.1f} s{', cached' if entry.get('cached') else ''})" if wall is not None else "")
+                  + (f", reused {', '.join(entry['reused'])} (records.cache)" if entry.get("reused") else "")
                   + (f", about {self.left_s / max(1, jobs):.0f} s left" if self.done < self.total else "")
                   + f", {time.monotonic() - self.t0:.0f} s elapsed", file=sys.stderr, flush=True)
 

@@ -2,14 +2,12 @@
 metrics (everything its gates and the report read).  The registry KINDS is the one place a kind is named."""
 from __future__ import annotations
 
-import math
 import time
 from pathlib import Path
 
 import pandas as pd
 
 from rft_model.calibrate import PAPER_RT_45FJ
-from rft_model.workmap import PAPER_OPTIMUM_60MM_DEG
 from validation.analysis import against, dem_facts, pareto
 from validation.analysis.fidelities import compare_burrow, compare_drag
 from validation.records import dem_archive
@@ -26,47 +24,17 @@ RUNNERS = {("foot-drag", "rft"): runners.rft_drag, ("foot-drag", "dem"): runners
            ("burrow", "rft"): runners.rft_burrow, ("burrow", "fmu"): runners.fmu_burrow}
 
 
-def _finite(v):
-    return v if isinstance(v, (int, float)) and math.isfinite(v) else None
-
-
 def rft_predictions(scene: Scene, out_dir: Path, progress: bool) -> dict:
     """The RFT fidelity's predictions for the published scenes (work map, stage forces, translation
-    ratios, the mobilisation calibration) as CSVs in out_dir; returns their figures (the scene's metrics)."""
+    ratios, the mobilisation calibration) as CSVs in out_dir; returns their figures (the scene's metrics).
+    They depend only on the code and the calibration: read from the one cache while neither changed
+    (studies.rft_predictions.scene), the original computation's wall time kept beside this run's."""
     t0 = time.perf_counter()
-    tables = {}
-    grid, opt, wm = rp.work_map_table()
-    tables["workmap_grid"], tables["workmap_optimum"] = grid, opt
-    tables["stage_forces"] = rp.stage_force_table()
-    tables["translation_ratios"] = rt = rp.translation_ratio_table()
-    pred = rp.prediction_table(rt)
-    tables["prediction"] = rp.prediction_frame(pred)
-    tables["effects_45FJ"] = rp.effects_table(rt, pred)
-    tables["mobilisation_calibration"] = cal = rp.mobilisation_calibration()
-    tables["trajectory_45FJ_100mm"] = rp.trajectory_table()
-    kin, kin_meta = rp.kinematics_check()
-    tables["designs"] = kin
-    for name, df in tables.items():
-        df.to_csv(out_dir / f"{name}.csv", index=False)
-    ratios = {f"{r.design}_{r.stroke_mm:.0f}mm_dm{r.mobilisation_mm:.0f}mm": float(r.translation_ratio)
-              for r in rt.itertuples()}
-    # differences from the published points, each published number read from its one home
-    diff = {"optimum_theta_max_60mm_deg": wm["optimal_theta_max_at_60mm_deg"] - PAPER_OPTIMUM_60MM_DEG,
-            "stroke_60_beats_45_mm": wm["stroke_where_60_beats_45_mm"] - wm["paper_stroke_where_60_beats_45_mm"]}
-    for s_m, paper in sorted(PAPER_RT_45FJ.items()):
-        diff[f"RT_45FJ_{s_m * 1e3:.0f}mm_rigid_plastic"] = ratios[f"45-FJ_{s_m * 1e3:.0f}mm_dm0mm"] - paper
-    calib = {f"{r.stroke_mm:.0f}mm": _finite(float(r.mobilisation_mm_reproducing_it)) for r in cal.itertuples()}
-    return {"scene": "rft_predictions", "kind": "rft-predictions", "work_map": wm, "kinematics": kin_meta,
-            "published": rp.PUBLISHED, "translation_ratio": ratios, "minus_published": diff,
-            "mobilisation_mm_reproducing_published": calib,
-            "published_points": against.rft_predictions_block(wm, ratios),
-            "published_checks": against.rft_orderings(rt, opt),
-            "prediction_table": {k: pred[k] for k in ("calibration", "orderings", "minus_published_points",
-                                                     "mobilisation_mm", "compliance_band_n_per_m", "laws")}
-                                | {"rows": {f"{r['design']}_{r['stroke_mm']:.0f}mm": r for r in pred["rows"]},
-                                   "seed_distributions": rp.seed_distributions(pred)},
-            "calibration_fit": rp.calibration_fit(),
-            "per_fidelity": {"rft": {"wall_s": time.perf_counter() - t0}}}
+    res, reused = rp.scene()
+    for name, text in res["csv"].items():
+        (out_dir / f"{name}.csv").write_text(text)
+    rft = {"wall_s": time.perf_counter() - t0, "cached": int(reused), "run_wall_s": res["wall_s"]}
+    return {**res["metrics"], "reused": ["rft-predictions"] if reused else [], "per_fidelity": {"rft": rft}}
 
 
 def dem_reference(scene: Scene, out_dir: Path, progress: bool) -> dict:
@@ -80,11 +48,11 @@ def dem_reference(scene: Scene, out_dir: Path, progress: bool) -> dict:
     summary = dem_archive.summarise(dem_archive.ARCHIVE_DIR)
     write_json(out_dir / "dem_reference_summary.json", summary)
     write_json(out_dir / "dem_reference_theta.json", dem_reference_study.theta_histories(summary))
-    check = dem_check.result()
+    check, reused = dem_check.result_reused()
     write_json(out_dir / "dem_check.json", check)
     metrics = dem_facts.harness_metrics(summary)
     run_wall = sum(r["provenance"]["wall_s"] for c in summary["cases"] for r in c["runs"])
-    metrics.update(scene="dem_reference", kind="dem-reference",
+    metrics.update(scene="dem_reference", kind="dem-reference", reused=["dem-check"] if reused else [],
                    dem_check={"status": check["analysis"]["status"], "case": check["analysis"].get("case"),
                               "seeds": len(check["analysis"].get("seeds", [])),
                               "mean_abs_force_E_N": check.get("mean_abs_force_E_N")},

@@ -130,6 +130,9 @@ RECIPES = {
                           "the DEM-calibrated force law fitted to the archived calibration runs"),
     "dem-check": Recipe(("validation.studies.dem_check",), (),
                         "the DEM check of the calibrated law, read off its archived runs (records.cache)"),
+    "rft-predictions": Recipe(("validation.studies.rft_predictions",), (),
+                              "the RFT predictions scene: its tables, the prediction table and its figures "
+                              "(records.cache)"),
 }
 
 

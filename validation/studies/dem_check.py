@@ -243,7 +243,12 @@ def result() -> dict:
     """Everything the report shows of the check, as strict JSON: {"analysis": analyse()} and, once its runs
     are archived, per law the mean |E| of the force (N), the histories of its figure and the kinematics
     sensitivity.  Computed once per state of its inputs and code (records.cache)."""
-    return cache.cached("dem-check", inputs(), _result)
+    return result_reused()[0]
+
+
+def result_reused() -> tuple[dict, bool]:
+    """(result(), True when it was read from the cache rather than computed now)."""
+    return cache.lookup("dem-check", inputs(), _result)
 
 
 README_BLOCK_NAME = "dem-check-table"

@@ -3,11 +3,12 @@ units in the column names.  Everything a report plots is computed here."""
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pandas as pd
 
-from rft_model import prediction
+from rft_model import dem_fit, prediction
 from rft_model.calibrate import PAPER_RT_45FJ, mobilisation_for_ratio
 from rft_model.dem_law import CalibrationMissing, predict
 from rft_model.designs import (
@@ -28,8 +29,10 @@ from rft_model.workmap import (
     optimum_at,
     optimum_theta_max,
 )
+from validation.analysis import against
 from validation.analysis.uncertainty import fit_diagnostics, seed_distribution
-from validation.records import dem_archive
+from validation.paths import CALIBRATION_FILE, DEM_ARCHIVE_RUNS
+from validation.records import cache, dem_archive
 
 #: Published points this fidelity is held against, each with its sentence (rft_model.references; the raw
 #: curves are not published).  Kim et al. 2023.
@@ -122,8 +125,66 @@ def calibration_fit() -> dict:
 
 
 def readme_text() -> str:
-    """README.md's generated block of the prediction table, in full (every cell recomputed)."""
-    return prediction.markdown(prediction_table())
+    """README.md's generated block of the prediction table: scene()'s table (recomputed in full whenever the
+    code or the calibration changed; read from the cache otherwise)."""
+    return prediction.markdown(scene()[0]["prediction_table"])
+
+
+def _finite(v):
+    return v if isinstance(v, (int, float)) and math.isfinite(v) else None
+
+
+def _scene() -> dict:
+    """Every table of the scene as CSV text ({name: text}), the prediction table and the scene's figures,
+    and the wall time it took."""
+    t0 = time.perf_counter()
+    tables = {}
+    grid, opt, wm = work_map_table()
+    tables["workmap_grid"], tables["workmap_optimum"] = grid, opt
+    tables["stage_forces"] = stage_force_table()
+    tables["translation_ratios"] = rt = translation_ratio_table()
+    pred = prediction_table(rt)
+    tables["prediction"] = prediction_frame(pred)
+    tables["effects_45FJ"] = effects_table(rt, pred)
+    tables["mobilisation_calibration"] = cal = mobilisation_calibration()
+    tables["trajectory_45FJ_100mm"] = trajectory_table()
+    kin, kin_meta = kinematics_check()
+    tables["designs"] = kin
+    ratios = {f"{r.design}_{r.stroke_mm:.0f}mm_dm{r.mobilisation_mm:.0f}mm": float(r.translation_ratio)
+              for r in rt.itertuples()}
+    # differences from the published points, each published number read from its one home
+    diff = {"optimum_theta_max_60mm_deg": wm["optimal_theta_max_at_60mm_deg"] - PAPER_OPTIMUM_60MM_DEG,
+            "stroke_60_beats_45_mm": wm["stroke_where_60_beats_45_mm"] - wm["paper_stroke_where_60_beats_45_mm"]}
+    for s_m, paper in sorted(PAPER_RT_45FJ.items()):
+        diff[f"RT_45FJ_{s_m * 1e3:.0f}mm_rigid_plastic"] = ratios[f"45-FJ_{s_m * 1e3:.0f}mm_dm0mm"] - paper
+    calib = {f"{r.stroke_mm:.0f}mm": _finite(float(r.mobilisation_mm_reproducing_it)) for r in cal.itertuples()}
+    metrics = {"scene": "rft_predictions", "kind": "rft-predictions", "work_map": wm, "kinematics": kin_meta,
+               "published": PUBLISHED, "translation_ratio": ratios, "minus_published": diff,
+               "mobilisation_mm_reproducing_published": calib,
+               "published_points": against.rft_predictions_block(wm, ratios),
+               "published_checks": against.rft_orderings(rt, opt),
+               "prediction_table": {k: pred[k] for k in ("calibration", "orderings", "minus_published_points",
+                                                        "mobilisation_mm", "compliance_band_n_per_m", "laws")}
+                                   | {"rows": {f"{r['design']}_{r['stroke_mm']:.0f}mm": r for r in pred["rows"]},
+                                      "seed_distributions": seed_distributions(pred)},
+               "calibration_fit": calibration_fit()}
+    return {"csv": {name: df.to_csv(index=False) for name, df in tables.items()}, "prediction_table": pred,
+            "metrics": metrics, "wall_s": time.perf_counter() - t0}
+
+
+def inputs() -> tuple[list, dict]:
+    """What scene() reads besides its code: the calibration file, and (the calibrated cells' note while it is
+    missing) how many seeds the DEM archive holds for every calibration case."""
+    n = len(dem_fit.complete_seeds(dem_archive.seeds_by_case(DEM_ARCHIVE_RUNS, dem_fit.CALIBRATION_CASES)))
+    return [CALIBRATION_FILE], {"archived_calibration_seeds": n}
+
+
+def scene() -> tuple[dict, bool]:
+    """(_scene()'s value as strict JSON, True when it was read from the one cache rather than computed now):
+    computed once per state of the calibration and of the code that shapes it (records.cache, recipe
+    "rft-predictions")."""
+    files, spec = inputs()
+    return cache.lookup("rft-predictions", files, _scene, spec)
 
 
 def prediction_frame(table: dict) -> pd.DataFrame:
