@@ -7,8 +7,10 @@ coupled burrower's own benchmark (hybrid-test through the harness: the coupled r
 invocation, the same burrower with both pairs RFT in the same FMU) and writes build/bench/bench.json.  A part
 whose benchmark is missing is listed as missing, never filled in.
 
-Also the quick suite's wall time against its budget (QUICK_BUDGET_S; a benchmark, not a test: a machine shared
-with long DEM jobs must not fail the test suite): over the budget, the command exits 1.
+Also the quick suite cold and warm, side by side in one invocation: cold in a fresh copy of the checkout (its
+tracked files and the built FMUs; no result cache, no bed or DEM run cache: a fresh clone after make fmu), then
+warm, the same command again in that copy; each wall time against its budget (QUICK_BUDGET_S; a benchmark, not
+a test: a machine shared with long DEM jobs must not fail the test suite): over a budget, the command exits 1.
 
   python -m validation bench [--build build] [--no-coupled] [--no-quick]
 """
@@ -18,19 +20,22 @@ import argparse
 import json
 import os
 import platform
+import shutil
 import subprocess
+import tempfile
 import sys
 import time
 from pathlib import Path
 
-from validation.paths import REPO
+from validation.paths import FMU_DIR, REPO
 from validation.records.atomic import write_json
 from validation.records.provenance import provenance
 
 PARTS = {"rft_model": "bench/rft.json", "fmu": "fmu/bench.json", "dem": "bench-dem/bench.json",
          "coupled": "bench/coupled.json", "quick": "bench/quick.json"}
-#: The quick suite's wall-time budget on two cores, s (the README's "a few minutes").
-QUICK_BUDGET_S = 300.0
+#: The quick suite's wall-time budgets on two cores, s: cold (a fresh clone) and warm (run again, nothing
+#: changed), issue 25's acceptance.
+QUICK_BUDGET_S = {"cold": 150.0, "warm": 60.0}
 #: The coupled burrower's benchmark scene (tiny bed, two cycles: about half a minute).
 COUPLED_SCENE = "hybrid-test"
 
@@ -63,19 +68,49 @@ def coupled_bench(build: Path) -> Path:
     return path
 
 
+def _fresh_copy(dest: Path) -> Path:
+    """dest holding the checkout's tracked files as they are now and the built FMUs (build/fmu): what a fresh
+    clone holds after make fmu."""
+    files = subprocess.run(["git", "-C", str(REPO), "ls-files", "-z"], capture_output=True, check=True).stdout
+    for rel in filter(None, files.decode().split("\0")):
+        src = REPO / rel
+        if src.is_file():
+            (dest / rel).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dest / rel)
+    shutil.copytree(FMU_DIR, dest / FMU_DIR.relative_to(REPO))
+    return dest
+
+
+def _quick_run(root: Path, out: Path, history: Path) -> dict:
+    t0, c0 = time.monotonic(), os.times()
+    p = subprocess.run([sys.executable, "-m", "validation", "run", "quick", "--out", str(out), "--jobs", "2",
+                        "--history", str(history)], cwd=root, check=False, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.PIPE, text=True)
+    c1 = os.times()
+    reused = sorted({r for e in json.loads((out / "summary.json").read_text())["scenes"].values()
+                     for r in (e.get("reused") or []) + (e.get("cached_fidelities") or [])}) \
+        if (out / "summary.json").exists() else []
+    return {"exit_status": p.returncode, "wall_s": time.monotonic() - t0,
+            "children_cpu_s": (c1.children_user + c1.children_system) - (c0.children_user + c0.children_system),
+            "reused": reused, "load_average_1min_after": os.getloadavg()[0]}
+
+
 def quick_bench(build: Path) -> Path:
-    """Run the quick suite through the harness on two workers and write bench/quick.json: its wall time and
-    whether it is within QUICK_BUDGET_S."""
-    out = build / "bench" / "quick"
+    """Run the quick suite through the harness on two workers, cold then warm in one fresh copy of the
+    checkout (side by side in this one invocation), and write bench/quick.json: each wall time and CPU time,
+    what the warm run reused, warm over cold, and whether each is within its budget."""
     path = build / PARTS["quick"]
     path.unlink(missing_ok=True)
-    t0 = time.monotonic()
-    p = subprocess.run([sys.executable, "-m", "validation", "run", "quick", "--out", str(out), "--jobs", "2",
-                        "--history", str(build / "bench" / "quick-history.sqlite"), "--quiet"], cwd=REPO,
-                       check=False, stdout=subprocess.DEVNULL)
-    wall = time.monotonic() - t0
-    rec = {"suite": "quick", "jobs": 2, "exit_status": p.returncode, "wall_s": wall, "budget_s": QUICK_BUDGET_S,
-           "within_budget": wall < QUICK_BUDGET_S, "load_average_1min": os.getloadavg()[0]}
+    runs = {}
+    with tempfile.TemporaryDirectory(prefix="quick-bench-") as tmp:
+        root = _fresh_copy(Path(tmp) / "checkout")
+        for which in ("cold", "warm"):
+            runs[which] = _quick_run(root, Path(tmp) / which, Path(tmp) / "history.sqlite")
+            runs[which].update(budget_s=QUICK_BUDGET_S[which],
+                               within_budget=runs[which]["wall_s"] <= QUICK_BUDGET_S[which])
+    rec = {"suite": "quick", "jobs": 2, **runs, "warm_over_cold": runs["warm"]["wall_s"] / runs["cold"]["wall_s"],
+           "wall_s": runs["warm"]["wall_s"], "within_budget": all(r["within_budget"] for r in runs.values()),
+           "exit_status": max(r["exit_status"] for r in runs.values()), "load_average_1min": os.getloadavg()[0]}
     write_json(path, rec)
     return path
 
@@ -122,8 +157,16 @@ def collect(build: Path) -> dict:
     coupled = out["parts"].get("coupled") or {}
     headline.update({k: coupled.get(k) for k in ("coupled_s_per_simulated_s", "rft_only_s_per_simulated_s",
                                                   "coupled_over_rft_only", "master_share_of_coupled_wall")})
+    cal = (rft or {}).get("calibrated_prediction_45FJ_100mm") or {}
+    headline.update(calibrated_prediction_45FJ_100mm_s=cal.get("wall_s"),
+                    paper_law_burrow_45FJ_100mm_s=cal.get("paper_law_burrow_wall_s"),
+                    calibrated_over_paper_law=cal.get("ratio_to_paper_law"),
+                    calibrated_speedup_over_before_vectorising=cal.get("speedup_over_before"))
     quick = out["parts"].get("quick") or {}
-    headline.update(quick_suite_wall_s=quick.get("wall_s"), quick_suite_within_budget=quick.get("within_budget"))
+    headline.update(quick_suite_cold_wall_s=(quick.get("cold") or {}).get("wall_s"),
+                    quick_suite_warm_wall_s=(quick.get("warm") or {}).get("wall_s"),
+                    quick_suite_warm_over_cold=quick.get("warm_over_cold"),
+                    quick_suite_within_budget=quick.get("within_budget"))
     out["headline"] = headline
     return out
 
@@ -151,11 +194,11 @@ def main(argv=None) -> int:
         print("missing: " + "; ".join(rec["missing"]), file=sys.stderr)
     print(path)
     quick = rec["parts"].get("quick")
-    if quick and not quick["within_budget"]:
-        print(f"quick suite: {quick['wall_s']:.0f} s, over its budget of {quick['budget_s']:.0f} s "
-              f"(load {quick['load_average_1min']:.1f})", file=sys.stderr)
-        return 1
-    return 0
+    over = [w for w in ("cold", "warm") if quick and w in quick and not quick[w]["within_budget"]]
+    for w in over:
+        print(f"quick suite {w}: {quick[w]['wall_s']:.0f} s, over its budget of {quick[w]['budget_s']:.0f} s "
+              f"(load {quick[w]['load_average_1min_after']:.1f})", file=sys.stderr)
+    return 1 if over else 0
 
 
 if __name__ == "__main__":
