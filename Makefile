@@ -34,8 +34,11 @@ SUITE  ?= quick
 validate: setup fmu $(VALIDATE_DEPS)
 	$(VPY) -m validation run $(SUITE) --out $(OUT)
 
+# make test: every test, on TEST_WORKERS workers (pytest-xdist; tests/conftest.py keeps the tests that share a
+# fixture, and so a LIGGGHTS folder, on one worker); TEST_WORKERS=0 runs them in this one process
+TEST_WORKERS ?= 2
 test: setup $(TEST_DEPS)
-	$(VPY) -m pytest -q -rfEs $(PYTEST_ARGS)
+	$(VPY) -m pytest -q -rfEs -n $(TEST_WORKERS) --dist loadgroup $(PYTEST_ARGS)
 
 bench: setup $(BENCH_DEPS)
 	$(VPY) -m rft_model.bench --out build/bench/rft.json

@@ -15,7 +15,7 @@ LEGS_M = (0.012, 0.024, 0.006)
 
 
 @pytest.fixture(scope="module")
-def locked(tmp_path_factory):
+def locked(tmp_path_factory, tiny_bed):
     scene = replace(TINY_SCENE, legs_m=LEGS_M, hinge_locked=True, theta_start_deg=25.0)
     return run_scene(scene, TINY_BED, tmp_path_factory.mktemp("legs"), progress=False)
 

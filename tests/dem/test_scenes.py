@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from validation.analysis import compare as analysis
-from validation.run.liggghts import ensure_bed, run_scene
+from validation.run.liggghts import run_scene
 from validation.spec.dem import TINY_BED
 from validation.spec.plans import shipped_dem_scene
 
@@ -28,8 +28,7 @@ INERTIAL_STROKE_M = 0.010
 
 
 @pytest.fixture(scope="session")
-def tiny_runs(tmp_path_factory):
-    ensure_bed(TINY_BED, timeout_s=300)
+def tiny_runs(tmp_path_factory, tiny_bed):          # tests/conftest.py: the bed, poured once
     out = tmp_path_factory.mktemp("dem")
     scenes = {
         "reversal": TINY_SCENE,
