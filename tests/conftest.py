@@ -77,6 +77,7 @@ def _wide_fixtures(item) -> set[str]:
     return out
 
 
+@pytest.hookimpl(tryfirst=True)          # before any plugin reads the marks (xdist before 3.9 did, here)
 def pytest_collection_modifyitems(config, items):
     """Each set of tests linked by a shared fixture of wider scope becomes one xdist_group (the group of a test
     that shares none is its own, so xdist spreads it freely)."""
