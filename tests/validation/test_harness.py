@@ -463,3 +463,29 @@ def test_dask_local_cluster_gives_the_same_figures_as_a_local_run(quick, tmp_pat
         assert [g["observed"] for g in remote[n]["gates"]] == [g["observed"] for g in local[n]["gates"]]
         assert remote[n]["metrics"].get("comparison") == local[n]["metrics"].get("comparison")
         assert (tmp_path / "d" / "scenes" / n / "figure.png").exists()
+
+
+def test_a_warm_run_reuses_the_predictions_and_the_dem_check_and_says_so(quick, tmp_path):
+    """After the quick run, the RFT predictions and the DEM check depend on nothing that changed: a second
+    run reads both from the one cache (records.cache), says so on its progress line and in summary.json, and
+    writes the same tables and figures."""
+    base, p, _ = quick
+    assert p.returncode == 0
+    names = ["rft_predictions", "dem_reference"]
+    run = _cli("run", *names, "--out", tmp_path / "o", "--history", tmp_path / "h.sqlite")
+    assert run.returncode == 0, run.stderr
+    first, again = _summary(base / "out")["scenes"], _summary(tmp_path / "o")["scenes"]
+    for n, reused in zip(names, (["rft-predictions"], ["dem-check"])):
+        assert again[n]["reused"] == reused
+        assert f"{n}: " in run.stderr and f"reused {reused[0]} (records.cache)" in run.stderr
+        assert [g["observed"] for g in again[n]["gates"]] == [g["observed"] for g in first[n]["gates"]]
+    e = again["rft_predictions"]
+    assert e["cached_fidelities"] == ["rft"]
+    original = first["rft_predictions"]["metrics"]["per_fidelity"]["rft"]["run_wall_s"]
+    assert e["metrics"]["per_fidelity"]["rft"]["run_wall_s"] == original         # the computation's, kept
+    tables = sorted((base / "out" / "scenes" / "rft_predictions").glob("*.csv"))
+    assert len(tables) == 9
+    for t in tables:
+        assert (tmp_path / "o" / "scenes" / "rft_predictions" / t.name).read_bytes() == t.read_bytes(), t.name
+    check = json.loads((tmp_path / "o" / "scenes" / "dem_reference" / "dem_check.json").read_text())
+    assert check == json.loads((base / "out" / "scenes" / "dem_reference" / "dem_check.json").read_text())
