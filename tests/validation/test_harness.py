@@ -481,7 +481,7 @@ def test_a_warm_run_reuses_the_predictions_and_the_dem_check_and_says_so(quick, 
     assert run.returncode == 0, run.stderr
     first, again = _summary(base / "out")["scenes"], _summary(tmp_path / "o")["scenes"]
     for n, reused in zip(names, (["rft-predictions"], ["dem-check"])):
-        assert again[n]["reused"] == reused
+        assert again[n]["reused_results"] == reused
         assert f"{n}: " in run.stderr and f"reused {reused[0]} (records.cache)" in run.stderr
         assert [g["observed"] for g in again[n]["gates"]] == [g["observed"] for g in first[n]["gates"]]
     e = again["rft_predictions"]

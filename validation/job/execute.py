@@ -98,7 +98,7 @@ class _Progress:
             wall = entry.get("wall_s")
             self._say(f"validation: [{self.done}/{self.total}] {scene.name}: {entry['status']}"
                       + (f" ({wall:.1f} s{', cached' if entry.get('cached') else ''})" if wall is not None else "")
-                      + (f", reused {', '.join(entry['reused'])} (records.cache)" if entry.get("reused") else "")
+                      + (f", reused {', '.join(entry['reused_results'])} (records.cache)" if entry.get("reused_results") else "")
                       + (f", about {self.left_s(now):.0f} s left" if self.done < self.total else "")
                       + f", {now - self.t0:.0f} s elapsed")
 

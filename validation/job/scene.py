@@ -38,7 +38,7 @@ def scene_entry(scene: Scene, folder: Path, progress: bool = True, fresh: bool =
     else:
         runs = metrics.get("per_fidelity", {})
         cached = {f: r for f, r in runs.items() if r.get("cached")}
-        entry.update(metrics=json_safe(metrics), cached=bool(cached), reused=list(metrics.get("reused", [])))
+        entry.update(metrics=json_safe(metrics), cached=bool(cached), reused_results=list(metrics.get("reused", [])))
         if cached:
             entry["cached_fidelities"] = sorted(cached)
             entry["cached_run_wall_s"] = {f: r.get("run_wall_s") for f, r in cached.items()}

@@ -88,7 +88,7 @@ def _quick_run(root: Path, out: Path, history: Path) -> dict:
                        stderr=subprocess.PIPE, text=True)
     c1 = os.times()
     reused = sorted({r for e in json.loads((out / "summary.json").read_text())["scenes"].values()
-                     for r in (e.get("reused") or []) + (e.get("cached_fidelities") or [])}) \
+                     for r in (e.get("reused_results") or []) + (e.get("cached_fidelities") or [])}) \
         if (out / "summary.json").exists() else []
     return {"exit_status": p.returncode, "wall_s": time.monotonic() - t0,
             "children_cpu_s": (c1.children_user + c1.children_system) - (c0.children_user + c0.children_system),
