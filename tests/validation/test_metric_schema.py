@@ -20,6 +20,8 @@ REPO = Path(__file__).resolve().parents[2]
 #: Patterns the quick suite does not write, each with the reason (every other one must be written).
 NOT_IN_QUICK = {
     "rft-predictions": {"calibration_fit.note": "written only while no calibration is fitted"},
+    "dem-reference": {"per_fidelity.{fidelity}.run_commit": "null while no archived run's provenance holds a commit "
+                                                           "(today's archived runs record none)"},
 }
 QUICK_KINDS = ("foot-drag", "burrow", "rft-predictions", "dem-reference")
 
