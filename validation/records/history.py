@@ -18,6 +18,7 @@ from pathlib import Path
 
 from validation.analysis.metrics import lookup, tolerance
 from validation.paths import HISTORY_DB
+from validation.records.folders import unwritable_ancestor
 from validation.records.provenance import provenance
 
 DEFAULT_DB = HISTORY_DB
@@ -109,10 +110,8 @@ def check_db(db: Path) -> Path:
         if not os.access(db, os.R_OK | os.W_OK):
             raise ValueError(f"--history {str(db)!r} is not readable and writable")
         return db
-    ancestor = db.parent
-    while not ancestor.exists():
-        ancestor = ancestor.parent
-    if not ancestor.is_dir() or not os.access(ancestor, os.W_OK | os.X_OK):
+    ancestor = unwritable_ancestor(db)
+    if ancestor is not None:
         raise ValueError(f"--history {str(db)!r}: cannot write in {str(ancestor)!r}")
     return db
 

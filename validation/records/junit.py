@@ -8,11 +8,11 @@ with the verdict, E and u_val as its message (the matrix judges the model, not t
 as the report's matrix does not); the headline is the testsuite's property."""
 from __future__ import annotations
 
-import os
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from validation.records.atomic import write_bytes
+from validation.records.folders import unwritable_ancestor
 
 
 def _num(x) -> str:
@@ -132,10 +132,8 @@ def check_target(path: Path) -> Path:
     path = Path(path)
     if path.is_dir():
         raise ValueError(f"--junit {str(path)!r} is a folder; give a file")
-    ancestor = path.parent
-    while not ancestor.exists():
-        ancestor = ancestor.parent
-    if not ancestor.is_dir() or not os.access(ancestor, os.W_OK | os.X_OK):
+    ancestor = unwritable_ancestor(path)
+    if ancestor is not None:
         raise ValueError(f"--junit {str(path)!r}: cannot write in {str(ancestor)!r}")
     return path
 

@@ -15,6 +15,7 @@ import shutil
 from pathlib import Path
 
 from validation.paths import REPO
+from validation.records.folders import unwritable_ancestor
 
 MARKER = ".burrower-validation"
 #: The output folder's mode: everyone may read it, only its owner write.
@@ -50,10 +51,8 @@ def check_out(out: Path) -> Path:
         raise OutputError(f"--out {given!r} is the checkout or holds it; give a new or empty subfolder")
     if REPO / ".git" in (res, *res.parents):
         raise OutputError(f"--out {given!r} is inside the checkout's .git")
-    ancestor = res.parent
-    while not ancestor.exists():
-        ancestor = ancestor.parent
-    if not ancestor.is_dir() or not os.access(ancestor, os.W_OK | os.X_OK):
+    ancestor = unwritable_ancestor(res)
+    if ancestor is not None:
         raise OutputError(f"--out {given!r}: cannot write in {str(ancestor)!r}")
     if not res.exists():
         return res
