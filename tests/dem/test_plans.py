@@ -108,7 +108,7 @@ def test_a_scene_file_difference_must_say_why(plan_dir):
 
 
 def test_an_unknown_plan_names_the_shipped_ones():
-    with pytest.raises(ValueError, match=r"^plan must be one of all, calibration, check, fold-study, reference, studies, tiny; "
+    with pytest.raises(ValueError, match=r"^plan must be one of all, calibration, check, fold-study, reference, sensitivity-study, studies, tiny; "
                                          r"got 'nope'$"):
         plans.load_plan("nope")
 

@@ -54,7 +54,8 @@ class Case:
     """One DEM case of the reference set or of a study: a foot scene on a bed recipe, run for several seeds.
 
     ``study``: "reference", "gap" (theta_min against the gap-to-grain ratio), "fold" (theta_min against the
-    margin-to-grain ratio with the fold closed, beside its open-slot control), "grain" (resolution), "cost"
+    margin-to-grain ratio with the fold closed, beside its open-slot control), "sensitivity" (the closed fold's
+    facts against the hinge's damping and rate cap and the grain-foot friction), "grain" (resolution), "cost"
     (each cost-cutting effect against the full bed), "ladder" (the cost ladder's settings), "calibration" (the
     reversal physics the calibrated law is fitted to), "check" (the calibrated law's DEM check) or "tiny" (the
     test configuration)."""
@@ -134,7 +135,7 @@ def graded_bed(bed: BedSpec, scene: FootScene, zone_grain_d_m: float, margin_m: 
 # ---- the plans as data: validation/plans/*.json, read and checked whole by one loader -------------------
 
 #: The studies a case may belong to (Case says what each is); validation/plans/README.md describes the keys.
-STUDIES = ("reference", "gap", "fold", "cost", "grain", "ladder", "calibration", "check", "tiny")
+STUDIES = ("reference", "gap", "fold", "sensitivity", "cost", "grain", "ladder", "calibration", "check", "tiny")
 #: The bed recipes of a case: buried_bed at its grain, the paper's box ("2 mm" read as the radius), the tiny bed.
 BEDS = ("buried", "paper-reading", "tiny")
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,79}$")
@@ -148,9 +149,12 @@ _SCENE_OVERRIDES = {"stroke_mm": ("stroke_m", "mm", 1.0, 1000.0), "speed_mm_s": 
                     "theta_start_deg": ("theta_start_deg", "number", 0.0, 90.0),
                     "hinge": ("hinge", "choice", HINGES, None), "steps_per_call": ("steps_per_call", "int", 1, 1000),
                     "hinge_locked": ("hinge_locked", "bool", None, None),
-                    "fold": ("fold", "choice", FOLDS, None)}
+                    "fold": ("fold", "choice", FOLDS, None),
+                    "hinge_damping_Nms": ("hinge_damping_Nms", "number", 1e-6, 1.0),
+                    "omega_cap_rad_s": ("omega_cap_rad_s", "number", 0.01, 100.0)}
 #: A bed override; a cut box keeps the bed's depth, so its sphere count follows the footprint.
 _BED_OVERRIDES = {"dt_fraction": ("dt_fraction", "number", 0.01, DEM_BED.max_time_step_fraction_of_rayleigh),
+                  "friction_foot": ("friction_foot", "number", 0.0, 2.0),
                   "box_x_mm": ("box_x_m", "mm", 20.0, 1000.0), "box_y_mm": ("box_y_m", "mm", 20.0, 1000.0)}
 _PLAN_KEYS = {"description", "cases", "include", "study_order", "build_first", "build_first_why", "motion",
               "also_summarised", "also_summarised_why"}
