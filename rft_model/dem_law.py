@@ -160,9 +160,10 @@ def predict(design, stroke_m: float, period_s: float, compliance_n_per_m: float 
     parameters over sqrt(n)."""
     cal = calibration if calibration is not None else load_calibration()
     central, per_seed = law_sets(cal, design)
-    run = lambda law: burrow(design, stroke_m, period_s, law=law, compliance_n_per_m=compliance_n_per_m)
-    res = run(central)
-    seeds = [run(law) for law in per_seed]
+    run = lambda law, trajectory: burrow(design, stroke_m, period_s, law=law, compliance_n_per_m=compliance_n_per_m,
+                                         trajectory=trajectory)
+    res = run(central, True)
+    seeds = [run(law, False) for law in per_seed]            # their R_T only: no trajectories
     rt = np.array([r.translation_ratio for r in seeds])
     pw = np.array([r.translation_ratio_paper_window for r in seeds])
     n = len(seeds)

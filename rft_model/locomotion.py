@@ -155,12 +155,14 @@ class Burrower:
         else:
             self.sf, self.sr, self.force = split_compliant(self.hf, self.hr, self.u, self.k_s, self.F_start)
 
-    def sweep(self, ext_m) -> np.ndarray | None:
+    def sweep(self, ext_m, rows: bool = True) -> np.ndarray | None:
         """``move_to`` each extension of ext_m in turn, all at once where the law splits arrays of travel
         (its ``split_many``, and its half-strokes' ``rows_many``: theta, force and work at arrays of
         displacement; rigid pairs, a running half-stroke, ext_m monotone in its direction): returns the
         rows (extension, x_front, x_rear, theta_front, theta_rear, force_front, force_rear, force, work)
-        after each, or None (nothing done: call move_to)."""
+        after each, or None (nothing done: call move_to).  rows=False: the state after the last extension
+        only (the split is exact, so it does not depend on the ones before; the travel is summed as
+        move_to sums it), and an empty array of rows."""
         split_many = getattr(self.law, "split_many", None)
         ext = np.asarray(ext_m, dtype=float)
         if split_many is None or self.k_s is not None or self.hf is None or ext.size == 0:
@@ -169,16 +171,19 @@ class Burrower:
         if not np.isfinite(ext).all() or (du * self.sign < 0.0).any():
             return None
         u = np.cumsum(np.concatenate([[self.u], np.abs(du)]))[1:]    # as move_to adds them, one by one
-        sf, sr, F = split_many(self.hf, self.hr, u)
-        (th_f, f_f, w_f), (th_r, f_r, w_r) = self.hf.rows_many(sf), self.hr.rows_many(sr)
-        rows = np.column_stack([ext, self.xf0 + self.sign * sf, self.xr0 - self.sign * sr, th_f, th_r, f_f, f_r,
-                                F, self.work0 + w_f + w_r])
+        sf, sr, F = split_many(self.hf, self.hr, u if rows else u[-1:])
+        if rows:
+            (th_f, f_f, w_f), (th_r, f_r, w_r) = self.hf.rows_many(sf), self.hr.rows_many(sr)
+            out = np.column_stack([ext, self.xf0 + self.sign * sf, self.xr0 - self.sign * sr, th_f, th_r, f_f,
+                                   f_r, F, self.work0 + w_f + w_r])
+        else:
+            out = np.empty((0, 9))
         if self._cyc is not None:
             x0, w0, lo, hi = self._cyc
             self._cyc = (x0, w0, min(lo, float(ext.min())), max(hi, float(ext.max())))
         self.ext, self.u = float(ext[-1]), float(u[-1])
         self.sf, self.sr, self.force = float(sf[-1]), float(sr[-1]), float(F[-1])
-        return rows
+        return out
 
     def set_external_force(self, pair: str, force_N: float):
         """Change the external force of pair "front" or "rear" (law: a PerPairLaw where that pair is
@@ -316,7 +321,7 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
            n_cycles: int | None = None, max_cycles: int = 500, periodic_tol: float = 1e-10,
            samples_per_half: int = 50, orientation: int = +1, law=None, waveform: str = "triangle",
            front_force_N: float | None = None, rear_force_N: float | None = None,
-           compliance_n_per_m: float | None = None) -> BurrowResult:
+           compliance_n_per_m: float | None = None, trajectory: bool = True) -> BurrowResult:
     """Run the quasi-static burrower with the paper's triangle drive until its cycle repeats.
 
     The actuator follows a triangle wave (the switched DC actuator of Sec. 2.2): extension by the
@@ -330,6 +335,8 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
     puts a series spring behind each pair (``split_compliant``); law picks the pair law (default: the
     paper's RFT, ``RftPairLaw``; e.g. ``rft_model.dem_law.DemCalibratedLaw``).
     Samples are taken at samples_per_half equal fractions of each half period (t = k T / (2 n)).
+    trajectory=False keeps the cycles and R_T only (the result's sample arrays are empty): the same cycles,
+    with the split solved at each half-stroke's end alone where the law sweeps (``Burrower.sweep``).
     """
     _check_positive("stroke_m", stroke_m, 10.0, "m")
     _check_positive("period_s", period_s, 1e6, "s")
@@ -354,19 +361,22 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
                 exts = [stroke_m * j / n if sign > 0 else stroke_m * (n - j) / n for j in range(1, n + 1)]
             else:
                 exts = [extension_at(waveform, stroke_m, sign, j / n) for j in range(1, n + 1)]
-            t = [period_s * (2 * k + half + j / n) / 2 for j in range(1, n + 1)]
-            rows = b.sweep(exts)              # the whole half-stroke at once, if the law can
+            rows = b.sweep(exts, rows=trajectory)    # the whole half-stroke at once, if the law can
             if rows is None:
                 rows = []
                 for ext in exts:
                     b.move_to(ext)
-                    rows.append((b.ext, b.x_front, b.x_rear, b.theta_front, b.theta_rear, b.force_front,
-                                 b.force_rear, b.force, b.work))
-            blocks.append(np.column_stack([t, rows]))
-            counts += [len(b.cycles)] * n
-            ratios += [b.translation_ratio] * n
+                    if trajectory:
+                        rows.append((b.ext, b.x_front, b.x_rear, b.theta_front, b.theta_rear, b.force_front,
+                                     b.force_rear, b.force, b.work))
+            if trajectory:
+                t = [period_s * (2 * k + half + j / n) / 2 for j in range(1, n + 1)]
+                blocks.append(np.column_stack([t, rows]))
+                counts += [len(b.cycles)] * n
+                ratios += [b.translation_ratio] * n
         b.begin_half(+1)                      # closes the cycle at the turning point t = (k+1) T
-        counts[-1], ratios[-1] = len(b.cycles), b.translation_ratio
+        if trajectory:
+            counts[-1], ratios[-1] = len(b.cycles), b.translation_ratio
         cyc = b.cycles[-1]
         cur = (cyc["displacement_m"], b.front.theta, b.rear.theta)
         if prev is not None and periodic_at is None:
@@ -377,7 +387,9 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
                 if n_cycles is None:
                     break
         prev = cur
-    a = np.vstack(blocks)
+    a = np.vstack(blocks) if trajectory else np.empty((0, 10))
+    if not trajectory:
+        counts, ratios = [], []
     res = BurrowResult(design.name, stroke_m, period_s, mobilisation_m, *a.T, cycles=b.cycles,
                        cycles_to_periodic=periodic_at, translation_ratio=b.translation_ratio,
                        cycle_count=np.array(counts), last_cycle_translation_ratio=np.array(ratios),
