@@ -120,6 +120,8 @@ class DemCalibratedLaw:
     def __init__(self, design, params: DemLawParameters):
         self.design, self.params = design, params
         self.kin = design.kinematics()
+        #: the kinematics' saturation angle and displacement, computed once (every anchoring table starts from them)
+        self.theta_sat, self.x_sat = self.kin.theta_sat, self.kin.x_sat
         self._recent: dict = {}
 
     def start(self, state: PairState, direction: int, orientation: int) -> "TabulatedHalfStroke":

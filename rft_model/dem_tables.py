@@ -49,6 +49,32 @@ def _linspace(start: float, stop: float, num: int) -> np.ndarray:
     return y
 
 
+def _clip(x, lo, hi):
+    """np.clip(x, lo, hi): the same values (NaN stays NaN), without its set-up."""
+    return np.minimum(np.maximum(x, lo), hi)
+
+
+#: The displacements at which a closing half-stroke looks for the closing limit (0.01 m doubled while < 10 m).
+_DOUBLINGS = 0.01 * 2.0 ** np.arange(11)
+
+
+def _opened_fns(kin, th0: float, sat: float, x_sat: float, x0: float):
+    """``kin.opened_fn(th0)`` on arrays and on one float, from the kinematics' constants computed once
+    (sat = theta_sat, x_sat) and x0 = x_open(th0): the same operations (a test holds them equal)."""
+    if th0 >= sat:
+        return (lambda s: np.full_like(s, th0)), (lambda s: th0)
+    O1, O2, O3 = kin.O
+
+    def on_arrays(s):
+        x = np.minimum(x0 + s, x_sat)
+        return np.minimum(sat, O1 * x * x + O2 * x + O3)
+
+    def on_one(s):
+        x = min(x0 + s, x_sat)
+        return min(sat, O1 * x * x + O2 * x + O3)
+    return on_arrays, on_one
+
+
 def _grid(s_a: float, s_main: float, kinks: list) -> np.ndarray:
     """The table's nodes: np.unique of the two linspaces and the kinks, without sorting what is sorted."""
     a, b = _linspace(0.0, s_a, GRID_NODES), _linspace(s_a, s_main, TAIL_NODES)
@@ -76,16 +102,17 @@ class TabulatedHalfStroke:
         c0, c1 = P.anchor_N if mode == ANCHOR else P.penetrate_N
         self._kin = kin
         if mode == ANCHOR:       # theta(s): kin.opened(th0, s) (kin.closed), on arrays and on one float
-            self._theta, theta1 = kin.opened_fn(th0, arrays=True), kin.opened_fn(th0)
-            s_kin = kin.opening_distance_to(th0, kin.theta_sat) if th0 < kin.theta_sat else 0.0
+            sat, x_sat = law.theta_sat, law.x_sat
+            x0 = float(kin.x_open(th0)) if th0 < sat else 0.0
+            self._theta, theta1 = _opened_fns(kin, th0, sat, x_sat, x0)
+            s_kin = x_sat - x0 if th0 < sat else 0.0          # kin.opening_distance_to(th0, sat)
         else:
             self._theta, theta1 = kin.closed_fn(th0, arrays=True), kin.closed_fn(th0)
-            s_kin, th_s = 0.01, theta1(0.01)
+            th, k, s_kin = self._theta(_DOUBLINGS), 0, 0.01   # the closing limit: the angle stops falling
             while s_kin < 10.0:
-                th_2s = theta1(2 * s_kin)
-                if not th_s - th_2s > 1e-12:
+                if not th[k] - th[k + 1] > 1e-12:
                     break
-                s_kin, th_s = 2.0 * s_kin, th_2s
+                s_kin, k = 2.0 * s_kin, k + 1
         R1 = lambda s: max(0.0, float(c0 + c1 * np.sin(theta1(s))))    # P.steady at one displacement
         if st.last_dir != direction:              # a reversal (or the first motion): mobilise afresh
             d = P.mobilisation_length(mode, st.s_since_rev)
@@ -140,7 +167,7 @@ class TabulatedHalfStroke:
         if n:
             M[n:n_new] = np.maximum(M[n:n_new], M[n - 1])
         lo = max(n, 1)
-        seg = 0.5 * np.diff(s[lo - 1:n_new]) * (r[lo:n_new] + r[lo - 1:n_new - 1])
+        seg = 0.5 * (s[lo:n_new] - s[lo - 1:n_new - 1]) * (r[lo:n_new] + r[lo - 1:n_new - 1])     # np.diff
         W[lo:n_new] = np.cumsum(np.concatenate([[W[lo - 1]], seg]))[1:]
         self._n = n_new
 
@@ -329,7 +356,7 @@ def split_tables(hf: TabulatedHalfStroke, hr: TabulatedHalfStroke, u):
         x = np.where(g_lo >= 0.0, lo, hi)
         root = (g_lo < 0.0) & (g_hi > 0.0)
         if root.any():
-            x_root = np.clip(_linear_root(hf.knots(), hr.knots(), ub[root]), lo[root], hi[root])
+            x_root = _clip(_linear_root(hf.knots(), hr.knots(), ub[root]), lo[root], hi[root])
             bad = ~np.isfinite(x_root)            # both envelopes flat at one level: brentq picks a point
             x_root[bad] = [split(hf, hr, float(v))[0] for v in ub[root][bad]]
             x[root] = x_root
@@ -358,10 +385,10 @@ def _linear_root(kf, kr, u):
     sf, ef, sr, er = sf[:n_f], ef[:n_f], sr[:n_r], er[:n_r]
     u_f = sf + np.interp(ef, er, sr)              # the travel at which the split reaches each front knot
     u_r = sr + np.interp(er, ef, sf)              # ... each rear knot
-    k = np.clip(u_f.searchsorted(u, side="right") - 1, 0, n_f - 2)
-    m = np.clip(u_r.searchsorted(u, side="right") - 1, 0, n_r - 2)
+    k = _clip(u_f.searchsorted(u, side="right") - 1, 0, n_f - 2)
+    m = _clip(u_r.searchsorted(u, side="right") - 1, 0, n_r - 2)
     b_f = (ef[k + 1] - ef[k]) / (sf[k + 1] - sf[k])
     b_r = (er[m + 1] - er[m]) / (sr[m + 1] - sr[m])
     with np.errstate(divide="ignore", invalid="ignore"):
         x = (er[m] - ef[k] + b_f * sf[k] + b_r * (u - sr[m])) / (b_f + b_r)
-    return np.clip(x, sf[k], sf[k + 1])
+    return _clip(x, sf[k], sf[k + 1])
