@@ -75,6 +75,17 @@ def _opened_fns(kin, th0: float, sat: float, x_sat: float, x0: float):
     return on_arrays, on_one
 
 
+def closing_limit(theta_on_arrays) -> float:
+    """Where a closing half-stroke's angle stops falling: 0.01 m doubled while the angle at twice it is more
+    than 1e-12 rad lower (and it is < 10 m); theta_on_arrays at all the doublings at once."""
+    th, k, s_kin = theta_on_arrays(_DOUBLINGS), 0, 0.01
+    while s_kin < 10.0:
+        if not th[k] - th[k + 1] > 1e-12:
+            break
+        s_kin, k = 2.0 * s_kin, k + 1
+    return s_kin
+
+
 def _grid(s_a: float, s_main: float, kinks: list) -> np.ndarray:
     """The table's nodes: np.unique of the two linspaces and the kinks, without sorting what is sorted."""
     a, b = _linspace(0.0, s_a, GRID_NODES), _linspace(s_a, s_main, TAIL_NODES)
@@ -108,11 +119,7 @@ class TabulatedHalfStroke:
             s_kin = x_sat - x0 if th0 < sat else 0.0          # kin.opening_distance_to(th0, sat)
         else:
             self._theta, theta1 = kin.closed_fn(th0, arrays=True), kin.closed_fn(th0)
-            th, k, s_kin = self._theta(_DOUBLINGS), 0, 0.01   # the closing limit: the angle stops falling
-            while s_kin < 10.0:
-                if not th[k] - th[k + 1] > 1e-12:
-                    break
-                s_kin, k = 2.0 * s_kin, k + 1
+            s_kin = closing_limit(self._theta)
         R1 = lambda s: max(0.0, float(c0 + c1 * np.sin(theta1(s))))    # P.steady at one displacement
         if st.last_dir != direction:              # a reversal (or the first motion): mobilise afresh
             d = P.mobilisation_length(mode, st.s_since_rev)

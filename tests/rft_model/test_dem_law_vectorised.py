@@ -118,3 +118,21 @@ def test_kinematics_functions_equal_opened_and_closed():
             one = fn(th0)
             assert all(one(float(x)) == float(ref(th0, float(x))) for x in s[::37])
     assert math.isfinite(kin.theta_sat)
+
+
+def test_the_tables_angle_functions_and_closing_limit_equal_the_kinematics():
+    """The anchoring table's angle functions (the saturation computed once per law) equal kin.opened_fn, and
+    the closing limit found on one array equals the search on floats (0.01 m doubled while the angle falls)."""
+    kin, law = D45.kinematics(), _law("nominal")
+    s = np.linspace(0.0, 0.3, 997)
+    for th0 in (kin.theta_min - 0.01, kin.theta_min, 0.4, 0.8, kin.theta_sat, kin.theta_sat + 0.1):
+        x0 = float(kin.x_open(th0)) if th0 < law.theta_sat else 0.0
+        arr, one = dem_tables._opened_fns(kin, th0, law.theta_sat, law.x_sat, x0)
+        assert np.array_equal(arr(s), kin.opened_fn(th0, arrays=True)(s))
+        assert all(one(float(x)) == kin.opened_fn(th0)(float(x)) for x in s[::37])
+        closed = kin.closed_fn(th0)
+        s_kin, th_s = 0.01, closed(0.01)
+        while s_kin < 10.0 and th_s - closed(2 * s_kin) > 1e-12:
+            s_kin, th_s = 2.0 * s_kin, closed(2 * s_kin)
+        assert dem_tables.closing_limit(kin.closed_fn(th0, arrays=True)) == s_kin
+    assert dem_tables.closing_limit(lambda x: 1.0 - x) == 0.01 * 2 ** 10       # falls all the way: 10.24 m
