@@ -32,6 +32,18 @@ _RTOL = 4 * np.finfo(float).eps
 FIRST_NODES, END_NODES, BOUND_RTOL = 64, 8, 1e-9
 
 
+class _EndIndex(dict):
+    """_ENDS[m]: the offsets (0, m - END_NODES - 1, m - END_NODES .. m - 1) from a node n with m = N - n nodes
+    from it to the table's end: [n, e - 1, e .. N - 1] with e = N - END_NODES, built once per m."""
+
+    def __missing__(self, m):
+        v = self[m] = np.array([0, m - END_NODES - 1, *range(m - END_NODES, m)])
+        return v
+
+
+_ENDS = _EndIndex()
+
+
 #: np.arange(num) by num, kept: the same tables' grids are built again and again.
 _ARANGE: dict = {}
 
@@ -86,11 +98,23 @@ def closing_limit(theta_on_arrays) -> float:
     return s_kin
 
 
+#: The two linspaces of the last few (s_a, s_main), read-only, and whether they increase: the closing tables'
+#: are mostly the same ones (s_a = DENSE_TO_M, s_main = the closing limit).
+_BASE: dict = {}
+
+
 def _grid(s_a: float, s_main: float, kinks: list) -> np.ndarray:
     """The table's nodes: np.unique of the two linspaces and the kinks, without sorting what is sorted."""
-    a, b = _linspace(0.0, s_a, GRID_NODES), _linspace(s_a, s_main, TAIL_NODES)
-    s = np.concatenate([a, b[1:]]) if b[-1] > b[0] else a
-    if not (s[1:] > s[:-1]).all():
+    base = _BASE.get((s_a, s_main))
+    if base is None:
+        a, b = _linspace(0.0, s_a, GRID_NODES), _linspace(s_a, s_main, TAIL_NODES)
+        s = np.concatenate([a, b[1:]]) if b[-1] > b[0] else a
+        s.flags.writeable = False
+        if len(_BASE) >= 16:
+            _BASE.clear()
+        base = _BASE[(s_a, s_main)] = (s, bool((s[1:] > s[:-1]).all()))
+    s, increasing = base
+    if not increasing:
         return np.unique(np.concatenate([s, np.array(kinks, dtype=float)]))
     for k in kinks:
         i = int(s.searchsorted(k))
@@ -185,9 +209,9 @@ class TabulatedHalfStroke:
         if n == N:
             return True
         e = N - END_NODES
-        s = self.s_n[[n, e - 1, *range(e, N)]]
+        s = self.s_n[_ENDS[N - n] + n]          # the nodes n and e - 1, then e .. N - 1
         th = self._theta(s)                       # theta is monotone in s, R monotone in theta here:
-        if not (np.abs(th[:2]) <= 0.5 * math.pi).all():
+        if not (abs(float(th[0])) <= 0.5 * math.pi and abs(float(th[1])) <= 0.5 * math.pi):
             return False
         R = self._P.steady(self.mode, th)
         bound = max(float(R[0]), float(R[1]))     # r <= R(theta) <= bound on the nodes n .. e - 1
