@@ -137,19 +137,35 @@ class Burrower:
 
     def move_to(self, ext_m: float):
         """Set the actuator extension (m); a change of direction begins a new half-stroke."""
-        if not math.isfinite(ext_m):
-            raise ValueError(f"actuator extension must be finite, got {ext_m!r}")
-        du = ext_m - self.ext
-        if du == 0.0:
-            return
-        sign = 1 if du > 0 else -1
-        if sign != self.sign:
-            self.begin_half(sign)
-        self.ext = ext_m
-        if self._cyc is not None:
-            x0, w0, lo, hi = self._cyc
-            self._cyc = (x0, w0, min(lo, ext_m), max(hi, ext_m))
-        self.u += abs(du)
+        self.advance((ext_m,))
+
+    def advance(self, ext_m):
+        """``move_to`` each extension of ext_m in turn, the split solved only where it must be: after the last
+        one and before a change of direction (the split is exact, so the state after a travel does not depend
+        on the steps taken to it; the travel is summed step by step, as move_to sums it)."""
+        moved = False
+        for e in ext_m:
+            if not math.isfinite(e):
+                raise ValueError(f"actuator extension must be finite, got {e!r}")
+            du = e - self.ext
+            if du == 0.0:
+                continue
+            sign = 1 if du > 0 else -1
+            if sign != self.sign:
+                if moved:
+                    self._solve()
+                self.begin_half(sign)
+            self.ext = e
+            if self._cyc is not None:
+                x0, w0, lo, hi = self._cyc
+                self._cyc = (x0, w0, min(lo, e), max(hi, e))
+            self.u += abs(du)
+            moved = True
+        if moved:
+            self._solve()
+
+    def _solve(self):
+        """The split of the running half-stroke's travel u."""
         if self.k_s is None:
             self.sf, self.sr, self.force = split(self.hf, self.hr, self.u)
         else:
@@ -336,7 +352,7 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
     paper's RFT, ``RftPairLaw``; e.g. ``rft_model.dem_law.DemCalibratedLaw``).
     Samples are taken at samples_per_half equal fractions of each half period (t = k T / (2 n)).
     trajectory=False keeps the cycles and R_T only (the result's sample arrays are empty): the same cycles,
-    with the split solved at each half-stroke's end alone where the law sweeps (``Burrower.sweep``).
+    with the split solved at each half-stroke's end alone (``Burrower.sweep`` rows=False, ``Burrower.advance``).
     """
     _check_positive("stroke_m", stroke_m, 10.0, "m")
     _check_positive("period_s", period_s, 1e6, "s")
@@ -362,13 +378,14 @@ def burrow(design: FootDesign, stroke_m: float, period_s: float = value("period_
             else:
                 exts = [extension_at(waveform, stroke_m, sign, j / n) for j in range(1, n + 1)]
             rows = b.sweep(exts, rows=trajectory)    # the whole half-stroke at once, if the law can
-            if rows is None:
+            if rows is None and not trajectory:
+                b.advance(exts)                      # no rows: the split at the half-stroke's end alone
+            elif rows is None:
                 rows = []
                 for ext in exts:
                     b.move_to(ext)
-                    if trajectory:
-                        rows.append((b.ext, b.x_front, b.x_rear, b.theta_front, b.theta_rear, b.force_front,
-                                     b.force_rear, b.force, b.work))
+                    rows.append((b.ext, b.x_front, b.x_rear, b.theta_front, b.theta_rear, b.force_front,
+                                 b.force_rear, b.force, b.work))
             if trajectory:
                 t = [period_s * (2 * k + half + j / n) / 2 for j in range(1, n + 1)]
                 blocks.append(np.column_stack([t, rows]))
