@@ -68,6 +68,22 @@ def quick_run(tmp_path_factory, tiny_bed):
     return base, p, time.monotonic() - t0
 
 
+@pytest.fixture(scope="session")
+def tiny_archive(tmp_path_factory):
+    """A tiny build (``python -m validation dem reference --plan tiny``) interrupted after one run (--max-runs 1),
+    then resumed by a second command: (archive, its --status lines between the two, the two commands' stderr).
+    Once per session: the archive tests read it, and the dask campaign compares its run with the first run here."""
+    archive = tmp_path_factory.mktemp("archive")
+    cmd = [sys.executable, "-m", "validation", "dem", "reference", "--plan", "tiny", "--archive", str(archive),
+           "--jobs", "1"]
+    first = subprocess.run(cmd + ["--max-runs", "1"], cwd=REPO, capture_output=True, text=True, timeout=600)
+    assert first.returncode == 0, first.stderr[-2000:]
+    status_1 = subprocess.run(cmd + ["--status"], cwd=REPO, capture_output=True, text=True).stdout.split("\n")
+    second = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=600)
+    assert second.returncode == 0, second.stderr[-2000:]
+    return archive, status_1, first.stderr, second.stderr
+
+
 def _wide_fixtures(item) -> set[str]:
     """The fixtures of this suite with module or session scope that a test uses (directly or through others),
     each named by where it is defined."""

@@ -1,9 +1,8 @@
-"""The archived DEM reference set: resumable build, schema and provenance, staleness (real LIGGGHTS, tiny bed)."""
+"""The archived DEM reference set: resumable build, schema and provenance, staleness (real LIGGGHTS, tiny bed).
+The tiny build itself is tests/conftest.py's tiny_archive (one per session: test_dem_dask compares with it)."""
 import json
 import math
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -15,20 +14,6 @@ from validation.studies import dem_reference as reference
 
 REPO = Path(__file__).resolve().parents[2]
 CONTRACT_FACTS = ("opening_distance_mm", "closing_distance_mm", "theta_min_deg", "packing_fraction")
-
-
-@pytest.fixture(scope="module")
-def tiny_archive(tmp_path_factory):
-    """A tiny build interrupted after one run (--max-runs 1), then resumed by a second command."""
-    archive = tmp_path_factory.mktemp("archive")
-    cmd = [sys.executable, "-m", "validation", "dem", "reference", "--plan", "tiny", "--archive", str(archive),
-           "--jobs", "1"]
-    first = subprocess.run(cmd + ["--max-runs", "1"], cwd=REPO, capture_output=True, text=True, timeout=600)
-    assert first.returncode == 0, first.stderr[-2000:]
-    status_1 = subprocess.run(cmd + ["--status"], cwd=REPO, capture_output=True, text=True).stdout.split("\n")
-    second = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=600)
-    assert second.returncode == 0, second.stderr[-2000:]
-    return archive, status_1, first.stderr, second.stderr
 
 
 def test_build_resumes_where_it_stopped(tiny_archive):
