@@ -18,7 +18,8 @@ def mobilisation_for_ratio(design, stroke_m: float, target_ratio: float, period_
 
     R_T falls with d_m over this range (it is not monotone below a few mm), so the root is unique there.
     """
-    f = lambda dm: burrow(design, stroke_m, period_s, mobilisation_m=dm).translation_ratio - target_ratio
+    f = lambda dm: burrow(design, stroke_m, period_s, mobilisation_m=dm,
+                           trajectory=False).translation_ratio - target_ratio
     flo, fhi = f(lo_m), f(hi_m)
     if not (math.isfinite(flo) and math.isfinite(fhi)) or flo * fhi > 0:
         return None

@@ -56,16 +56,17 @@ def headline_figures(groups=GROUPS) -> dict:
     runs = {}                          # the rigid runs, shared by the two groups
     for name, s in RT_CASES if "translation_ratio" in groups else ():
         for dm in MOBILISATION_MM:
-            runs[name, s, dm] = r = burrow(design(name), s * 1e-3, paper_period_s(s), mobilisation_m=dm * 1e-3)
+            runs[name, s, dm] = r = burrow(design(name), s * 1e-3, paper_period_s(s), mobilisation_m=dm * 1e-3,
+                                           trajectory=False)
             out["translation_ratio"][f"{name}_{s:.0f}mm_dm{dm:g}mm"] = {"value": r.translation_ratio, "unit": "fraction"}
     for s in sorted(BURROWER_RUNS) if "effects" in groups else ():
         for dm in EFFECTS_MOBILISATION_MM:        # the paper's window, rigid
             r = runs.get(("45-FJ", s, dm)) or burrow(design("45-FJ"), s * 1e-3, paper_period_s(s),
-                                                     mobilisation_m=dm * 1e-3)
+                                                     mobilisation_m=dm * 1e-3, trajectory=False)
             out["effects"][f"45-FJ_{s:.0f}mm_dm{dm:g}mm_rigid_paper_window"] = {
                 "value": r.translation_ratio_paper_window, "unit": "fraction"}
         for k in COMPLIANCE_BAND_N_PER_M:         # the compliance band, on the rigid-plastic paper law
-            r = burrow(design("45-FJ"), s * 1e-3, paper_period_s(s), compliance_n_per_m=k)
+            r = burrow(design("45-FJ"), s * 1e-3, paper_period_s(s), compliance_n_per_m=k, trajectory=False)
             tag = f"45-FJ_{s:.0f}mm_dm0mm_k{k:g}N_per_m"
             out["effects"][tag] = {"value": r.translation_ratio, "unit": "fraction"}
             out["effects"][tag + "_paper_window"] = {"value": r.translation_ratio_paper_window, "unit": "fraction"}

@@ -105,7 +105,7 @@ def prediction_table(calibration: dict | None = None, status: str = "", laws=Non
             if law == "paper":
                 known = (paper_runs or {}).get((name, s_mm, round(dm * 1e3, 9)))
                 if known is None:
-                    r = burrow(d, s_m, period, mobilisation_m=dm, compliance_n_per_m=k)
+                    r = burrow(d, s_m, period, mobilisation_m=dm, compliance_n_per_m=k, trajectory=False)
                     known = (r.translation_ratio, r.translation_ratio_paper_window)
                 cells[key] = {"translation_ratio": known[0], "translation_ratio_paper_window": known[1],
                               "translation_ratio_u": None, "translation_ratio_paper_window_u": None, "note": ""}

@@ -79,7 +79,7 @@ def translation_ratio_table():
     for name, d in DESIGNS.items():
         for s in STROKES_MM:
             for dm in MOBILISATION_MM:
-                r = burrow(d, s * 1e-3, PERIOD_S[s], mobilisation_m=dm * 1e-3)
+                r = burrow(d, s * 1e-3, PERIOD_S[s], mobilisation_m=dm * 1e-3, trajectory=False)
                 paper = PAPER_RT_45FJ.get(s * 1e-3) if name == "45-FJ" else None
                 rows.append({"design": name, "stroke_mm": s, "mobilisation_mm": dm,
                              "translation_ratio": r.translation_ratio,
@@ -219,7 +219,7 @@ def effects_table(rt: pd.DataFrame, pred: dict | None = None) -> pd.DataFrame:
                              "translation_ratio_paper_window": float(g.translation_ratio_paper_window.iloc[0]),
                              "translation_ratio_u": math.nan, "paper_translation_ratio": paper, "note": ""})
             for k in COMPLIANCE_BAND_N_PER_M if dm == 0 else ():     # the band on the rigid-plastic law
-                r = burrow(design("45-FJ"), s * 1e-3, PERIOD_S[s], compliance_n_per_m=k)
+                r = burrow(design("45-FJ"), s * 1e-3, PERIOD_S[s], compliance_n_per_m=k, trajectory=False)
                 rows.append({"law": "paper", "stroke_mm": s, "mobilisation_mm": dm, "compliance_n_per_m": k,
                              "translation_ratio": r.translation_ratio,
                              "translation_ratio_paper_window": r.translation_ratio_paper_window,
