@@ -19,7 +19,7 @@ import matplotlib
 from rft_model.references import published
 from validation.paths import BUILD, DEM_ARCHIVE
 from validation.records.atomic import write_text
-from validation.records.dem_archive import FOLD_HEAD, fold_rows
+from validation.records.dem_archive import FOLD_HEAD, SENS_HEAD, fold_rows, sensitivity_rows, sensitivity_slopes_text
 from validation.records.dem_archive import fmt_mean_sd as _mean_sd
 from validation.records.dem_archive import fmt_num as _num
 
@@ -208,6 +208,21 @@ def section(summary: dict, theta: list[dict]) -> str:
             out.append("<p>theta_min closed minus open: " + ", ".join(
                 f"{_num(d['zone_grain_d_mm'])} mm (g/d {d['g_over_d']:.2f}) {d['theta_min_closed_minus_open_deg']:+.2f} deg"
                 for d in fold["closed_minus_open"]) + " (one pour each).</p>")
+    sens = summary.get("sensitivity_study") or {}
+    if sens.get("rows"):
+        b = sens.get("baseline_facts") or {}
+        out.append("<h3>The sensitivity study: the closed fold against the hinge law and the grain-foot friction</h3>"
+                   f"<p>Each row changes one setting of {html.escape(sens['baseline'])} (theta_min "
+                   f"{_num(b.get('theta_min_deg'))} deg, closing distance {_num(b.get('closing_distance_mm'))} mm), "
+                   "on the same graded bed and pour; the ranges were fixed in the plan before the runs. "
+                   + html.escape(sens["scatter"].capitalize()) + ".</p><table><tr>"
+                   + "".join(f"<th>{html.escape(h)}</th>" for h in SENS_HEAD) + "</tr>")
+        for row in sensitivity_rows(sens):
+            out.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in row) + "</tr>")
+        out.append("</table>")
+        slopes = sensitivity_slopes_text(sens)
+        if slopes:
+            out.append(f"<p>Per setting: {html.escape(slopes)}.</p>")
     cal = [c for c in summary["cases"] if c["study"] == "calibration"]
     if cal:
         out.append("<h3>Calibration runs (reversal physics)</h3><p>Locked feet: the steady resistance "

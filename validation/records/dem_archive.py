@@ -23,6 +23,7 @@ from validation.analysis.dem_facts import (
     cost_study,
     experiment_comparison,
     fold_study,
+    sensitivity_study,
     gap_study,
     grain_study,
     run_facts,
@@ -277,6 +278,8 @@ def summarise(archive: Path, cases: list[Case] | None = None, root: Path = REPO)
             "grain_d_mm": case.bed.grain_d_m * 1e3, "gap_mm": case.scene.gap * 1e3,
             "gap_to_grain": case.scene.gap / case.bed.grain_d_m, "study": case.study,
             "fold": case.scene.fold, "d_min_mm": case.bed.d_min_m * 1e3,
+            "hinge_damping_Nms": case.scene.hinge_damping_Nms, "omega_cap_rad_s": case.scene.omega_cap_rad_s,
+            "friction_foot": case.bed.friction_foot,
             "reference": case.reference, "n_seeds": len(runs), "n_seeds_planned": len(case.seeds),
             "stale_runs": sum(r["status"] == "stale" for r in runs), "note": case.note,
             "facts": facts, "wall_s": _stats(walls), "runs": runs, "ranks": case.ranks,
@@ -286,6 +289,7 @@ def summarise(archive: Path, cases: list[Case] | None = None, root: Path = REPO)
                "analysis_hash": analysis_hash(), "cases": out_cases, "failed_runs": failed}
     summary["gap_study"] = gap_study(summary)
     summary["fold_study"] = fold_study(summary)
+    summary["sensitivity_study"] = sensitivity_study(summary)
     summary["grain_study"] = grain_study(summary)
     summary["experiment_comparison"] = experiment_comparison(summary)     # reads the grain study's GCI
     summary["cost_study"] = cost_study(summary)
@@ -374,6 +378,7 @@ def readme_tables(summary: dict) -> str:
                           "theta_min error, deg", "seed sd", "closing distance error, mm", "seed sd",
                           "end force error, N", "seed sd"], rows)
     out += fold_table(summary.get("fold_study") or {})
+    out += sensitivity_table(summary.get("sensitivity_study") or {})
     cal = [c for c in summary["cases"] if c["study"] == "calibration"]
     if cal:
         out += ["", "Calibration runs (locked feet: steady resistance in fresh grains, N):", ""]
@@ -423,6 +428,57 @@ def fold_table(study: dict) -> list[str]:
     diffs = ", ".join(f"{fmt_num(d['zone_grain_d_mm'])} mm {d['theta_min_closed_minus_open_deg']:+.2f} deg"
                       for d in study.get("closed_minus_open", []))
     out += ["", (f"theta_min closed minus open: {diffs}. " if diffs else "") + study["scatter"].capitalize() + "."]
+    return out
+
+
+SENS_HEAD = ["setting", "value (baseline)", "seed", "theta_min, deg", "change, deg", "closing distance, mm",
+             "change, mm", "end force, N", "change, N", "wall s", "load 1 min, start / end", "spheres lost"]
+
+
+def sensitivity_rows(study: dict) -> list[list[str]]:
+    """The sensitivity study's rows as text (README and report): the setting changed, its value and the
+    baseline's, each fact and its change from the baseline on the same pour, the cost and the spheres lost."""
+    rows = []
+    for r in study.get("rows", []):
+        load = r.get("load_average_1min_start_end") or [None, None]
+        unit = f" {r['unit']}" if r["unit"] else ""
+        rows.append([r["label"], f"{fmt_num(r['value'])}{unit} ({fmt_num(r['baseline_value'])})",
+                     str(r["seed"]) + ("" if r["status"] == "fresh" else f" ({r['status']})"),
+                     fmt_num(r.get("theta_min_deg")), _signed(r.get("theta_min_deg_change")),
+                     fmt_num(r.get("closing_distance_mm")), _signed(r.get("closing_distance_mm_change")),
+                     fmt_num(r.get("force_x_total_end_N")), _signed(r.get("force_x_total_end_N_change")),
+                     fmt_num(r.get("wall_s"), 4), " / ".join(fmt_num(x, 2) for x in load),
+                     "" if r.get("spheres_lost") is None else str(r["spheres_lost"])])
+    return rows
+
+
+def _signed(x) -> str:
+    return "" if x is None else f"{x:+.3g}"
+
+
+def sensitivity_slopes_text(study: dict) -> str:
+    """One sentence per setting archived at both ends of its range: each fact's change per decade (damping,
+    rate cap) or per 0.1 of friction."""
+    parts = []
+    for s in study.get("slopes", []):
+        parts.append(f"{s['label']} {fmt_num(s['from'])} to {fmt_num(s['to'])}: theta_min "
+                     f"{_signed(s.get('theta_min_deg_per'))} deg, closing distance {_signed(s.get('closing_distance_mm_per'))} mm, "
+                     f"end force {_signed(s.get('force_x_total_end_N_per'))} N per {s['per']}")
+    return "; ".join(parts)
+
+
+def sensitivity_table(study: dict) -> list[str]:
+    """README.md's sensitivity-study block (empty when no sensitivity run is archived)."""
+    if not study.get("rows"):
+        return []
+    b = study.get("baseline_facts") or {}
+    out = ["", f"The sensitivity study (issue 21 item 3: one setting of the baseline {study['baseline']} changed per "
+           f"row, on the same graded bed and pour; the baseline: theta_min {fmt_num(b.get('theta_min_deg'))} deg, "
+           f"closing distance {fmt_num(b.get('closing_distance_mm'))} mm, end force {fmt_num(b.get('force_x_total_end_N'))} N; "
+           "ranges fixed in validation/plans/sensitivity-study.json before the runs):", ""]
+    out += _md_table(SENS_HEAD, sensitivity_rows(study))
+    slopes = sensitivity_slopes_text(study)
+    out += ["", (f"Per setting: {slopes}. " if slopes else "") + study["scatter"].capitalize() + "."]
     return out
 
 
