@@ -82,3 +82,35 @@ def test_a_row_that_changes_two_settings_or_another_pour_gives_no_change():
 def test_the_archived_summary_holds_the_study_as_the_archive_gives_it():
     summary = json.loads((DEM_ARCHIVE / "summary.json").read_text())
     assert summary["sensitivity_study"] == json.loads(json.dumps(sensitivity_study(summary)))
+
+
+# ---- reopening_deg_20mm (issue 21 item 5): the angle 20 mm into the anchoring that follows a full close ----
+
+def _two_legs(close_deg, reopen_deg_per_mm, settled=True):
+    """A synthetic two-leg table (made up here, not DEM output): a 60 mm penetrating leg that closes from
+    45 deg to close_deg (flat over its last 20 mm when settled, still closing at 1 deg/mm otherwise), then a
+    40 mm anchoring leg that opens at reopen_deg_per_mm."""
+    import numpy as np
+    import pandas as pd
+    s0 = np.arange(0.0, 60.0 + 1e-9, 0.25)
+    th0 = (np.maximum(close_deg, 45.0 - 45.0 / 40.0 * s0) if settled else 45.0 - 0.6 * s0)
+    s1 = np.arange(0.0, 40.0 + 1e-9, 0.25)
+    th1 = np.minimum(45.0, th0[-1] + reopen_deg_per_mm * s1)
+    s = np.concatenate([s0, 60.0 + s1])
+    th = np.concatenate([th0, th1])
+    leg = np.concatenate([np.zeros_like(s0), np.ones_like(s1)]).astype(int)
+    return pd.DataFrame({"displacement_mm": s, "theta_left_deg": th, "theta_right_deg": th, "leg": leg})
+
+
+def test_reopening_is_the_angle_twenty_mm_into_the_anchoring_after_a_full_close():
+    from validation.analysis.dem_facts import reopening_facts
+    from validation.spec.dem import FootScene
+    scene = FootScene(design_name="45-FJ", drive="closing", legs_m=(0.06, 0.04))
+    f = reopening_facts(_two_legs(2.0, 0.5), scene)
+    assert f["theta_before_reopening_deg"] == pytest.approx(2.0)
+    assert f["reopening_deg_20mm"] == pytest.approx(2.0 + 0.5 * 20.0)
+    # a foot still closing at the end of the penetrating leg has not closed fully: no reopening fact
+    assert reopening_facts(_two_legs(2.0, 0.5, settled=False), scene) == {}
+    # an opening-first run's first anchoring leg follows no close
+    assert reopening_facts(_two_legs(2.0, 0.5), FootScene(design_name="45-FJ", drive="opening",
+                                                            legs_m=(0.06, 0.04))) == {}

@@ -57,8 +57,53 @@ def run_facts(df: pd.DataFrame, scene: FootScene) -> dict:
         out["force_sign_change_at_reversal"] = float(rev["force_sign_change_at_reversal"])
         out["force_before_reversal_N"] = rev["force_before_reversal_N"]
         out["force_steady_after_reversal_N"] = rev["force_steady_after_reversal_N"]
+    out.update(reopening_facts(df, scene))
     out["force_x_total_end_N"] = analysis.end_force(df)
     return out
+
+
+#: How far into the anchoring leg after a close the reopening is read, mm (issue 21: "the angle the foot
+#: reaches after 20 mm of anchoring that follows a full close"; the paper's opening takes 47 +- 5 mm, Sec. 4.1).
+REOPENING_AFTER_MM = 20.0
+
+
+#: A close counts as full when the mean plate angle moved less than this over the last FULL_CLOSE_OVER_MM of
+#: the penetrating leg: about half the experiment's mean closing rate (45-FJ closes 35 deg over 90 mm, about
+#: 4 deg per 10 mm, Sec. 4.1), so the foot has all but stopped closing (choices of this project).
+FULL_CLOSE_SETTLED_DEG, FULL_CLOSE_OVER_MM = 2.0, 10.0
+
+
+def _closed_fully(leg: pd.DataFrame) -> bool:
+    s = (leg["displacement_mm"] - float(leg["displacement_mm"].iloc[0])).to_numpy()
+    if s[-1] < 2 * FULL_CLOSE_OVER_MM:
+        return False
+    theta = analysis.mean_theta_deg(leg).to_numpy()
+    tail = theta[s >= s[-1] - FULL_CLOSE_OVER_MM]
+    return float(tail.max() - tail.min()) < FULL_CLOSE_SETTLED_DEG
+
+
+def reopening_facts(df: pd.DataFrame, scene: FootScene, after_mm: float = REOPENING_AFTER_MM) -> dict:
+    """The first anchoring leg (-x) that follows a full close (a penetrating leg, +x, at whose end the foot
+    has stopped closing: _closed_fully): the mean plate angle at the end of the close
+    (theta_before_reopening_deg) and ``after_mm`` into the anchoring leg (reopening_deg_20mm, linear between
+    the table's rows); nothing when the run has no such pair of legs or the anchoring leg is shorter than
+    ``after_mm``."""
+    for k in range(1, len(scene.legs)):
+        d_prev = scene.first_dir * (1 if (k - 1) % 2 == 0 else -1)
+        if d_prev != +1 or scene.legs[k] < after_mm * 1e-3:
+            continue
+        prev, leg = df[df["leg"] == k - 1], df[df["leg"] == k]
+        if not len(prev) or not len(leg):
+            return {}
+        if not _closed_fully(prev):
+            continue
+        s = (leg["displacement_mm"] - float(leg["displacement_mm"].iloc[0])).to_numpy()
+        if s[-1] < after_mm:
+            return {}
+        theta = analysis.mean_theta_deg(leg).to_numpy()
+        return {"theta_before_reopening_deg": float(analysis.mean_theta_deg(prev).iloc[-1]),
+                "reopening_deg_20mm": float(np.interp(after_mm, s, theta))}
+    return {}
 
 
 #: Where a locked foot's branch counts as steady: past this much travel into fresh grains, mm (the paper's
@@ -101,7 +146,8 @@ def _stats(values: list[float]) -> dict:
 FACT_KEYS = ("opening_distance_mm", "closing_distance_mm", "theta_min_deg", "opening_O1_deg_per_mm2",
              "opening_O1_sign", "packing_fraction", "force_sign_change_at_reversal", "theta_end_of_opening_deg",
              "force_before_reversal_N", "force_steady_after_reversal_N", "force_x_total_end_N",
-             "theta_locked_deg", "force_anchoring_steady_N", "force_penetrating_steady_N")
+             "theta_locked_deg", "force_anchoring_steady_N", "force_penetrating_steady_N",
+             "theta_before_reopening_deg", "reopening_deg_20mm")
 
 
 def _case(summary: dict, name: str) -> dict | None:
