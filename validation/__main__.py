@@ -10,6 +10,7 @@ validation.records for the archives and the README's generated blocks).
   python -m validation check                         the DEM check of the calibrated law, from the archive
   python -m validation study hybrid ...              the coupled burrower's stability and step study
   python -m validation study master ...              the quasi-static master's hard-case study (RFT pairs)
+  python -m validation study ranks ...               1 MPI rank against 2 on one pour, beside round-off realisations
   python -m validation archive {status,add}          every archived result: fresh / stale / failed / missing
   python -m validation calibrate [--write]           fit the DEM-calibrated law to the archived runs
   python -m validation readme [--check]              rewrite (or check) every generated block of README.md
@@ -45,6 +46,7 @@ from validation.studies import (
     dem_runs,
     hybrid_study,
     master_study,
+    ranks_study,
     rft_predictions,
 )
 
@@ -151,7 +153,7 @@ def _import(argv) -> int:
 DELEGATED = {"dem": dem_runs.main, "check": dem_check.main, "import": _import, "bench": bench.main,
              "archive": archives.main, "calibrate": calibration.main,
              "readme": lambda argv: readme.main(argv, README_BLOCKS)}
-STUDIES = {"hybrid": hybrid_study.main, "master": master_study.main}
+STUDIES = {"hybrid": hybrid_study.main, "master": master_study.main, "ranks": ranks_study.main}
 
 
 def main(argv=None) -> int:
@@ -170,7 +172,7 @@ def main(argv=None) -> int:
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
     sub.add_parser("list", help="the shipped scenes and suites, one a line")
     for name, help_ in (("dem", "the DEM runs and the archived DEM reference set"),
-                        ("check", "the DEM check of the calibrated law"), ("study", "a study: hybrid, master"),
+                        ("check", "the DEM check of the calibrated law"), ("study", "a study: hybrid, master, ranks"),
                         ("archive", "every archived result's status; add for the coupled runs"),
                         ("import", "import a lab data set"), ("bench", "the benchmark record"),
                         ("calibrate", "fit the DEM-calibrated law to the archived calibration runs"),

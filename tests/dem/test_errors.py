@@ -140,3 +140,17 @@ def test_unchanged_bed_is_not_rebuilt():
     again = ensure_bed(TINY_BED, timeout_s=300)
     assert again.folder == first.folder and again.manifest == first.manifest
     assert bed_key(replace(TINY_BED, friction=0.5)) != bed_key(TINY_BED)   # what shapes the bed is hashed
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--plan", "nope"], "--plan must be one of"),
+    (["--case", "nope"], "--case must be a case of plan tiny"),
+    (["--perturbations", "0"], "--perturbations must be an integer in [1, 8]"),
+])
+def test_ranks_study_bad_input_is_one_line_status_2_and_writes_nothing(tmp_path, args, says):
+    out = tmp_path / "study.json"
+    proc = subprocess.run([sys.executable, "-m", "validation", "study", "ranks", *args, "--out", str(out)],
+                          cwd=REPO, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2
+    assert proc.stderr.strip().count("\n") == 0 and says in proc.stderr
+    assert "Traceback" not in proc.stderr and not out.exists()
