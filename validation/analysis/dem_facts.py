@@ -321,9 +321,14 @@ def sensitivity_study(summary: dict) -> dict:
             continue
         lo, hi = ends[0], ends[-1]
         span = math.log10(hi["value"] / lo["value"]) if log else (hi["value"] - lo["value"]) / 0.1
+        b = {k: (base_run or {}).get("facts", {}).get(k) for k in SENSITIVITY_FACTS}
         slopes.append({"setting": key, "label": label, "per": "decade" if log else "0.1",
                        "from": lo["value"], "to": hi["value"],
                        **{f"{k}_per": (None if hi[k] is None or lo[k] is None else (hi[k] - lo[k]) / span)
+                          for k in SENSITIVITY_FACTS},
+                       # the baseline lies between the ends (else the ends' slope hides a turn between them)
+                       **{f"{k}_monotone": (None if None in (hi[k], lo[k], b[k]) else
+                                            bool(min(lo[k], hi[k]) <= b[k] <= max(lo[k], hi[k])))
                           for k in SENSITIVITY_FACTS}})
     return {"baseline": SENSITIVITY_BASELINE if base is not None else None,
             "baseline_facts": {k: (base_run or {}).get("facts", {}).get(k) for k in SENSITIVITY_FACTS},

@@ -461,9 +461,12 @@ def sensitivity_slopes_text(study: dict) -> str:
     rate cap) or per 0.1 of friction."""
     parts = []
     for s in study.get("slopes", []):
-        parts.append(f"{s['label']} {fmt_num(s['from'])} to {fmt_num(s['to'])}: theta_min "
-                     f"{_signed(s.get('theta_min_deg_per'))} deg, closing distance {_signed(s.get('closing_distance_mm_per'))} mm, "
-                     f"end force {_signed(s.get('force_x_total_end_N_per'))} N per {s['per']}")
+        def fig(k, unit):
+            turn = "" if s.get(f"{k}_monotone") is not False else " (not monotone: the baseline lies outside)"
+            return f"{_signed(s.get(f'{k}_per'))} {unit}{turn}"
+        parts.append(f"{s['label']} {fmt_num(s['from'])} to {fmt_num(s['to'])}, per {s['per']}: theta_min "
+                     f"{fig('theta_min_deg', 'deg')}, closing distance {fig('closing_distance_mm', 'mm')}, "
+                     f"end force {fig('force_x_total_end_N', 'N')}")
     return "; ".join(parts)
 
 
