@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from validation.records import archives, dem_archive, hybrid_archive
-from validation.spec.plans import plan
+from validation.spec.plans import plan, summary_cases
 
 REPO = Path(__file__).resolve().parents[2]
 CODE = ("validation", "rft_model", "fmu", "reports", "liggghts_inputs")
@@ -36,8 +36,9 @@ def _library_hinge_runs() -> set:
 
 
 def _fold_runs(which) -> set:
-    """The fold study's runs that read in.fold (closed) or in.zone (graded)."""
-    return {("dem", c.name, str(s)) for c in plan("fold-study") for s in c.seeds
+    """Every summarised run that reads in.fold (closed) or in.zone (graded): the fold study's, the sensitivity
+    study's, any plan's the all plan summarises."""
+    return {("dem", c.name, str(s)) for c in summary_cases() for s in c.seeds
             if (c.scene.fold == "closed" if which == "closed" else c.bed.graded)}
 
 
