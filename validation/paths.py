@@ -33,6 +33,8 @@ DEM_ARCHIVE_RUNS = DEM_ARCHIVE / "runs"
 HYBRID_ARCHIVE = REFERENCE_DATA / "hybrid" / "runs"
 HYBRID_STUDY = REFERENCE_DATA / "hybrid" / "study.json"
 MASTER_STUDY = REFERENCE_DATA / "master" / "study.json"
+#: The whole burrower in DEM (both foot pairs in one bed, validation.studies.dem_burrower)
+DEM_BURROWER_ARCHIVE = REFERENCE_DATA / "dem-burrower"
 #: Checkpoints of DEM runs longer than a sitting (validation.run.resumable): committed while the run is in
 #: progress, one folder per run, removed once the run is archived
 IN_PROGRESS = REFERENCE_DATA / "in-progress"

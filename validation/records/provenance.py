@@ -129,6 +129,10 @@ RECIPES = {
     "coupled-study": Recipe(("validation.studies.hybrid_study",) + _COUPLED,
                             DECKS + FMU_SOURCES + ("validation/scenes/hybrid-test.json",),
                             "the coupled burrower's stability and step-convergence study"),
+    "dem-burrower-run": Recipe(("validation.run.burrower", "validation.run.burrower_child"),
+                               ("liggghts_inputs/in.bed", "liggghts_inputs/in.burrower", ZONE_DECK),
+                               "a whole-burrower DEM run: both foot pairs in one bed (in.burrower), the quasi-static "
+                               "master and its LIGGGHTS child (archive validation/reference-data/dem-burrower)"),
     "calibration": Recipe(("rft_model.dem_fit", "validation.studies.calibration"), (),
                           "the DEM-calibrated force law fitted to the archived calibration runs"),
     "dem-check": Recipe(("validation.studies.dem_check",), (),

@@ -34,6 +34,7 @@ from validation.spec.dem import BedSpec
 
 STOPPED = 3
 STATE = "state.json"
+JOB = "job.json"
 RESTART_GZ = "burrower.restart.gz"
 TABLE_GZ = "burrower_table.csv.gz"
 COLUMNS = ("exchange", "cycle", "extension", "phi", "extension_m", "x_front_m", "x_rear_m", "force_x_front_N",
@@ -124,6 +125,30 @@ def write_job(scene: BurrowerScene, bed: BedSpec, out_dir: Path, cache_dir: Path
     return path
 
 
+def job_for(scene: BurrowerScene, bed: BedSpec, out_dir: Path, checkpoint_dir: Path, cache_dir: Path | None = None,
+            progress: bool = False) -> Path:
+    """The job of a run in out_dir: from its checkpoint's job when it is in progress (another machine needs
+    no bed: the checkpoint carries the grains), else written afresh (write_job, the bed built if need be)."""
+    kept = Path(checkpoint_dir) / JOB
+    if not (Path(checkpoint_dir) / STATE).exists():
+        return write_job(scene, bed, out_dir, cache_dir, progress)
+    job = json.loads(kept.read_text())
+    if job["scene"] != json.loads(json.dumps(scene.as_dict())) or job["bed"] != json.loads(json.dumps(bed.as_dict())):
+        raise ValueError(f"the checkpoint in {checkpoint_dir} is of another scene or bed: remove it to start again")
+    out_dir = Path(out_dir).resolve()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    f = scene.foot_design
+    write_foot_meshes(out_dir / "meshes", f.l_m, f.h_m, f.t_m, f.w_c_m)
+    if scene.fold == "closed":
+        write_closed_intruder(out_dir / "meshes", f.l_m, f.h_m, f.w_c_m, scene.fold_walls_m())
+    job.update(log=str(out_dir / "log.burrower"), screen=str(out_dir / "screen.txt"))
+    job["paths"].update(mesh_dir=str(out_dir / "meshes"), status_file=str(out_dir / "burrower_status.txt"),
+                        bed_restart="(the checkpoint's)")
+    path = out_dir / "burrower_job.json"
+    path.write_text(json.dumps(job, indent=1))
+    return path
+
+
 def _sitting_job(job_path: Path, restart: Path | None) -> Path:
     """The child's job of this sitting: the bed's restart, or a checkpoint's (resume = 1)."""
     job = json.loads(job_path.read_text())
@@ -152,11 +177,11 @@ def _rows_csv(rows: list) -> str:
 
 
 def run_sitting(job_path: Path, checkpoint_dir: Path, checkpoint_every: int | None = None,
-                stop_after: int | None = None) -> int:
+                stop_after: int | None = None, sitting_s: float | None = None) -> int:
     """One sitting of the run whose job is job_path: from the checkpoint in checkpoint_dir if there is one,
     else from the bed.  Ends at the run's end (0: the table in the job's folder, burrower_table.csv, and
-    result.json) or at a checkpoint (STOPPED), written every checkpoint_every exchanges of the run or after
-    stop_after exchanges of this sitting."""
+    result.json) or at a checkpoint (STOPPED), written every checkpoint_every exchanges of the run, after
+    stop_after exchanges of this sitting or once the sitting has run sitting_s seconds."""
     job_path = Path(job_path)
     out = job_path.parent
     job = json.loads(job_path.read_text())
@@ -183,6 +208,7 @@ def run_sitting(job_path: Path, checkpoint_dir: Path, checkpoint_every: int | No
     de = scene.stroke_m / n_half
     rows: list = []
     done_here = 0
+    t_sitting = time.monotonic()
     try:
         while state["cycle"] < scene.n_cycles:
             sign = +1 if state["half"] == 0 else -1
@@ -211,10 +237,11 @@ def run_sitting(job_path: Path, checkpoint_dir: Path, checkpoint_every: int | No
                 done_here += 1
                 last = state["cycle"] == scene.n_cycles - 1 and state["half"] == 1 and state["k"] == n_half
                 if not last and ((checkpoint_every and state["exchanges"] % checkpoint_every == 0)
-                                 or (stop_after is not None and done_here >= stop_after)):
+                                 or (stop_after is not None and done_here >= stop_after)
+                                 or (sitting_s is not None and time.monotonic() - t_sitting >= sitting_s)):
                     if state["k"] == n_half:
                         _close_half(state, sign)
-                    _checkpoint(pairs, state, ck, out, rows_so_far + _rows_csv(rows))
+                    _checkpoint(pairs, state, ck, out, rows_so_far + _rows_csv(rows), job_path)
                     return STOPPED
             _close_half(state, sign)
         n_end, cpu, wall = pairs.finish()
@@ -257,7 +284,7 @@ def _close_half(state: dict, sign: int):
         state["body"].append(0.5 * (state["x_f"] + state["x_r"]))
 
 
-def _checkpoint(pairs: DemPairs, state: dict, ck: Path, out: Path, rows_text: str):
+def _checkpoint(pairs: DemPairs, state: dict, ck: Path, out: Path, rows_text: str, job_path: Path):
     """Write the restart, the table so far and the state (each compressed but the state), then end the
     sitting: the next one starts from them here or on another machine."""
     ck.mkdir(parents=True, exist_ok=True)
@@ -274,6 +301,8 @@ def _checkpoint(pairs: DemPairs, state: dict, ck: Path, out: Path, rows_text: st
     state["wall_s"] += wall
     if n_end != state["n_start"]:
         raise LiggghtsError(f"{state['n_start'] - n_end} spheres left the box during the burrower run", pairs.log)
+    if not (ck / JOB).exists():
+        shutil.copyfile(job_path, ck / JOB)
     (ck / (STATE + ".tmp")).write_text(json.dumps(state, indent=1))
     os.replace(ck / (STATE + ".tmp"), ck / STATE)
 
@@ -295,11 +324,11 @@ def summarise(state: dict, scene: BurrowerScene, n_half: int, de: float, dt_s: f
 
 
 def run_burrower(job_path: Path, checkpoint_dir: Path, checkpoint_every: int | None = None,
-                 max_sittings: int | None = None) -> int:
+                 max_sittings: int | None = None, sitting_s: float | None = None) -> int:
     """Sittings one after another until the run finishes (0) or max_sittings were run (STOPPED)."""
     k = 0
     while True:
-        rc = run_sitting(job_path, checkpoint_dir, checkpoint_every)
+        rc = run_sitting(job_path, checkpoint_dir, checkpoint_every, sitting_s=sitting_s)
         k += 1
         if rc == 0 or (max_sittings is not None and k >= max_sittings):
             return rc

@@ -32,6 +32,7 @@ from validation.run.meshes import write_foot_meshes
 from validation.spec import plans
 from validation.spec.dem import TINY_BED, BedSpec, FootScene
 from validation.spec.suites import load_suites
+from validation.studies import dem_burrower as burrower
 from validation.studies import dem_reference as reference
 
 #: Published figures to compare with (Sec. 4.2; rft_model.references).
@@ -252,6 +253,26 @@ def cmd_reference(args) -> int:
     return 1 if summary.get("errors") else 0
 
 
+def cmd_burrower(args) -> int:
+    """The whole burrower in DEM (validation.studies.dem_burrower): build, resume or list a plan's runs."""
+    if args.max_runs is not None and args.max_runs < 0:
+        raise ValueError(f"--max-runs must be a whole number >= 0, got {args.max_runs}")
+    if args.sitting_s is not None and not 1.0 <= args.sitting_s <= 1e6:
+        raise ValueError(f"--sitting-s must be in [1, 1e6] s, got {args.sitting_s}")
+    if args.status:
+        for st, name, seed in burrower.plan_status(args.plan, args.archive):
+            print(f"{st:11s} {name} seed {seed}")
+        return 0
+    summary = burrower.build(args.plan, Path(args.archive) if args.archive else None, max_runs=args.max_runs,
+                             sitting_s=args.sitting_s, dask=args.dask, rerun_stale=args.rerun_stale)
+    for c in summary["cases"]:
+        rt, bs = c["translation_ratio"], c["backslip_mm"]
+        txt = (f"R_T {rt['mean']:.3f}" + (f" +- {rt['sd']:.3f}" if rt["sd"] is not None else "") +
+               f", backslip {bs['mean']:.2f} mm") if rt["mean"] is not None else "no run archived"
+        print(f"{c['name']}: {c['n_seeds']}/{c['n_seeds_planned']} seeds: {txt}")
+    return 1 if summary.get("errors") else 0
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m validation dem", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -301,11 +322,22 @@ def main(argv=None) -> int:
                    help="rerun the runs archived as failed with today's decks (a failure the run reported itself)")
     s.add_argument("--status", action="store_true", help="list each planned run as missing / fresh / stale / failed")
     s.add_argument("--timeout", type=float, default=3 * 3600.0)
+    s = sub.add_parser("burrower", help="the whole burrower in DEM: both foot pairs in one bed (issue 22)")
+    s.add_argument("--plan", default="paper", help="a plan of validation/plans/burrower/ (paper, tiny) or a plan file")
+    s.add_argument("--archive", default=None)
+    s.add_argument("--max-runs", type=int, default=None)
+    s.add_argument("--sitting-s", type=float, default=None,
+                   help="end each run's sitting at a checkpoint after this many seconds (resumed next time)")
+    s.add_argument("--dask", default=None, metavar="ADDRESS",
+                   help="run each (case, seed) whole as a task on this dask.distributed scheduler")
+    s.add_argument("--rerun-stale", action="store_true")
+    s.add_argument("--status", action="store_true", help="list each planned run as missing / in-progress / fresh / "
+                   "stale")
     s = sub.add_parser("meshes")
     s.add_argument("dir")
     s.add_argument("--design", default="45-FJ")
     args = p.parse_args(argv)
-    commands = {"reference": cmd_reference, "smoke": cmd_smoke, "paper": cmd_paper, "bench": cmd_bench, "run": cmd_run, "meshes": cmd_meshes}
+    commands = {"burrower": cmd_burrower, "reference": cmd_reference, "smoke": cmd_smoke, "paper": cmd_paper, "bench": cmd_bench, "run": cmd_run, "meshes": cmd_meshes}
     try:
         return commands[args.cmd](args)
     except ValueError as exc:
