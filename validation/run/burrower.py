@@ -39,7 +39,12 @@ RESTART_GZ = "burrower.restart.gz"
 TABLE_GZ = "burrower_table.csv.gz"
 COLUMNS = ("exchange", "cycle", "extension", "phi", "extension_m", "x_front_m", "x_rear_m", "force_x_front_N",
            "force_x_rear_N", "theta_left_front_deg", "theta_right_front_deg", "theta_left_rear_deg",
-           "theta_right_rear_deg")
+           "theta_right_rear_deg", "resist_front_N", "resist_rear_N")
+#: A DEM pair's resistance is what it takes to move it: a pair answers with the grains' mean force over an
+#: exchange in which it took at least this share of the increment, and holds that answer while it stands (its
+#: grains relax within a few steps once it stops, so the force on a standing pair is not its resistance;
+#: docs/burrower.md).  Choice of this project.
+MIN_PROBE_SHARE = 0.25
 
 
 class DemPairs:
@@ -213,15 +218,18 @@ def run_sitting(job_path: Path, checkpoint_dir: Path, checkpoint_every: int | No
         while state["cycle"] < scene.n_cycles:
             sign = +1 if state["half"] == 0 else -1
             if state["k"] == 0:
-                # a reversal: each pair's resistance in its new direction from the forces it last felt
-                state["r_f"], state["r_r"] = -sign * state["f_f"], sign * state["f_r"]
+                # a reversal: neither pair has moved the new way yet; both take half the first increment
+                state["r_f"] = state["r_r"] = 0.0
                 state["s_f"] = state["s_r"] = 0.0
             while state["k"] < n_half:
                 r_f, r_r = max(0.0, state["r_f"]), max(0.0, state["r_r"])
                 phi = front_share(r_f, r_r, scene.split_width_rel * max(r_f, r_r), scene.rail_friction_N)
                 fxf, fxr, xf, xr, *th = pairs.move(sign * phi * de, -sign * (1.0 - phi) * de)
                 state["f_f"], state["f_r"] = fxf, fxr
-                state["r_f"], state["r_r"] = -sign * fxf, sign * fxr
+                if phi >= MIN_PROBE_SHARE:
+                    state["r_f"] = -sign * fxf
+                if 1.0 - phi >= MIN_PROBE_SHARE:
+                    state["r_r"] = sign * fxr
                 state["s_f"] += phi * de
                 state["s_r"] += (1.0 - phi) * de
                 state["x_f"], state["x_r"] = xf, xr
@@ -229,7 +237,7 @@ def run_sitting(job_path: Path, checkpoint_dir: Path, checkpoint_every: int | No
                 state["exchanges"] += 1
                 ext = de * state["k"] if sign > 0 else scene.stroke_m - de * state["k"]
                 rows.append((state["exchanges"], state["cycle"], int(sign > 0), phi, ext, xf, xr, fxf, fxr,
-                             *(math.degrees(a) for a in th)))
+                             *(math.degrees(a) for a in th), state["r_f"], state["r_r"]))
                 _track(state, x_front0 + xf, x_rear0 + xr, l_m, h_m)
                 if x_rear0 + xr - l_m < grain or x_front0 + xf > box_x - grain:
                     raise LiggghtsError(f"the burrower left its bed: front hinge at {x_front0 + xf:.4f} m, rear at "

@@ -101,11 +101,13 @@ def _case(where: str, d: dict) -> BurrowerCase:
             changes[fld] = _int(w, v, lo, hi)
         else:
             changes[fld] = _number(w, v, lo, hi) * factor
-    scene = BurrowerScene(design_name=_text(f"{where}.design", d.get("design", "45-FJ")),
-                          stroke_m=_number(f"{where}.stroke_mm", d["stroke_mm"], 1.0, 200.0, " mm") / 1000.0,
-                          n_cycles=_int(f"{where}.cycles", d["cycles"], 1, 20),
-                          foot=_text(f"{where}.foot", d["foot"], FOOTS), **changes)
     kind = _text(f"{where}.bed", d["bed"], ("burrower", "tiny"))
+    # a tiny case starts from the tiny burrower (its period, depth, body and settling: their one definition)
+    scene = replace(TINY_BURROWER if kind == "tiny" else BurrowerScene(),
+                    design_name=_text(f"{where}.design", d.get("design", "45-FJ")),
+                    stroke_m=_number(f"{where}.stroke_mm", d["stroke_mm"], 1.0, 200.0, " mm") / 1000.0,
+                    n_cycles=_int(f"{where}.cycles", d["cycles"], 1, 20),
+                    foot=_text(f"{where}.foot", d["foot"], FOOTS), **changes)
     zone = {}
     if kind == "tiny":
         for key in ("grain_d_mm", "zone"):

@@ -1,0 +1,247 @@
+"""The whole burrower in DEM (issue 22, items 2-5), real LIGGGHTS on the tiny burrower (spec.burrower
+TINY_BURROWER_BED: some 3,100 spheres of 5 mm; one 2 mm cycle, about 4,600 DEM steps), one LIGGGHTS process
+at a time:
+
+* in.burrower's two pairs are in.foot's foot, vertex by vertex (the dumped meshes), each at its own hinge x;
+* the campaign (python -m validation dem burrower, studies.dem_burrower.build) runs the tiny folding case in
+  two sittings (a checkpoint between them), archives it and writes summary.json in issue 22's contract;
+* the pairs move as the master says: front minus rear displacement is the prescribed extension, to roundoff;
+* the quasi-static balance: while both pairs slide, the resistances the master balances agree on average;
+* the locked control's plates do not move;
+* a run stopped at its checkpoint, the checkpoint carried to a fresh folder (another machine: only it
+  travels) and resumed there gives the same table, byte for byte, as the run whose sittings followed at once;
+* bad plan input: one line naming what is wrong, exit 2.
+"""
+from __future__ import annotations
+
+import gzip
+import json
+import math
+import shutil
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+from validation.paths import DECK_DIR, REPO
+from validation.records import burrower_archive
+from validation.run.burrower import MIN_PROBE_SHARE, STOPPED, job_for, read_table, run_burrower, run_sitting, write_job
+from validation.run.liggghts import _fmt, ensure_bed
+from validation.run.meshes import write_closed_intruder, write_foot_meshes
+from validation.spec.burrower import TINY_BURROWER, TINY_BURROWER_BED
+from validation.spec.burrower_plans import load_plan, plan_path
+from validation.spec.dem import FootScene
+from validation.studies import dem_burrower
+
+pytestmark = pytest.mark.skipif(shutil.which("liggghts") is None, reason="LIGGGHTS is not installed")
+
+#: the folding case's checkpoint: every 250 exchanges of the run's 438 (two sittings: the campaign's first
+#: call ends at exchange 250, its second finishes the run)
+EVERY = 250
+
+
+def _folding_case():
+    _, cases = load_plan(plan_path("tiny"))
+    return next(c for c in cases if c.scene.foot == "folding")
+
+
+@pytest.fixture(scope="module")
+def campaign(tmp_path_factory):
+    """The tiny folding case built by the campaign, a sitting per call, into a temporary archive."""
+    base = tmp_path_factory.mktemp("burrower")
+    plan = base / "plan.json"
+    d = json.loads(plan_path("tiny").read_text())
+    d["cases"] = [c for c in d["cases"] if c["foot"] == "folding"]
+    plan.write_text(json.dumps(d))
+    calls = 0
+    while True:
+        s = dem_burrower.build(str(plan), archive=base / "archive", checkpoint_every=EVERY,
+                               in_progress_root=base / "in-progress")
+        calls += 1
+        if s["done"] or calls > 10:
+            break
+    case = _folding_case()
+    folder = burrower_archive.run_dir(base / "archive", case, case.seeds[0])
+    table = gzip.decompress((folder / "table.csv.gz").read_bytes()).decode()
+    return {"base": base, "summary": json.loads((base / "archive" / "summary.json").read_text()),
+            "record": json.loads((folder / "run.json").read_text()), "table": table, "calls": calls,
+            "case": case}
+
+
+def _rows(text: str) -> list[dict]:
+    lines = text.splitlines()
+    head = lines[0].split(",")
+    return [dict(zip(head, map(float, ln.split(",")))) for ln in lines[1:]]
+
+
+def test_campaign_archives_in_the_contract(campaign):
+    s, rec = campaign["summary"], campaign["record"]
+    assert campaign["calls"] >= 2 and rec["result"]["sittings"] == campaign["calls"]
+    assert s["schema_version"] == 1
+    (c,) = s["cases"]
+    for key in ("name", "design", "stroke_mm", "foot", "n_seeds", "seeds", "cycles", "backslip_mm",
+                "translation_ratio", "wall_s", "cpu_s", "fresh"):
+        assert key in c, key
+    assert c["fresh"] is True and c["n_seeds"] == 1 and c["foot"] == "folding" and c["stroke_mm"] == 2.0
+    assert set(c["backslip_mm"]) >= {"mean", "sd", "per_seed"} and len(c["backslip_mm"]["per_seed"]) == 1
+    assert set(c["translation_ratio"]) >= {"mean", "sd", "per_seed", "paper_window"}
+    assert len(c["per_cycle"][0]["translation_ratio"]) == 1
+    assert 0.0 <= c["backslip_mm"]["mean"] <= 2.0
+    assert rec["provenance"]["run_code_hash"] == burrower_archive.run_code_hash(campaign["case"], c["seeds"][0])
+    assert not (campaign["base"] / "in-progress" / burrower_archive.run_key(campaign["case"], c["seeds"][0])).exists()
+
+
+def test_pairs_move_as_the_master_says(campaign):
+    rows = _rows(campaign["table"])
+    assert len(rows) == campaign["record"]["result"]["exchanges"] > 100
+    err = max(abs(r["x_front_m"] - r["x_rear_m"] - r["extension_m"]) for r in rows)
+    assert err < 1e-9          # m: the two pairs' displacements differ by the prescribed extension
+    assert max(r["extension_m"] for r in rows) == pytest.approx(0.002, abs=1e-15)
+    assert rows[-1]["extension_m"] == pytest.approx(0.0, abs=1e-15)
+
+
+def test_quasi_static_balance(campaign):
+    """The body is massless: while both pairs slide (each took at least MIN_PROBE_SHARE of an increment within
+    the last 10 exchanges), the resistances the master balances, R_front and R_rear (each pair's mean force
+    over its last moving exchange), agree on average: |mean(R_front - R_rear)| below a quarter of their mean
+    (measured on the tiny run: 4 and 17 %; docs/burrower.md).  A split that ignored the forces would leave
+    one pair at its own resistance, the other at zero: a ratio near 1."""
+    rows = _rows(campaign["table"])
+    for ext in (1.0, 0.0):
+        part = [r for r in rows if r["extension"] == ext]
+        both = [r for i, r in enumerate(part) if i >= 10
+                and any(q["phi"] >= MIN_PROBE_SHARE for q in part[i - 9:i + 1])
+                and any(1.0 - q["phi"] >= MIN_PROBE_SHARE for q in part[i - 9:i + 1])]
+        assert len(both) > 20, ext
+        diff = sum(r["resist_front_N"] - r["resist_rear_N"] for r in both) / len(both)
+        mean = sum(r["resist_front_N"] + r["resist_rear_N"] for r in both) / (2 * len(both))
+        assert mean > 0.02
+        assert abs(diff) < 0.25 * mean, (ext, diff, mean)
+
+
+def test_folding_plates_move(campaign):
+    rows = _rows(campaign["table"])
+    start = TINY_BURROWER.foot_design.theta_min_deg
+    moved = max(abs(r[k] - start) for r in rows for k in ("theta_left_front_deg", "theta_right_front_deg",
+                                                           "theta_left_rear_deg", "theta_right_rear_deg"))
+    assert moved > 0.1
+
+
+def test_locked_control_plates_do_not_move(tmp_path):
+    scene = replace(TINY_BURROWER, foot="locked-open")
+    job = write_job(scene, TINY_BURROWER_BED, tmp_path / "run")
+    assert run_burrower(job, tmp_path / "ck") == 0
+    rows = read_table(tmp_path / "run" / "burrower_table.csv")
+    theta = scene.foot_design.theta_max_deg
+    for k in ("theta_left_front_deg", "theta_right_front_deg", "theta_left_rear_deg", "theta_right_rear_deg"):
+        assert max(abs(r[k] - theta) for r in rows) < 1e-6, k
+    assert max(abs(r["x_front_m"] - r["x_rear_m"] - r["extension_m"]) for r in rows) < 1e-9
+
+
+def test_resumed_run_equals_unbroken(campaign, tmp_path):
+    """Machine A runs the first sitting; only its checkpoint goes to machine B, which finishes the run."""
+    case = campaign["case"]
+    bed = case.bed_for(case.seeds[0])
+    ck_a = tmp_path / "ck_a"
+    job = job_for(case.scene, bed, tmp_path / "machine_a", ck_a)
+    assert run_sitting(job, ck_a, EVERY) == STOPPED
+    assert sorted(p.name for p in ck_a.iterdir()) == ["burrower.restart.gz", "burrower_table.csv.gz", "job.json",
+                                                      "state.json"]
+    shutil.copytree(ck_a, tmp_path / "ck_b")
+    shutil.rmtree(tmp_path / "machine_a")
+    job_b = job_for(case.scene, bed, tmp_path / "machine_b", tmp_path / "ck_b")
+    assert run_burrower(job_b, tmp_path / "ck_b", EVERY) == 0
+    assert (tmp_path / "machine_b" / "burrower_table.csv").read_text() == campaign["table"]
+
+
+_DUMP = r"""
+import sys
+from validation.run.hinge import Liggghts
+deck, log, out, meshes = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
+args = ["liggghts", "-log", log, "-screen", log + ".screen"]
+rest = sys.stdin.read().split()
+for k in range(0, len(rest), 2):
+    args += ["-var", rest[k], rest[k + 1]]
+lmp = Liggghts(args)
+lmp.file(deck)
+for i, group in enumerate(meshes):
+    lmp.command(f"dump d{i} all mesh/stl 1 {out}.{i}.*.stl " + group.replace(",", " "))
+lmp.command("run 0")
+if "x_h0" in sys.argv[1:2] or deck.endswith("in.foot"):
+    print("x_h0", lmp.equal("x_h0"))
+lmp.close()
+"""
+
+
+def _dump(deck: Path, variables: dict, out: Path, groups: list) -> dict:
+    stdin = " ".join(f"{k} {v}" for k, v in variables.items())
+    p = subprocess.run([sys.executable, "-c", _DUMP, str(deck), str(out) + ".log", str(out), *groups], cwd=REPO,
+                       input=stdin, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr[-2000:]
+    found = dict(ln.split() for ln in p.stdout.splitlines() if ln.split()[:1] == ["x_h0"])
+    verts = []
+    for i in range(len(groups)):
+        (stl,) = Path(out).parent.glob(f"{Path(out).name}.{i}.*.stl")       # the dump of the one step, run 0
+        verts.append([tuple(map(float, ln.split()[1:4])) for ln in stl.read_text().splitlines()
+                      if ln.strip().startswith("vertex")])
+    return {"vars": {k: float(v) for k, v in found.items()}, "verts": verts}
+
+
+def test_pair_geometry_equals_in_foot(tmp_path):
+    """The dumped meshes of in.burrower's front and rear pairs are in.foot's foot (closed fold, the joint's
+    margin, the same start angle), each shifted by its hinge x, vertex by vertex."""
+    scene, bed = TINY_BURROWER, TINY_BURROWER_BED
+    cached = ensure_bed(bed, progress=False)
+    f = scene.foot_design
+    write_foot_meshes(tmp_path / "meshes", f.l_m, f.h_m, f.t_m, f.w_c_m)
+    write_closed_intruder(tmp_path / "meshes", f.l_m, f.h_m, f.w_c_m, scene.fold_walls_m())
+    top_z = cached.surface_z_m - scene.foot_top_depth_m()
+    foot = FootScene(design_name=scene.design_name, drive="opening", stroke_m=0.002, gap_m=scene.gap,
+                     theta_start_deg=scene.theta_start_deg, hinge="library-overdamped", fold="closed",
+                     settle_time_s=0.0)
+    paths = {"bed_restart": cached.restart, "mesh_dir": tmp_path / "meshes", "out_dir": tmp_path,
+             "deck_dir": DECK_DIR}
+    fv = {k: _fmt(v) for k, v in foot.deck_vars(bed, top_z).items()} | {k: str(v) for k, v in paths.items()}
+    one = _dump(DECK_DIR / "in.foot", fv, tmp_path / "foot", ["intr,plL,plR"])
+    bv = {k: _fmt(v) for k, v in scene.deck_vars(bed, top_z).items()}
+    bv |= {"bed_restart": str(cached.restart), "mesh_dir": str(tmp_path / "meshes"),
+           "status_file": str(tmp_path / "status.txt")}
+    two = _dump(DECK_DIR / "in.burrower", bv, tmp_path / "burrower", ["intrF,plLF,plRF", "intrR,plLR,plRR"])
+    x_h0 = one["vars"]["x_h0"]
+    ref = one["verts"][0]
+    assert len(ref) == 3 * 12 * 3 + 2 * 12 * 3        # three boxes and the two fold walls, 12 triangles each
+    for verts, x in zip(two["verts"], scene.hinge_starts_m(bed)):
+        assert len(verts) == len(ref)
+        err = max(max(abs(a[0] - x - (b[0] - x_h0)), abs(a[1] - b[1]), abs(a[2] - b[2])) for a, b in zip(verts, ref))
+        assert err < 1e-9
+
+
+@pytest.mark.parametrize("plan, message", [
+    ({"description": "x", "cases": [{"name": "a", "stroke_mm": 30, "cycles": 6, "foot": "floppy", "bed": "tiny"}]},
+     "plan.json cases[0] (a).foot must be one of folding, locked-open, locked-closed, got 'floppy'"),
+    ({"description": "x", "cases": [{"name": "a", "stroke_mm": 30, "cycles": 6, "foot": "folding", "bed": "tiny",
+                                     "colour": 1}]},
+     "plan.json cases[0] has unknown key 'colour'; allowed: "),
+    ({"description": "x", "cases": [{"name": "a", "stroke_mm": 30, "cycles": 0, "foot": "folding", "bed": "tiny"}]},
+     "plan.json cases[0] (a).cycles must be a whole number in [1, 20], got 0"),
+    ({"description": "x", "cases": [{"name": "a", "stroke_mm": 30, "cycles": 6, "foot": "folding",
+                                     "bed": "burrower"}]},
+     "plan.json cases[0] (a) needs 'grain_d_mm' (bed 'burrower')"),
+])
+def test_bad_plan_one_line_exit_2(tmp_path, plan, message):
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(plan))
+    p = subprocess.run([sys.executable, "-m", "validation", "dem", "burrower", "--plan", str(path), "--archive",
+                        str(tmp_path / "archive")], cwd=REPO, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], p.stderr
+
+
+def test_unknown_plan_name_exit_2(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "validation", "dem", "burrower", "--plan", "nope", "--status"],
+                       cwd=REPO, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and p.stderr.strip() == ("error: --plan must be one of paper, tiny or a .json plan "
+                                                      "file, got 'nope'")
