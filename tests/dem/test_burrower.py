@@ -8,6 +8,7 @@ at a time:
 * the pairs move as the master says: front minus rear displacement is the prescribed extension, to roundoff;
 * the quasi-static balance: while both pairs slide, the resistances the master balances agree on average;
 * the locked control's plates do not move;
+* the campaign on a dask LocalCluster archives on the client the same table as the local build;
 * a run stopped at its checkpoint, the checkpoint carried to a fresh folder (another machine: only it
   travels) and resumed there gives the same table, byte for byte, as the run whose sittings followed at once;
 * bad plan input: one line naming what is wrong, exit 2.
@@ -16,18 +17,16 @@ from __future__ import annotations
 
 import gzip
 import json
-import math
 import shutil
 import subprocess
 import sys
-from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
 from validation.paths import DECK_DIR, REPO
 from validation.records import burrower_archive
-from validation.run.burrower import MIN_PROBE_SHARE, STOPPED, job_for, read_table, run_burrower, run_sitting, write_job
+from validation.run.burrower import MIN_PROBE_SHARE, STOPPED, job_for, run_burrower, run_sitting
 from validation.run.liggghts import _fmt, ensure_bed
 from validation.run.meshes import write_closed_intruder, write_foot_meshes
 from validation.spec.burrower import TINY_BURROWER, TINY_BURROWER_BED
@@ -51,10 +50,7 @@ def _folding_case():
 def campaign(tmp_path_factory):
     """The tiny folding case built by the campaign, a sitting per call, into a temporary archive."""
     base = tmp_path_factory.mktemp("burrower")
-    plan = base / "plan.json"
-    d = json.loads(plan_path("tiny").read_text())
-    d["cases"] = [c for c in d["cases"] if c["foot"] == "folding"]
-    plan.write_text(json.dumps(d))
+    plan = _one_case_plan(base, "folding")
     calls = 0
     while True:
         s = dem_burrower.build(str(plan), archive=base / "archive", checkpoint_every=EVERY,
@@ -129,15 +125,48 @@ def test_folding_plates_move(campaign):
     assert moved > 0.1
 
 
-def test_locked_control_plates_do_not_move(tmp_path):
-    scene = replace(TINY_BURROWER, foot="locked-open")
-    job = write_job(scene, TINY_BURROWER_BED, tmp_path / "run")
-    assert run_burrower(job, tmp_path / "ck") == 0
-    rows = read_table(tmp_path / "run" / "burrower_table.csv")
-    theta = scene.foot_design.theta_max_deg
+def _one_case_plan(folder: Path, foot: str) -> Path:
+    """The tiny plan with its one case of that foot."""
+    d = json.loads(plan_path("tiny").read_text())
+    d["cases"] = [c for c in d["cases"] if c["foot"] == foot]
+    path = folder / f"plan-{foot}.json"
+    path.write_text(json.dumps(d))
+    return path
+
+
+@pytest.fixture(scope="module")
+def locked_open(tmp_path_factory):
+    """The tiny locked-open case built locally in one sitting."""
+    base = tmp_path_factory.mktemp("locked")
+    plan = _one_case_plan(base, "locked-open")
+    s = dem_burrower.build(str(plan), archive=base / "archive", in_progress_root=base / "in-progress")
+    assert s["errors"] == [] and s["done"] == 1
+    _, (case,) = load_plan(plan)
+    folder = burrower_archive.run_dir(base / "archive", case, case.seeds[0])
+    return {"base": base, "plan": plan, "case": case, "folder": folder,
+            "table": gzip.decompress((folder / "table.csv.gz").read_bytes()).decode()}
+
+
+def test_locked_control_plates_do_not_move(locked_open):
+    rows = _rows(locked_open["table"])
+    theta = locked_open["case"].scene.foot_design.theta_max_deg
     for k in ("theta_left_front_deg", "theta_right_front_deg", "theta_left_rear_deg", "theta_right_rear_deg"):
         assert max(abs(r[k] - theta) for r in rows) < 1e-6, k
     assert max(abs(r["x_front_m"] - r["x_rear_m"] - r["extension_m"]) for r in rows) < 1e-9
+
+
+def test_dask_campaign_archives_on_the_client(locked_open, tmp_path):
+    """The same case as a task on a LocalCluster (one worker: one LIGGGHTS at a time), archived on the client:
+    the same table, byte for byte, as the local build."""
+    from distributed import LocalCluster
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        s = dem_burrower.build(str(locked_open["plan"]), archive=tmp_path / "dask", dask=cluster.scheduler_address)
+    assert s["errors"] == [] and s["done"] == 1
+    case = locked_open["case"]
+    folder = burrower_archive.run_dir(tmp_path / "dask", case, case.seeds[0])
+    assert burrower_archive.status(tmp_path / "dask", case, case.seeds[0])[0] == "fresh"
+    assert gzip.decompress((folder / "table.csv.gz").read_bytes()).decode() == locked_open["table"]
+    assert json.loads((tmp_path / "dask" / "summary.json").read_text())["cases"][0]["fresh"] is True
 
 
 def test_resumed_run_equals_unbroken(campaign, tmp_path):

@@ -205,14 +205,15 @@ def burrower_bed(scene: BurrowerScene, grain_d_m: float, **changes) -> BedSpec:
     f = scene.foot_design
     clear = max(3 * grain_d_m, CLEARANCE_HEIGHTS * f.h_m)
     depth = scene.foot_top_depth_m() + f.h_m + clear
-    box_y = 2 * (scene.half_span_m + clear)
+    up = lambda x, digits: math.ceil(x * 10 ** digits - 1e-6) / 10 ** digits   # noqa: E731 (rounded up: never less room)
+    box_y = up(2 * (scene.half_span_m + clear), 4)
     back, fwd = scene.reach_m()
-    box_x = clear + f.l_m + back + scene.body_length + fwd + clear
+    box_x = up(clear + f.l_m + back + scene.body_length + fwd + clear, 4)
     n = math.ceil(depth * box_x * box_y * PACKING_ESTIMATE / (math.pi / 6 * grain_d_m ** 3) / 100) * 100
     box_z = max(depth + 0.03, n * math.pi / 6 * grain_d_m ** 3 / (0.20 * box_x * box_y))
     changes.setdefault("dt_fraction", DEM_BED.max_time_step_fraction_of_rayleigh)
-    return replace(BedSpec(grain_d_m=grain_d_m), n_spheres=n, box_x_m=round(box_x, 4), box_y_m=round(box_y, 4),
-                   box_z_m=round(box_z, 3), **changes)
+    return replace(BedSpec(grain_d_m=grain_d_m), n_spheres=n, box_x_m=box_x, box_y_m=box_y, box_z_m=up(box_z, 3),
+                   **changes)
 
 
 #: The tiny burrower of the tests: 5 mm grains in a 12 x 9 cm box about 3.7 cm deep (3,500 spheres),

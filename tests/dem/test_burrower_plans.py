@@ -1,0 +1,76 @@
+"""The DEM burrower's plans and recipe as data (no LIGGGHTS): the paper plan is issue 22's campaign at the
+robot's depth, its bed keeps the walls out of the pairs' reach, the rear pair's reach stays clear of the
+front's track while R_T stays below the bound, and the burrower's recipe leaves the single-foot runs' hash
+alone."""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+
+from validation.paths import REPO
+from validation.records.provenance import RECIPES
+from validation.spec.burrower import (
+    CLEARANCE_HEIGHTS,
+    INFLUENCE_HEIGHTS,
+    RT_BOUND_FOR_SPACING,
+    BurrowerScene,
+    burrower_bed,
+)
+from validation.spec.burrower_plans import cost_scale, load_plan, plan_path
+
+
+def test_paper_plan_is_issue_22s_campaign():
+    _, cases = load_plan(plan_path("paper"))
+    by = {(c.scene.stroke_m * 1e3, c.scene.foot): c for c in cases}
+    assert {k: len(c.seeds) for k, c in by.items()} == {(30.0, "folding"): 4, (30.0, "locked-open"): 2,
+                                                        (30.0, "locked-closed"): 2, (100.0, "folding"): 2}
+    assert by[(30.0, "folding")].scene.n_cycles >= 6 and by[(100.0, "folding")].scene.n_cycles >= 4
+    for c in cases:
+        s = c.scene
+        assert s.fold == "closed" and s.design_name == "45-FJ" and s.centroid_depth_m == 0.05
+        assert s.period == {30.0: 3.5, 100.0: 6.1}[s.stroke_m * 1e3]
+        assert s.theta_start_deg == {"folding": 10.0, "locked-closed": 10.0, "locked-open": 45.0}[s.foot]
+        assert c.bed.grain_d_m == 0.004 and not c.bed.graded
+
+
+@pytest.mark.parametrize("stroke_mm, cycles", [(30, 6), (100, 4)])
+def test_bed_keeps_walls_and_tracks_apart(stroke_mm, cycles):
+    s = BurrowerScene(stroke_m=stroke_mm / 1000, n_cycles=cycles)
+    bed = burrower_bed(s, 0.004)
+    f = s.foot_design
+    clear = CLEARANCE_HEIGHTS * f.h_m
+    # the floor: the estimated depth less the feet's bottom edges
+    assert bed.estimated_depth_m() - (s.foot_top_depth_m() + f.h_m) >= clear - 1e-9
+    assert 0.5 * bed.box_y_m - s.half_span_m >= clear - 1e-9
+    x_front, x_rear = s.hinge_starts_m(bed)
+    back, fwd = s.reach_m()
+    assert x_rear - f.l_m - back >= clear - 1e-9 and bed.box_x_m - (x_front + fwd) >= clear - 1e-9
+    # the rear's hinge at its forward reach stays INFLUENCE_HEIGHTS plate heights behind the front track's tail
+    rear_reach = x_rear + RT_BOUND_FOR_SPACING * cycles * s.stroke_m
+    assert (x_front - back - f.l_m) - rear_reach >= INFLUENCE_HEIGHTS * f.h_m - 1e-9
+    s.validate(bed)
+
+
+def test_cost_scales_with_spheres_and_steps():
+    _, cases = load_plan(plan_path("paper"))
+    c30 = cost_scale(cases[0])
+    assert c30["steps"] == pytest.approx(2 * 6 * 0.030 / (2 * 0.030 / 3.5) / cases[0].bed.dt_s, rel=0.01)
+    assert c30["particle_steps"] == c30["n_spheres_est"] * c30["steps"]
+
+
+def test_scene_refuses_a_box_too_short():
+    s = BurrowerScene()
+    bed = replace(burrower_bed(s, 0.004), box_x_m=0.44)
+    with pytest.raises(ValueError, match=r"^box_x_m must be at least 0\.4\d+ m for this burrower's body and reach, "
+                                         r"got 0\.44$"):
+        s.validate(bed)
+
+
+def test_burrower_recipe_leaves_the_single_foot_runs_alone():
+    mine = {p.relative_to(REPO).as_posix() for p in RECIPES["dem-burrower-run"].files()}
+    assert {"liggghts_inputs/in.burrower", "validation/run/burrower.py", "validation/run/burrower_child.py",
+            "validation/spec/burrower.py"} <= mine
+    for name in ("dem-run", "dem-run-library", "calibration"):
+        theirs = {p.relative_to(REPO).as_posix() for p in RECIPES[name].files()}
+        assert not {p for p in theirs if "burrower" in p}, name
