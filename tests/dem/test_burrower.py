@@ -75,6 +75,7 @@ def _rows(text: str) -> list[dict]:
 def test_campaign_archives_in_the_contract(campaign):
     s, rec = campaign["summary"], campaign["record"]
     assert campaign["calls"] >= 2 and rec["result"]["sittings"] == campaign["calls"]
+    assert rec["result"]["checkpoint_exchanges"] == [EVERY]
     assert s["schema_version"] == 1
     (c,) = s["cases"]
     for key in ("name", "design", "stroke_mm", "foot", "n_seeds", "seeds", "cycles", "backslip_mm",

@@ -170,7 +170,7 @@ def _fresh_state(scene: BurrowerScene) -> dict:
     return {"cycle": 0, "half": 0, "k": 0, "r_f": None, "r_r": None, "f_f": 0.0, "f_r": 0.0, "s_f": 0.0, "s_r": 0.0,
             "x_f": 0.0, "x_r": 0.0, "body": [0.0], "half_strokes": [], "exchanges": 0, "sittings": 0,
             "wall_s": 0.0, "cpu_s": 0.0, "n_start": None, "front_tail_min_m": None, "rear_in_front_track": None,
-            "closest_approach_m": None}
+            "closest_approach_m": None, "checkpoints": []}
 
 
 def _rows_csv(rows: list) -> str:
@@ -296,6 +296,7 @@ def _checkpoint(pairs: DemPairs, state: dict, ck: Path, out: Path, rows_text: st
     """Write the restart, the table so far and the state (each compressed but the state), then end the
     sitting: the next one starts from them here or on another machine."""
     ck.mkdir(parents=True, exist_ok=True)
+    state["checkpoints"].append(state["exchanges"])
     raw = out / "checkpoint.restart"
     pairs.checkpoint(raw)
     _gzip_file(raw, ck / RESTART_GZ)
@@ -328,7 +329,10 @@ def summarise(state: dict, scene: BurrowerScene, n_half: int, de: float, dt_s: f
             "window_cycles": len(rts), "exchanges": state["exchanges"], "exchanges_per_half": n_half,
             "step_m": de, "dt_s": dt_s, "steps_per_exchange": n, "sittings": state["sittings"],
             "wall_s": state["wall_s"], "cpu_s": state["cpu_s"], "n_spheres": state["n_start"],
-            "rear_in_front_track": state["rear_in_front_track"], "closest_approach_m": state["closest_approach_m"]}
+            "rear_in_front_track": state["rear_in_front_track"], "closest_approach_m": state["closest_approach_m"],
+            # the exchanges the run was checkpointed at: a restart is not bitwise (docs/burrower.md), so the same
+            # run is reproduced by the same checkpoints
+            "checkpoint_exchanges": state.get("checkpoints", [])}
 
 
 def run_burrower(job_path: Path, checkpoint_dir: Path, checkpoint_every: int | None = None,
