@@ -26,6 +26,7 @@ from validation.spec.dem import (
     FootScene,
     dem_specs,
 )
+from validation.spec.plan_fields import _bool, _fail, _int, _keys, _m, _number, _overrides, _text
 from validation.spec.scenes import load_scene
 
 #: Primes for the pours (in.bed's insertion seed: a prime > 10000, none of the deck's own template seeds).
@@ -159,69 +160,6 @@ _BED_OVERRIDES = {"dt_fraction": ("dt_fraction", "number", 0.01, DEM_BED.max_tim
 _PLAN_KEYS = {"description", "cases", "include", "study_order", "build_first", "build_first_why", "motion",
               "also_summarised", "also_summarised_why"}
 _MOTION_KEYS = ("design", "stroke_mm", "cycles", "pair", "leg_round_digits")
-
-
-def _fail(where: str, what: str):
-    raise ValueError(f"{where} {what}")
-
-
-def _keys(where: str, d, allowed) -> dict:
-    if not isinstance(d, dict):
-        _fail(where, "must be a JSON object")
-    extra = sorted(set(d) - set(allowed))
-    if extra:
-        _fail(where, f"has unknown key {extra[0]!r}; allowed: {', '.join(sorted(allowed))}")
-    return d
-
-
-def _number(where: str, v, lo: float, hi: float, unit: str = "") -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not lo <= v <= hi:
-        _fail(where, f"must be a number in [{lo:g}, {hi:g}]{unit}, got {v!r}")
-    return float(v)
-
-
-def _int(where: str, v, lo: int, hi: int) -> int:
-    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
-        _fail(where, f"must be a whole number in [{lo}, {hi}], got {v!r}")
-    return v
-
-
-def _text(where: str, v, allowed=None) -> str:
-    if not isinstance(v, str):
-        _fail(where, f"must be a string, got {v!r}")
-    if allowed is not None and v not in allowed:
-        _fail(where, f"must be one of {', '.join(allowed)}, got {v!r}")
-    return v
-
-
-def _bool(where: str, v) -> bool:
-    if not isinstance(v, bool):
-        _fail(where, f"must be true or false, got {v!r}")
-    return v
-
-
-def _m(mm: float) -> float:
-    """mm to m, correctly rounded (a whole number of mm gives the same double as its literal in m)."""
-    return mm / 1000.0
-
-
-def _overrides(where: str, d, table: dict) -> dict:
-    """The dataclass changes of a scene or bed override object, each checked against its table row."""
-    out = {}
-    for key, v in _keys(where, d, table).items():
-        field, kind, lo, hi = table[key]
-        w = f"{where}.{key}"
-        if kind == "mm":
-            out[field] = _m(_number(w, v, lo, hi, " mm/s" if key.endswith("_mm_s") else " mm"))
-        elif kind == "number":
-            out[field] = _number(w, v, lo, hi)
-        elif kind == "int":
-            out[field] = _int(w, v, lo, hi)
-        elif kind == "bool":
-            out[field] = _bool(w, v)
-        else:
-            out[field] = _text(w, v, lo)
-    return out
 
 
 def shipped_dem_scene(name: str) -> tuple[FootScene, BedSpec]:
