@@ -88,9 +88,25 @@ def buried_bed(grain_d_m: float, foot_h_m: float = 0.020, **changes) -> BedSpec:
     base = BedSpec.paper_reading(grain_d_m=grain_d_m)
     depth = EXPERIMENT_CENTROID_DEPTH_M + 0.5 * foot_h_m + FLOOR_CLEARANCE_GRAINS * grain_d_m
     n = math.ceil(depth * base.box_x_m * base.box_y_m * PACKING_ESTIMATE / (math.pi / 6 * grain_d_m ** 3) / 100) * 100
-    box_z = max(base.box_z_m, n * math.pi / 6 * grain_d_m ** 3 / (0.20 * base.box_x_m * base.box_y_m))  # insert/pack fails near 28 %
+    box_z = max(base.box_z_m, n * math.pi / 6 * grain_d_m ** 3 / (POUR_FILL * base.box_x_m * base.box_y_m))
     changes.setdefault("dt_fraction", REFERENCE_DT_FRACTION)
     return replace(base, n_spheres=n, box_z_m=round(box_z, 3), **changes)
+
+
+#: The solid fraction of the box a pour is given at most (in.bed's insert/pack fails near 28 %; choice of this
+#: project): the box is made taller when the spheres need it.
+POUR_FILL = 0.20
+
+
+def floor_bed(bed: BedSpec, floor_m: float, top_depth_m: float, foot_h_m: float) -> BedSpec:
+    """``bed`` with as many spheres as fill its footprint deep enough (at PACKING_ESTIMATE) to leave ``floor_m``
+    of bed under the bottom edge of a foot whose top edges are ``top_depth_m`` below the surface, the box made
+    taller for the pour where they need it (a plan's bed_overrides.floor_mm; the settled depth is measured)."""
+    v = math.pi / 6 * bed.grain_d_m ** 3
+    depth = top_depth_m + foot_h_m + floor_m
+    n = math.ceil(depth * bed.box_x_m * bed.box_y_m * PACKING_ESTIMATE / v / 100) * 100
+    box_z = max(bed.box_z_m, n * v / (POUR_FILL * bed.box_x_m * bed.box_y_m))
+    return replace(bed, n_spheres=n, box_z_m=round(box_z, 3))
 
 
 def _top_depth(depth: str, foot_h_m: float) -> float:
@@ -152,11 +168,13 @@ _SCENE_OVERRIDES = {"stroke_mm": ("stroke_m", "mm", 1.0, 1000.0), "speed_mm_s": 
                     "hinge_locked": ("hinge_locked", "bool", None, None),
                     "fold": ("fold", "choice", FOLDS, None),
                     "hinge_damping_Nms": ("hinge_damping_Nms", "number", 1e-6, 1.0),
-                    "omega_cap_rad_s": ("omega_cap_rad_s", "number", 0.01, 100.0)}
+                    "omega_cap_rad_s": ("omega_cap_rad_s", "number", 0.01, 100.0),
+                    "vtk_every_mm": ("vtk_every_m", "mm", 0.25, 100.0)}
 #: A bed override; a cut box keeps the bed's depth, so its sphere count follows the footprint.
 _BED_OVERRIDES = {"dt_fraction": ("dt_fraction", "number", 0.01, DEM_BED.max_time_step_fraction_of_rayleigh),
                   "friction_foot": ("friction_foot", "number", 0.0, 2.0),
-                  "box_x_mm": ("box_x_m", "mm", 20.0, 1000.0), "box_y_mm": ("box_y_m", "mm", 20.0, 1000.0)}
+                  "box_x_mm": ("box_x_m", "mm", 20.0, 1000.0), "box_y_mm": ("box_y_m", "mm", 20.0, 1000.0),
+                  "floor_mm": ("floor_m", "mm", 4.0, 200.0)}
 _PLAN_KEYS = {"description", "cases", "include", "study_order", "build_first", "build_first_why", "motion",
               "also_summarised", "also_summarised_why"}
 _MOTION_KEYS = ("design", "stroke_mm", "cycles", "pair", "leg_round_digits")
@@ -195,6 +213,8 @@ def _case(where: str, d: dict, motion: dict | None, calibration: dict | None) ->
         for key in ("design", "drive", "bed", "grain_d_mm", "gap_mm", "active_zone", "legs_mm"):
             if key in d:
                 _fail(where, f"takes {key!r} from its scene_file; set a difference in scene_overrides")
+        if "floor_m" in bed_changes:
+            _fail(f"{where}.bed_overrides.floor_mm", "needs a bed recipe (bed), not a scene_file's bed")
         if changes and not _text(f"{where}.overrides_why", d.get("overrides_why", "")):
             _fail(where, "needs 'overrides_why': why it differs from its scene_file")
         try:
@@ -216,15 +236,18 @@ def _case(where: str, d: dict, motion: dict | None, calibration: dict | None) ->
             _fail(f"{where}.grain_d_mm", f"is fixed by the {base} bed; only the buried bed takes one")
         bed = BedSpec.paper_reading() if base == "paper-reading" else TINY_BED
         grain_d_m = bed.grain_d_m
+    floor = bed_changes.pop("floor_m", None)
     if {"box_x_m", "box_y_m"} & set(bed_changes):
         x, y = bed_changes.get("box_x_m", bed.box_x_m), bed_changes.get("box_y_m", bed.box_y_m)
         bed_changes["n_spheres"] = int(round(bed.n_spheres * x * y / (bed.box_x_m * bed.box_y_m), -2))
     bed = replace(bed, **bed_changes)
     design_name = _text(f"{where}.design", d["design"])
     try:
-        design(design_name)
+        foot_h_m = design(design_name).h_m
     except ValueError as e:
         _fail(f"{where}.design", str(e))
+    if floor is not None:
+        bed = floor_bed(bed, floor, _top_depth(depth, foot_h_m), foot_h_m)
     drive = _text(f"{where}.drive", d["drive"], DRIVES + (("predicted",) if motion else ()))
     legs = d.get("legs_mm")
     if legs == "predicted" or drive == "predicted":
