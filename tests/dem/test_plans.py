@@ -108,7 +108,8 @@ def test_a_scene_file_difference_must_say_why(plan_dir):
 
 
 def test_an_unknown_plan_names_the_shipped_ones():
-    with pytest.raises(ValueError, match=r"^plan must be one of all, calibration, check, fold-study, reference, sensitivity-study, studies, tiny; "
+    with pytest.raises(ValueError, match=r"^plan must be one of all, calibration, check, domain-study, fold-study, reference, sensitivity-study, "
+                                         r"studies, tiny; "
                                          r"got 'nope'$"):
         plans.load_plan("nope")
 
@@ -135,3 +136,64 @@ def test_every_shipped_ladder_loads_and_a_bad_one_is_refused(plan_dir):
     path.write_text(json.dumps({**data, "colour": "red"}))
     with pytest.raises(ValueError, match=r"burrow-30mm.json: has unknown key 'colour'"):
         ladders.load_ladder("burrow-30mm")
+
+
+DOMAIN = "validation/plans/domain-study.json: cases[{k}] ({name})"
+
+
+@pytest.mark.parametrize("k, field, value, message", [
+    (0, "floor_mm", 2, "bed_overrides.floor_mm must be a number in [4, 200] mm, got 2"),
+    (0, "floor_mm", "deep", "bed_overrides.floor_mm must be a number in [4, 200] mm, got 'deep'"),
+    (2, "box_y_mm", 5000, "bed_overrides.box_y_mm must be a number in [20, 1000] mm, got 5000"),
+    (4, "box_x_mm", 120, "does not make a DEM run: stroke_m must be in [0.001, 0.066] m"),
+])
+def test_a_bad_domain_setting_names_the_file_case_and_field(plan_dir, k, field, value, message):
+    """The domain study's bed settings are checked where they are read: one line naming the file, the case and
+    the field, with what is allowed."""
+    name = json.loads((plan_dir / "domain-study.json").read_text())["cases"][k]["name"]
+    _edit(plan_dir, "domain-study", lambda d: d["cases"][k]["bed_overrides"].update({field: value}))
+    with pytest.raises(ValueError) as err:
+        plans.load_plan("domain-study")
+    assert str(err.value).startswith(DOMAIN.format(k=k, name=name) + ("." if "bed_overrides" in message else " ")
+                                     + message), str(err.value)
+    assert "\n" not in str(err.value)
+
+
+def test_the_domain_study_varies_one_bed_setting_at_a_time_from_the_fold_case():
+    """Each domain case is the fold study's 2.5 mm closed-fold case with one of floor, side or end changed: the
+    same foot and zone grain, the fine zone at the same place relative to the foot, more (or fewer) coarse
+    spheres for a bigger (or smaller) box, the box taller when a deeper floor needs it for the pour."""
+    (base,) = [c for c in plans.plan("fold-study") if c.name == "fold-closed-45-FJ-closing-surface-zone-d2.5"]
+    cases = {c.name.split("-")[1]: c for c in plans.plan("domain-study")}
+    assert set(cases) == {"floor20", "floor40", "side40", "side60", "end30", "end80"}
+    for key, c in cases.items():
+        assert c.scene == base.scene and c.study == "domain" and c.seeds == base.seeds
+        changed = {f for f in ("box_x_m", "box_y_m", "box_z_m") if getattr(c.bed, f) != getattr(base.bed, f)}
+        assert changed <= {"floor": {"box_z_m"}, "side": {"box_y_m"}, "end": {"box_x_m"}}[key.rstrip("0123456789")]
+        b = c.bed
+        assert b.zone_grain_d_m == base.bed.zone_grain_d_m and b.zone_y_half_m == base.bed.zone_y_half_m
+        # the zone keeps its place relative to the foot: its ends to the hinge's start, its floor to the foot's
+        assert b.zone_x_lo_m - c.scene.hinge_start_x_m(b) == pytest.approx(
+            base.bed.zone_x_lo_m - base.scene.hinge_start_x_m(base.bed), abs=1e-9)
+        assert b.estimated_depth_m() - b.zone_z_lo_m == pytest.approx(
+            base.bed.estimated_depth_m() - base.bed.zone_z_lo_m, abs=1e-9)
+    floor = {k: cases[k].bed.estimated_depth_m() - 0.020 for k in ("floor20", "floor40")}
+    assert floor["floor20"] == pytest.approx(0.020, abs=0.5e-3) and floor["floor40"] == pytest.approx(0.040, abs=0.5e-3)
+    assert cases["floor40"].bed.box_z_m > base.bed.box_z_m          # 20,800 spheres need a taller box to pour
+    assert cases["side60"].bed.n_spheres == 18000 and cases["end30"].bed.n_spheres == 8500
+
+
+def test_the_views_and_floor_keys_are_refused_where_they_cannot_hold(plan_dir):
+    """vtk_every_mm (the archived top views' dumps) has its range; floor_mm needs a bed recipe, not a scene_file."""
+    _edit(plan_dir, "tiny", lambda d: d["cases"][0]["scene_overrides"].update(vtk_every_mm=0.1))
+    with pytest.raises(ValueError, match=r"^validation/plans/tiny.json: cases\[0\] \(tiny-45-FJ-reversal\)\.scene_overrides"
+                                         r"\.vtk_every_mm must be a number in \[0.25, 100\] mm, got 0.1$"):
+        plans.load_plan("tiny")
+    _edit(plan_dir, "tiny", lambda d: (d["cases"][0]["scene_overrides"].update(vtk_every_mm=2),
+                                       d["cases"][0].update(bed_overrides={"floor_mm": 20})))
+    with pytest.raises(ValueError, match=r"^validation/plans/tiny.json: cases\[0\] \(tiny-45-FJ-reversal\)\.bed_overrides"
+                                         r"\.floor_mm needs a bed recipe \(bed\), not a scene_file's bed$"):
+        plans.load_plan("tiny")
+    _edit(plan_dir, "tiny", lambda d: d["cases"][0].pop("bed_overrides"))
+    (case,) = plans.load_plan("tiny")
+    assert case.scene.vtk_every_m == 0.002

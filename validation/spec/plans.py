@@ -56,7 +56,8 @@ class Case:
 
     ``study``: "reference", "gap" (theta_min against the gap-to-grain ratio), "fold" (theta_min against the
     margin-to-grain ratio with the fold closed, beside its open-slot control), "sensitivity" (the closed fold's
-    facts against the hinge's damping and rate cap and the grain-foot friction), "grain" (resolution), "cost"
+    facts against the hinge's damping and rate cap and the grain-foot friction), "domain" (the closed fold's facts
+    against the bed's floor depth and its side and end clearances), "grain" (resolution), "cost"
     (each cost-cutting effect against the full bed), "ladder" (the cost ladder's settings), "calibration" (the
     reversal physics the calibrated law is fitted to), "check" (the calibrated law's DEM check) or "tiny" (the
     test configuration)."""
@@ -152,7 +153,8 @@ def graded_bed(bed: BedSpec, scene: FootScene, zone_grain_d_m: float, margin_m: 
 # ---- the plans as data: validation/plans/*.json, read and checked whole by one loader -------------------
 
 #: The studies a case may belong to (Case says what each is); validation/plans/README.md describes the keys.
-STUDIES = ("reference", "gap", "fold", "sensitivity", "cost", "grain", "ladder", "calibration", "check", "tiny")
+STUDIES = ("reference", "gap", "fold", "sensitivity", "domain", "cost", "grain", "ladder", "calibration", "check",
+           "tiny")
 #: The bed recipes of a case: buried_bed at its grain, the paper's box ("2 mm" read as the radius), the tiny bed.
 BEDS = ("buried", "paper-reading", "tiny")
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,79}$")
