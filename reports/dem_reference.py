@@ -23,6 +23,7 @@ from validation.records.dem_archive import FOLD_HEAD, SENS_HEAD, fold_rows, sens
 from validation.records.dem_archive import fmt_mean_sd as _mean_sd
 from validation.records.dem_archive import fmt_num as _num
 
+from . import foot_views
 from .layout import legend_outside
 
 matplotlib.use("Agg")
@@ -119,8 +120,9 @@ def _fig_theta(theta: list[dict]) -> str | None:
     return _png(fig)
 
 
-def section(summary: dict, theta: list[dict]) -> str:
-    """The HTML section (figures embedded) of the reference set's summary and its pours' theta(x)."""
+def section(summary: dict, theta: list[dict], views: list[dict] | None = None) -> str:
+    """The HTML section (figures embedded) of the reference set's summary, its pours' theta(x) and beside it the
+    archived runs' top views of the foot (``views``: validation.studies.dem_reference.foot_views)."""
     out = ["<section id='dem-reference'><h2>DEM reference set (LIGGGHTS)</h2>",
            "<p>Archived runs of <code>make dem-reference</code> (validation/reference-data/dem). u_num is the DEM's "
            "numerical uncertainty: the seed scatter of its mean (its standard error), combined with the grain-size "
@@ -161,8 +163,12 @@ def section(summary: dict, theta: list[dict]) -> str:
             f"<td>{_mean_sd(f.get('packing_fraction'))}</td><td>{c['n_spheres']} ({c['n_active']})</td>"
             f"<td>{_mean_sd(c['wall_s'])}</td></tr>")
     out.append("</table>")
-    for fig, alt in ((_fig_theta(theta), "theta(x) of every pour of the reference cases"),
-                     (_fig_gap(summary.get("gap_study", []), summary),
+    fig = _fig_theta(theta)
+    if fig:
+        out.append(f"<p><img src='{fig}' alt='theta(x) of every pour of the reference cases' style='max-width:100%'></p>")
+    if views is not None:
+        out.append(foot_views.section(views, _png))
+    for fig, alt in ((_fig_gap(summary.get("gap_study", []), summary),
                       "closed angle and closing distance against the ratio of joint gap to grain size"),
                      (_fig_grain(summary.get("grain_study", {})), "opening, closing, closed angle and the "
                       "steady forces against grain size")):
@@ -250,6 +256,8 @@ def main(argv=None) -> int:
     try:
         summary = json.loads(path.read_text())
         theta = json.loads((Path(args.scene) / "dem_reference_theta.json").read_text())
+        views_path = Path(args.scene) / "dem_reference_views.json"
+        views = json.loads(views_path.read_text()) if views_path.exists() else None
     except (OSError, ValueError) as exc:
         print(f"error: {path}: no readable DEM reference summary ({exc}); run make dem-reference, then "
               "python -m validation run dem_reference", file=sys.stderr)
@@ -257,7 +265,7 @@ def main(argv=None) -> int:
     page = ("<!doctype html><html><head><meta charset='utf-8'><title>DEM reference set</title><style>"
             "body{font-family:sans-serif;margin:2em;max-width:1200px} table{border-collapse:collapse;font-size:13px}"
             "td,th{border:1px solid #ccc;padding:3px 6px} .warn{color:#a00}</style></head><body>"
-            + section(summary, theta) + "</body></html>")
+            + section(summary, theta, views) + "</body></html>")
     out = write_text(Path(args.out), page)
     print(out)
     return 0

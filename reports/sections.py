@@ -333,8 +333,8 @@ def claims_section(folder: Path) -> str:
 
 def dem_reference_section(folder: Path) -> str:
     """The archived DEM reference set as the dem-reference scene summarised it (folder/
-    dem_reference_summary.json, every reference pour's theta(x) in dem_reference_theta.json), when it holds
-    cases."""
+    dem_reference_summary.json, every reference pour's theta(x) in dem_reference_theta.json, every run's top
+    views in dem_reference_views.json), when it holds cases."""
     path = folder / "dem_reference_summary.json"
     if not path.exists():
         return ""
@@ -342,4 +342,7 @@ def dem_reference_section(folder: Path) -> str:
     if not summary.get("cases"):
         return ""
     theta = json.loads((folder / "dem_reference_theta.json").read_text())
-    return "<section id=\"dem-reference\" class=\"scene\">" + dem_reference.section(summary, theta) + "</section>"
+    views_path = folder / "dem_reference_views.json"          # absent in a scene folder written before the views
+    views = json.loads(views_path.read_text()) if views_path.exists() else None
+    return ("<section id=\"dem-reference\" class=\"scene\">" + dem_reference.section(summary, theta, views)
+            + "</section>")

@@ -161,13 +161,15 @@ def test_a_bad_domain_setting_names_the_file_case_and_field(plan_dir, k, field, 
 
 def test_the_domain_study_varies_one_bed_setting_at_a_time_from_the_fold_case():
     """Each domain case is the fold study's 2.5 mm closed-fold case with one of floor, side or end changed: the
-    same foot and zone grain, the fine zone at the same place relative to the foot, more (or fewer) coarse
-    spheres for a bigger (or smaller) box, the box taller when a deeper floor needs it for the pour."""
+    same foot (its dumps on, for the top views) and zone grain, the fine zone at the same place relative to the
+    foot, more (or fewer) coarse spheres for a bigger (or smaller) box, the box taller when a deeper floor needs it
+    for the pour."""
     (base,) = [c for c in plans.plan("fold-study") if c.name == "fold-closed-45-FJ-closing-surface-zone-d2.5"]
     cases = {c.name.split("-")[1]: c for c in plans.plan("domain-study")}
     assert set(cases) == {"floor20", "floor40", "side40", "side60", "end30", "end80"}
     for key, c in cases.items():
-        assert c.scene == base.scene and c.study == "domain" and c.seeds == base.seeds
+        assert c.scene.vtk_every_m == 0.002                           # each keeps its top views
+        assert plans.replace(c.scene, vtk_every_m=0.0) == base.scene and c.study == "domain" and c.seeds == base.seeds
         changed = {f for f in ("box_x_m", "box_y_m", "box_z_m") if getattr(c.bed, f) != getattr(base.bed, f)}
         assert changed <= {"floor": {"box_z_m"}, "side": {"box_y_m"}, "end": {"box_x_m"}}[key.rstrip("0123456789")]
         b = c.bed

@@ -42,13 +42,14 @@ def dem_reference(scene: Scene, out_dir: Path, progress: bool, fresh: bool = Fal
     without rerunning LIGGGHTS: its facts recomputed from the archived tables by today's analysis code, the
     comparison with the experiment, and how many archived runs are stale (their decks or parameters changed).
     Beside it, what the report draws of the archive: every reference pour's theta(x)
-    (dem_reference_theta.json), the DEM check of the calibrated law (dem_check.json) and the corrected claims
+    (dem_reference_theta.json), every run's top views of the foot or None (dem_reference_views.json), the DEM check of the calibrated law (dem_check.json) and the corrected claims
     (claims.json, validation.studies.claims).  The DEM fidelity
     counts as cached, with the archived runs' own wall time."""
     t0 = time.perf_counter()
     summary = dem_archive.summarise(dem_archive.ARCHIVE_DIR)
     write_json(out_dir / "dem_reference_summary.json", summary)
     write_json(out_dir / "dem_reference_theta.json", dem_reference_study.theta_histories(summary))
+    write_json(out_dir / "dem_reference_views.json", dem_reference_study.foot_views(summary))
     check, reused = dem_check.result_reused(refresh=fresh)
     write_json(out_dir / "dem_check.json", check)
     # the claims the archive corrects (issue 20), figures and sentences, for the report's section

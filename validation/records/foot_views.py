@@ -105,7 +105,8 @@ def drive_start_step(log: Path) -> int:
     raise ValueError(f"{log}: no settling run (run ${{n_settle}}) with a thermo line")
 
 
-def _status(path: Path) -> dict:
+def read_status(path: Path) -> dict:
+    """The numbers of a foot_status.txt (in.foot), by name."""
     out = {}
     for line in Path(path).read_text().splitlines():
         w = line.split()
@@ -134,7 +135,7 @@ def build_views(run_folder: Path, df: pd.DataFrame, scene: FootScene) -> dict:
     frames = dumped_frames(folder)
     if not frames:
         raise ValueError(f"{folder}: no vtk/grains_<step>.vtk dump (the run needs vtk_every_m > 0)")
-    status = _status(folder / "foot_status.txt")
+    status = read_status(folder / "foot_status.txt")
     dt, x_h0 = status["dt_s"], status["x_h0_m"]
     foot_top_z = json.loads((folder / "scene.json").read_text())["foot_top_z_m"]
     z_mid = foot_top_z - 0.5 * scene.foot.h_m

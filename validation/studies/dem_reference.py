@@ -20,6 +20,7 @@ from validation.analysis.compare import mean_theta_deg
 from validation.analysis.dem_facts import FACT_KEYS, run_facts
 from validation.paths import BUILD
 from validation.records.atomic import write_bytes, write_json
+from validation.records.foot_views import VIEWS_FILE, build_views, read_views, views_bytes
 from validation.records.dem_archive import (
     ARCHIVE_DIR,
     archived_state,
@@ -43,8 +44,9 @@ from validation.spec.plans import Case, plan, plan_runs, summary_cases
 
 def run_one(case: Case, seed: int, work: Path, timeout_s: float | None = None, progress: bool = True) -> dict:
     """Run one (case, seed) in work (where it runs: locally or on a dask worker) and return what the archive
-    keeps of it: {"record", "table_gz"} (the run.json record and the gzip of its table), or {"failure"} for a
-    LIGGGHTS error ({"error_line", "wall_s", "code_hash", "reproducible"})."""
+    keeps of it: {"record", "table_gz"} (the run.json record and the gzip of its table; with "views_gz", the top
+    views of records.foot_views, when the case dumps frames: vtk_every_m > 0), or {"failure"} for a LIGGGHTS
+    error ({"error_line", "wall_s", "code_hash", "reproducible"})."""
     bed = case.bed_for(seed)
     t_start = time.time()
     load0 = os.getloadavg()[0]
@@ -82,9 +84,13 @@ def run_one(case: Case, seed: int, work: Path, timeout_s: float | None = None, p
     }
     buf = io.StringIO()
     df.to_csv(buf, index=False, float_format="%.6g")
-    shutil.rmtree(out, ignore_errors=True)
+    views = views_bytes(build_views(out, df, case.scene)) if case.scene.vtk_every_m > 0 else None
+    if views is not None:
+        record["views"] = {"file": VIEWS_FILE, "bytes": len(views)}
+    shutil.rmtree(out, ignore_errors=True)         # the dumps too: the archive keeps only the views' slabs
     # gzip with no name and mtime 0 (records.atomic.write_gzip's bytes): the same table, the same file
-    return {"record": record, "table_gz": gzip.compress(buf.getvalue().encode(), mtime=0)}
+    return {"record": record, "table_gz": gzip.compress(buf.getvalue().encode(), mtime=0),
+            **({"views_gz": views} if views is not None else {})}
 
 
 def archive_one(result: dict, case: Case, seed: int, archive: Path) -> dict:
@@ -101,6 +107,8 @@ def archive_one(result: dict, case: Case, seed: int, archive: Path) -> dict:
     tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{seed}-", dir=dest.parent))
     try:
         write_bytes(tmp / "table.csv.gz", result["table_gz"])
+        if result.get("views_gz") is not None:
+            write_bytes(tmp / VIEWS_FILE, result["views_gz"])
         write_json(tmp / "run.json", record)
         if dest.exists():
             old = Path(tempfile.mkdtemp(prefix=".old-", dir=dest.parent))
@@ -247,3 +255,12 @@ def theta_histories(summary: dict, archive: Path | None = None) -> list[dict]:
             runs.append({"seed": run["seed"], "legs": legs})
         out.append({"name": c["name"], "design": c["design"], "runs": runs})
     return out
+
+
+def foot_views(summary: dict, archive: Path | None = None) -> list[dict]:
+    """The archived top views (records.foot_views) of every run of the summary: [{"case", "seed", "study",
+    "reference", "views"}], views None for a run that kept none (what the report's top views show)."""
+    archive = Path(archive or ARCHIVE_DIR)
+    return [{"case": c["name"], "seed": r["seed"], "study": c["study"], "reference": c["reference"],
+             "views": read_views(archive / "runs" / c["name"] / str(r["seed"]))}
+            for c in summary["cases"] for r in c["runs"]]
