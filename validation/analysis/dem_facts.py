@@ -57,8 +57,53 @@ def run_facts(df: pd.DataFrame, scene: FootScene) -> dict:
         out["force_sign_change_at_reversal"] = float(rev["force_sign_change_at_reversal"])
         out["force_before_reversal_N"] = rev["force_before_reversal_N"]
         out["force_steady_after_reversal_N"] = rev["force_steady_after_reversal_N"]
+    out.update(reopening_facts(df, scene))
     out["force_x_total_end_N"] = analysis.end_force(df)
     return out
+
+
+#: How far into the anchoring leg after a close the reopening is read, mm (issue 21: "the angle the foot
+#: reaches after 20 mm of anchoring that follows a full close"; the paper's opening takes 47 +- 5 mm, Sec. 4.1).
+REOPENING_AFTER_MM = 20.0
+
+
+#: A close counts as full when the mean plate angle moved less than this over the last FULL_CLOSE_OVER_MM of
+#: the penetrating leg: about half the experiment's mean closing rate (45-FJ closes 35 deg over 90 mm, about
+#: 4 deg per 10 mm, Sec. 4.1), so the foot has all but stopped closing (choices of this project).
+FULL_CLOSE_SETTLED_DEG, FULL_CLOSE_OVER_MM = 2.0, 10.0
+
+
+def _closed_fully(leg: pd.DataFrame) -> bool:
+    s = (leg["displacement_mm"] - float(leg["displacement_mm"].iloc[0])).to_numpy()
+    if s[-1] < 2 * FULL_CLOSE_OVER_MM:
+        return False
+    theta = analysis.mean_theta_deg(leg).to_numpy()
+    tail = theta[s >= s[-1] - FULL_CLOSE_OVER_MM]
+    return float(tail.max() - tail.min()) < FULL_CLOSE_SETTLED_DEG
+
+
+def reopening_facts(df: pd.DataFrame, scene: FootScene, after_mm: float = REOPENING_AFTER_MM) -> dict:
+    """The first anchoring leg (-x) that follows a full close (a penetrating leg, +x, at whose end the foot
+    has stopped closing: _closed_fully): the mean plate angle at the end of the close
+    (theta_before_reopening_deg) and ``after_mm`` into the anchoring leg (reopening_deg_20mm, linear between
+    the table's rows); nothing when the run has no such pair of legs or the anchoring leg is shorter than
+    ``after_mm``."""
+    for k in range(1, len(scene.legs)):
+        d_prev = scene.first_dir * (1 if (k - 1) % 2 == 0 else -1)
+        if d_prev != +1 or scene.legs[k] < after_mm * 1e-3:
+            continue
+        prev, leg = df[df["leg"] == k - 1], df[df["leg"] == k]
+        if not len(prev) or not len(leg):
+            return {}
+        if not _closed_fully(prev):
+            continue
+        s = (leg["displacement_mm"] - float(leg["displacement_mm"].iloc[0])).to_numpy()
+        if s[-1] < after_mm:
+            return {}
+        theta = analysis.mean_theta_deg(leg).to_numpy()
+        return {"theta_before_reopening_deg": float(analysis.mean_theta_deg(prev).iloc[-1]),
+                "reopening_deg_20mm": float(np.interp(after_mm, s, theta))}
+    return {}
 
 
 #: Where a locked foot's branch counts as steady: past this much travel into fresh grains, mm (the paper's
@@ -101,7 +146,8 @@ def _stats(values: list[float]) -> dict:
 FACT_KEYS = ("opening_distance_mm", "closing_distance_mm", "theta_min_deg", "opening_O1_deg_per_mm2",
              "opening_O1_sign", "packing_fraction", "force_sign_change_at_reversal", "theta_end_of_opening_deg",
              "force_before_reversal_N", "force_steady_after_reversal_N", "force_x_total_end_N",
-             "theta_locked_deg", "force_anchoring_steady_N", "force_penetrating_steady_N")
+             "theta_locked_deg", "force_anchoring_steady_N", "force_penetrating_steady_N",
+             "theta_before_reopening_deg", "reopening_deg_20mm")
 
 
 def _case(summary: dict, name: str) -> dict | None:
@@ -225,6 +271,69 @@ def fold_study(summary: dict) -> dict:
             diffs.append({"zone_grain_d_mm": d, "g_over_d": rows[0]["gap_mm"] / d,
                           "theta_min_closed_minus_open_deg": pair["closed"] - pair["open-slot"]})
     return {"rows": rows, "closed_minus_open": diffs, "scatter": ONE_POUR_NOTE if rows else None}
+
+
+#: The sensitivity study's settings: the summary case's key, its name in the tables, its unit, and whether its
+#: range is read in decades (the damping and the rate cap span a decade: the change per decade is their slope).
+SENSITIVITY_SETTINGS = (("hinge_damping_Nms", "hinge damping", "N m s/rad", True),
+                        ("omega_cap_rad_s", "hinge rate cap", "rad/s", True),
+                        ("friction_foot", "grain-foot friction", "", False))
+SENSITIVITY_FACTS = ("theta_min_deg", "closing_distance_mm", "force_x_total_end_N")
+#: The case every sensitivity row changes one setting of (validation/plans/sensitivity-study.json says why).
+SENSITIVITY_BASELINE = "fold-closed-45-FJ-closing-surface-zone-d2.5"
+
+
+def sensitivity_study(summary: dict) -> dict:
+    """The closed fold's facts against the hinge's damping and rate cap and the grain-foot friction (study
+    "sensitivity", issue 21 item 3): each row one setting of the baseline case changed, on the same bed and
+    pour; its facts, their change from the baseline's, and per setting the change per decade (damping, cap)
+    or per 0.1 of friction between the two ends of its range where both are archived.  One pour each: the
+    pour-to-pour scatter is not measured by these runs (ONE_POUR_NOTE)."""
+    by_name = {c["name"]: c for c in summary["cases"]}
+    base = by_name.get(SENSITIVITY_BASELINE)
+    base_run = next((r for r in (base or {}).get("runs", []) if r["status"] == "fresh"), None)
+    rows = []
+    for c in (c for c in summary["cases"] if c["study"] == "sensitivity"):
+        changed = [(k, label, unit, log) for k, label, unit, log in SENSITIVITY_SETTINGS
+                   if base is not None and c.get(k) != base.get(k)]
+        if len(changed) != 1:
+            continue            # a row must change exactly one setting of the baseline
+        key, label, unit, log = changed[0]
+        for r in c["runs"]:
+            p, f = r["provenance"], r["facts"]
+            row = {"name": c["name"], "setting": key, "label": label, "unit": unit, "value": c[key],
+                   "baseline_value": base[key], "seed": r["seed"], "status": r["status"],
+                   "n_spheres": p.get("n_spheres"), "wall_s": p.get("wall_s"),
+                   "drive_particle_steps_per_s": p.get("drive_particle_steps_per_s"),
+                   "load_average_1min_start_end": p.get("load_average_1min_start_end"),
+                   "spheres_lost": r.get("spheres_lost")}
+            for k in SENSITIVITY_FACTS:
+                row[k] = f.get(k)
+                b = (base_run or {}).get("facts", {}).get(k) if base_run and base_run["seed"] == r["seed"] else None
+                row[f"{k}_change"] = None if row[k] is None or b is None else row[k] - b
+            rows.append(row)
+    order = {k: i for i, (k, *_rest) in enumerate(SENSITIVITY_SETTINGS)}
+    rows.sort(key=lambda r: (order[r["setting"]], r["value"]))
+    slopes = []
+    for key, label, unit, log in SENSITIVITY_SETTINGS:
+        ends = [r for r in rows if r["setting"] == key and r["status"] == "fresh"]
+        if len(ends) < 2:
+            continue
+        lo, hi = ends[0], ends[-1]
+        span = math.log10(hi["value"] / lo["value"]) if log else (hi["value"] - lo["value"]) / 0.1
+        b = {k: (base_run or {}).get("facts", {}).get(k) for k in SENSITIVITY_FACTS}
+        slopes.append({"setting": key, "label": label, "per": "decade" if log else "0.1",
+                       "from": lo["value"], "to": hi["value"],
+                       **{f"{k}_per": (None if hi[k] is None or lo[k] is None else (hi[k] - lo[k]) / span)
+                          for k in SENSITIVITY_FACTS},
+                       # the baseline lies between the ends (else the ends' slope hides a turn between them)
+                       **{f"{k}_monotone": (None if None in (hi[k], lo[k], b[k]) else
+                                            bool(min(lo[k], hi[k]) <= b[k] <= max(lo[k], hi[k])))
+                          for k in SENSITIVITY_FACTS}})
+    return {"baseline": SENSITIVITY_BASELINE if base is not None else None,
+            "baseline_facts": {k: (base_run or {}).get("facts", {}).get(k) for k in SENSITIVITY_FACTS},
+            "baseline_settings": {k: (base or {}).get(k) for k, *_rest in SENSITIVITY_SETTINGS},
+            "rows": rows, "slopes": slopes, "scatter": ONE_POUR_NOTE if rows else None}
 
 
 def grain_study(summary: dict) -> dict:

@@ -26,6 +26,7 @@ from validation.spec.dem import (
     FootScene,
     dem_specs,
 )
+from validation.spec.plan_fields import _bool, _fail, _int, _keys, _m, _number, _overrides, _text
 from validation.spec.scenes import load_scene
 
 #: Primes for the pours (in.bed's insertion seed: a prime > 10000, none of the deck's own template seeds).
@@ -55,7 +56,8 @@ class Case:
 
     ``study``: "reference", "gap" (theta_min against the gap-to-grain ratio), "fold" (theta_min against the
     margin-to-grain ratio with the fold closed, beside its open-slot control), "sensitivity" (the closed fold's
-    facts against the hinge's damping and rate cap and the grain-foot friction), "grain" (resolution), "cost"
+    facts against the hinge's damping and rate cap and the grain-foot friction), "domain" (the closed fold's facts
+    against the bed's floor depth and its side and end clearances), "grain" (resolution), "cost"
     (each cost-cutting effect against the full bed), "ladder" (the cost ladder's settings), "calibration" (the
     reversal physics the calibrated law is fitted to), "check" (the calibrated law's DEM check) or "tiny" (the
     test configuration)."""
@@ -87,9 +89,25 @@ def buried_bed(grain_d_m: float, foot_h_m: float = 0.020, **changes) -> BedSpec:
     base = BedSpec.paper_reading(grain_d_m=grain_d_m)
     depth = EXPERIMENT_CENTROID_DEPTH_M + 0.5 * foot_h_m + FLOOR_CLEARANCE_GRAINS * grain_d_m
     n = math.ceil(depth * base.box_x_m * base.box_y_m * PACKING_ESTIMATE / (math.pi / 6 * grain_d_m ** 3) / 100) * 100
-    box_z = max(base.box_z_m, n * math.pi / 6 * grain_d_m ** 3 / (0.20 * base.box_x_m * base.box_y_m))  # insert/pack fails near 28 %
+    box_z = max(base.box_z_m, n * math.pi / 6 * grain_d_m ** 3 / (POUR_FILL * base.box_x_m * base.box_y_m))
     changes.setdefault("dt_fraction", REFERENCE_DT_FRACTION)
     return replace(base, n_spheres=n, box_z_m=round(box_z, 3), **changes)
+
+
+#: The solid fraction of the box a pour is given at most (in.bed's insert/pack fails near 28 %; choice of this
+#: project): the box is made taller when the spheres need it.
+POUR_FILL = 0.20
+
+
+def floor_bed(bed: BedSpec, floor_m: float, top_depth_m: float, foot_h_m: float) -> BedSpec:
+    """``bed`` with as many spheres as fill its footprint deep enough (at PACKING_ESTIMATE) to leave ``floor_m``
+    of bed under the bottom edge of a foot whose top edges are ``top_depth_m`` below the surface, the box made
+    taller for the pour where they need it (a plan's bed_overrides.floor_mm; the settled depth is measured)."""
+    v = math.pi / 6 * bed.grain_d_m ** 3
+    depth = top_depth_m + foot_h_m + floor_m
+    n = math.ceil(depth * bed.box_x_m * bed.box_y_m * PACKING_ESTIMATE / v / 100) * 100
+    box_z = max(bed.box_z_m, n * v / (POUR_FILL * bed.box_x_m * bed.box_y_m))
+    return replace(bed, n_spheres=n, box_z_m=round(box_z, 3))
 
 
 def _top_depth(depth: str, foot_h_m: float) -> float:
@@ -135,7 +153,8 @@ def graded_bed(bed: BedSpec, scene: FootScene, zone_grain_d_m: float, margin_m: 
 # ---- the plans as data: validation/plans/*.json, read and checked whole by one loader -------------------
 
 #: The studies a case may belong to (Case says what each is); validation/plans/README.md describes the keys.
-STUDIES = ("reference", "gap", "fold", "sensitivity", "cost", "grain", "ladder", "calibration", "check", "tiny")
+STUDIES = ("reference", "gap", "fold", "sensitivity", "domain", "cost", "grain", "ladder", "calibration", "check",
+           "tiny")
 #: The bed recipes of a case: buried_bed at its grain, the paper's box ("2 mm" read as the radius), the tiny bed.
 BEDS = ("buried", "paper-reading", "tiny")
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,79}$")
@@ -151,77 +170,16 @@ _SCENE_OVERRIDES = {"stroke_mm": ("stroke_m", "mm", 1.0, 1000.0), "speed_mm_s": 
                     "hinge_locked": ("hinge_locked", "bool", None, None),
                     "fold": ("fold", "choice", FOLDS, None),
                     "hinge_damping_Nms": ("hinge_damping_Nms", "number", 1e-6, 1.0),
-                    "omega_cap_rad_s": ("omega_cap_rad_s", "number", 0.01, 100.0)}
+                    "omega_cap_rad_s": ("omega_cap_rad_s", "number", 0.01, 100.0),
+                    "vtk_every_mm": ("vtk_every_m", "mm", 0.25, 100.0)}
 #: A bed override; a cut box keeps the bed's depth, so its sphere count follows the footprint.
 _BED_OVERRIDES = {"dt_fraction": ("dt_fraction", "number", 0.01, DEM_BED.max_time_step_fraction_of_rayleigh),
                   "friction_foot": ("friction_foot", "number", 0.0, 2.0),
-                  "box_x_mm": ("box_x_m", "mm", 20.0, 1000.0), "box_y_mm": ("box_y_m", "mm", 20.0, 1000.0)}
+                  "box_x_mm": ("box_x_m", "mm", 20.0, 1000.0), "box_y_mm": ("box_y_m", "mm", 20.0, 1000.0),
+                  "floor_mm": ("floor_m", "mm", 4.0, 200.0)}
 _PLAN_KEYS = {"description", "cases", "include", "study_order", "build_first", "build_first_why", "motion",
               "also_summarised", "also_summarised_why"}
 _MOTION_KEYS = ("design", "stroke_mm", "cycles", "pair", "leg_round_digits")
-
-
-def _fail(where: str, what: str):
-    raise ValueError(f"{where} {what}")
-
-
-def _keys(where: str, d, allowed) -> dict:
-    if not isinstance(d, dict):
-        _fail(where, "must be a JSON object")
-    extra = sorted(set(d) - set(allowed))
-    if extra:
-        _fail(where, f"has unknown key {extra[0]!r}; allowed: {', '.join(sorted(allowed))}")
-    return d
-
-
-def _number(where: str, v, lo: float, hi: float, unit: str = "") -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not lo <= v <= hi:
-        _fail(where, f"must be a number in [{lo:g}, {hi:g}]{unit}, got {v!r}")
-    return float(v)
-
-
-def _int(where: str, v, lo: int, hi: int) -> int:
-    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
-        _fail(where, f"must be a whole number in [{lo}, {hi}], got {v!r}")
-    return v
-
-
-def _text(where: str, v, allowed=None) -> str:
-    if not isinstance(v, str):
-        _fail(where, f"must be a string, got {v!r}")
-    if allowed is not None and v not in allowed:
-        _fail(where, f"must be one of {', '.join(allowed)}, got {v!r}")
-    return v
-
-
-def _bool(where: str, v) -> bool:
-    if not isinstance(v, bool):
-        _fail(where, f"must be true or false, got {v!r}")
-    return v
-
-
-def _m(mm: float) -> float:
-    """mm to m, correctly rounded (a whole number of mm gives the same double as its literal in m)."""
-    return mm / 1000.0
-
-
-def _overrides(where: str, d, table: dict) -> dict:
-    """The dataclass changes of a scene or bed override object, each checked against its table row."""
-    out = {}
-    for key, v in _keys(where, d, table).items():
-        field, kind, lo, hi = table[key]
-        w = f"{where}.{key}"
-        if kind == "mm":
-            out[field] = _m(_number(w, v, lo, hi, " mm/s" if key.endswith("_mm_s") else " mm"))
-        elif kind == "number":
-            out[field] = _number(w, v, lo, hi)
-        elif kind == "int":
-            out[field] = _int(w, v, lo, hi)
-        elif kind == "bool":
-            out[field] = _bool(w, v)
-        else:
-            out[field] = _text(w, v, lo)
-    return out
 
 
 def shipped_dem_scene(name: str) -> tuple[FootScene, BedSpec]:
@@ -257,6 +215,8 @@ def _case(where: str, d: dict, motion: dict | None, calibration: dict | None) ->
         for key in ("design", "drive", "bed", "grain_d_mm", "gap_mm", "active_zone", "legs_mm"):
             if key in d:
                 _fail(where, f"takes {key!r} from its scene_file; set a difference in scene_overrides")
+        if "floor_m" in bed_changes:
+            _fail(f"{where}.bed_overrides.floor_mm", "needs a bed recipe (bed), not a scene_file's bed")
         if changes and not _text(f"{where}.overrides_why", d.get("overrides_why", "")):
             _fail(where, "needs 'overrides_why': why it differs from its scene_file")
         try:
@@ -278,15 +238,18 @@ def _case(where: str, d: dict, motion: dict | None, calibration: dict | None) ->
             _fail(f"{where}.grain_d_mm", f"is fixed by the {base} bed; only the buried bed takes one")
         bed = BedSpec.paper_reading() if base == "paper-reading" else TINY_BED
         grain_d_m = bed.grain_d_m
+    floor = bed_changes.pop("floor_m", None)
     if {"box_x_m", "box_y_m"} & set(bed_changes):
         x, y = bed_changes.get("box_x_m", bed.box_x_m), bed_changes.get("box_y_m", bed.box_y_m)
         bed_changes["n_spheres"] = int(round(bed.n_spheres * x * y / (bed.box_x_m * bed.box_y_m), -2))
     bed = replace(bed, **bed_changes)
     design_name = _text(f"{where}.design", d["design"])
     try:
-        design(design_name)
+        foot_h_m = design(design_name).h_m
     except ValueError as e:
         _fail(f"{where}.design", str(e))
+    if floor is not None:
+        bed = floor_bed(bed, floor, _top_depth(depth, foot_h_m), foot_h_m)
     drive = _text(f"{where}.drive", d["drive"], DRIVES + (("predicted",) if motion else ()))
     legs = d.get("legs_mm")
     if legs == "predicted" or drive == "predicted":
