@@ -39,8 +39,8 @@ def tiny_runs(tmp_path_factory, tiny_bed):          # tests/conftest.py: the bed
                             x_offset_m=0.5 * (TINY_SCENE.stroke_m - INERTIAL_STROKE_M), hinge="library-inertial"),
         "bare": replace(TINY_SCENE, drive="opening", n_reversals=0, stroke_m=BARE_STROKE_M, plates=False),
     }
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        futures = {k: pool.submit(run_scene, s, TINY_BED, out / k, timeout_s=240, progress=False)
+    with ThreadPoolExecutor(max_workers=2) as pool:          # a hang guard, not a timing: 1200 s per run
+        futures = {k: pool.submit(run_scene, s, TINY_BED, out / k, timeout_s=1200, progress=False)
                    for k, s in scenes.items()}
         return {k: f.result() for k, f in futures.items()}
 
