@@ -112,7 +112,9 @@ def verdict(rows: list[dict]) -> dict:
     one = [r for r in rows if r.get("ranks") == 1 and "facts" in r]
     two = next((r for r in rows if r.get("ranks") == 2 and "facts" in r), None)
     out = {}
-    for k in FACTS + ("theta_end_deg",):
+    # theta at the end of the opening is the stop (theta_max) passed by at most one step's rotation: recorded
+    # with the facts, never judged
+    for k in tuple(f for f in FACTS if f != "theta_end_of_opening_deg") + ("theta_end_deg",):
         vals = [r["theta_end_deg"] if k == "theta_end_deg" else r["facts"].get(k) for r in one]
         vals = [v for v in vals if v is not None and math.isfinite(v)]
         v2 = None if two is None else (two["theta_end_deg"] if k == "theta_end_deg" else two["facts"].get(k))
