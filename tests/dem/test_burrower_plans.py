@@ -8,6 +8,8 @@ from dataclasses import replace
 
 import pytest
 
+from rft_model.references import value
+
 from validation.paths import REPO
 from validation.records.provenance import RECIPES
 from validation.spec.burrower import (
@@ -29,7 +31,7 @@ def test_paper_plan_is_issue_22s_campaign():
     for c in cases:
         s = c.scene
         assert s.fold == "closed" and s.design_name == "45-FJ" and s.centroid_depth_m == 0.05
-        assert s.period == {30.0: 3.5, 100.0: 6.1}[s.stroke_m * 1e3]
+        assert s.period == {30.0: value("period_45FJ_30mm_s"), 100.0: value("period_45FJ_100mm_s")}[s.stroke_m * 1e3]
         assert s.theta_start_deg == {"folding": 10.0, "locked-closed": 10.0, "locked-open": 45.0}[s.foot]
         assert c.bed.grain_d_m == 0.004 and not c.bed.graded
 
@@ -55,7 +57,7 @@ def test_bed_keeps_walls_and_tracks_apart(stroke_mm, cycles):
 def test_cost_scales_with_spheres_and_steps():
     _, cases = load_plan(plan_path("paper"))
     c30 = cost_scale(cases[0])
-    assert c30["steps"] == pytest.approx(2 * 6 * 0.030 / (2 * 0.030 / 3.5) / cases[0].bed.dt_s, rel=0.01)
+    assert c30["steps"] == pytest.approx(2 * 6 * 0.030 / (2 * 0.030 / value("period_45FJ_30mm_s")) / cases[0].bed.dt_s, rel=0.01)
     assert c30["particle_steps"] == c30["n_spheres_est"] * c30["steps"]
 
 

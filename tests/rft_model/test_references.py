@@ -30,6 +30,14 @@ ALLOWED = {
     ("tests/fmu/test_parity.py", "np.sin(2 * np.pi * t / 2.3)"): "an arbitrary period of a test signal",
     ("tests/fixtures/dem_calibrated_synthetic.json", "2.3,"): "the synthetic penetrating force constant c0, N",
     ("validation/plans/calibration.json", "legs 10/70/40/20/40 mm"): "the reversal matrix's leg lengths (a plan)",
+    ("validation/plans/domain-study.json", "then 20 mm (5 d, 1.0 h) and 40 mm (10 d, 2.0 h)"):
+        "the domain study's floor depths and its cost in hours (a plan)",
+    ("validation/plans/domain-study.json", "the baseline's 45 mm (11 d, 1.5 l)"): "the baseline bed's end clearance",
+    ("validation/plans/domain-study.json", "floor 40 mm below the foot's bottom edge"): "a domain case's floor",
+    ("validation/plans/burrower/tiny.json", "a 45 mm body"): "the tiny test burrower's body length (a choice)",
+    ("validation/spec/burrower.py", "a 45 mm body"): "the tiny test burrower's body length (a choice)",
+    ("tests/dem/test_sensitivity.py", "A synthetic two-leg table (made up here"): "a synthetic table's leg lengths",
+    ("validation/plans/domain-study.json", "the baseline's 45 mm, 11 d, 1.5 l"): "the baseline bed's end clearance",
 }
 
 

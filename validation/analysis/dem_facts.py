@@ -68,8 +68,9 @@ REOPENING_AFTER_MM = 20.0
 
 
 #: A close counts as full when the mean plate angle moved less than this over the last FULL_CLOSE_OVER_MM of
-#: the penetrating leg: about half the experiment's mean closing rate (45-FJ closes 35 deg over 90 mm, about
-#: 4 deg per 10 mm, Sec. 4.1), so the foot has all but stopped closing (choices of this project).
+#: the penetrating leg: about half the experiment's mean closing rate (45-FJ closes from theta_max to its
+#: closed angle over its closing distance, Sec. 4.1, rft_model.references: about 4 deg per 10 mm), so the foot
+#: has all but stopped closing (choices of this project).
 FULL_CLOSE_SETTLED_DEG, FULL_CLOSE_OVER_MM = 2.0, 10.0
 
 

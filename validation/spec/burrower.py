@@ -218,7 +218,7 @@ def burrower_bed(scene: BurrowerScene, grain_d_m: float, **changes) -> BedSpec:
 
 #: The tiny burrower of the tests: 5 mm grains in a 12 x 9 cm box about 3.7 cm deep (3,500 spheres),
 #: the feet's centroid 1.5 cm down (top edges 5 mm below the surface), a 45 mm body, 2 mm strokes at the
-#: 30 mm run's drive speed (period 3.5 s x 2 / 30).  Choice of this project: small enough for a test (some
+#: 30 mm run's drive speed (twice its stroke per period).  Choice of this project: small enough for a test (some
 #: 4,600 DEM steps a cycle), both pairs buried; the rear runs in the front's wake from the start.
 TINY_BURROWER_BED = BedSpec(grain_d_m=0.005, n_spheres=3500, box_x_m=0.12, box_y_m=0.09, box_z_m=0.11,
                             dt_fraction=0.2)
