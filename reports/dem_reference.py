@@ -19,9 +19,18 @@ import matplotlib
 from rft_model.references import published
 from validation.paths import BUILD, DEM_ARCHIVE
 from validation.records.atomic import write_text
-from validation.records.dem_archive import FOLD_HEAD, SENS_HEAD, fold_rows, sensitivity_rows, sensitivity_slopes_text
-from validation.records.dem_archive import fmt_mean_sd as _mean_sd
-from validation.records.dem_archive import fmt_num as _num
+from validation.records.dem_tables import (
+    DOMAIN_HEAD,
+    FOLD_HEAD,
+    SENS_HEAD,
+    domain_rows,
+    fold_rows,
+    fold_summary_text,
+    sensitivity_rows,
+    sensitivity_slopes_text,
+)
+from validation.records.dem_tables import fmt_mean_sd as _mean_sd
+from validation.records.dem_tables import fmt_num as _num
 
 from . import foot_views
 from .layout import legend_outside
@@ -205,15 +214,12 @@ def section(summary: dict, theta: list[dict], views: list[dict] | None = None) -
                    "over 80 mm at the surface; the flexible joint's margin g = 5 mm (Sec. 2.1) closed at its fold "
                    "end by a fixed wall, beside its open-slot control on the same graded bed and pour; the zone's "
                    "grains around the foot's path give g/d. Wall time on one core with the machine's 1-minute load "
-                   "at the run's start and end. " + html.escape(fold["scatter"].capitalize()) + ".</p><table><tr>"
+                   "at the run's start and end.</p><table><tr>"
                    + "".join(f"<th>{html.escape(h)}</th>" for h in FOLD_HEAD) + "</tr>")
         for row in fold_rows(fold):
             out.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in row) + "</tr>")
         out.append("</table>")
-        if fold.get("closed_minus_open"):
-            out.append("<p>theta_min closed minus open: " + ", ".join(
-                f"{_num(d['zone_grain_d_mm'])} mm (g/d {d['g_over_d']:.2f}) {d['theta_min_closed_minus_open_deg']:+.2f} deg"
-                for d in fold["closed_minus_open"]) + " (one pour each).</p>")
+        out.append(f"<p>{html.escape(fold_summary_text(fold))}</p>")
     sens = summary.get("sensitivity_study") or {}
     if sens.get("rows"):
         b = sens.get("baseline_facts") or {}
@@ -229,6 +235,17 @@ def section(summary: dict, theta: list[dict], views: list[dict] | None = None) -
         slopes = sensitivity_slopes_text(sens)
         if slopes:
             out.append(f"<p>Per setting: {html.escape(slopes)}.</p>")
+    dom = summary.get("domain_study") or {}
+    if dom.get("rows"):
+        out.append("<h3>The domain study: the closed fold against the bed's floor, sides and ends</h3>"
+                   f"<p>Each row moves one boundary of {html.escape(dom['baseline'])}'s bed (the floor under the "
+                   "foot as the plan estimates it, the box's width, or its length), on the same seed; the ranges "
+                   "were fixed in the plan before the runs. A fact is bounded by the bed when it moves by more "
+                   "than one baseline pour sd. " + html.escape(dom["scatter"].capitalize()) + ".</p><table><tr>"
+                   + "".join(f"<th>{html.escape(h)}</th>" for h in DOMAIN_HEAD) + "</tr>")
+        for row in domain_rows(dom):
+            out.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in row) + "</tr>")
+        out.append("</table>")
     cal = [c for c in summary["cases"] if c["study"] == "calibration"]
     if cal:
         out.append("<h3>Calibration runs (reversal physics)</h3><p>Locked feet: the steady resistance "

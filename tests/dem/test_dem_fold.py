@@ -86,7 +86,8 @@ def test_the_fold_study_pairs_each_closed_fold_with_its_open_slot_control():
     assert sorted(by_grain, reverse=True) == [0.004, 0.003, 0.0025, 0.002]
     for pair in by_grain.values():
         closed, control = pair["closed"], pair["open-slot"]
-        assert closed.bed == control.bed and closed.seeds == control.seeds
+        # the control on the closed fold's first pour (the 2.5 mm closed fold runs on more pours: its scatter)
+        assert closed.bed == control.bed and closed.seeds[:1] == control.seeds
         assert replace(closed.scene, fold="open-slot") == control.scene
     names = {c.name for c in plans.summary_cases()}
     assert {c.name for c in cases} <= names and not {c.name for c in cases} & {c.name for c in plans.plan("all")}
@@ -114,7 +115,7 @@ def test_the_archived_fold_runs_say_their_cost_and_lost_no_sphere():
         assert r["status"] == "fresh" and r["spheres_lost"] == 0, r["name"]
         assert r["wall_s"] > 0 and r["n_spheres"] > 9000 and r["drive_particle_steps_per_s"] > 0
         assert len(r["load_average_1min_start_end"]) == 2 and math.isfinite(r["theta_min_deg"])
-    assert "pour-to-pour scatter" in study["scatter"]
+    assert "pour-to-pour" in study["scatter"]
     assert {d["zone_grain_d_mm"] for d in study["closed_minus_open"]} >= {4.0, 3.0}
 
 

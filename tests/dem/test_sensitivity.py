@@ -9,7 +9,7 @@ import json
 
 import pytest
 
-from validation.analysis.dem_facts import SENSITIVITY_BASELINE, sensitivity_study
+from validation.analysis.dem_studies import SENSITIVITY_BASELINE, sensitivity_study
 from validation.paths import DEM_ARCHIVE
 from validation.spec import plans
 
@@ -37,7 +37,7 @@ def test_each_sensitivity_case_changes_one_setting_of_the_baseline_and_nothing_e
         assert len(diff) == 1, (c.name, diff)
         part, key = _WHERE[diff[0]]
         assert _without(a, part, key) == _without(b, part, key), c.name
-        assert c.seeds == base.seeds
+        assert c.seeds == base.seeds[:1]              # the baseline's first pour
         changed.append((diff[0], a[part][key] / b[part][key]))
     # each setting at both ends of its stated range (a decade for the hinge law, 0.4-0.9 for the friction)
     assert sorted(changed) == sorted([("hinge_damping_Nms", 10.0), ("hinge_damping_Nms", 0.1),

@@ -1,5 +1,6 @@
 """The facts of the DEM archive: one run's facts off its table, their statistics over the pours, and the studies
-read off the summary (the experiment comparison, the gap, fold, grain-size and cost studies)."""
+read off the summary (the experiment comparison, the gap, grain-size and cost studies; the fold, sensitivity
+and domain studies of the closed fold are validation.analysis.dem_studies)."""
 from __future__ import annotations
 
 import math
@@ -239,102 +240,6 @@ def gap_study(summary: dict) -> list[dict]:
                     "n_seeds": c["n_seeds"],
                     **{k: c["facts"].get(k, {}).get("mean") for k in ("theta_min_deg", "closing_distance_mm")}}
                    for c in rows), key=lambda r: r["gap_to_grain"])
-
-
-#: What one pour per case cannot tell (the fold study's rows say it beside every difference they show).
-ONE_POUR_NOTE = ("one pour each (seed 15485863): a difference between two rows cannot be told from the "
-                 "pour-to-pour scatter, which these runs do not measure")
-
-
-def fold_study(summary: dict) -> dict:
-    """theta_min against the margin-to-grain ratio g/d with the fold closed, each closed fold beside its
-    open-slot control on the same graded bed and pour (study "fold"): per case its facts, cost (wall time,
-    spheres, particle-steps/s of the drive, the machine's load) and the spheres it lost, from its archived
-    run(s); the closed-minus-open difference of theta_min per zone grain where both are archived."""
-    rows = []
-    for c in (c for c in summary["cases"] if c["study"] == "fold"):
-        d = c.get("d_min_mm") or c["grain_d_mm"]
-        for r in c["runs"]:
-            p, f = r["provenance"], r["facts"]
-            rows.append({"name": c["name"], "fold": c.get("fold"), "zone_grain_d_mm": d, "gap_mm": c["gap_mm"],
-                         "g_over_d": c["gap_mm"] / d, "seed": r["seed"], "status": r["status"],
-                         "theta_min_deg": f.get("theta_min_deg"), "closing_distance_mm": f.get("closing_distance_mm"),
-                         "force_x_total_end_N": f.get("force_x_total_end_N"), "n_spheres": p.get("n_spheres"),
-                         "wall_s": p.get("wall_s"), "steps": p.get("steps"),
-                         "drive_particle_steps_per_s": p.get("drive_particle_steps_per_s"),
-                         "load_average_1min_start_end": p.get("load_average_1min_start_end"),
-                         "spheres_lost": r.get("spheres_lost")})
-    rows.sort(key=lambda r: (-r["zone_grain_d_mm"], r["fold"] != "closed"))
-    diffs = []
-    for d in sorted({r["zone_grain_d_mm"] for r in rows}, reverse=True):
-        pair = {r["fold"]: r["theta_min_deg"] for r in rows if r["zone_grain_d_mm"] == d}
-        if pair.get("closed") is not None and pair.get("open-slot") is not None:
-            diffs.append({"zone_grain_d_mm": d, "g_over_d": rows[0]["gap_mm"] / d,
-                          "theta_min_closed_minus_open_deg": pair["closed"] - pair["open-slot"]})
-    return {"rows": rows, "closed_minus_open": diffs, "scatter": ONE_POUR_NOTE if rows else None}
-
-
-#: The sensitivity study's settings: the summary case's key, its name in the tables, its unit, and whether its
-#: range is read in decades (the damping and the rate cap span a decade: the change per decade is their slope).
-SENSITIVITY_SETTINGS = (("hinge_damping_Nms", "hinge damping", "N m s/rad", True),
-                        ("omega_cap_rad_s", "hinge rate cap", "rad/s", True),
-                        ("friction_foot", "grain-foot friction", "", False))
-SENSITIVITY_FACTS = ("theta_min_deg", "closing_distance_mm", "force_x_total_end_N")
-#: The case every sensitivity row changes one setting of (validation/plans/sensitivity-study.json says why).
-SENSITIVITY_BASELINE = "fold-closed-45-FJ-closing-surface-zone-d2.5"
-
-
-def sensitivity_study(summary: dict) -> dict:
-    """The closed fold's facts against the hinge's damping and rate cap and the grain-foot friction (study
-    "sensitivity", issue 21 item 3): each row one setting of the baseline case changed, on the same bed and
-    pour; its facts, their change from the baseline's, and per setting the change per decade (damping, cap)
-    or per 0.1 of friction between the two ends of its range where both are archived.  One pour each: the
-    pour-to-pour scatter is not measured by these runs (ONE_POUR_NOTE)."""
-    by_name = {c["name"]: c for c in summary["cases"]}
-    base = by_name.get(SENSITIVITY_BASELINE)
-    base_run = next((r for r in (base or {}).get("runs", []) if r["status"] == "fresh"), None)
-    rows = []
-    for c in (c for c in summary["cases"] if c["study"] == "sensitivity"):
-        changed = [(k, label, unit, log) for k, label, unit, log in SENSITIVITY_SETTINGS
-                   if base is not None and c.get(k) != base.get(k)]
-        if len(changed) != 1:
-            continue            # a row must change exactly one setting of the baseline
-        key, label, unit, log = changed[0]
-        for r in c["runs"]:
-            p, f = r["provenance"], r["facts"]
-            row = {"name": c["name"], "setting": key, "label": label, "unit": unit, "value": c[key],
-                   "baseline_value": base[key], "seed": r["seed"], "status": r["status"],
-                   "n_spheres": p.get("n_spheres"), "wall_s": p.get("wall_s"),
-                   "drive_particle_steps_per_s": p.get("drive_particle_steps_per_s"),
-                   "load_average_1min_start_end": p.get("load_average_1min_start_end"),
-                   "spheres_lost": r.get("spheres_lost")}
-            for k in SENSITIVITY_FACTS:
-                row[k] = f.get(k)
-                b = (base_run or {}).get("facts", {}).get(k) if base_run and base_run["seed"] == r["seed"] else None
-                row[f"{k}_change"] = None if row[k] is None or b is None else row[k] - b
-            rows.append(row)
-    order = {k: i for i, (k, *_rest) in enumerate(SENSITIVITY_SETTINGS)}
-    rows.sort(key=lambda r: (order[r["setting"]], r["value"]))
-    slopes = []
-    for key, label, unit, log in SENSITIVITY_SETTINGS:
-        ends = [r for r in rows if r["setting"] == key and r["status"] == "fresh"]
-        if len(ends) < 2:
-            continue
-        lo, hi = ends[0], ends[-1]
-        span = math.log10(hi["value"] / lo["value"]) if log else (hi["value"] - lo["value"]) / 0.1
-        b = {k: (base_run or {}).get("facts", {}).get(k) for k in SENSITIVITY_FACTS}
-        slopes.append({"setting": key, "label": label, "per": "decade" if log else "0.1",
-                       "from": lo["value"], "to": hi["value"],
-                       **{f"{k}_per": (None if hi[k] is None or lo[k] is None else (hi[k] - lo[k]) / span)
-                          for k in SENSITIVITY_FACTS},
-                       # the baseline lies between the ends (else the ends' slope hides a turn between them)
-                       **{f"{k}_monotone": (None if None in (hi[k], lo[k], b[k]) else
-                                            bool(min(lo[k], hi[k]) <= b[k] <= max(lo[k], hi[k])))
-                          for k in SENSITIVITY_FACTS}})
-    return {"baseline": SENSITIVITY_BASELINE if base is not None else None,
-            "baseline_facts": {k: (base_run or {}).get("facts", {}).get(k) for k in SENSITIVITY_FACTS},
-            "baseline_settings": {k: (base or {}).get(k) for k, *_rest in SENSITIVITY_SETTINGS},
-            "rows": rows, "slopes": slopes, "scatter": ONE_POUR_NOTE if rows else None}
 
 
 def grain_study(summary: dict) -> dict:

@@ -22,12 +22,12 @@ from validation.analysis.dem_facts import (
     _stats,
     cost_study,
     experiment_comparison,
-    fold_study,
-    sensitivity_study,
     gap_study,
     grain_study,
     run_facts,
 )
+from validation.analysis.dem_studies import domain_study, fold_study, sensitivity_study
+from validation.records.dem_tables import readme_tables
 from validation.paths import (
     CALIBRATION_FILE,
     DECK_DIR,
@@ -246,6 +246,15 @@ def archived_status(folder: Path, case: "Case", seed: int, root: Path = REPO) ->
     return archived_state(folder, case, seed, root)[0]
 
 
+def bed_extent(case: Case) -> dict:
+    """The bed's extent (the domain study's settings): the box's length and width, and the floor under the
+    foot's bottom edge as the plan estimates it (BedSpec.estimated_depth_m, to 0.1 mm: the settled depth of a
+    run is its own)."""
+    return {"box_x_mm": case.bed.box_x_m * 1e3, "box_y_mm": case.bed.box_y_m * 1e3,
+            "floor_estimate_mm": round((case.bed.estimated_depth_m() - case.scene.foot_top_depth_m
+                                        - case.scene.foot.h_m) * 1e3, 1)}
+
+
 def summarise(archive: Path, cases: list[Case] | None = None, root: Path = REPO) -> dict:
     """The contract summary of the archive: per case the facts (mean, sd, se over seeds) recomputed from the
     archived tables, with each run's provenance and freshness."""
@@ -280,6 +289,7 @@ def summarise(archive: Path, cases: list[Case] | None = None, root: Path = REPO)
             "fold": case.scene.fold, "d_min_mm": case.bed.d_min_m * 1e3,
             "hinge_damping_Nms": case.scene.hinge_damping_Nms, "omega_cap_rad_s": case.scene.omega_cap_rad_s,
             "friction_foot": case.bed.friction_foot,
+            **bed_extent(case),
             "reference": case.reference, "n_seeds": len(runs), "n_seeds_planned": len(case.seeds),
             "stale_runs": sum(r["status"] == "stale" for r in runs), "note": case.note,
             "facts": facts, "wall_s": _stats(walls), "runs": runs, "ranks": case.ranks,
@@ -290,6 +300,7 @@ def summarise(archive: Path, cases: list[Case] | None = None, root: Path = REPO)
     summary["gap_study"] = gap_study(summary)
     summary["fold_study"] = fold_study(summary)
     summary["sensitivity_study"] = sensitivity_study(summary)
+    summary["domain_study"] = domain_study(summary)
     summary["grain_study"] = grain_study(summary)
     summary["experiment_comparison"] = experiment_comparison(summary)     # reads the grain study's GCI
     summary["cost_study"] = cost_study(summary)
@@ -313,178 +324,6 @@ def archive_digest(archive: Path | None = None) -> str:
     return h.hexdigest()[:16]
 
 
-# --- README.md's generated block of the reference set -------------------------------------------------
-def fmt_num(x, digits=3, unit=""):
-    """x to digits significant figures with its unit; "" for a missing or non-finite value."""
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return ""
-    return f"{x:.{digits}g}" + (f" {unit}" if unit else "")
-
-
-def fmt_mean_sd(stats: dict | None, digits=3) -> str:
-    """'mean ± sd' of a fact's statistics ("" when it has no mean)."""
-    if not stats or stats.get("mean") is None:
-        return ""
-    return fmt_num(stats["mean"], digits) + (f" ± {fmt_num(stats['sd'], 2)}" if stats.get("sd") is not None else "")
-
-
-def _md_table(head: list[str], rows: list[list[str]]) -> list[str]:
-    return ["| " + " | ".join(head) + " |", "| " + " | ".join("---" for _ in head) + " |"] + \
-        ["| " + " | ".join(r) + " |" for r in rows]
-
-
-def readme_tables(summary: dict) -> str:
-    """README.md's generated block: every case, the comparison with the experiment, the cost study and the
-    calibration runs, as Markdown from summary.json (the one source; a test holds the README to it)."""
-    out = ["Generated from `validation/reference-data/dem/summary.json` by `python -m validation "
-           "readme`; mean ± sd over the pours; wall time per run on one core (two on 2 MPI ranks), with the "
-           "machine's 1-minute load average at each run's end.", ""]
-    cases = [c for c in summary["cases"] if c["study"] != "calibration"]
-    rows = []
-    for c in cases:
-        f = c["facts"]
-        loads = [round(r["provenance"].get("load_average_1min_start_end", [None, None])[1] or 0, 1)
-                 for r in c["runs"]]
-        rows.append([c["name"], f"{c['n_seeds']}/{c['n_seeds_planned']}",
-                     fmt_mean_sd(f.get("opening_distance_mm")), fmt_mean_sd(f.get("closing_distance_mm")),
-                     fmt_mean_sd(f.get("theta_min_deg")), fmt_mean_sd(f.get("opening_O1_deg_per_mm2"), 2),
-                     fmt_mean_sd(f.get("packing_fraction")), f"{c['n_spheres']} ({c['n_active']})",
-                     fmt_mean_sd(c["wall_s"], 4) + f" ({', '.join(f'{x:g}' for x in loads)})"])
-    out += _md_table(["case", "pours", "opening distance, mm", "closing distance, mm", "theta_min, deg",
-                      "O1, deg/mm²", "packing", "spheres (active)", "wall s per run (load)"], rows)
-    out += ["", "The reference configuration against the experiment (E = S - D; u_num the standard error over "
-            "the pours combined with the grain-size study's GCI / 1.25 where its trend is monotone, u_D the "
-            "published point's tolerance; within when |E| <= sqrt(u_num² + u_D²); the `dem_reference` scene "
-            "gates these):", ""]
-    rows = []
-    for r in summary.get("experiment_comparison", []):
-        d = "" if r.get("D") is None else fmt_num(r["D"]) + (f" ± {fmt_num(r['u_D'])}" if r.get("u_D") else "")
-        verdict = r["verdict"] + (f" by {fmt_num(r['missed_by'], 2)}" if r.get("missed_by") else "")
-        rows.append([r["check"], fmt_num(r.get("S")), fmt_num(r.get("sd"), 2), str(r.get("n") or ""),
-                     fmt_num(r.get("u_num"), 2) + (" (grid " + fmt_num(r["u_num_grid"], 2) + ")" if r.get("u_num_grid") else ""),
-                     d, fmt_num(r.get("E")), verdict])
-    out += _md_table(["check", "DEM S", "seed sd", "n", "u_num", "published D ± u_D", "E", "verdict"], rows)
-    cost = summary.get("cost_study", [])
-    if cost:
-        out += ["", "Cost of each trick against the full bed (45-FJ closing 80 mm, buried, one seed; errors against "
-                "the full bed beside the reference set's seed sd):", ""]
-        rows = [[r["note"], f"{r['n_spheres']} ({r['n_active']})", str(r["ranks"]), fmt_num(r["wall_s"], 4),
-                 fmt_num(r["wall_ratio_to_full"], 2), fmt_num(r.get("cpu_s"), 4), fmt_num(r.get("cpu_ratio_to_full"), 2),
-                 fmt_num(r.get("theta_min_deg_error_vs_full"), 2), fmt_num(r.get("theta_min_deg_seed_sd"), 2),
-                 fmt_num(r.get("closing_distance_mm_error_vs_full"), 2), fmt_num(r.get("closing_distance_mm_seed_sd"), 2),
-                 fmt_num(r.get("force_x_total_end_N_error_vs_full"), 2), fmt_num(r.get("force_x_total_end_N_seed_sd"), 2)]
-                for r in cost]
-        out += _md_table(["run", "spheres (active)", "ranks", "wall s", "wall / full", "CPU s (all ranks)", "CPU / full",
-                          "theta_min error, deg", "seed sd", "closing distance error, mm", "seed sd",
-                          "end force error, N", "seed sd"], rows)
-    out += fold_table(summary.get("fold_study") or {})
-    out += sensitivity_table(summary.get("sensitivity_study") or {})
-    cal = [c for c in summary["cases"] if c["study"] == "calibration"]
-    if cal:
-        out += ["", "Calibration runs (locked feet: steady resistance in fresh grains, N):", ""]
-        rows = [[c["name"], f"{c['n_seeds']}/{c['n_seeds_planned']}", fmt_mean_sd(c["facts"].get("theta_locked_deg")),
-                 fmt_mean_sd(c["facts"].get("force_anchoring_steady_N")),
-                 fmt_mean_sd(c["facts"].get("force_penetrating_steady_N")), fmt_mean_sd(c["wall_s"], 4)]
-                for c in cal]
-        out += _md_table(["case", "pours", "theta, deg", "anchoring, N", "penetrating, N", "wall s per run"], rows)
-    failed = summary.get("failed_runs") or []
-    if failed:
-        out += ["", "Runs that failed by themselves with today's decks (archived as `failed.json`, skipped by the build "
-                "while their provenance matches; `--retry-failed` reruns them):", ""]
-        out += _md_table(["case", "seed", "what the run said"], [[f["case"], str(f["seed"]), f["error"]] for f in failed])
-    return "\n".join(out)
-
-
-def fold_rows(study: dict) -> list[list[str]]:
-    """The fold study's rows as text (README and report): zone grain (g/d), fold, spheres, theta_min, closing
-    distance, the steady penetrating force at the end, wall time, particle-steps/s of the drive, the load at start and end, the spheres lost."""
-    rows = []
-    for r in study.get("rows", []):
-        load = r.get("load_average_1min_start_end") or [None, None]
-        rows.append([f"{fmt_num(r['zone_grain_d_mm'])} mm ({r['g_over_d']:.2f})", r["fold"] or "",
-                     str(r["seed"]) + ("" if r["status"] == "fresh" else f" ({r['status']})"),
-                     f"{r['n_spheres']:,}" if r.get("n_spheres") else "", fmt_num(r.get("theta_min_deg")),
-                     fmt_num(r.get("closing_distance_mm")), fmt_num(r.get("force_x_total_end_N")),
-                     fmt_num(r.get("wall_s"), 4),
-                     fmt_num(r.get("drive_particle_steps_per_s"), 3),
-                     " / ".join(fmt_num(x, 2) for x in load), "" if r.get("spheres_lost") is None else str(r["spheres_lost"])])
-    return rows
-
-
-FOLD_HEAD = ["zone grain (g/d)", "fold", "seed", "spheres", "theta_min, deg", "closing distance, mm", "end force, N",
-             "wall s",
-             "particle-steps/s (drive)", "load 1 min, start / end", "spheres lost"]
-
-
-def fold_table(study: dict) -> list[str]:
-    """README.md's fold-study block (empty when no fold run is archived)."""
-    if not study.get("rows"):
-        return []
-    out = ["", "The fold study (45-FJ closing from 45 deg over 80 mm at the surface, the margin g = 5 mm closed at "
-           "its fold end beside its open-slot control on the same graded bed and pour; theta_min is the archive's "
-           "fact; wall time on one core with the machine's 1-minute load at the run's start and end, shared with "
-           "other runs; spheres lost over the drive's table, and in.finish refuses a run that lost any):", ""]
-    out += _md_table(FOLD_HEAD, fold_rows(study))
-    diffs = ", ".join(f"{fmt_num(d['zone_grain_d_mm'])} mm {d['theta_min_closed_minus_open_deg']:+.2f} deg"
-                      for d in study.get("closed_minus_open", []))
-    out += ["", (f"theta_min closed minus open: {diffs}. " if diffs else "") + study["scatter"].capitalize() + "."]
-    return out
-
-
-SENS_HEAD = ["setting", "value (baseline)", "seed", "theta_min, deg", "change, deg", "closing distance, mm",
-             "change, mm", "end force, N", "change, N", "wall s", "load 1 min, start / end", "spheres lost"]
-
-
-def sensitivity_rows(study: dict) -> list[list[str]]:
-    """The sensitivity study's rows as text (README and report): the setting changed, its value and the
-    baseline's, each fact and its change from the baseline on the same pour, the cost and the spheres lost."""
-    rows = []
-    for r in study.get("rows", []):
-        load = r.get("load_average_1min_start_end") or [None, None]
-        unit = f" {r['unit']}" if r["unit"] else ""
-        rows.append([r["label"], f"{fmt_num(r['value'])}{unit} ({fmt_num(r['baseline_value'])})",
-                     str(r["seed"]) + ("" if r["status"] == "fresh" else f" ({r['status']})"),
-                     fmt_num(r.get("theta_min_deg")), _signed(r.get("theta_min_deg_change")),
-                     fmt_num(r.get("closing_distance_mm")), _signed(r.get("closing_distance_mm_change")),
-                     fmt_num(r.get("force_x_total_end_N")), _signed(r.get("force_x_total_end_N_change")),
-                     fmt_num(r.get("wall_s"), 4), " / ".join(fmt_num(x, 2) for x in load),
-                     "" if r.get("spheres_lost") is None else str(r["spheres_lost"])])
-    return rows
-
-
-def _signed(x) -> str:
-    return "" if x is None else f"{x:+.3g}"
-
-
-def sensitivity_slopes_text(study: dict) -> str:
-    """One sentence per setting archived at both ends of its range: each fact's change per decade (damping,
-    rate cap) or per 0.1 of friction."""
-    parts = []
-    for s in study.get("slopes", []):
-        def fig(k, unit):
-            turn = "" if s.get(f"{k}_monotone") is not False else " (not monotone: the baseline lies outside)"
-            return f"{_signed(s.get(f'{k}_per'))} {unit}{turn}"
-        parts.append(f"{s['label']} {fmt_num(s['from'])} to {fmt_num(s['to'])}, per {s['per']}: theta_min "
-                     f"{fig('theta_min_deg', 'deg')}, closing distance {fig('closing_distance_mm', 'mm')}, "
-                     f"end force {fig('force_x_total_end_N', 'N')}")
-    return "; ".join(parts)
-
-
-def sensitivity_table(study: dict) -> list[str]:
-    """README.md's sensitivity-study block (empty when no sensitivity run is archived)."""
-    if not study.get("rows"):
-        return []
-    b = study.get("baseline_facts") or {}
-    out = ["", f"The sensitivity study (issue 21 item 3: one setting of the baseline {study['baseline']} changed per "
-           f"row, on the same graded bed and pour; the baseline: theta_min {fmt_num(b.get('theta_min_deg'))} deg, "
-           f"closing distance {fmt_num(b.get('closing_distance_mm'))} mm, end force {fmt_num(b.get('force_x_total_end_N'))} N; "
-           "ranges fixed in validation/plans/sensitivity-study.json before the runs):", ""]
-    out += _md_table(SENS_HEAD, sensitivity_rows(study))
-    slopes = sensitivity_slopes_text(study)
-    out += ["", (f"Per setting: {slopes}. " if slopes else "") + study["scatter"].capitalize() + "."]
-    return out
-
-
 def readme_text(archive: Path = ARCHIVE_DIR) -> str:
-    """readme_tables of the archive's committed summary.json."""
+    """README.md's generated block (validation.records.dem_tables) of the archive's committed summary.json."""
     return readme_tables(json.loads((Path(archive) / "summary.json").read_text()))

@@ -122,7 +122,7 @@ RECIPES = {
                       "a DEM foot run with the deck's hinge law (archive validation/reference-data/dem)"),
     "dem-run-library": Recipe(("validation.run.liggghts", "validation.run.hinge"), DECKS,
                               "a DEM foot run whose hinge law is stepped from Python (python -m validation.run.hinge)"),
-    "dem-facts": Recipe(("validation.analysis.dem_facts",), (),
+    "dem-facts": Recipe(("validation.analysis.dem_facts", "validation.analysis.dem_studies"), (),
                         "the facts read off an archived DEM table (recomputed, never rerun)"),
     "coupled-run": Recipe(_COUPLED, DECKS + FMU_SOURCES,
                           "a coupled burrower run: the master, its LIGGGHTS child and the FMU built from its sources"),

@@ -1,0 +1,87 @@
+"""The domain study of the closed fold (issue 21 item 2) and the baseline's pour scatter that the one-pour
+studies are read against: each shipped domain case moves exactly one boundary of the baseline's bed (and adds
+only the views' dumps), the rows' changes and their sd units are computed as for every row, and the fold
+study pairs a closed fold with its open control on the same pour only.
+"""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from validation.analysis.dem_studies import BASELINE, domain_study, fold_study, pour_scatter, scatter_note
+from validation.paths import DEM_ARCHIVE
+from validation.records.dem_archive import bed_extent
+from validation.spec import plans
+
+
+def test_each_domain_case_moves_one_boundary_of_the_baseline_bed():
+    base = next(c for c in plans.plan("fold-study") if c.name == BASELINE)
+    cases = plans.plan("domain-study")
+    moved = []
+    for c in cases:
+        a, b = bed_extent(c), bed_extent(base)
+        diff = [k for k in a if a[k] != b[k]]
+        assert len(diff) == 1, (c.name, a, b)
+        moved.append((diff[0], a[diff[0]] > b[diff[0]]))
+        assert c.seeds == base.seeds[:1] and c.scene.vtk_every_m > 0
+        sa, sb = c.scene.as_dict(), base.scene.as_dict()
+        assert {k for k in sa if sa[k] != sb.get(k)} == {"vtk_every_m"}, c.name
+        assert (c.bed.grain_d_m, c.bed.d_min_m, c.bed.friction_foot) == (base.bed.grain_d_m, base.bed.d_min_m,
+                                                                          base.bed.friction_foot)
+    # the floor twice deeper, the sides twice wider, the ends once shorter and once longer
+    assert sorted(moved) == sorted([("floor_estimate_mm", True)] * 2 + [("box_y_mm", True)] * 2
+                                   + [("box_x_mm", False), ("box_x_mm", True)])
+
+
+def _run(seed, theta, closing, force=-0.4):
+    return {"seed": seed, "status": "fresh", "spheres_lost": 0, "provenance": {"n_spheres": 100, "wall_s": 1.0},
+            "facts": {"theta_min_deg": theta, "closing_distance_mm": closing, "force_x_total_end_N": force}}
+
+
+def _synthetic_summary(base_runs) -> dict:
+    """A synthetic summary (made up here, not DEM output): the baseline on the given pours, its open control on
+    the first pour, a floor row and a side row on the first pour."""
+    def case(name, study, runs, fold="closed", floor=8.9, box_y=100.0):
+        return {"name": name, "study": study, "fold": fold, "grain_d_mm": 4.0, "d_min_mm": 2.5, "gap_mm": 5.0,
+                "box_x_mm": 200.0, "box_y_mm": box_y, "floor_estimate_mm": floor, "runs": runs}
+    return {"cases": [case(BASELINE, "fold", base_runs),
+                      case("open", "fold", [_run(15485863, 5.0, 50.0), _run(67867979, 1.0, 40.0)], fold="open-slot"),
+                      case("floor", "domain", [_run(15485863, 4.0, 55.0)], floor=20.2),
+                      case("side", "domain", [_run(15485863, 3.5, 44.0)], box_y=140.0)]}
+
+
+def test_domain_rows_are_changes_from_the_baseline_pour_in_baseline_sd():
+    base = [_run(15485863, 3.0, 45.0), _run(49979687, 5.0, 50.0), _run(67867979, 1.0, 40.0)]
+    s = domain_study(_synthetic_summary(base))
+    sc = s["baseline_scatter"]
+    assert sc["n_pours"] == 3 and sc["theta_min_deg"]["sd"] == pytest.approx(2.0)
+    floor, side = s["rows"]
+    assert (floor["boundary"], floor["clearance_change_mm"]) == ("floor", pytest.approx(11.3))
+    assert (side["boundary"], side["clearance_change_mm"]) == ("side", pytest.approx(20.0))
+    assert floor["theta_min_deg_change"] == pytest.approx(1.0)
+    assert floor["theta_min_deg_change_sd"] == pytest.approx(0.5) and floor["theta_min_deg_within_one_sd"] is True
+    assert floor["closing_distance_mm_change_sd"] == pytest.approx(10.0 / 5.0)
+    assert floor["closing_distance_mm_within_one_sd"] is False
+    assert "sd over 3 pours" in s["scatter"]
+
+
+def test_one_baseline_pour_gives_changes_but_no_verdict():
+    s = domain_study(_synthetic_summary([_run(15485863, 3.0, 45.0)]))
+    assert s["rows"][0]["theta_min_deg_change"] == pytest.approx(1.0)
+    assert s["rows"][0]["theta_min_deg_change_sd"] is None and s["rows"][0]["theta_min_deg_within_one_sd"] is None
+    assert s["scatter"] == scatter_note(pour_scatter(None))
+
+
+def test_closed_minus_open_pairs_runs_on_the_same_pour_only():
+    base = [_run(15485863, 3.0, 45.0), _run(49979687, 5.0, 50.0), _run(67867979, 2.0, 40.0)]
+    f = fold_study(_synthetic_summary(base))
+    assert [(d["seed"], d["theta_min_closed_minus_open_deg"]) for d in f["closed_minus_open"]] == \
+        [(15485863, pytest.approx(-2.0)), (67867979, pytest.approx(1.0))]
+    (pc,) = [c for c in f["per_case"] if c["name"] == BASELINE]
+    assert pc["theta_min_deg"]["mean"] == pytest.approx(10.0 / 3)
+
+
+def test_the_archived_summary_holds_the_domain_study_as_the_archive_gives_it():
+    summary = json.loads((DEM_ARCHIVE / "summary.json").read_text())
+    assert summary["domain_study"] == json.loads(json.dumps(domain_study(summary)))

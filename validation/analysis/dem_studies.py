@@ -1,0 +1,190 @@
+"""The closed fold's studies read off the DEM archive's summary (issue 21): the fold study (theta_min against the
+margin-to-grain ratio g/d, each closed fold beside its open-slot control), the sensitivity study (the hinge law
+and the grain-foot friction) and the domain study (the bed's floor depth, side and end clearances).
+
+Every row of these studies is one pour; what a row's difference from the baseline means is set against the
+baseline's own pour-to-pour scatter (``pour_scatter``): the baseline case (the fold study's 2.5 mm closed fold)
+is the one case of the three studies run on several pours.  A row's change is the difference of two pours (the
+row's and the baseline's on the same seed, but a new box is a new pour even with the same seed), so it carries
+about sqrt(2) baseline sd of scatter of its own; the issue's criterion for the domain study ("each fact moves by
+less than one seed sd") is read as |change| < 1 sd, and the rows say it beside the change.
+"""
+from __future__ import annotations
+
+import math
+
+from validation.analysis.dem_facts import _stats
+
+#: The facts the three studies read (all three drags only close: the opening facts are not among them).
+STUDY_FACTS = ("theta_min_deg", "closing_distance_mm", "force_x_total_end_N")
+#: The case every sensitivity and domain row changes one setting of, and the fold study's case run on several
+#: pours (validation/plans/sensitivity-study.json and domain-study.json say why).
+BASELINE = "fold-closed-45-FJ-closing-surface-zone-d2.5"
+#: What one pour per case cannot tell, until the baseline has more than one pour.
+ONE_POUR_NOTE = ("one pour each (seed 15485863): a difference between two rows cannot be told from the "
+                 "pour-to-pour scatter, which these runs do not measure")
+
+
+def _fresh_runs(case: dict | None) -> list[dict]:
+    return [r for r in (case or {}).get("runs", []) if r["status"] == "fresh"]
+
+
+def pour_scatter(case: dict | None) -> dict:
+    """The pour-to-pour statistics (mean, sd, n over the case's fresh runs) of each study fact of ``case``."""
+    runs = _fresh_runs(case)
+    return {"n_pours": len(runs), "seeds": [r["seed"] for r in runs],
+            **{k: _stats([r["facts"].get(k) for r in runs]) for k in STUDY_FACTS}}
+
+
+def scatter_note(scatter: dict) -> str:
+    """The sentence the studies' tables give beside their changes: the baseline's pour-to-pour sd, or the
+    one-pour caveat while it has a single pour."""
+    if scatter["n_pours"] < 2:
+        return ONE_POUR_NOTE
+
+    def sd(k, unit):
+        v = scatter[k]["sd"]
+        return "n/a" if v is None else f"{v:.2g} {unit}"
+    return (f"the baseline's pour-to-pour sd over {scatter['n_pours']} pours: theta_min {sd('theta_min_deg', 'deg')}, "
+            f"closing distance {sd('closing_distance_mm', 'mm')}, end force {sd('force_x_total_end_N', 'N')}; each "
+            "row is one pour, so its change from the baseline's pour carries about 1.4 sd of scatter of its own")
+
+
+def _changes(row: dict, facts: dict, base_facts: dict | None, scatter: dict):
+    """row[k], row[k_change] (from the baseline's run on the same seed) and row[k_change_sd] for each fact."""
+    for k in STUDY_FACTS:
+        row[k] = facts.get(k)
+        b = None if base_facts is None else base_facts.get(k)
+        row[f"{k}_change"] = None if row[k] is None or b is None else row[k] - b
+        sd = scatter[k]["sd"]
+        row[f"{k}_change_sd"] = (None if row[f"{k}_change"] is None or not sd else row[f"{k}_change"] / sd)
+
+
+def _cost(r: dict) -> dict:
+    p = r["provenance"]
+    return {"n_spheres": p.get("n_spheres"), "wall_s": p.get("wall_s"),
+            "drive_particle_steps_per_s": p.get("drive_particle_steps_per_s"),
+            "load_average_1min_start_end": p.get("load_average_1min_start_end"), "spheres_lost": r.get("spheres_lost")}
+
+
+def fold_study(summary: dict) -> dict:
+    """theta_min against the margin-to-grain ratio g/d with the fold closed, each closed fold beside its
+    open-slot control on the same graded bed and pour (study "fold"): per run its facts, cost (wall time,
+    spheres, particle-steps/s of the drive, the machine's load) and the spheres it lost; the closed-minus-open
+    difference of theta_min per zone grain on each pour both are archived on; per case run on several pours its
+    mean and sd."""
+    rows, per_case = [], []
+    for c in (c for c in summary["cases"] if c["study"] == "fold"):
+        d = c.get("d_min_mm") or c["grain_d_mm"]
+        for r in c["runs"]:
+            f = r["facts"]
+            rows.append({"name": c["name"], "fold": c.get("fold"), "zone_grain_d_mm": d, "gap_mm": c["gap_mm"],
+                         "g_over_d": c["gap_mm"] / d, "seed": r["seed"], "status": r["status"],
+                         **{k: f.get(k) for k in STUDY_FACTS}, "steps": r["provenance"].get("steps"), **_cost(r)})
+        s = pour_scatter(c)
+        if s["n_pours"] >= 2:
+            per_case.append({"name": c["name"], "fold": c.get("fold"), "zone_grain_d_mm": d, **s})
+    rows.sort(key=lambda r: (-r["zone_grain_d_mm"], r["fold"] != "closed", r["seed"]))
+    diffs = []
+    for d in sorted({r["zone_grain_d_mm"] for r in rows}, reverse=True):
+        for seed in sorted({r["seed"] for r in rows if r["zone_grain_d_mm"] == d}):
+            pair = {r["fold"]: r["theta_min_deg"] for r in rows if r["zone_grain_d_mm"] == d and r["seed"] == seed}
+            if pair.get("closed") is not None and pair.get("open-slot") is not None:
+                diffs.append({"zone_grain_d_mm": d, "g_over_d": rows[0]["gap_mm"] / d, "seed": seed,
+                              "theta_min_closed_minus_open_deg": pair["closed"] - pair["open-slot"]})
+    scatter = pour_scatter(next((c for c in summary["cases"] if c["name"] == BASELINE), None))
+    return {"rows": rows, "closed_minus_open": diffs, "per_case": per_case,
+            "scatter": scatter_note(scatter) if rows else None}
+
+
+#: The sensitivity study's settings: the summary case's key, its name in the tables, its unit, and whether its
+#: range is read in decades (the damping and the rate cap span a decade: the change per decade is their slope).
+SENSITIVITY_SETTINGS = (("hinge_damping_Nms", "hinge damping", "N m s/rad", True),
+                        ("omega_cap_rad_s", "hinge rate cap", "rad/s", True),
+                        ("friction_foot", "grain-foot friction", "", False))
+SENSITIVITY_FACTS = STUDY_FACTS
+SENSITIVITY_BASELINE = BASELINE
+
+
+def _baseline(summary: dict) -> tuple[dict | None, dict, dict]:
+    """(the baseline case, its fresh runs' facts by seed, its pour scatter)."""
+    base = next((c for c in summary["cases"] if c["name"] == BASELINE), None)
+    return base, {r["seed"]: r["facts"] for r in _fresh_runs(base)}, pour_scatter(base)
+
+
+def sensitivity_study(summary: dict) -> dict:
+    """The closed fold's facts against the hinge's damping and rate cap and the grain-foot friction (study
+    "sensitivity", issue 21 item 3): each row one setting of the baseline case changed, on the same bed and
+    pour; its facts, their change from the baseline's run on that pour (and in baseline pour sd), and per
+    setting the change per decade (damping, cap) or per 0.1 of friction between the two ends of its range
+    where both are archived."""
+    base, base_by_seed, scatter = _baseline(summary)
+    rows = []
+    for c in (c for c in summary["cases"] if c["study"] == "sensitivity"):
+        changed = [(k, label, unit, log) for k, label, unit, log in SENSITIVITY_SETTINGS
+                   if base is not None and c.get(k) != base.get(k)]
+        if len(changed) != 1:
+            continue            # a row must change exactly one setting of the baseline
+        key, label, unit, log = changed[0]
+        for r in c["runs"]:
+            row = {"name": c["name"], "setting": key, "label": label, "unit": unit, "value": c[key],
+                   "baseline_value": base[key], "seed": r["seed"], "status": r["status"], **_cost(r)}
+            _changes(row, r["facts"], base_by_seed.get(r["seed"]), scatter)
+            rows.append(row)
+    order = {k: i for i, (k, *_rest) in enumerate(SENSITIVITY_SETTINGS)}
+    rows.sort(key=lambda r: (order[r["setting"]], r["value"]))
+    slopes = []
+    for key, label, unit, log in SENSITIVITY_SETTINGS:
+        ends = [r for r in rows if r["setting"] == key and r["status"] == "fresh"]
+        if len(ends) < 2:
+            continue
+        lo, hi = ends[0], ends[-1]
+        span = math.log10(hi["value"] / lo["value"]) if log else (hi["value"] - lo["value"]) / 0.1
+        b = base_by_seed.get(lo["seed"], {}) if lo["seed"] == hi["seed"] else {}
+        slopes.append({"setting": key, "label": label, "per": "decade" if log else "0.1",
+                       "from": lo["value"], "to": hi["value"],
+                       **{f"{k}_per": (None if hi[k] is None or lo[k] is None else (hi[k] - lo[k]) / span)
+                          for k in SENSITIVITY_FACTS},
+                       # the baseline lies between the ends (else the ends' slope hides a turn between them)
+                       **{f"{k}_monotone": (None if None in (hi[k], lo[k], b.get(k)) else
+                                            bool(min(lo[k], hi[k]) <= b[k] <= max(lo[k], hi[k])))
+                          for k in SENSITIVITY_FACTS}})
+    first = base_by_seed.get(rows[0]["seed"], {}) if rows else next(iter(base_by_seed.values()), {})
+    return {"baseline": BASELINE if base is not None else None,
+            "baseline_facts": {k: first.get(k) for k in SENSITIVITY_FACTS},
+            "baseline_settings": {k: (base or {}).get(k) for k, *_rest in SENSITIVITY_SETTINGS},
+            "baseline_scatter": scatter, "rows": rows, "slopes": slopes,
+            "scatter": scatter_note(scatter) if rows else None}
+
+
+#: The domain study's settings: the summary case's key, the boundary it moves, and how much the clearance to
+#: that boundary changes per unit of the key's change (the box's width and length grow on both sides).
+DOMAIN_SETTINGS = (("floor_estimate_mm", "floor", 1.0), ("box_y_mm", "side", 0.5), ("box_x_mm", "end", 0.5))
+
+
+def domain_study(summary: dict) -> dict:
+    """The closed fold's facts against the bed's extent (study "domain", issue 21 item 2): each row one of the
+    floor depth (the bed under the foot's bottom edge as the plan estimates it), the box's width (both side
+    clearances) or its length (both end clearances) changed from the baseline; its facts, their change from the
+    baseline's run on the same seed and in baseline pour sd, and whether each moved by less than one sd."""
+    base, base_by_seed, scatter = _baseline(summary)
+    rows = []
+    for c in (c for c in summary["cases"] if c["study"] == "domain"):
+        changed = [(k, b, per) for k, b, per in DOMAIN_SETTINGS if base is not None and c.get(k) != base.get(k)]
+        if len(changed) != 1:
+            continue            # a row must change exactly one extent of the baseline
+        key, boundary, per = changed[0]
+        for r in c["runs"]:
+            row = {"name": c["name"], "setting": key, "boundary": boundary, "value": c[key],
+                   "baseline_value": base[key], "clearance_change_mm": per * (c[key] - base[key]),
+                   "seed": r["seed"], "status": r["status"], **_cost(r)}
+            _changes(row, r["facts"], base_by_seed.get(r["seed"]), scatter)
+            for k in STUDY_FACTS:
+                z = row[f"{k}_change_sd"]
+                row[f"{k}_within_one_sd"] = None if z is None or scatter["n_pours"] < 2 else abs(z) < 1.0
+            rows.append(row)
+    order = {k: i for i, (k, *_rest) in enumerate(DOMAIN_SETTINGS)}
+    rows.sort(key=lambda r: (order[r["setting"]], r["value"]))
+    return {"baseline": BASELINE if base is not None else None,
+            "baseline_extent": {k: (base or {}).get(k) for k, *_rest in DOMAIN_SETTINGS},
+            "baseline_scatter": scatter, "rows": rows, "scatter": scatter_note(scatter) if rows else None}
