@@ -4,13 +4,16 @@ at a time:
 
 * in.burrower's two pairs are in.foot's foot, vertex by vertex (the dumped meshes), each at its own hinge x;
 * the campaign (python -m validation dem burrower, studies.dem_burrower.build) runs the tiny folding case in
-  two sittings (a checkpoint between them), archives it and writes summary.json in issue 22's contract;
+  one sitting through its scheduled checkpoint (the end of the extension: its LIGGGHTS child restarts
+  there), archives it and writes summary.json in issue 22's contract;
 * the pairs move as the master says: front minus rear displacement is the prescribed extension, to roundoff;
 * the quasi-static balance: while both pairs slide, the resistances the master balances agree on average;
 * the locked control's plates do not move;
-* the campaign on a dask LocalCluster archives on the client the same table as the local build;
-* a run stopped at its checkpoint, the checkpoint carried to a fresh folder (another machine: only it
-  travels) and resumed there gives the same table, byte for byte, as the run whose sittings followed at once;
+* the campaign on a dask LocalCluster (one sitting) archives on the client the same table as the local build,
+  which ran the locked-open case in two sittings (a budget of 0 s: it stops at the scheduled checkpoint);
+* a run stopped by a budget (stop_after one exchange) stops at its scheduled checkpoint, never in between;
+  the checkpoint carried to a fresh folder (another machine: only it travels) and resumed there gives the
+  same table, byte for byte, and the same R_T as the run with no stop;
 * bad plan input: one line naming what is wrong, exit 2.
 """
 from __future__ import annotations
@@ -26,7 +29,7 @@ import pytest
 
 from validation.paths import DECK_DIR, REPO
 from validation.records import burrower_archive
-from validation.run.burrower import MIN_PROBE_SHARE, STOPPED, job_for, run_burrower, run_sitting
+from validation.run.burrower import MIN_PROBE_SHARE, STATE, STOPPED, TABLE_GZ, job_for, run_burrower, run_sitting
 from validation.run.liggghts import _fmt, ensure_bed
 from validation.run.meshes import write_closed_intruder, write_foot_meshes
 from validation.spec.burrower import TINY_BURROWER, TINY_BURROWER_BED
@@ -36,28 +39,25 @@ from validation.studies import dem_burrower
 
 pytestmark = pytest.mark.skipif(shutil.which("liggghts") is None, reason="LIGGGHTS is not installed")
 
-#: the folding case's checkpoint: every 250 exchanges of the run's 438 (two sittings: the campaign's first
-#: call ends at exchange 250, its second finishes the run)
-EVERY = 250
-
 
 def _folding_case():
     _, cases = load_plan(plan_path("tiny"))
     return next(c for c in cases if c.scene.foot == "folding")
 
 
+def _schedule(case, result: dict) -> list:
+    """The run's scheduled checkpoints at the time step it ran with."""
+    return case.scene.checkpoint_schedule(result["dt_s"])
+
+
 @pytest.fixture(scope="module")
 def campaign(tmp_path_factory):
-    """The tiny folding case built by the campaign, a sitting per call, into a temporary archive."""
+    """The tiny folding case built by the campaign in one sitting (no budget) into a temporary archive."""
     base = tmp_path_factory.mktemp("burrower")
     plan = _one_case_plan(base, "folding")
-    calls = 0
-    while True:
-        s = dem_burrower.build(str(plan), archive=base / "archive", checkpoint_every=EVERY,
-                               in_progress_root=base / "in-progress")
-        calls += 1
-        if s["done"] or calls > 10:
-            break
+    s = dem_burrower.build(str(plan), archive=base / "archive", in_progress_root=base / "in-progress")
+    assert s["errors"] == [] and s["done"] == 1 and s["stopped"] == 0
+    calls = 1
     case = _folding_case()
     folder = burrower_archive.run_dir(base / "archive", case, case.seeds[0])
     table = gzip.decompress((folder / "table.csv.gz").read_bytes()).decode()
@@ -74,8 +74,12 @@ def _rows(text: str) -> list[dict]:
 
 def test_campaign_archives_in_the_contract(campaign):
     s, rec = campaign["summary"], campaign["record"]
-    assert campaign["calls"] >= 2 and rec["result"]["sittings"] == campaign["calls"]
-    assert rec["result"]["checkpoint_exchanges"] == [EVERY]
+    r = rec["result"]
+    assert r["sittings"] == campaign["calls"] == 1
+    # one sitting, yet the run restarted its child at its scheduled checkpoint (the end of the extension)
+    assert r["checkpoint_schedule"] == {"per_half_stroke": 1, "exchanges": [r["exchanges_per_half"]]}
+    assert _schedule(campaign["case"], r) == [r["exchanges_per_half"]] and r["children"] == 2
+    assert len(r["checkpoint_overhead_s"]) == 1 and r["restart_bytes"]["gzip"] > 0
     assert s["schema_version"] == 1
     (c,) = s["cases"]
     for key in ("name", "design", "stroke_mm", "foot", "n_seeds", "seeds", "cycles", "backslip_mm",
@@ -137,12 +141,18 @@ def _one_case_plan(folder: Path, foot: str) -> Path:
 
 @pytest.fixture(scope="module")
 def locked_open(tmp_path_factory):
-    """The tiny locked-open case built locally in one sitting."""
+    """The tiny locked-open case built locally in two sittings: a budget of 0 s ends the first at the run's
+    scheduled checkpoint (not at its first exchange), the second finishes the run."""
     base = tmp_path_factory.mktemp("locked")
     plan = _one_case_plan(base, "locked-open")
-    s = dem_burrower.build(str(plan), archive=base / "archive", in_progress_root=base / "in-progress")
-    assert s["errors"] == [] and s["done"] == 1
     _, (case,) = load_plan(plan)
+    ck = base / "in-progress" / burrower_archive.run_key(case, case.seeds[0])
+    s = dem_burrower.build(str(plan), archive=base / "archive", sitting_s=0.0, in_progress_root=base / "in-progress")
+    assert s["errors"] == [] and s["done"] == 0 and s["stopped"] == 1
+    state = json.loads((ck / STATE).read_text())
+    assert state["exchanges"] == state["checkpoints"][0] == case.scene.checkpoint_schedule(case.bed.dt_s)[0]
+    s = dem_burrower.build(str(plan), archive=base / "archive", sitting_s=0.0, in_progress_root=base / "in-progress")
+    assert s["errors"] == [] and s["done"] == 1 and not ck.exists()
     folder = burrower_archive.run_dir(base / "archive", case, case.seeds[0])
     return {"base": base, "plan": plan, "case": case, "folder": folder,
             "table": gzip.decompress((folder / "table.csv.gz").read_bytes()).decode()}
@@ -157,8 +167,8 @@ def test_locked_control_plates_do_not_move(locked_open):
 
 
 def test_dask_campaign_archives_on_the_client(locked_open, tmp_path):
-    """The same case as a task on a LocalCluster (one worker: one LIGGGHTS at a time), archived on the client:
-    the same table, byte for byte, as the local build."""
+    """The same case as a task on a LocalCluster (one worker: one LIGGGHTS at a time; the run in one sitting),
+    archived on the client: the same table, byte for byte, as the local build in two sittings."""
     from distributed import LocalCluster
     with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         s = dem_burrower.build(str(locked_open["plan"]), archive=tmp_path / "dask", dask=cluster.scheduler_address)
@@ -171,19 +181,30 @@ def test_dask_campaign_archives_on_the_client(locked_open, tmp_path):
 
 
 def test_resumed_run_equals_unbroken(campaign, tmp_path):
-    """Machine A runs the first sitting; only its checkpoint goes to machine B, which finishes the run."""
+    """Machine A runs a sitting with a budget of one exchange: it stops at the run's scheduled checkpoint, not
+    before it.  Only its in-progress folder goes to machine B, which finishes the run: the table equals the
+    campaign's (no stop) byte for byte, and so does R_T."""
     case = campaign["case"]
     bed = case.bed_for(case.seeds[0])
     ck_a = tmp_path / "ck_a"
     job = job_for(case.scene, bed, tmp_path / "machine_a", ck_a)
-    assert run_sitting(job, ck_a, EVERY) == STOPPED
+    assert run_sitting(job, ck_a, stop_after=1) == STOPPED
     assert sorted(p.name for p in ck_a.iterdir()) == ["burrower.restart.gz", "burrower_table.csv.gz", "job.json",
                                                       "state.json"]
+    first = _schedule(case, campaign["record"]["result"])[0]
+    state = json.loads((ck_a / STATE).read_text())
+    assert state["exchanges"] == first and state["checkpoints"] == [first] and state["children"] == 1
+    assert len(gzip.decompress((ck_a / TABLE_GZ).read_bytes()).decode().splitlines()) == first
     shutil.copytree(ck_a, tmp_path / "ck_b")
     shutil.rmtree(tmp_path / "machine_a")
     job_b = job_for(case.scene, bed, tmp_path / "machine_b", tmp_path / "ck_b")
-    assert run_burrower(job_b, tmp_path / "ck_b", EVERY) == 0
+    assert run_burrower(job_b, tmp_path / "ck_b") == 0
     assert (tmp_path / "machine_b" / "burrower_table.csv").read_text() == campaign["table"]
+    res = json.loads((tmp_path / "machine_b" / "result.json").read_text())
+    ref = campaign["record"]["result"]
+    assert res["sittings"] == 2 and res["checkpoint_schedule"] == ref["checkpoint_schedule"]
+    assert res["translation_ratio_window"] == ref["translation_ratio_window"]
+    assert res["cycles"] == ref["cycles"] and res["half_strokes"] == ref["half_strokes"]
 
 
 _DUMP = r"""
@@ -259,6 +280,18 @@ def test_pair_geometry_equals_in_foot(tmp_path):
     ({"description": "x", "cases": [{"name": "a", "stroke_mm": 30, "cycles": 6, "foot": "folding",
                                      "bed": "burrower"}]},
      "plan.json cases[0] (a) needs 'grain_d_mm' (bed 'burrower')"),
+    ({"description": "x", "cases": [{"name": "a", "stroke_mm": 2, "cycles": 1, "foot": "folding", "bed": "tiny",
+                                     "scene_overrides": {"checkpoints_per_half_stroke": 0}}]},
+     "plan.json cases[0] (a).scene_overrides.checkpoints_per_half_stroke must be a whole number in [1, 1000], "
+     "got 0"),
+    ({"description": "x", "cases": [{"name": "a", "stroke_mm": 2, "cycles": 1, "foot": "folding", "bed": "tiny",
+                                     "scene_overrides": {"checkpoints_per_half_stroke": 2.5}}]},
+     "plan.json cases[0] (a).scene_overrides.checkpoints_per_half_stroke must be a whole number in [1, 1000], "
+     "got 2.5"),
+    ({"description": "x", "cases": [{"name": "a", "stroke_mm": 2, "cycles": 1, "foot": "folding", "bed": "tiny",
+                                     "scene_overrides": {"checkpoints_per_half_stroke": 220}}]},
+     "plan.json cases[0] (a) makes a run that cannot be built: checkpoints_per_half_stroke must be a whole number "
+     "in [1, 219] (the exchanges of a half-stroke), got 220"),
 ])
 def test_bad_plan_one_line_exit_2(tmp_path, plan, message):
     path = tmp_path / "plan.json"
@@ -268,6 +301,12 @@ def test_bad_plan_one_line_exit_2(tmp_path, plan, message):
     assert p.returncode == 2
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0], p.stderr
+
+
+def test_negative_sitting_budget_exit_2(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "validation", "dem", "burrower", "--plan", "tiny", "--sitting-s", "-1",
+                        "--archive", str(tmp_path / "archive")], cwd=REPO, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and p.stderr.strip().splitlines() == ["error: --sitting-s must be in [0, 1e6] s, got -1.0"]
 
 
 def test_unknown_plan_name_exit_2(tmp_path):

@@ -76,3 +76,28 @@ def test_burrower_recipe_leaves_the_single_foot_runs_alone():
     for name in ("dem-run", "dem-run-library", "calibration"):
         theirs = {p.relative_to(REPO).as_posix() for p in RECIPES[name].files()}
         assert not {p for p in theirs if "burrower" in p}, name
+
+
+@pytest.mark.parametrize("per_half", [1, 2, 3, 7])
+def test_checkpoint_schedule_cuts_half_strokes_into_equal_legs(per_half):
+    """The schedule is the scene's: each half-stroke's end and its per_half - 1 inner cuts (legs of equal
+    exchanges to one), strictly increasing, the run's own end excluded; every half-stroke end is on it."""
+    _, cases = load_plan(plan_path("paper"))
+    s = replace(cases[0].scene, checkpoints_per_half_stroke=per_half)
+    dt = cases[0].bed.dt_s
+    n_half, sched = s.exchanges_per_half(dt), s.checkpoint_schedule(dt)
+    total = 2 * s.n_cycles * n_half
+    assert len(sched) == 2 * s.n_cycles * per_half - 1 and sched == sorted(set(sched)) and sched[-1] < total
+    legs = [b - a for a, b in zip([0] + sched, sched + [total])]
+    assert max(legs) - min(legs) <= 1
+    assert {h * n_half for h in range(1, 2 * s.n_cycles)} <= set(sched)
+    s.validate(cases[0].bed)
+
+
+def test_paper_plan_legs_stay_short():
+    """The paper plan's schedule: no leg (one LIGGGHTS child) is longer than 4,200 exchanges (42,000 DEM steps,
+    about 30-45 CPU minutes of the 30 mm run on this machine's measured rates; docs/burrower.md)."""
+    _, cases = load_plan(plan_path("paper"))
+    for c in cases:
+        n_half = c.scene.exchanges_per_half(c.bed.dt_s)
+        assert -(-n_half // c.scene.checkpoints_per_half_stroke) <= 4200, c.name

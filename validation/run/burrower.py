@@ -5,7 +5,9 @@ displacement increment and reads back its resistance (the grains' mean x-force o
 split of the next increment from validation.analysis.quasi_static_split.front_share, the rule of
 validation.run.quasi_static.run_master.  Resumable across sittings: at a checkpoint the LIGGGHTS restart,
 the master's state and the table so far are written (compressed) into a folder the archive commits while
-the run is in progress; every checkpoint ends the sitting (as validation.run.resumable does).
+the run is in progress.  The checkpoints are the scene's schedule (BurrowerScene.checkpoint_schedule): every
+run, broken into sittings or not, restarts its LIGGGHTS child at each, and a sitting's budget ends it only
+there, so a run's table does not depend on when its sittings ended.
 
 The derivation and the choices behind it: docs/burrower.md.
 """
@@ -170,7 +172,8 @@ def _fresh_state(scene: BurrowerScene) -> dict:
     return {"cycle": 0, "half": 0, "k": 0, "r_f": None, "r_r": None, "f_f": 0.0, "f_r": 0.0, "s_f": 0.0, "s_r": 0.0,
             "x_f": 0.0, "x_r": 0.0, "body": [0.0], "half_strokes": [], "exchanges": 0, "sittings": 0,
             "wall_s": 0.0, "cpu_s": 0.0, "n_start": None, "front_tail_min_m": None, "rear_in_front_track": None,
-            "closest_approach_m": None, "checkpoints": []}
+            "closest_approach_m": None, "checkpoints": [], "children": 0,
+            "checkpoint_overhead_s": [], "pending_overhead_t0": None, "restart_bytes": None}
 
 
 def _rows_csv(rows: list) -> str:
@@ -181,17 +184,32 @@ def _rows_csv(rows: list) -> str:
     return buf.getvalue()
 
 
-def run_sitting(job_path: Path, checkpoint_dir: Path, checkpoint_every: int | None = None,
-                stop_after: int | None = None, sitting_s: float | None = None) -> int:
+def run_sitting(job_path: Path, checkpoint_dir: Path, stop_after: int | None = None,
+                sitting_s: float | None = None) -> int:
     """One sitting of the run whose job is job_path: from the checkpoint in checkpoint_dir if there is one,
-    else from the bed.  Ends at the run's end (0: the table in the job's folder, burrower_table.csv, and
-    result.json) or at a checkpoint (STOPPED), written every checkpoint_every exchanges of the run, after
-    stop_after exchanges of this sitting or once the sitting has run sitting_s seconds."""
-    job_path = Path(job_path)
+    else from the bed.  The run passes through its scheduled checkpoints (BurrowerScene.checkpoint_schedule)
+    whether or not the sitting ends there: at each one the restart, the table so far and the master's state
+    go into checkpoint_dir, the LIGGGHTS child ends and a new one goes on from that restart.  A budget ends
+    the sitting only there: at the first scheduled checkpoint at which stop_after exchanges of this sitting
+    were run or sitting_s seconds have passed (STOPPED).  At the run's end: 0, the table in the job's folder
+    (burrower_table.csv) and result.json."""
+    t_sitting, done_here, first = time.monotonic(), 0, True
+    while True:
+        finished, n = _leg(Path(job_path), Path(checkpoint_dir), first)
+        first, done_here = False, done_here + n
+        if finished:
+            return 0
+        if ((stop_after is not None and done_here >= stop_after)
+                or (sitting_s is not None and time.monotonic() - t_sitting >= sitting_s)):
+            return STOPPED
+
+
+def _leg(job_path: Path, ck: Path, new_sitting: bool) -> tuple[bool, int]:
+    """One LIGGGHTS child: from the checkpoint in ck (or the bed) to the next scheduled checkpoint (written
+    into ck) or the run's end.  (finished, exchanges run)."""
     out = job_path.parent
     job = json.loads(job_path.read_text())
     scene = BurrowerScene(**{k: v for k, v in job["scene"].items() if k in BurrowerScene.__dataclass_fields__})
-    ck = Path(checkpoint_dir)
     state_file = ck / STATE
     if state_file.exists():
         state = json.loads(state_file.read_text())
@@ -201,19 +219,23 @@ def run_sitting(job_path: Path, checkpoint_dir: Path, checkpoint_every: int | No
         rows_so_far = gzip.decompress((ck / TABLE_GZ).read_bytes()).decode()
     else:
         state, restart, rows_so_far = _fresh_state(scene), None, ""
-    state["sittings"] += 1
+    state["sittings"] += int(new_sitting)
+    state["children"] += 1
     pairs = DemPairs(_sitting_job(job_path, restart), out)
+    if state["pending_overhead_t0"] is not None and not new_sitting:
+        # a checkpoint's cost: from the restart's writing to the new child's first answer (same sitting)
+        state["checkpoint_overhead_s"].append(time.time() - state["pending_overhead_t0"])
+    state["pending_overhead_t0"] = None
     if state["n_start"] is None:
         state["n_start"] = pairs.n_atoms
     x_front0, x_rear0 = float(job["variables"]["x_front"]), float(job["variables"]["x_rear"])
     box_x, l_m, h_m = float(job["variables"]["box_x"]), scene.foot_design.l_m, scene.foot_design.h_m
     grain = float(job["variables"]["grain_d"])
-    speed = scene.drive_speed_m_s
-    n_half = max(1, round(scene.stroke_m / (speed * pairs.n * pairs.dt_s)))
+    n_half = scene.exchanges_per_half(pairs.dt_s)
+    schedule = set(scene.checkpoint_schedule(pairs.dt_s))
     de = scene.stroke_m / n_half
     rows: list = []
     done_here = 0
-    t_sitting = time.monotonic()
     try:
         while state["cycle"] < scene.n_cycles:
             sign = +1 if state["half"] == 0 else -1
@@ -243,14 +265,11 @@ def run_sitting(job_path: Path, checkpoint_dir: Path, checkpoint_every: int | No
                     raise LiggghtsError(f"the burrower left its bed: front hinge at {x_front0 + xf:.4f} m, rear at "
                                         f"{x_rear0 + xr:.4f} m in a {box_x:g} m box", pairs.log)
                 done_here += 1
-                last = state["cycle"] == scene.n_cycles - 1 and state["half"] == 1 and state["k"] == n_half
-                if not last and ((checkpoint_every and state["exchanges"] % checkpoint_every == 0)
-                                 or (stop_after is not None and done_here >= stop_after)
-                                 or (sitting_s is not None and time.monotonic() - t_sitting >= sitting_s)):
+                if state["exchanges"] in schedule:
                     if state["k"] == n_half:
                         _close_half(state, sign)
                     _checkpoint(pairs, state, ck, out, rows_so_far + _rows_csv(rows), job_path)
-                    return STOPPED
+                    return False, done_here
             _close_half(state, sign)
         n_end, cpu, wall = pairs.finish()
     except BaseException:
@@ -260,11 +279,14 @@ def run_sitting(job_path: Path, checkpoint_dir: Path, checkpoint_every: int | No
     state["wall_s"] += wall
     if n_end != state["n_start"]:
         raise LiggghtsError(f"{state['n_start'] - n_end} spheres left the box during the burrower run", pairs.log)
+    if state["checkpoints"] != sorted(schedule):
+        raise RuntimeError(f"the run was checkpointed at exchanges {state['checkpoints']}, its schedule is "
+                           f"{sorted(schedule)}")
     text = ",".join(COLUMNS) + "\n" + rows_so_far + _rows_csv(rows)
     (out / "burrower_table.csv").write_text(text)
     result = summarise(state, scene, n_half, de, pairs.dt_s, pairs.n)
     (out / "result.json").write_text(json.dumps(result, indent=1))
-    return 0
+    return True, done_here
 
 
 def _track(state: dict, x_front_abs: float, x_rear_abs: float, l_m: float, h_m: float):
@@ -297,9 +319,11 @@ def _checkpoint(pairs: DemPairs, state: dict, ck: Path, out: Path, rows_text: st
     sitting: the next one starts from them here or on another machine."""
     ck.mkdir(parents=True, exist_ok=True)
     state["checkpoints"].append(state["exchanges"])
+    state["pending_overhead_t0"] = time.time()
     raw = out / "checkpoint.restart"
     pairs.checkpoint(raw)
     _gzip_file(raw, ck / RESTART_GZ)
+    state["restart_bytes"] = {"raw": raw.stat().st_size, "gzip": (ck / RESTART_GZ).stat().st_size}
     raw.unlink()
     tmp = out / "table_so_far.csv"
     tmp.write_text(rows_text)
@@ -330,17 +354,20 @@ def summarise(state: dict, scene: BurrowerScene, n_half: int, de: float, dt_s: f
             "step_m": de, "dt_s": dt_s, "steps_per_exchange": n, "sittings": state["sittings"],
             "wall_s": state["wall_s"], "cpu_s": state["cpu_s"], "n_spheres": state["n_start"],
             "rear_in_front_track": state["rear_in_front_track"], "closest_approach_m": state["closest_approach_m"],
-            # the exchanges the run was checkpointed at: a restart is not bitwise (docs/burrower.md), so the same
-            # run is reproduced by the same checkpoints
-            "checkpoint_exchanges": state.get("checkpoints", [])}
+            # the scheduled checkpoints every run of this scene restarts at, broken into sittings or not (a
+            # restart is not bitwise: docs/burrower.md); the run checks it passed through exactly these
+            "checkpoint_schedule": {"per_half_stroke": scene.checkpoints_per_half_stroke,
+                                    "exchanges": state["checkpoints"]},
+            "children": state["children"], "checkpoint_overhead_s": state["checkpoint_overhead_s"],
+            "restart_bytes": state["restart_bytes"]}
 
 
-def run_burrower(job_path: Path, checkpoint_dir: Path, checkpoint_every: int | None = None,
-                 max_sittings: int | None = None, sitting_s: float | None = None) -> int:
+def run_burrower(job_path: Path, checkpoint_dir: Path, max_sittings: int | None = None,
+                 sitting_s: float | None = None) -> int:
     """Sittings one after another until the run finishes (0) or max_sittings were run (STOPPED)."""
     k = 0
     while True:
-        rc = run_sitting(job_path, checkpoint_dir, checkpoint_every, sitting_s=sitting_s)
+        rc = run_sitting(job_path, checkpoint_dir, sitting_s=sitting_s)
         k += 1
         if rc == 0 or (max_sittings is not None and k >= max_sittings):
             return rc

@@ -61,6 +61,10 @@ class BurrowerScene:
     split_width_rel: float = 1e-4             # the master's regularisation (validation.run.quasi_static)
     rail_friction_N: float = 0.0              # the paper gives none
     settle_time_s: float = 0.05
+    #: the run's checkpoint schedule (part of its identity): each half-stroke is cut into this many legs of
+    #: equal exchanges, and at every leg's end but the run's last EVERY run writes its restart and goes on in a
+    #: new LIGGGHTS process from it (a restart is not bitwise: docs/burrower.md)
+    checkpoints_per_half_stroke: int = 1
 
     @property
     def foot_design(self):
@@ -120,6 +124,16 @@ class BurrowerScene:
     def _end_clearance_m(self, bed: BedSpec) -> float:
         return max(3 * bed.grain_d_m, min(CLEARANCE_HEIGHTS * self.foot_design.h_m, 0.1 * bed.box_x_m))
 
+    def exchanges_per_half(self, dt_s: float) -> int:
+        """The master's exchanges per half-stroke at the time step dt_s (steps_per_exchange steps each)."""
+        return max(1, round(self.stroke_m / (self.drive_speed_m_s * self.steps_per_exchange * dt_s)))
+
+    def checkpoint_schedule(self, dt_s: float) -> list[int]:
+        """The exchanges (counted over the run, from 1) at which every run checkpoints and restarts: the end
+        of each of a half-stroke's checkpoints_per_half_stroke legs, the run's own end excluded."""
+        n_half, m = self.exchanges_per_half(dt_s), self.checkpoints_per_half_stroke
+        return [h * n_half + j * n_half // m for h in range(2 * self.n_cycles) for j in range(1, m + 1)][:-1]
+
     def foot_top_depth_m(self) -> float:
         return self.centroid_depth_m - 0.5 * self.foot_design.h_m
 
@@ -151,6 +165,10 @@ class BurrowerScene:
         _check("split_width_rel", self.split_width_rel, 0.0, 1.0)
         _check("rail_friction_N", self.rail_friction_N, 0.0, 100.0, unit=" N")
         _check("settle_time_s", self.settle_time_s, 0.0, 2.0, unit=" s")
+        n_half, m = self.exchanges_per_half(bed.dt_s), self.checkpoints_per_half_stroke
+        if isinstance(m, bool) or not isinstance(m, int) or not 1 <= m <= n_half:
+            raise ValueError(f"checkpoints_per_half_stroke must be a whole number in [1, {n_half}] (the exchanges "
+                             f"of a half-stroke), got {m!r}")
         _check("body_length_m", self.body_length, f.l_m + 2 * bed.grain_d_m, 1.0,
                unit=" m (the rear foot must clear the front one by two grains)")
         depth = bed.estimated_depth_m()

@@ -13,7 +13,10 @@ A plan: {"description", "cases": [case, ...]}.  A case (units in the names):
     grain_d_mm  the bed's grain (bed "burrower")
     zone        {"grain_d_mm", "margin_mm"}: a graded bed, finer grains in a zone around both pairs' reach
     scene_overrides  any of period_s, centroid_depth_mm, body_length_mm, steps_per_exchange, split_width_rel,
-                     hinge_damping_Nms, omega_cap_rad_s, fold, settle_time_s
+                     hinge_damping_Nms, omega_cap_rad_s, fold, settle_time_s, checkpoints_per_half_stroke
+                     (the run's checkpoint schedule, part of its identity: every run restarts at the end of
+                     each of a half-stroke's that many equal legs; default 1, at most the half-stroke's
+                     exchanges; docs/burrower.md)
     note        free text
 """
 from __future__ import annotations
@@ -38,6 +41,7 @@ _ZONE_KEYS = {"grain_d_mm", "margin_mm"}
 _OVERRIDES = {"period_s": ("period_s", 1.0, 0.05, 100.0), "centroid_depth_mm": ("centroid_depth_m", 1e-3, 5.0, 500.0),
               "body_length_mm": ("body_length_m", 1e-3, 20.0, 1000.0),
               "steps_per_exchange": ("steps_per_exchange", None, 1, 1000),
+              "checkpoints_per_half_stroke": ("checkpoints_per_half_stroke", None, 1, 1000),
               "split_width_rel": ("split_width_rel", 1.0, 0.0, 1.0),
               "hinge_damping_Nms": ("hinge_damping_Nms", 1.0, 1e-6, 1.0),
               "omega_cap_rad_s": ("omega_cap_rad_s", 1.0, 0.01, 100.0),

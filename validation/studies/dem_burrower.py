@@ -31,10 +31,9 @@ from validation.spec.burrower_plans import BurrowerCase, cost_scale, load_plan, 
 WORK = BUILD / "dem-burrower-work"
 
 
-def run_one(case: BurrowerCase, seed: int, work: Path, ck: Path | None, sitting_s: float | None = None,
-            checkpoint_every: int | None = None) -> dict:
-    """One sitting of (case, seed) in work: {"stopped": True} at a checkpoint in ck, or {"record",
-    "table_gz"} once the run is done (what the archive keeps of it)."""
+def run_one(case: BurrowerCase, seed: int, work: Path, ck: Path | None, sitting_s: float | None = None) -> dict:
+    """One sitting of (case, seed) in work: {"stopped": True} at a scheduled checkpoint in ck (the first
+    after sitting_s seconds), or {"record", "table_gz"} once the run is done (what the archive keeps of it)."""
     bed = case.bed_for(seed)
     code_hash = archive_mod.run_code_hash(case, seed)
     out = work / f"{case.name}-{seed}"
@@ -43,7 +42,7 @@ def run_one(case: BurrowerCase, seed: int, work: Path, ck: Path | None, sitting_
     ck = ck or (out / "checkpoint")
     load0, t_start = os.getloadavg()[0], time.time()
     job = job_for(case.scene, bed, out, ck)
-    rc = run_sitting(job, ck, checkpoint_every, sitting_s=sitting_s)
+    rc = run_sitting(job, ck, sitting_s=sitting_s)
     if rc == STOPPED:
         return {"stopped": True}
     result = json.loads((out / "result.json").read_text())
@@ -104,10 +103,11 @@ def plan_status(plan: str, archive: Path | None = None) -> list[tuple[str, str, 
 
 
 def build(plan: str, archive: Path | None = None, max_runs: int | None = None, sitting_s: float | None = None,
-          checkpoint_every: int | None = None, dask: str | None = None, rerun_stale: bool = False,
+          dask: str | None = None, rerun_stale: bool = False,
           in_progress_root: Path | None = None, log=sys.stderr) -> dict:
     """Run (or resume) every planned (case, seed) the archive lacks, at most max_runs of them, one at a time
-    here (each sitting at most sitting_s seconds, then its checkpoint is kept for the next sitting) or each as
+    here (each sitting ended at the first of the run's scheduled checkpoints after sitting_s seconds, its
+    checkpoint kept for the next sitting) or each as
     a whole run on the dask.distributed scheduler at dask (archived on this client as each finishes)."""
     archive = Path(archive or archive_mod.ARCHIVE_DIR)
     description, cases = load_plan(plan_path(plan))
@@ -158,7 +158,7 @@ def build(plan: str, archive: Path | None = None, max_runs: int | None = None, s
         WORK.mkdir(parents=True, exist_ok=True)
         for case, seed in todo:
             try:
-                result = run_one(case, seed, WORK, ck_of(case, seed), sitting_s, checkpoint_every)
+                result = run_one(case, seed, WORK, ck_of(case, seed), sitting_s)
             except LiggghtsError as exc:
                 errors.append(f"{case.name} seed {seed}: {exc}")
                 print(f"dem-burrower: FAILED {case.name} seed {seed}: {exc}", file=log, flush=True)

@@ -257,8 +257,8 @@ def cmd_burrower(args) -> int:
     """The whole burrower in DEM (validation.studies.dem_burrower): build, resume or list a plan's runs."""
     if args.max_runs is not None and args.max_runs < 0:
         raise ValueError(f"--max-runs must be a whole number >= 0, got {args.max_runs}")
-    if args.sitting_s is not None and not 1.0 <= args.sitting_s <= 1e6:
-        raise ValueError(f"--sitting-s must be in [1, 1e6] s, got {args.sitting_s}")
+    if args.sitting_s is not None and not 0.0 <= args.sitting_s <= 1e6:
+        raise ValueError(f"--sitting-s must be in [0, 1e6] s, got {args.sitting_s}")
     if args.status:
         for st, name, seed in burrower.plan_status(args.plan, args.archive):
             print(f"{st:11s} {name} seed {seed}")
@@ -327,7 +327,8 @@ def main(argv=None) -> int:
     s.add_argument("--archive", default=None)
     s.add_argument("--max-runs", type=int, default=None)
     s.add_argument("--sitting-s", type=float, default=None,
-                   help="end each run's sitting at a checkpoint after this many seconds (resumed next time)")
+                   help="end each run's sitting at the first of its scheduled checkpoints after this many "
+                   "seconds (0: its next one; resumed next time)")
     s.add_argument("--dask", default=None, metavar="ADDRESS",
                    help="run each (case, seed) whole as a task on this dask.distributed scheduler")
     s.add_argument("--rerun-stale", action="store_true")
