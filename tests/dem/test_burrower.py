@@ -192,6 +192,7 @@ def test_resumed_run_equals_unbroken(campaign, tmp_path):
     assert sorted(p.name for p in ck_a.iterdir()) == ["burrower.restart.gz", "burrower_table.csv.gz", "job.json",
                                                       "state.json"]
     first = _schedule(case, campaign["record"]["result"])[0]
+    assert first > 100          # the end of the extension, not the first exchange the budget was spent at
     state = json.loads((ck_a / STATE).read_text())
     assert state["exchanges"] == first and state["checkpoints"] == [first] and state["children"] == 1
     assert len(gzip.decompress((ck_a / TABLE_GZ).read_bytes()).decode().splitlines()) == first
