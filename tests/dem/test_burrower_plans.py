@@ -96,7 +96,7 @@ def test_checkpoint_schedule_cuts_half_strokes_into_equal_legs(per_half):
 
 def test_paper_plan_legs_stay_short():
     """The paper plan's schedule: no leg (one LIGGGHTS child) is longer than 4,200 exchanges (42,000 DEM steps,
-    about 30-45 CPU minutes of the 30 mm run on this machine's measured rates; docs/burrower.md)."""
+    26-45 CPU minutes of the 30 mm run at this machine's measured rates; docs/burrower.md)."""
     _, cases = load_plan(plan_path("paper"))
     for c in cases:
         n_half = c.scene.exchanges_per_half(c.bed.dt_s)
