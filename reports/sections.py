@@ -13,7 +13,7 @@ from validation.analysis.compare import REVERSAL_WINDOW_MM
 from validation.records import hybrid_archive
 from validation.spec import plans
 
-from . import cost_report, dem_reference
+from . import backslip, cost_report, dem_reference
 from .cells import (
     FIDELITY_NAMES,
     KIND_LABEL,
@@ -75,6 +75,7 @@ def _rft_section(folder: Path, m: dict) -> str:
             + _effects_table(folder)
             + _prediction_section(m)
             + _seed_section(m)
+            + backslip.section(m)
             + _fit_section(m)
             + img(folder / "trajectory.png", "The paper's 8-cycle run in the RFT burrower (cf. Fig. 13 A)"))
 

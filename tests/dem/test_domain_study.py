@@ -48,7 +48,7 @@ def _synthetic_summary(base_runs) -> dict:
     return {"cases": [case(BASELINE, "fold", base_runs),
                       case("open", "fold", [_run(15485863, 5.0, 50.0), _run(67867979, 1.0, 40.0)], fold="open-slot"),
                       case("floor", "domain", [_run(15485863, 4.0, 55.0)], floor=20.2),
-                      case("side", "domain", [_run(15485863, 3.5, 44.0)], box_y=140.0)]}
+                      case("side", "domain", [_run(15485863, 3.6, 44.0)], box_y=140.0)]}
 
 
 def test_domain_rows_are_changes_from_the_baseline_pour_in_baseline_sd():

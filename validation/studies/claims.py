@@ -21,6 +21,7 @@ from rft_model.dem_law import predict
 from rft_model.designs import design
 from rft_model.forces import StageForces
 from rft_model.references import BURROWER_RUNS, paper_period_s, published
+from validation.analysis.backslip import backslip_mm
 from validation.analysis.uncertainty import fit_diagnostics, seed_distribution
 from validation.paths import HYBRID_ARCHIVE
 from validation.records import dem_archive, hybrid_archive
@@ -41,8 +42,8 @@ ANGLES_DEG = (45.0, 10.0)
 
 
 def _backslip_mm(rt_pct: float, stroke_mm: float) -> float:
-    """The slip back of each half-stroke that a periodic R_T stands for: stroke (1 - R_T) / 2."""
-    return stroke_mm * (1.0 - rt_pct / 100.0) / 2.0
+    """The slip back of each half-stroke that a periodic R_T (in %) stands for (analysis.backslip)."""
+    return backslip_mm(rt_pct / 100.0, stroke_mm)
 
 
 def _calibrated_rt(cal: dict) -> dict:
