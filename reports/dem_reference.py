@@ -20,9 +20,11 @@ from rft_model.references import published
 from validation.paths import BUILD, DEM_ARCHIVE
 from validation.records.atomic import write_text
 from validation.records.dem_tables import (
+    CAUSES_HEAD,
     DOMAIN_HEAD,
     FOLD_HEAD,
     SENS_HEAD,
+    causes_rows,
     domain_rows,
     fold_rows,
     fold_summary_text,
@@ -244,6 +246,16 @@ def section(summary: dict, theta: list[dict], views: list[dict] | None = None) -
                    "than one baseline pour sd. " + html.escape(dom["scatter"].capitalize()) + ".</p><table><tr>"
                    + "".join(f"<th>{html.escape(h)}</th>" for h in DOMAIN_HEAD) + "</tr>")
         for row in domain_rows(dom):
+            out.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in row) + "</tr>")
+        out.append("</table>")
+    causes = summary.get("closed_angle_causes") or {}
+    if causes.get("rows"):
+        out.append("<h3>The closed angle's candidate causes</h3><p>Each cause the closed fold's miss of the "
+                   f"experiment's closed angle (its band from {_num(causes['band_lo_deg'])} deg) could come from, "
+                   "beside the study that varies it and whether any of its runs reaches the band; the causes no "
+                   "run varies say what is known of them.</p><table><tr>"
+                   + "".join(f"<th>{html.escape(h)}</th>" for h in CAUSES_HEAD) + "</tr>")
+        for row in causes_rows(causes):
             out.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in row) + "</tr>")
         out.append("</table>")
     cal = [c for c in summary["cases"] if c["study"] == "calibration"]

@@ -85,3 +85,18 @@ def test_closed_minus_open_pairs_runs_on_the_same_pour_only():
 def test_the_archived_summary_holds_the_domain_study_as_the_archive_gives_it():
     summary = json.loads((DEM_ARCHIVE / "summary.json").read_text())
     assert summary["domain_study"] == json.loads(json.dumps(domain_study(summary)))
+
+
+def test_each_candidate_cause_says_whether_any_of_its_runs_reaches_the_band():
+    """The closed angle's causes on the synthetic summary: the closed folds (the baseline's three pours) and the
+    open control, one of whose runs is set inside the band here; the causes no run varies say so."""
+    from validation.analysis.dem_studies import UNTESTED_CAUSES, closed_angle_causes
+    summary = _synthetic_summary([_run(15485863, 3.0, 45.0), _run(49979687, 5.0, 50.0), _run(67867979, 1.0, 40.0)])
+    summary["cases"][1]["runs"][0]["facts"]["theta_min_deg"] = 8.0
+    rows = {r["cause"]: r for r in closed_angle_causes(summary, band_lo_deg=7.0)}
+    fold = rows["the grains too coarse for the margin"]
+    assert (fold["n_runs"], fold["theta_min_hi_deg"], fold["verdict"]) == (3, 5.0, "no run reaches the band (3 runs)")
+    assert rows["the open slot (nothing closing the fold end)"]["verdict"] == "reaches the band in 1 of 2 runs"
+    assert rows["the bed bounding the foot"]["n_runs"] == 2                  # the floor and side rows
+    assert rows["the hinge damping"]["verdict"] == "not run"
+    assert all(rows[c]["verdict"] == v for c, _what, v in UNTESTED_CAUSES)

@@ -188,3 +188,58 @@ def domain_study(summary: dict) -> dict:
     return {"baseline": BASELINE if base is not None else None,
             "baseline_extent": {k: (base or {}).get(k) for k, *_rest in DOMAIN_SETTINGS},
             "baseline_scatter": scatter, "rows": rows, "scatter": scatter_note(scatter) if rows else None}
+
+
+#: The candidate causes of the closed fold's missed closed angle that no run here tests, each with what is
+#: known of it (issue 21: "the report says which study rules out each candidate cause").
+UNTESTED_CAUSES = (
+    ("the film's bending stiffness", "estimated, not run: its torque over a full close is 25-100 times below the "
+     "grains' mean torque on a plate (liggghts_inputs/README.md, the closed fold)", "ruled out by that estimate"),
+    ("the plates' own bending (100 um paperboard, Sec. 2.1)", "not modelled, not estimated", "not ruled out"),
+    ("the experiment's 1:2 mixture of 1 and 2 mm beads (Sec. 3.1)", "not run: the zone is monodisperse",
+     "not ruled out"),
+    ("grains finer than g/d 2.5", "not run: the 1 mm beads give g/d 5, a zone of them about 8 times the 2 mm "
+     "zone's spheres", "not ruled out"),
+)
+
+
+def _theta_runs(summary: dict, pick) -> list[float]:
+    return [r["facts"]["theta_min_deg"] for c in summary["cases"] if pick(c)
+            for r in c["runs"] if r["status"] == "fresh" and r["facts"].get("theta_min_deg") is not None]
+
+
+def closed_angle_causes(summary: dict, band_lo_deg: float) -> list[dict]:
+    """Each candidate cause of the closed fold's low closed angle (the experiment's 45-FJ theta_min band
+    starts at band_lo_deg) beside the study that varies it: the runs, their theta_min range and whether any
+    reaches the band; the causes no run varies, with what is known of them (UNTESTED_CAUSES)."""
+    base = next((c for c in summary["cases"] if c["name"] == BASELINE), None)
+    rows = []
+
+    def row(cause, study, values, what):
+        n = len(values)
+        verdict = ("not run" if n == 0 else
+                   (f"reaches the band in {sum(v >= band_lo_deg for v in values)} of {n} runs"
+                    if any(v >= band_lo_deg for v in values)
+                    else f"no run reaches the band ({n} run{'s' if n > 1 else ''})"))
+        rows.append({"cause": cause, "study": study, "what": what, "n_runs": n,
+                     "theta_min_lo_deg": min(values) if values else None,
+                     "theta_min_hi_deg": max(values) if values else None, "verdict": verdict})
+
+    row("the grains too coarse for the margin", "fold (closed folds, g/d 1.25-2.5)",
+        _theta_runs(summary, lambda c: c["study"] == "fold" and c.get("fold") == "closed"),
+        "the zone's grain from 4 to 2 mm around the closed fold")
+    row("the open slot (nothing closing the fold end)", "fold (open-slot controls)",
+        _theta_runs(summary, lambda c: c["study"] == "fold" and c.get("fold") == "open-slot"),
+        "the same beds with the slot open: closing it is the change under test")
+    for key, label, unit, _log in SENSITIVITY_SETTINGS:
+        row(f"the {label}", "sensitivity",
+            _theta_runs(summary, lambda c, k=key: c["study"] == "sensitivity" and base is not None
+                        and c.get(k) != base.get(k)), f"the {label} over its stated range")
+    row("the bed bounding the foot", "domain", _theta_runs(summary, lambda c: c["study"] == "domain"),
+        "the floor depth, the side and the end clearances, one at a time")
+    row("a lucky or unlucky pour", "the baseline's pours", _theta_runs(summary, lambda c: c["name"] == BASELINE),
+        "the same case on several pours")
+    for cause, what, verdict in UNTESTED_CAUSES:
+        rows.append({"cause": cause, "study": None, "what": what, "n_runs": 0, "theta_min_lo_deg": None,
+                     "theta_min_hi_deg": None, "verdict": verdict})
+    return rows

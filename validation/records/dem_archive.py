@@ -17,6 +17,7 @@ from rft_model import dem_fit
 from rft_model.dem_law import CalibrationMissing
 from rft_model.dem_law import load_calibration as _load_calibration_file
 from rft_model.prediction import calibration_status as _calibration_status
+from rft_model.references import published
 from validation.analysis.dem_facts import (
     FACT_KEYS,
     _stats,
@@ -26,7 +27,7 @@ from validation.analysis.dem_facts import (
     grain_study,
     run_facts,
 )
-from validation.analysis.dem_studies import domain_study, fold_study, sensitivity_study
+from validation.analysis.dem_studies import closed_angle_causes, domain_study, fold_study, sensitivity_study
 from validation.records.dem_tables import readme_tables
 from validation.paths import (
     CALIBRATION_FILE,
@@ -301,6 +302,9 @@ def summarise(archive: Path, cases: list[Case] | None = None, root: Path = REPO)
     summary["fold_study"] = fold_study(summary)
     summary["sensitivity_study"] = sensitivity_study(summary)
     summary["domain_study"] = domain_study(summary)
+    band = published("theta_min_FJ_deg")
+    summary["closed_angle_causes"] = {"band_lo_deg": band.value - band.tolerance,
+                                      "rows": closed_angle_causes(summary, band.value - band.tolerance)}
     summary["grain_study"] = grain_study(summary)
     summary["experiment_comparison"] = experiment_comparison(summary)     # reads the grain study's GCI
     summary["cost_study"] = cost_study(summary)

@@ -70,6 +70,7 @@ def readme_tables(summary: dict) -> str:
     out += fold_table(summary.get("fold_study") or {})
     out += sensitivity_table(summary.get("sensitivity_study") or {})
     out += domain_table(summary.get("domain_study") or {})
+    out += causes_table(summary.get("closed_angle_causes") or {})
     cal = [c for c in summary["cases"] if c["study"] == "calibration"]
     if cal:
         out += ["", "Calibration runs (locked feet: steady resistance in fresh grains, N):", ""]
@@ -248,3 +249,26 @@ def domain_table(study: dict) -> list[str]:
     out += _md_table(DOMAIN_HEAD, domain_rows(study))
     out += ["", study["scatter"].capitalize() + "."]
     return out
+
+
+CAUSES_HEAD = ["candidate cause", "study", "what it varies", "runs", "theta_min range, deg", "verdict"]
+
+
+def causes_rows(block: dict) -> list[list[str]]:
+    """The closed angle's candidate causes as text (README and report)."""
+    out = []
+    for r in block.get("rows", []):
+        lo, hi = r.get("theta_min_lo_deg"), r.get("theta_min_hi_deg")
+        out.append([r["cause"], r["study"] or "none", r["what"], str(r["n_runs"]),
+                    "" if lo is None else f"{lo:.2f} to {hi:.2f}", r["verdict"]])
+    return out
+
+
+def causes_table(block: dict) -> list[str]:
+    """README.md's block of the closed angle's candidate causes (empty before the summary has it)."""
+    if not block.get("rows"):
+        return []
+    out = ["", f"The closed fold's closed angle against each candidate cause of its miss (issue 21: the experiment's "
+           f"45-FJ theta_min band starts at {fmt_num(block['band_lo_deg'])} deg; fresh runs of each study, one "
+           "pour each unless the study is the pours'):", ""]
+    return out + _md_table(CAUSES_HEAD, causes_rows(block))
