@@ -16,6 +16,8 @@ from validation.spec import plans
 
 
 def test_each_domain_case_moves_one_boundary_of_the_baseline_bed():
+    """The summary's extent (records.dem_archive.bed_extent) of each domain case differs from the baseline's in
+    one of its three settings (tests/dem/test_plans.py holds the rest of each case to the baseline)."""
     base = next(c for c in plans.plan("fold-study") if c.name == BASELINE)
     cases = plans.plan("domain-study")
     moved = []
@@ -24,11 +26,6 @@ def test_each_domain_case_moves_one_boundary_of_the_baseline_bed():
         diff = [k for k in a if a[k] != b[k]]
         assert len(diff) == 1, (c.name, a, b)
         moved.append((diff[0], a[diff[0]] > b[diff[0]]))
-        assert c.seeds == base.seeds[:1] and c.scene.vtk_every_m > 0
-        sa, sb = c.scene.as_dict(), base.scene.as_dict()
-        assert {k for k in sa if sa[k] != sb.get(k)} == {"vtk_every_m"}, c.name
-        assert (c.bed.grain_d_m, c.bed.d_min_m, c.bed.friction_foot) == (base.bed.grain_d_m, base.bed.d_min_m,
-                                                                          base.bed.friction_foot)
     # the floor twice deeper, the sides twice wider, the ends once shorter and once longer
     assert sorted(moved) == sorted([("floor_estimate_mm", True)] * 2 + [("box_y_mm", True)] * 2
                                    + [("box_x_mm", False), ("box_x_mm", True)])

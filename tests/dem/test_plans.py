@@ -108,7 +108,8 @@ def test_a_scene_file_difference_must_say_why(plan_dir):
 
 
 def test_an_unknown_plan_names_the_shipped_ones():
-    with pytest.raises(ValueError, match=r"^plan must be one of all, calibration, check, domain-study, fold-study, reference, sensitivity-study, "
+    with pytest.raises(ValueError, match=r"^plan must be one of all, calibration, check, domain-study, fold-study, reference, reference-closed, "
+                                         r"sensitivity-study, "
                                          r"studies, tiny; "
                                          r"got 'nope'$"):
         plans.load_plan("nope")
@@ -169,7 +170,7 @@ def test_the_domain_study_varies_one_bed_setting_at_a_time_from_the_fold_case():
     assert set(cases) == {"floor20", "floor40", "side40", "side60", "end30", "end80"}
     for key, c in cases.items():
         assert c.scene.vtk_every_m == 0.002                           # each keeps its top views
-        assert plans.replace(c.scene, vtk_every_m=0.0) == base.scene and c.study == "domain" and c.seeds == base.seeds
+        assert plans.replace(c.scene, vtk_every_m=0.0) == base.scene and c.study == "domain" and c.seeds == base.seeds[:1]
         changed = {f for f in ("box_x_m", "box_y_m", "box_z_m") if getattr(c.bed, f) != getattr(base.bed, f)}
         assert changed <= {"floor": {"box_z_m"}, "side": {"box_y_m"}, "end": {"box_x_m"}}[key.rstrip("0123456789")]
         b = c.bed
@@ -199,3 +200,19 @@ def test_the_views_and_floor_keys_are_refused_where_they_cannot_hold(plan_dir):
     _edit(plan_dir, "tiny", lambda d: d["cases"][0].pop("bed_overrides"))
     (case,) = plans.load_plan("tiny")
     assert case.scene.vtk_every_m == 0.002
+
+
+def test_the_plans_flag_one_reference_case_per_design_and_the_comparison_follows_the_flag():
+    """One reference case per design across the summarised plans (the open-slot set today; the closed-fold
+    rebuild takes over by its flag), and experiment_comparison reads the flagged case, never a name."""
+    from validation.analysis.dem_facts import reference_case
+    flagged = {}
+    for c in plans.summary_cases():
+        if c.reference:
+            flagged.setdefault(c.scene.design_name, []).append(c.name)
+    assert sorted(flagged) == ["45-FJ", "45-noFJ"] and all(len(v) == 1 for v in flagged.values()), flagged
+    two = {"cases": [{"name": "a", "design": "45-FJ", "reference": True},
+                     {"name": "b", "design": "45-FJ", "reference": True}]}
+    with pytest.raises(ValueError, match="two reference cases of 45-FJ: a, b"):
+        reference_case(two, "45-FJ")
+    assert reference_case({"cases": [{"name": "c", "design": "45-FJ", "reference": False}]}, "45-FJ") is None

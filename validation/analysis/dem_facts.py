@@ -156,6 +156,16 @@ def _case(summary: dict, name: str) -> dict | None:
     return next((c for c in summary["cases"] if c["name"] == name), None)
 
 
+def reference_case(summary: dict, design: str) -> dict | None:
+    """The summary's reference case of a design: the one case its plan flags as the reference (the plans say
+    which; a rebuilt reference takes over by its flag), None when none is archived."""
+    cases = [c for c in summary["cases"] if c.get("reference") and c["design"] == design]
+    if len(cases) > 1:
+        raise ValueError(f"two reference cases of {design}: {', '.join(c['name'] for c in cases)}; the plans may "
+                         "flag one per design")
+    return cases[0] if cases else None
+
+
 def _row(check: str, fact: dict | None, ref_id: str | None, published: float | None, tol: float | None,
          kind: str = "band", unit: str = "", u_grid: float | None = None) -> dict:
     """One comparison: E = S - D (ASME V&V 20) with u_num the DEM's numerical uncertainty, the seed scatter
@@ -194,8 +204,7 @@ def experiment_comparison(summary: dict) -> list[dict]:
     """The acceptance facts of the reference configuration beside the experiment: 45-FJ opening distance,
     closing distance, theta_min and the sign of O1; 45-noFJ theta_min at 20 deg or more (the smallest no-FJ
     closed angle the paper reports, theta_max 30) and above the joint's by more than the seed scatter."""
-    fj = _case(summary, "ref-45-FJ-reversal-buried-d4")
-    nofj = _case(summary, "ref-45-noFJ-reversal-buried-d4")
+    fj, nofj = reference_case(summary, "45-FJ"), reference_case(summary, "45-noFJ")
     ff = fj["facts"] if fj else {}
     nf = nofj["facts"] if nofj else {}
     rows = []
