@@ -154,6 +154,9 @@ def collect(build: Path) -> dict:
                                                    "library_over_deck_cost_ratio")})
         headline["dem_particle_steps_per_s"] = {k: (dem.get(k) or {}).get("drive_particle_steps_per_s")
                                                 for k in ("deck_np1", "deck_np2", "deck_np1_active", "library_np1")}
+        # the load beside the 1- and 2-rank runs (an older bench.json has none: None)
+        headline["dem_ranks_load_average_1min_start_end"] = {
+            k: (dem.get(k) or {}).get("load_average_1min_start_end") for k in ("deck_np1", "deck_np2")}
     coupled = out["parts"].get("coupled") or {}
     headline.update({k: coupled.get(k) for k in ("coupled_s_per_simulated_s", "rft_only_s_per_simulated_s",
                                                   "coupled_over_rft_only", "master_share_of_coupled_wall")})

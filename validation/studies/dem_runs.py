@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -179,10 +180,14 @@ def cmd_bench(args) -> int:
     ensure_bed(bed, timeout_s=args.timeout)
     stroke = args.stroke_mm * 1e-3
     scene = FootScene(design_name="45-FJ", drive="opening", stroke_m=stroke, settle_time_s=0.01)
-    result = {"bed": bed.as_dict(), "stroke_mm": args.stroke_mm}
+    result = {"bed": bed.as_dict(), "stroke_mm": args.stroke_mm, "host_cpus": os.cpu_count()}
+    # the same case on 1 then 2 ranks, one after the other; the 1-minute load average before and after each run
+    # says what else the machine was running (a speed-up measured beside another job's core is not the code's)
     for ranks in (1, 2):
+        load0 = os.getloadavg()[0]
         df = run_scene(scene, bed, out / f"deck_np{ranks}", ranks=ranks, timeout_s=args.timeout)
-        result[f"deck_np{ranks}"] = {k: df.attrs[k] for k in BENCH_KEYS}
+        result[f"deck_np{ranks}"] = {**{k: df.attrs[k] for k in BENCH_KEYS},
+                                     "load_average_1min_start_end": [load0, os.getloadavg()[0]]}
     # the active zone (grains more than 3 d outside the swept volume frozen), same bed, same drag
     df = run_scene(replace(scene, active_margin_m=3 * bed.grain_d_m), bed, out / "deck_np1_active", timeout_s=args.timeout)
     result["deck_np1_active"] = {k: df.attrs[k] for k in BENCH_KEYS}
