@@ -1,7 +1,8 @@
 """DEM physics on the tiny scene with the real LIGGGHTS (Kim et al. 2023, Sec. 2.1, 3.3.2, 4.2).
 
-One tiny bed (cached, shared) and four runs per session, two at a time: the opening-then-reversal scene
-(in-deck hinge), the same opening with the library-loop hinge (same overdamped law, then the inertial law
+One tiny bed (cached, shared) and four runs per session: the opening-then-reversal scene (in-deck hinge; the
+quick suite's own DEM run of it, tests/conftest.py tiny_reversal, made once and shared with the quick suite),
+then, two at a time, the same opening with the library-loop hinge (same overdamped law, then the inertial law
 with state between steps), and the bare intruder.
 """
 from __future__ import annotations
@@ -28,10 +29,10 @@ INERTIAL_STROKE_M = 0.010
 
 
 @pytest.fixture(scope="session")
-def tiny_runs(tmp_path_factory, tiny_bed):          # tests/conftest.py: the bed, poured once
+def tiny_runs(tmp_path_factory, tiny_reversal):          # tests/conftest.py: the bed and the reversal, made once
     out = tmp_path_factory.mktemp("dem")
+    assert tiny_reversal.attrs["scene"] == TINY_SCENE.as_dict()            # the scene this module describes
     scenes = {
-        "reversal": TINY_SCENE,
         # shifted so that it starts where the reversal scene starts (the path is centred on its stroke)
         "library": replace(TINY_SCENE, drive="opening", n_reversals=0, stroke_m=LIB_STROKE_M,
                            x_offset_m=0.5 * (TINY_SCENE.stroke_m - LIB_STROKE_M), hinge="library-overdamped"),
@@ -42,7 +43,7 @@ def tiny_runs(tmp_path_factory, tiny_bed):          # tests/conftest.py: the bed
     with ThreadPoolExecutor(max_workers=2) as pool:          # a hang guard, not a timing: 1200 s per run
         futures = {k: pool.submit(run_scene, s, TINY_BED, out / k, timeout_s=1200, progress=False)
                    for k, s in scenes.items()}
-        return {k: f.result() for k, f in futures.items()}
+        return {"reversal": tiny_reversal} | {k: f.result() for k, f in futures.items()}
 
 
 def test_table_has_units_and_rows_every_half_mm(tiny_runs):
