@@ -142,7 +142,7 @@ def pytest_collection_modifyitems(config, items):
             group = find(wide[item.nodeid][0])
             scope[item.nodeid] = group.split("::")[-1] + "@" + group.split("::")[0]
             item.add_marker(pytest.mark.xdist_group(scope[item.nodeid]))
-    if config.getoption("dist", "no") != "no":
+    if hasattr(config, "workerinput"):      # an xdist worker (its collection is the order the workers are fed)
         items[:] = costliest_first(items, scope)
 
 
@@ -160,6 +160,7 @@ CPU_S = {
     "tests/validation/test_wheel.py::test_the_wheel_carries_every_file_the_suite_reads": 57,
     "tests/reports/test_figures.py::test_no_figure_of_the_quick_report_hides_data_and_every_axis_has_its_unit": 47,
     "tests/dem/test_legs.py::test_legs_of_different_lengths_alternate_and_end_where_they_add_up": 42,
+    "tests/validation/test_hybrid.py::test_hybrid_test_scene_runs_end_to_end": 29,
     "tests/validation/test_cost.py::test_the_cost_suite_carries_the_contracts_pareto": 23,
     "tests/dem/test_dem_fold.py::test_tiny_closed_fold_run_loses_no_sphere": 23,
     "tests/dem/test_burrower.py::test_campaign_archives_in_the_contract": 20,
@@ -182,9 +183,12 @@ CPU_S = {
     "tests/validation/test_harness.py::test_a_cached_dem_run_says_so_and_costs_nothing_in_history": 8,
     "tests/dem/test_burrower.py::test_locked_control_plates_do_not_move": 8,
     "tests/dem/test_burrower.py::test_resumed_run_equals_unbroken": 7,
+    "tests/validation/test_verdicts.py::test_a_known_failure_with_a_missing_figure_exits_3_end_to_end": 6,
     "tests/validation/test_ci_native.py::test_the_output_folder_is_readable_by_others": 6,
     "tests/validation/test_harness.py::test_a_schema_1_history_is_kept_aside_and_the_run_recorded": 6,
     "tests/validation/test_harness.py::test_exit_1_from_a_failing_gate_with_its_observed_value": 6,
+    "tests/validation/test_readme.py::test_every_block_of_the_repository_readme_is_its_data_today": 5,
+    "tests/validation/test_readme.py::test_check_fails_naming_the_block_whose_digit_changed": 5,
     "tests/validation/test_ci_native.py::test_help_gives_the_exit_statuses_and_the_suites": 5,
     "tests/validation/test_harness.py::test_a_signal_during_a_dem_scene_stops_every_child_and_leaves_no_temporary_folder[SIGTERM]": 5,
     "tests/validation/test_harness.py::test_a_signal_during_a_dem_scene_stops_every_child_and_leaves_no_temporary_folder[SIGINT]": 5,
