@@ -158,7 +158,7 @@ CPU_S = {
     "tests/validation/test_ci_native.py::test_fresh_reruns_the_cached_dem_run_with_progress_every_10_s_and_the_report_says_where_reuse_came_from": 87,
     "tests/dem/test_foot_views.py::test_the_slab_holds_the_grains_within_one_diameter_of_mid_height": 63,
     "tests/validation/test_wheel.py::test_the_wheel_carries_every_file_the_suite_reads": 57,
-    "tests/reports/test_figures.py::test_no_figure_of_the_quick_report_hides_data_and_every_axis_has_its_unit": 47,
+    "tests/reports/test_figures.py::test_no_figure_of_the_quick_report_hides_data_and_every_axis_has_its_unit": 46,
     "tests/dem/test_legs.py::test_legs_of_different_lengths_alternate_and_end_where_they_add_up": 42,
     "tests/validation/test_hybrid.py::test_hybrid_test_scene_runs_end_to_end": 29,
     "tests/validation/test_cost.py::test_the_cost_suite_carries_the_contracts_pareto": 23,
