@@ -45,6 +45,11 @@ ARCHIVE = DEM_ARCHIVE
 SCENE_FOLDER = BUILD / "validate" / "scenes" / "dem_reference"
 
 
+def _sentence(text: str) -> str:
+    """text with its first letter capitalised and the rest as it is (str.capitalize lowers units: N, mm)."""
+    return text[:1].upper() + text[1:]
+
+
 def _png(fig) -> str:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=90)
@@ -229,7 +234,7 @@ def section(summary: dict, theta: list[dict], views: list[dict] | None = None) -
                    f"<p>Each row changes one setting of {html.escape(sens['baseline'])} (theta_min "
                    f"{_num(b.get('theta_min_deg'))} deg, closing distance {_num(b.get('closing_distance_mm'))} mm), "
                    "on the same graded bed and pour; the ranges were fixed in the plan before the runs. "
-                   + html.escape(sens["scatter"].capitalize()) + ".</p><table><tr>"
+                   + html.escape(_sentence(sens["scatter"])) + ".</p><table><tr>"
                    + "".join(f"<th>{html.escape(h)}</th>" for h in SENS_HEAD) + "</tr>")
         for row in sensitivity_rows(sens):
             out.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in row) + "</tr>")
@@ -242,8 +247,9 @@ def section(summary: dict, theta: list[dict], views: list[dict] | None = None) -
         out.append("<h3>The domain study: the closed fold against the bed's floor, sides and ends</h3>"
                    f"<p>Each row moves one boundary of {html.escape(dom['baseline'])}'s bed (the floor under the "
                    "foot as the plan estimates it, the box's width, or its length), on the same seed; the ranges "
-                   "were fixed in the plan before the runs. A fact is bounded by the bed when it moves by more "
-                   "than one baseline pour sd. " + html.escape(dom["scatter"].capitalize()) + ".</p><table><tr>"
+                   "were fixed in the plan before the runs. A new box is a new pour, so each change is from the "
+                   "baseline's mean over its pours. A fact is bounded by the bed when it moves by more "
+                   "than one baseline pour sd. " + html.escape(_sentence(dom["scatter"])) + ".</p><table><tr>"
                    + "".join(f"<th>{html.escape(h)}</th>" for h in DOMAIN_HEAD) + "</tr>")
         for row in domain_rows(dom):
             out.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in row) + "</tr>")

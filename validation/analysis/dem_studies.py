@@ -36,18 +36,22 @@ def pour_scatter(case: dict | None) -> dict:
             **{k: _stats([r["facts"].get(k) for r in runs]) for k in STUDY_FACTS}}
 
 
-def scatter_note(scatter: dict) -> str:
+def scatter_note(scatter: dict, against_mean: bool = False) -> str:
     """The sentence the studies' tables give beside their changes: the baseline's pour-to-pour sd, or the
-    one-pour caveat while it has a single pour."""
+    one-pour caveat while it has a single pour.  A row's change from one baseline pour carries about sqrt(2) sd
+    of scatter of its own; from the baseline's mean over n pours (against_mean) about sqrt(1 + 1/n) sd."""
     if scatter["n_pours"] < 2:
         return ONE_POUR_NOTE
+    own = math.sqrt(1.0 + 1.0 / scatter["n_pours"]) if against_mean else math.sqrt(2.0)
+    what = "mean" if against_mean else "pour"
 
     def sd(k, unit):
         v = scatter[k]["sd"]
         return "n/a" if v is None else f"{v:.2g} {unit}"
     return (f"the baseline's pour-to-pour sd over {scatter['n_pours']} pours: theta_min {sd('theta_min_deg', 'deg')}, "
             f"closing distance {sd('closing_distance_mm', 'mm')}, end force {sd('force_x_total_end_N', 'N')}; each "
-            "row is one pour, so its change from the baseline's pour carries about 1.4 sd of scatter of its own")
+            f"row is one pour, so its change from the baseline's {what} carries about {own:.1f} sd of scatter of its "
+            "own")
 
 
 def _changes(row: dict, facts: dict, base_facts: dict | None, scatter: dict):
@@ -166,7 +170,8 @@ def domain_study(summary: dict) -> dict:
     """The closed fold's facts against the bed's extent (study "domain", issue 21 item 2): each row one of the
     floor depth (the bed under the foot's bottom edge as the plan estimates it), the box's width (both side
     clearances) or its length (both end clearances) changed from the baseline; its facts, their change from the
-    baseline's run on the same seed and in baseline pour sd, and whether each moved by less than one sd."""
+    baseline's mean over its pours (a new box is a new pour even with the same seed; its one pour while it has
+    one) and in baseline pour sd, and whether each moved by less than one sd."""
     base, base_by_seed, scatter = _baseline(summary)
     rows = []
     for c in (c for c in summary["cases"] if c["study"] == "domain"):
@@ -178,7 +183,11 @@ def domain_study(summary: dict) -> dict:
             row = {"name": c["name"], "setting": key, "boundary": boundary, "value": c[key],
                    "baseline_value": base[key], "clearance_change_mm": per * (c[key] - base[key]),
                    "seed": r["seed"], "status": r["status"], **_cost(r)}
-            _changes(row, r["facts"], base_by_seed.get(r["seed"]), scatter)
+            # a new box is a new pour even with the same seed: the row is read against the baseline's mean
+            # over its pours (its one pour while it has one)
+            mean = {k: scatter[k]["mean"] for k in STUDY_FACTS} if scatter["n_pours"] >= 2 else None
+            _changes(row, r["facts"], mean or base_by_seed.get(r["seed"]), scatter)
+            row["against"] = "the baseline's mean over its pours" if mean else "the baseline's pour"
             for k in STUDY_FACTS:
                 z = row[f"{k}_change_sd"]
                 row[f"{k}_within_one_sd"] = None if z is None or scatter["n_pours"] < 2 else abs(z) < 1.0
@@ -187,7 +196,8 @@ def domain_study(summary: dict) -> dict:
     rows.sort(key=lambda r: (order[r["setting"]], r["value"]))
     return {"baseline": BASELINE if base is not None else None,
             "baseline_extent": {k: (base or {}).get(k) for k, *_rest in DOMAIN_SETTINGS},
-            "baseline_scatter": scatter, "rows": rows, "scatter": scatter_note(scatter) if rows else None}
+            "baseline_scatter": scatter, "rows": rows,
+            "scatter": scatter_note(scatter, against_mean=True) if rows else None}
 
 
 #: The candidate causes of the closed fold's missed closed angle that no run here tests, each with what is

@@ -11,6 +11,11 @@ def fmt_num(x, digits=3, unit=""):
     return f"{x:.{digits}g}" + (f" {unit}" if unit else "")
 
 
+def _sentence(text: str) -> str:
+    """text with its first letter capitalised and the rest as it is (str.capitalize lowers units: N, mm)."""
+    return text[:1].upper() + text[1:]
+
+
 def fmt_mean_sd(stats: dict | None, digits=3) -> str:
     """'mean ± sd' of a fact's statistics ("" when it has no mean)."""
     if not stats or stats.get("mean") is None:
@@ -142,7 +147,7 @@ def fold_summary_text(study: dict) -> str:
     """The sentences under the fold table (README and report)."""
     diffs, pours = closed_minus_open_text(study), pours_text(study)
     return ((f"theta_min closed minus open: {diffs}. " if diffs else "") + (f"{pours}. " if pours else "")
-            + study["scatter"].capitalize() + ".")
+            + _sentence(study["scatter"]) + ".")
 
 
 SENS_HEAD = ["setting", "value (baseline)", "seed", "theta_min, deg", "change, deg", "closing distance, mm",
@@ -208,7 +213,7 @@ def sensitivity_table(study: dict) -> list[str]:
            "ranges fixed in validation/plans/sensitivity-study.json before the runs):", ""]
     out += _md_table(SENS_HEAD, sensitivity_rows(study))
     slopes = sensitivity_slopes_text(study)
-    out += ["", (f"Per setting: {slopes}. " if slopes else "") + study["scatter"].capitalize() + "."]
+    out += ["", (f"Per setting: {slopes}. " if slopes else "") + _sentence(study["scatter"]) + "."]
     return out
 
 
@@ -244,10 +249,11 @@ def domain_table(study: dict) -> list[str]:
         return []
     out = ["", f"The domain study (issue 21 item 2: the floor depth, the box's width or its length changed from the "
            f"baseline {study['baseline']}, one per row, on the same seed; ranges fixed in "
-           "validation/plans/domain-study.json before the runs; a fact is bounded by the bed when it moves by more "
-           "than one baseline pour sd: 'within' or 'MOVES' beside each change):", ""]
+           "validation/plans/domain-study.json before the runs; a new box is a new pour, so each change is from the "
+           "baseline's mean over its pours; a fact is bounded by the bed when it moves by more than one baseline "
+           "pour sd: 'within' or 'MOVES' beside each change):", ""]
     out += _md_table(DOMAIN_HEAD, domain_rows(study))
-    out += ["", study["scatter"].capitalize() + "."]
+    out += ["", _sentence(study["scatter"]) + "."]
     return out
 
 
