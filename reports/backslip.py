@@ -1,4 +1,4 @@
-"""The report's backslip section (issue 22 item 6): the anchoring pair's slip back per half-stroke that R_T
+"""The report's backslip section: the anchoring pair's slip back per half-stroke that R_T
 measures, each fidelity's against the experiment's and the DEM burrower's, and the folding foot against the
 locked controls (validation.analysis.backslip)."""
 from __future__ import annotations

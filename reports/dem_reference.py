@@ -30,6 +30,7 @@ from validation.records.dem_tables import (
     fold_summary_text,
     sensitivity_rows,
     sensitivity_slopes_text,
+    sentence,
 )
 from validation.records.dem_tables import fmt_mean_sd as _mean_sd
 from validation.records.dem_tables import fmt_num as _num
@@ -45,9 +46,11 @@ ARCHIVE = DEM_ARCHIVE
 SCENE_FOLDER = BUILD / "validate" / "scenes" / "dem_reference"
 
 
-def _sentence(text: str) -> str:
-    """text with its first letter capitalised and the rest as it is (str.capitalize lowers units: N, mm)."""
-    return text[:1].upper() + text[1:]
+def _html_table(head: list[str], rows: list[list[str]]) -> str:
+    """An HTML table of text cells (the head and rows the README's tables are built from)."""
+    return ("<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>"
+            + "".join("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in row) + "</tr>" for row in rows)
+            + "</table>")
 
 
 def _png(fig) -> str:
@@ -221,11 +224,8 @@ def section(summary: dict, theta: list[dict], views: list[dict] | None = None) -
                    "over 80 mm at the surface; the flexible joint's margin g = 5 mm (Sec. 2.1) closed at its fold "
                    "end by a fixed wall, beside its open-slot control on the same graded bed and pour; the zone's "
                    "grains around the foot's path give g/d. Wall time on one core with the machine's 1-minute load "
-                   "at the run's start and end.</p><table><tr>"
-                   + "".join(f"<th>{html.escape(h)}</th>" for h in FOLD_HEAD) + "</tr>")
-        for row in fold_rows(fold):
-            out.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in row) + "</tr>")
-        out.append("</table>")
+                   "at the run's start and end.</p>"
+                   + _html_table(FOLD_HEAD, fold_rows(fold)))
         out.append(f"<p>{html.escape(fold_summary_text(fold))}</p>")
     sens = summary.get("sensitivity_study") or {}
     if sens.get("rows"):
@@ -234,11 +234,8 @@ def section(summary: dict, theta: list[dict], views: list[dict] | None = None) -
                    f"<p>Each row changes one setting of {html.escape(sens['baseline'])} (theta_min "
                    f"{_num(b.get('theta_min_deg'))} deg, closing distance {_num(b.get('closing_distance_mm'))} mm), "
                    "on the same graded bed and pour; the ranges were fixed in the plan before the runs. "
-                   + html.escape(_sentence(sens["scatter"])) + ".</p><table><tr>"
-                   + "".join(f"<th>{html.escape(h)}</th>" for h in SENS_HEAD) + "</tr>")
-        for row in sensitivity_rows(sens):
-            out.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in row) + "</tr>")
-        out.append("</table>")
+                   + html.escape(sentence(sens["scatter"])) + ".</p>"
+                   + _html_table(SENS_HEAD, sensitivity_rows(sens)))
         slopes = sensitivity_slopes_text(sens)
         if slopes:
             out.append(f"<p>Per setting: {html.escape(slopes)}.</p>")
@@ -249,21 +246,15 @@ def section(summary: dict, theta: list[dict], views: list[dict] | None = None) -
                    "foot as the plan estimates it, the box's width, or its length), on the same seed; the ranges "
                    "were fixed in the plan before the runs. A new box is a new pour, so each change is from the "
                    "baseline's mean over its pours. A fact is bounded by the bed when it moves by more "
-                   "than one baseline pour sd. " + html.escape(_sentence(dom["scatter"])) + ".</p><table><tr>"
-                   + "".join(f"<th>{html.escape(h)}</th>" for h in DOMAIN_HEAD) + "</tr>")
-        for row in domain_rows(dom):
-            out.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in row) + "</tr>")
-        out.append("</table>")
+                   "than one baseline pour sd. " + html.escape(sentence(dom["scatter"])) + ".</p>"
+                   + _html_table(DOMAIN_HEAD, domain_rows(dom)))
     causes = summary.get("closed_angle_causes") or {}
     if causes.get("rows"):
         out.append("<h3>The closed angle's candidate causes</h3><p>Each cause the closed fold's miss of the "
                    f"experiment's closed angle (its band from {_num(causes['band_lo_deg'])} deg) could come from, "
                    "beside the study that varies it and whether any of its runs reaches the band; the causes no "
-                   "run varies say what is known of them.</p><table><tr>"
-                   + "".join(f"<th>{html.escape(h)}</th>" for h in CAUSES_HEAD) + "</tr>")
-        for row in causes_rows(causes):
-            out.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in row) + "</tr>")
-        out.append("</table>")
+                   "run varies say what is known of them.</p>"
+                   + _html_table(CAUSES_HEAD, causes_rows(causes)))
     cal = [c for c in summary["cases"] if c["study"] == "calibration"]
     if cal:
         out.append("<h3>Calibration runs (reversal physics)</h3><p>Locked feet: the steady resistance "

@@ -1,4 +1,4 @@
-"""Backslip per half-stroke: what R_T measures (issue 22), each fidelity's against the experiment's and the
+"""Backslip per half-stroke: what R_T measures, each fidelity's against the experiment's and the
 DEM burrower's, in mm of backslip and in points of R_T.
 
 R_T = 1 - (s_ext + s_con) / D_s (Eq. 1, Sec. 4.3: the anchoring pair's slip back over each half-stroke, s_ext

@@ -1,4 +1,4 @@
-"""The closed fold's studies read off the DEM archive's summary (issue 21): the fold study (theta_min against the
+"""The closed fold's studies read off the DEM archive's summary: the fold study (theta_min against the
 margin-to-grain ratio g/d, each closed fold beside its open-slot control), the sensitivity study (the hinge law
 and the grain-foot friction) and the domain study (the bed's floor depth, side and end clearances).
 
@@ -118,7 +118,7 @@ def _baseline(summary: dict) -> tuple[dict | None, dict, dict]:
 
 def sensitivity_study(summary: dict) -> dict:
     """The closed fold's facts against the hinge's damping and rate cap and the grain-foot friction (study
-    "sensitivity", issue 21 item 3): each row one setting of the baseline case changed, on the same bed and
+    "sensitivity"): each row one setting of the baseline case changed, on the same bed and
     pour; its facts, their change from the baseline's run on that pour (and in baseline pour sd), and per
     setting the change per decade (damping, cap) or per 0.1 of friction between the two ends of its range
     where both are archived."""
@@ -167,7 +167,7 @@ DOMAIN_SETTINGS = (("floor_estimate_mm", "floor", 1.0), ("box_y_mm", "side", 0.5
 
 
 def domain_study(summary: dict) -> dict:
-    """The closed fold's facts against the bed's extent (study "domain", issue 21 item 2): each row one of the
+    """The closed fold's facts against the bed's extent (study "domain"): each row one of the
     floor depth (the bed under the foot's bottom edge as the plan estimates it), the box's width (both side
     clearances) or its length (both end clearances) changed from the baseline; its facts, their change from the
     baseline's mean over its pours (a new box is a new pour even with the same seed; its one pour while it has
@@ -201,7 +201,7 @@ def domain_study(summary: dict) -> dict:
 
 
 #: The candidate causes of the closed fold's missed closed angle that no run here tests, each with what is
-#: known of it (issue 21: "the report says which study rules out each candidate cause").
+#: known of it (the report says which study rules out each candidate cause).
 UNTESTED_CAUSES = (
     ("the film's bending stiffness", "estimated, not run: its torque over a full close is 25-100 times below the "
      "grains' mean torque on a plate (liggghts_inputs/README.md, the closed fold)", "ruled out by that estimate"),

@@ -11,7 +11,7 @@ def fmt_num(x, digits=3, unit=""):
     return f"{x:.{digits}g}" + (f" {unit}" if unit else "")
 
 
-def _sentence(text: str) -> str:
+def sentence(text: str) -> str:
     """text with its first letter capitalised and the rest as it is (str.capitalize lowers units: N, mm)."""
     return text[:1].upper() + text[1:]
 
@@ -147,7 +147,7 @@ def fold_summary_text(study: dict) -> str:
     """The sentences under the fold table (README and report)."""
     diffs, pours = closed_minus_open_text(study), pours_text(study)
     return ((f"theta_min closed minus open: {diffs}. " if diffs else "") + (f"{pours}. " if pours else "")
-            + _sentence(study["scatter"]) + ".")
+            + sentence(study["scatter"]) + ".")
 
 
 SENS_HEAD = ["setting", "value (baseline)", "seed", "theta_min, deg", "change, deg", "closing distance, mm",
@@ -207,13 +207,13 @@ def sensitivity_table(study: dict) -> list[str]:
     if not study.get("rows"):
         return []
     b = study.get("baseline_facts") or {}
-    out = ["", f"The sensitivity study (issue 21 item 3: one setting of the baseline {study['baseline']} changed per "
+    out = ["", f"The sensitivity study (one setting of the baseline {study['baseline']} changed per "
            f"row, on the same graded bed and pour; the baseline on that pour: theta_min {fmt_num(b.get('theta_min_deg'))} deg, "
            f"closing distance {fmt_num(b.get('closing_distance_mm'))} mm, end force {fmt_num(b.get('force_x_total_end_N'))} N; "
            "ranges fixed in validation/plans/sensitivity-study.json before the runs):", ""]
     out += _md_table(SENS_HEAD, sensitivity_rows(study))
     slopes = sensitivity_slopes_text(study)
-    out += ["", (f"Per setting: {slopes}. " if slopes else "") + _sentence(study["scatter"]) + "."]
+    out += ["", (f"Per setting: {slopes}. " if slopes else "") + sentence(study["scatter"]) + "."]
     return out
 
 
@@ -247,13 +247,13 @@ def domain_table(study: dict) -> list[str]:
     """README.md's domain-study block (empty when no domain run is archived)."""
     if not study.get("rows"):
         return []
-    out = ["", f"The domain study (issue 21 item 2: the floor depth, the box's width or its length changed from the "
+    out = ["", f"The domain study (the floor depth, the box's width or its length changed from the "
            f"baseline {study['baseline']}, one per row, on the same seed; ranges fixed in "
            "validation/plans/domain-study.json before the runs; a new box is a new pour, so each change is from the "
            "baseline's mean over its pours; a fact is bounded by the bed when it moves by more than one baseline "
            "pour sd: 'within' or 'MOVES' beside each change):", ""]
     out += _md_table(DOMAIN_HEAD, domain_rows(study))
-    out += ["", _sentence(study["scatter"]) + "."]
+    out += ["", sentence(study["scatter"]) + "."]
     return out
 
 
@@ -274,7 +274,7 @@ def causes_table(block: dict) -> list[str]:
     """README.md's block of the closed angle's candidate causes (empty before the summary has it)."""
     if not block.get("rows"):
         return []
-    out = ["", f"The closed fold's closed angle against each candidate cause of its miss (issue 21: the experiment's "
+    out = ["", f"The closed fold's closed angle against each candidate cause of its miss (the experiment's "
            f"45-FJ theta_min band starts at {fmt_num(block['band_lo_deg'])} deg; fresh runs of each study, one "
            "pour each unless the study is the pours'):", ""]
     return out + _md_table(CAUSES_HEAD, causes_rows(block))
