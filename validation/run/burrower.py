@@ -104,6 +104,15 @@ class DemPairs:
         return n_end, self.proc.cpu_s, time.monotonic() - self.t0
 
 
+def _write_meshes(scene: BurrowerScene, out_dir: Path):
+    """Both pairs' foot meshes (and the closed fold's intruder) into out_dir/meshes; the foot design."""
+    f = scene.foot_design
+    write_foot_meshes(out_dir / "meshes", f.l_m, f.h_m, f.t_m, f.w_c_m)
+    if scene.fold == "closed":
+        write_closed_intruder(out_dir / "meshes", f.l_m, f.h_m, f.w_c_m, scene.fold_walls_m())
+    return f
+
+
 def write_job(scene: BurrowerScene, bed: BedSpec, out_dir: Path, cache_dir: Path | None = None,
               progress: bool = False) -> Path:
     """Check the scene, make its bed (cached), write the meshes and the child's job; return the job file."""
@@ -111,10 +120,7 @@ def write_job(scene: BurrowerScene, bed: BedSpec, out_dir: Path, cache_dir: Path
     cached = ensure_bed(bed, cache_dir, progress=progress)
     out_dir = Path(out_dir).resolve()
     out_dir.mkdir(parents=True, exist_ok=True)
-    f = scene.foot_design
-    write_foot_meshes(out_dir / "meshes", f.l_m, f.h_m, f.t_m, f.w_c_m)
-    if scene.fold == "closed":
-        write_closed_intruder(out_dir / "meshes", f.l_m, f.h_m, f.w_c_m, scene.fold_walls_m())
+    f = _write_meshes(scene, out_dir)
     top_z = cached.surface_z_m - scene.foot_top_depth_m()
     variables = scene.deck_vars(bed, top_z)
     job = {"deck": str(DECK_DIR / "in.burrower"), "log": str(out_dir / "log.burrower"),
@@ -144,10 +150,7 @@ def job_for(scene: BurrowerScene, bed: BedSpec, out_dir: Path, checkpoint_dir: P
         raise ValueError(f"the checkpoint in {checkpoint_dir} is of another scene or bed: remove it to start again")
     out_dir = Path(out_dir).resolve()
     out_dir.mkdir(parents=True, exist_ok=True)
-    f = scene.foot_design
-    write_foot_meshes(out_dir / "meshes", f.l_m, f.h_m, f.t_m, f.w_c_m)
-    if scene.fold == "closed":
-        write_closed_intruder(out_dir / "meshes", f.l_m, f.h_m, f.w_c_m, scene.fold_walls_m())
+    _write_meshes(scene, out_dir)
     job.update(log=str(out_dir / "log.burrower"), screen=str(out_dir / "screen.txt"))
     job["paths"].update(mesh_dir=str(out_dir / "meshes"), status_file=str(out_dir / "burrower_status.txt"),
                         bed_restart="(the checkpoint's)")
