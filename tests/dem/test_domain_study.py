@@ -26,9 +26,9 @@ def test_each_domain_case_moves_one_boundary_of_the_baseline_bed():
         diff = [k for k in a if a[k] != b[k]]
         assert len(diff) == 1, (c.name, a, b)
         moved.append((diff[0], a[diff[0]] > b[diff[0]]))
-    # the floor twice deeper, the sides twice wider, the ends once shorter and once longer
+    # the floor twice deeper, the sides twice wider, the ends once shorter and twice longer
     assert sorted(moved) == sorted([("floor_estimate_mm", True)] * 2 + [("box_y_mm", True)] * 2
-                                   + [("box_x_mm", False), ("box_x_mm", True)])
+                                   + [("box_x_mm", False)] + [("box_x_mm", True)] * 2)
 
 
 def _run(seed, theta, closing, force=-0.4):

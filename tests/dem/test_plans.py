@@ -167,10 +167,12 @@ def test_the_domain_study_varies_one_bed_setting_at_a_time_from_the_fold_case():
     for the pour."""
     (base,) = [c for c in plans.plan("fold-study") if c.name == "fold-closed-45-FJ-closing-surface-zone-d2.5"]
     cases = {c.name.split("-")[1]: c for c in plans.plan("domain-study")}
-    assert set(cases) == {"floor20", "floor40", "side40", "side60", "end30", "end80"}
+    assert set(cases) == {"floor20", "floor40", "side40", "side60", "end30", "end80", "end120"}
+    # the end rows either side of the baseline's end clearance get a second pour (the end120 row was added after them)
+    pours = {k: 2 if k in ("end30", "end80") else 1 for k in cases}
     for key, c in cases.items():
         assert c.scene.vtk_every_m == 0.002                           # each keeps its top views
-        assert plans.replace(c.scene, vtk_every_m=0.0) == base.scene and c.study == "domain" and c.seeds == base.seeds[:1]
+        assert plans.replace(c.scene, vtk_every_m=0.0) == base.scene and c.study == "domain" and c.seeds == base.seeds[:pours[key]]
         changed = {f for f in ("box_x_m", "box_y_m", "box_z_m") if getattr(c.bed, f) != getattr(base.bed, f)}
         assert changed <= {"floor": {"box_z_m"}, "side": {"box_y_m"}, "end": {"box_x_m"}}[key.rstrip("0123456789")]
         b = c.bed
@@ -184,6 +186,7 @@ def test_the_domain_study_varies_one_bed_setting_at_a_time_from_the_fold_case():
     assert floor["floor20"] == pytest.approx(0.020, abs=0.5e-3) and floor["floor40"] == pytest.approx(0.040, abs=0.5e-3)
     assert cases["floor40"].bed.box_z_m > base.bed.box_z_m          # 20,800 spheres need a taller box to pour
     assert cases["side60"].bed.n_spheres == 18000 and cases["end30"].bed.n_spheres == 8500
+    assert cases["end120"].bed.n_spheres == 17500 and cases["end120"].bed.box_x_m == 0.35
 
 
 def test_the_views_and_floor_keys_are_refused_where_they_cannot_hold(plan_dir):
