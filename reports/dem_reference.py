@@ -25,6 +25,7 @@ from validation.records.dem_tables import (
     FOLD_HEAD,
     SENS_HEAD,
     causes_rows,
+    domain_means_text,
     domain_rows,
     fold_rows,
     fold_summary_text,
@@ -244,10 +245,14 @@ def section(summary: dict, theta: list[dict], views: list[dict] | None = None) -
         out.append("<h3>The domain study: the closed fold against the bed's floor, sides and ends</h3>"
                    f"<p>Each row moves one boundary of {html.escape(dom['baseline'])}'s bed (the floor under the "
                    "foot as the plan estimates it, the box's width, or its length), on the same seed; the ranges "
-                   "were fixed in the plan before the runs. A new box is a new pour, so each change is from the "
+                   "were fixed in the plan before the runs (it says which rows were added after the first three, and "
+                   "why). A new box is a new pour, so each change is from the "
                    "baseline's mean over its pours. A fact is bounded by the bed when it moves by more "
                    "than one baseline pour sd. " + html.escape(sentence(dom["scatter"])) + ".</p>"
                    + _html_table(DOMAIN_HEAD, domain_rows(dom)))
+        means = domain_means_text(dom)
+        if means:
+            out.append(f"<p>{html.escape(means)}.</p>")
     causes = summary.get("closed_angle_causes") or {}
     if causes.get("rows"):
         out.append("<h3>The closed angle's candidate causes</h3><p>Each cause the closed fold's miss of the "

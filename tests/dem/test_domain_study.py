@@ -63,6 +63,21 @@ def test_domain_rows_are_changes_from_the_baseline_pour_in_baseline_sd():
     assert "sd over 3 pours" in s["scatter"]
 
 
+def test_a_setting_on_several_pours_is_read_by_its_mean_in_standard_errors():
+    """The side row on two pours: its mean's change from the baseline's mean over its three pours, in units of
+    sd * sqrt(1/2 + 1/3) (sd the baseline's); a setting on one pour has no such line."""
+    base = [_run(15485863, 3.0, 45.0), _run(49979687, 5.0, 50.0), _run(67867979, 1.0, 40.0)]
+    summary = _synthetic_summary(base)
+    summary["cases"][3]["runs"].append(_run(49979687, 1.6, 38.0))
+    s = domain_study(summary)
+    (m,) = s["per_setting"]
+    assert (m["boundary"], m["n_pours"], m["seeds"]) == ("side", 2, [15485863, 49979687])
+    assert m["closing_distance_mm"]["mean"] == pytest.approx(41.0)
+    assert m["closing_distance_mm_change"] == pytest.approx(-4.0)
+    assert m["closing_distance_mm_change_se"] == pytest.approx(-4.0 / (5.0 * (1 / 2 + 1 / 3) ** 0.5))
+    assert m["theta_min_deg_change_se"] == pytest.approx(-0.4 / (2.0 * (1 / 2 + 1 / 3) ** 0.5))
+
+
 def test_one_baseline_pour_gives_changes_but_no_verdict():
     s = domain_study(_synthetic_summary([_run(15485863, 3.0, 45.0)]))
     assert s["rows"][0]["theta_min_deg_change"] == pytest.approx(1.0)

@@ -196,8 +196,30 @@ def domain_study(summary: dict) -> dict:
     rows.sort(key=lambda r: (order[r["setting"]], r["value"]))
     return {"baseline": BASELINE if base is not None else None,
             "baseline_extent": {k: (base or {}).get(k) for k, *_rest in DOMAIN_SETTINGS},
-            "baseline_scatter": scatter, "rows": rows,
+            "baseline_scatter": scatter, "rows": rows, "per_setting": _domain_means(rows, scatter),
             "scatter": scatter_note(scatter, against_mean=True) if rows else None}
+
+
+def _domain_means(rows: list[dict], scatter: dict) -> list[dict]:
+    """Per domain setting run on several pours: each fact's mean over its fresh pours, its change from the
+    baseline's mean, and that change in units of its standard error sd * sqrt(1/n + 1/N) (sd the baseline's
+    pour-to-pour sd, the one scatter measured on four or more pours; n the row's pours, N the baseline's)."""
+    out = []
+    for key in dict.fromkeys((r["setting"], r["value"]) for r in rows):
+        runs = [r for r in rows if (r["setting"], r["value"]) == key and r["status"] == "fresh"]
+        if len(runs) < 2 or scatter["n_pours"] < 2:
+            continue
+        m = {"setting": key[0], "boundary": runs[0]["boundary"], "value": key[1], "n_pours": len(runs),
+             "seeds": [r["seed"] for r in runs]}
+        for k in STUDY_FACTS:
+            st, base_mean, sd = _stats([r[k] for r in runs]), scatter[k]["mean"], scatter[k]["sd"]
+            m[k] = st
+            change = None if st["mean"] is None or base_mean is None else st["mean"] - base_mean
+            se = None if not sd else sd * math.sqrt(1.0 / len(runs) + 1.0 / scatter["n_pours"])
+            m[f"{k}_change"] = change
+            m[f"{k}_change_se"] = None if change is None or not se else change / se
+        out.append(m)
+    return out
 
 
 #: The candidate causes of the closed fold's missed closed angle that no run here tests, each with what is

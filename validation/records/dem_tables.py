@@ -249,12 +249,32 @@ def domain_table(study: dict) -> list[str]:
         return []
     out = ["", f"The domain study (the floor depth, the box's width or its length changed from the "
            f"baseline {study['baseline']}, one per row, on the same seed; ranges fixed in "
-           "validation/plans/domain-study.json before the runs; a new box is a new pour, so each change is from the "
+           "validation/plans/domain-study.json before the runs (the plan says which rows were added after the first "
+           "three and why); a new box is a new pour, so each change is from the "
            "baseline's mean over its pours; a fact is bounded by the bed when it moves by more than one baseline "
            "pour sd: 'within' or 'MOVES' beside each change):", ""]
     out += _md_table(DOMAIN_HEAD, domain_rows(study))
-    out += ["", sentence(study["scatter"]) + "."]
+    means = domain_means_text(study)
+    out += ["", sentence(study["scatter"]) + "." + (f" {means}." if means else "")]
     return out
+
+
+def domain_means_text(study: dict) -> str:
+    """One sentence per domain setting run on several pours: each fact's mean +- sd over its pours and the
+    change of that mean from the baseline's, in its standard errors."""
+    parts = []
+    for m in study.get("per_setting", []):
+        def fig(k, unit):
+            st, z = m[k], m.get(f"{k}_change_se")
+            return (f"{fmt_num(st['mean'])} +- {fmt_num(st['sd'])} {unit} ({_signed(m.get(f'{k}_change'))}"
+                    + ("" if z is None else f", {z:+.1f} se") + ")")
+        parts.append(f"{DOMAIN_WHAT[m['setting']]} {fmt_num(m['value'])} mm over {m['n_pours']} pours: theta_min "
+                     f"{fig('theta_min_deg', 'deg')}, closing distance {fig('closing_distance_mm', 'mm')}, end force "
+                     f"{fig('force_x_total_end_N', 'N')}")
+    if not parts:
+        return ""
+    return ("Per setting run on several pours, the mean +- sd and its change from the baseline's mean in standard "
+            "errors (the baseline's pour sd times sqrt(1/n + 1/N)): " + "; ".join(parts))
 
 
 CAUSES_HEAD = ["candidate cause", "study", "what it varies", "runs", "theta_min range, deg", "verdict"]
