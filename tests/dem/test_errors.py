@@ -154,3 +154,28 @@ def test_ranks_study_bad_input_is_one_line_status_2_and_writes_nothing(tmp_path,
     assert proc.returncode == 2
     assert proc.stderr.strip().count("\n") == 0 and says in proc.stderr
     assert "Traceback" not in proc.stderr and not out.exists()
+
+
+@pytest.mark.parametrize("cases, says", [
+    (["no-such-case"], "--case 'no-such-case' is not a case of plan 'domain-study'; its cases: domain-floor20-"),
+    (["domain-end30-45-FJ-closing-surface-zone-d2.5"] * 2, "--case names a case twice"),
+])
+def test_reference_case_filter_refuses_a_case_the_plan_lacks(cases, says):
+    """`dem reference --case` names cases of the plan: anything else is one line, exit 2, and nothing runs."""
+    args = [a for c in cases for a in ("--case", c)]
+    proc = subprocess.run([sys.executable, "-m", "validation", "dem", "reference", "--plan", "domain-study", *args,
+                           "--max-runs", "0"], cwd=REPO, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.startswith("error: " + says) and proc.stderr.count("\n") == 1, proc.stderr
+
+
+def test_reference_case_filter_lists_only_the_named_cases_in_their_order():
+    """--status with --case lists the named cases' runs and no other: pour by pour (plan_runs' order), the cases of
+    each pour in the order given."""
+    names = ["domain-end80-45-FJ-closing-surface-zone-d2.5", "domain-end30-45-FJ-closing-surface-zone-d2.5"]
+    proc = subprocess.run([sys.executable, "-m", "validation", "dem", "reference", "--plan", "domain-study",
+                           "--case", names[0], "--case", names[1], "--status"], cwd=REPO, capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    listed = [line.split()[1] for line in proc.stdout.splitlines()]
+    assert listed == names * 2         # both have two pours

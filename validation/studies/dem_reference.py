@@ -136,17 +136,34 @@ def _dask_run(case: Case, seed: int, timeout_s: float | None, progress: bool) ->
         shutil.rmtree(base, ignore_errors=True)
 
 
+def pick_cases(cases: list[Case], only: tuple[str, ...] | None, which: str) -> list[Case]:
+    """The cases named in ``only`` (each a case of the plan ``which``, once), in that order; all of them when
+    ``only`` is None.  A name the plan lacks is refused with the names it has."""
+    if only is None:
+        return cases
+    by_name = {c.name: c for c in cases}
+    for name in only:
+        if name not in by_name:
+            raise ValueError(f"--case {name!r} is not a case of plan {which!r}; its cases: " + ", ".join(by_name))
+    if len(set(only)) != len(only):
+        raise ValueError(f"--case names a case twice: {', '.join(only)}")
+    return [by_name[n] for n in only]
+
+
 def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_runs: int | None = None,
           rerun_stale: bool = False, timeout_s: float | None = None, progress: bool = True,
-          log=sys.stderr, retry_failed: bool = False, dask: str | None = None) -> dict:
+          log=sys.stderr, retry_failed: bool = False, dask: str | None = None,
+          only: tuple[str, ...] | None = None) -> dict:
     """Build (or resume) the set ``which``: run every planned (case, seed) that the archive lacks (or holds
     stale, with ``rerun_stale``; or as a reproducible failure, with ``retry_failed``), at most ``max_runs`` of
     them, ``jobs`` runs at a time (a run on 2 MPI ranks counts twice), or each as a task on the
     dask.distributed scheduler at address ``dask`` (its workers decide how many run at once; each run is
-    archived here, on the client, as it finishes); the summary is rewritten after every finished run."""
+    archived here, on the client, as it finishes); the summary is rewritten after every finished run.
+    ``only``: run just these cases of the plan (``pick_cases``; pour by pour, each pour's in this order)."""
     archive = Path(archive or ARCHIVE_DIR)
     cases = plan(which)
     summarised = cases if which == "tiny" else summary_cases()     # the summary always covers the whole plan
+    cases = pick_cases(cases, only, which)
     todo, stale = [], []
     for case, seed in plan_runs(cases):
         st, rec = archived_state(run_dir(archive, case, seed), case, seed)

@@ -237,7 +237,7 @@ def cmd_reference(args) -> int:
         raise ValueError(f"--max-runs must be a whole number >= 0, got {args.max_runs}")
     if not 1 <= args.jobs <= 64:
         raise ValueError(f"--jobs must be in [1, 64], got {args.jobs}")
-    cases = plans.plan(args.plan)
+    cases = reference.pick_cases(plans.plan(args.plan), tuple(args.case) if args.case else None, args.plan)
     if args.status:
         for case, seed in plans.plan_runs(cases):
             st = dem_archive.archived_status(dem_archive.run_dir(archive, case, seed), case, seed)
@@ -245,7 +245,8 @@ def cmd_reference(args) -> int:
         return 0
     summary = reference.build(args.plan, archive, jobs=args.jobs, max_runs=args.max_runs,
                               rerun_stale=args.rerun_stale, timeout_s=args.timeout,
-                              retry_failed=args.retry_failed, dask=args.dask)
+                              retry_failed=args.retry_failed, dask=args.dask,
+                              only=tuple(args.case) if args.case else None)
     for c in summary["cases"]:
         f = c["facts"]
         txt = ", ".join(f"{k} {v['mean']:.3g}" + (f" +- {v['sd']:.2g}" if v.get("sd") is not None else "")
@@ -326,6 +327,8 @@ def main(argv=None) -> int:
     s.add_argument("--retry-failed", action="store_true",
                    help="rerun the runs archived as failed with today's decks (a failure the run reported itself)")
     s.add_argument("--status", action="store_true", help="list each planned run as missing / fresh / stale / failed")
+    s.add_argument("--case", action="append", default=None, metavar="NAME",
+                   help="only this case of the plan (repeatable; pour by pour, each pour's cases in the order given)")
     s.add_argument("--timeout", type=float, default=3 * 3600.0)
     s = sub.add_parser("burrower", help="the whole burrower in DEM: both foot pairs in one bed (issue 22)")
     s.add_argument("--plan", default="paper", help="a plan of validation/plans/burrower/ (paper, tiny) or a plan file")
