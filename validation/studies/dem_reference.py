@@ -12,6 +12,7 @@ import os
 import shutil
 import sys
 import tempfile
+import threading
 import time
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from pathlib import Path
@@ -39,7 +40,15 @@ from validation.run.liggghts import (
     packing_fraction,
     run_scene,
 )
+from validation.run.lifecycle import (
+    Interrupted,
+    install_signal_handlers,
+    make_temp_dir,
+    restore_signal_handlers,
+    signals_blocked,
+)
 from validation.spec.plans import Case, plan, plan_runs, summary_cases
+from validation.studies.stopping import stop_children_until
 
 
 def run_one(case: Case, seed: int, work: Path, timeout_s: float | None = None, progress: bool = True) -> dict:
@@ -206,24 +215,54 @@ def build(which: str = "all", archive: Path | None = None, jobs: int = 2, max_ru
     if dask is not None:
         _build_dask(todo, archive, dask, timeout_s, progress, finished)
     else:
-        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-            running = {}
-            queue = list(todo)
-            busy = 0
-            while queue or running:
-                while queue and (busy == 0 or busy + queue[0][0].ranks <= jobs):
-                    case, seed = queue.pop(0)
-                    fut = pool.submit(build_one, case, seed, archive, work, timeout_s, progress)
-                    running[fut] = (case, seed)
-                    busy += case.ranks
-                done_now, _ = wait(list(running), return_when=FIRST_COMPLETED)
-                for fut in done_now:
-                    case, seed = running.pop(fut)
-                    busy -= case.ranks
-                    finished(case, seed, fut.result)
+        _build_local(todo, archive, work, jobs, timeout_s, progress, finished)
     summary = write_summary(archive, summarised)
     summary["errors"] = errors
     return summary
+
+
+def _build_local(todo: list, archive: Path, work: Path, jobs: int, timeout_s, progress: bool, finished):
+    """Every (case, seed) of todo in this process's threads, ``jobs`` at a time (a run on 2 MPI ranks counts
+    twice), each archived as it finishes.  A SIGINT, SIGTERM or SIGHUP (in the main thread) stops the running
+    runs' LIGGGHTS children (studies.stopping), removes their work folders and raises lifecycle.Interrupted;
+    the runs archived before it stand, the stopped ones leave nothing in the archive.  The runs run in a
+    folder of this campaign's own under ``work`` (lifecycle.make_temp_dir), removed at the end unless a failed
+    run kept its folder there."""
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = install_signal_handlers() if main_thread else {}
+    running = {}
+    # this campaign's own folder: two campaigns in one checkout never share a run's folder; a finished run
+    # removes its own, a failed one keeps it (its log) and so the campaign's
+    work = make_temp_dir(work, "campaign")
+    try:
+        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+            queue = list(todo)
+            busy = 0
+            try:
+                while queue or running:
+                    while queue and (busy == 0 or busy + queue[0][0].ranks <= jobs):
+                        case, seed = queue.pop(0)
+                        fut = pool.submit(build_one, case, seed, archive, work, timeout_s, progress)
+                        running[fut] = (case, seed)
+                        busy += case.ranks
+                    done_now, _ = wait(list(running), return_when=FIRST_COMPLETED)
+                    for fut in done_now:
+                        case, seed = running.pop(fut)
+                        busy -= case.ranks
+                        finished(case, seed, fut.result)
+            except Interrupted:
+                with signals_blocked():
+                    stop_children_until(lambda: all(f.done() for f in running))
+                    for case, seed in running.values():
+                        shutil.rmtree(work / f"{case.name}-{seed}", ignore_errors=True)
+                raise
+    finally:
+        try:
+            work.rmdir()                    # empty unless a failed run kept its folder
+        except OSError:
+            pass
+        if main_thread:
+            restore_signal_handlers(previous)
 
 
 def _build_dask(todo: list, archive: Path, address: str, timeout_s, progress: bool, finished):

@@ -29,6 +29,7 @@ from validation.run.liggghts import (
     load_run,
     run_scene,
 )
+from validation.run.lifecycle import Interrupted
 from validation.run.meshes import write_foot_meshes
 from validation.spec import plans
 from validation.spec.dem import TINY_BED, BedSpec, FootScene
@@ -355,6 +356,10 @@ def main(argv=None) -> int:
     except (LiggghtsError, CorruptBedError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
+    except Interrupted as exc:
+        print(f"python -m validation dem {args.cmd}: interrupted by {exc}: its LIGGGHTS runs stopped; the runs "
+              "archived before it stand", file=sys.stderr)
+        return exc.exit_status
 
 
 if __name__ == "__main__":
