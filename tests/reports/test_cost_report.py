@@ -17,7 +17,7 @@ def _point(fid, setting, wall_s, force_rms_N, rms_over_u_D, fresh=True):
 
 
 def test_the_figure_and_the_table_read_the_panels_the_job_wrote(tmp_path):
-    metrics = {"ladder": "reversal", "finest_dem": cost.FINEST_DEM_CASE, "finest_dem_pours": 4, "window_mm": 20.0,
+    metrics = {"ladder": "reversal", "finest_dem": cost.finest_dem_case().name, "finest_dem_pours": 4, "window_mm": 20.0,
                "reversal_mm": 100.0,
                "pareto": [_point("rft", "paper law", 0.01, 3.0, 2.0), _point("fmu", "fmu 100", 0.5, 2.5, 2.1),
                           _point("dem", "d6", 300.0, 1.0, 1.5, fresh=False), _point("dem", "d5", 900.0, 1.2, 1.4, fresh=False)]}

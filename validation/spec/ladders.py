@@ -9,7 +9,7 @@ from validation.spec.plans import STUDIES, _fail, _int, _keys, _number, _text
 
 #: The keys of each cost ladder's settings (validation/plans/ladders/<ladder>.json) and what each must be.
 _LADDER_KEYS = {
-    "reversal": {"description": "text", "finest_dem_case": "text", "dem_studies": "studies",
+    "reversal": {"description": "text", "finest_dem_design": "text", "finest_dem_why": "text", "dem_studies": "studies",
                  "published_facts": "facts", "grid_step_mm": "step_mm", "hinge_stability_scatter_factor": "factor",
                  "hinge_stability_why": "text"},
     "burrow-30mm": {"description": "text", "design": "text", "stroke_mm": "stroke_mm", "period_reference": "text",

@@ -388,6 +388,31 @@ def summary_cases() -> list[Case]:
     return cases
 
 
+def reference_cases() -> dict[str, Case]:
+    """The reference case of each design: the one case of the summarised plans (summary_cases) whose plan flags
+    it ``"reference": true``.  The flag is the one place that says which case is the reference, so a rebuilt
+    reference takes over by an edit of the plan files alone; ValueError when a design has two."""
+    out: dict[str, Case] = {}
+    for c in summary_cases():
+        if not c.reference:
+            continue
+        d = c.scene.design_name
+        if d in out:
+            raise ValueError(f"validation/plans flag two reference cases of {d}: {out[d].name} and {c.name}; "
+                             "flag one per design")
+        out[d] = c
+    return out
+
+
+def reference_case(design_name: str) -> Case:
+    """The reference case of ``design_name`` (reference_cases); ValueError naming the designs that have one."""
+    refs = reference_cases()
+    if design_name not in refs:
+        raise ValueError(f"no case of validation/plans is flagged the reference of {design_name}; designs with "
+                         f"one: {', '.join(sorted(refs)) or 'none'}")
+    return refs[design_name]
+
+
 def _build_first() -> tuple[tuple[str, int], ...]:
     """The all plan's build_first: (name prefix, seed index) pairs a partial build (a session's worth) does
     first, so that it holds the reference pair and the gap study's extremes before the further seeds."""

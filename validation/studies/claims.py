@@ -18,19 +18,22 @@ import numpy as np
 import pandas as pd
 
 from rft_model.dem_law import predict
+from rft_model.dem_fit import EXTRA_REVERSAL_CASES
 from rft_model.designs import design
 from rft_model.forces import StageForces
 from rft_model.references import BURROWER_RUNS, paper_period_s, published
 from validation.analysis.backslip import backslip_mm
+from validation.analysis.dem_facts import reference_case
 from validation.analysis.uncertainty import fit_diagnostics, seed_distribution
 from validation.paths import HYBRID_ARCHIVE
 from validation.records import dem_archive, hybrid_archive
 from validation.studies import dem_check
 
 README_BLOCK_NAME = "claims"
-#: The reference foot's case of the DEM reference set (active zone on) and the full-bed runs of the same foot,
-#: grains, gap and depth with a free hinge: the calibration's reversal matrices and the cost study's full bed.
-REFERENCE_CASE = "ref-45-FJ-reversal-buried-d4"
+#: The design whose reference case (the one the plans flag: analysis.dem_facts.reference_case) the closed
+#: angle's claim reads, and the full-bed runs of the open-slot foot on the same grains, gap and depth with a
+#: free hinge: the calibration's reversal matrices and the cost study's full bed.
+REFERENCE_DESIGN = "45-FJ"
 FULL_BED_CASES = ("cal-matrix-anchor-first-45-FJ-buried-d4", "cost-full-45-FJ-closing-buried-d4",
                   "cost-mpi2-45-FJ-closing-buried-d4")
 #: The full-bed run of the same foot whose free foot starts penetrating from 45 deg: its closing legs end near
@@ -105,20 +108,23 @@ def _theta_min(summary: dict) -> dict:
         c = cases.get(name)
         return [r["facts"]["theta_min_deg"] for r in (c or {}).get("runs", [])
                 if (r.get("facts") or {}).get("theta_min_deg") is not None]
-    ref = pours(REFERENCE_CASE)
+    ref = pours((reference_case(summary, REFERENCE_DESIGN) or {}).get("name"))
     return {"reference": ref, "reference_sd": float(np.std(ref, ddof=1)) if len(ref) > 1 else None,
             "full_bed": {n: pours(n) for n in FULL_BED_CASES if pours(n)}, "apart": {APART_CASE: pours(APART_CASE)}}
 
 
 def _fit(cal: dict, summary: dict) -> dict:
+    """The fit's notes and, per side, its mobilisation points and how many come from the reference reversal
+    runs the calibration fits (rft_model.dem_fit.EXTRA_REVERSAL_CASES: the fit's own choice, which the plans'
+    reference flag does not move), with those runs' grains and active grains."""
     diag = fit_diagnostics(cal)
     pts = (cal.get("fit_quality") or {}).get("mobilisation_points") or []
     sides = {s: {"points": sum(p["mode"] == s for p in pts),
-                 "from_reference": sum(p["mode"] == s and p["case"] == REFERENCE_CASE for p in pts),
+                 "from_reference": sum(p["mode"] == s and p["case"] in EXTRA_REVERSAL_CASES for p in pts),
                  "levels": diag["sides"][s]["mobilisation_levels"],
                  "determination": diag["sides"][s]["mobilisation_determination"]} for s in ("anchor", "penetrate")}
     cases = {c["name"]: c for c in summary["cases"]}
-    ref = cases.get(REFERENCE_CASE) or {}
+    ref = cases.get(EXTRA_REVERSAL_CASES[0]) or {}
     force = {}
     for r in summary.get("cost_study", []):
         if r["name"] == ACTIVE_ZONE_COST_CASE and FULL_COST_CASE in cases:

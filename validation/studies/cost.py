@@ -45,19 +45,28 @@ from validation.run.lifecycle import Child
 from validation.spec import plans
 from validation.spec.dem import FootScene
 from validation.spec.ladders import load_ladder
-from validation.spec.plans import plan
 from validation.spec.scenes import LADDERS
 from validation.studies.hybrid_study import DEM_HALVING_TOL
 
 REVERSAL, BURROW = load_ladder("reversal"), load_ladder("burrow-30mm")
-#: The finest DEM of the reversal ladder: the reference set's 45-FJ case (several pours).
-FINEST_DEM_CASE = REVERSAL["finest_dem_case"]
 #: The archived heavy coupled scenes on the burrower ladder (validation.records.hybrid_archive), finest first.
 COUPLED_SCENES = BURROW["coupled_scenes"]
 #: The FMU's communication steps on the burrower ladder, as fractions of the drive period.
 FMU_STEPS_PER_PERIOD = BURROW["fmu_steps_per_period"]
 #: The mobilisation length of the ladders' second RFT rung: the shipped mobilised burrower scene's (one source).
 MOBILISED_SCENE = SCENE_DIR / "45FJ_burrow_100mm_mobilised.json"
+
+
+def finest_dem_case() -> plans.Case:
+    """The finest DEM of the reversal ladder: the reference case the plans flag for the ladder's design
+    (several pours; validation.spec.plans.reference_case), so a rebuilt reference takes over by its flag."""
+    return plans.reference_case(REVERSAL["finest_dem_design"])
+
+
+#: The legs of the reference drag the reversal ladder compares: the opening and the closing through the
+#: loading reversal (a reference drag with a further leg, the closed-fold reference's reopening leg, is read
+#: over these two only, like every other point of the ladder).
+LADDER_LEGS = 2
 
 
 def mobilisation_mm() -> float:
@@ -67,10 +76,9 @@ def mobilisation_mm() -> float:
 def _rft_reversal_table(mobilisation_m: float) -> pd.DataFrame:
     """rft_model's stage path along the reference drag, as a DEM-format table (so that the facts come from
     the one definition each in validation.studies.dem_reference.run_facts)."""
-    case = next(c for c in plan("reference") if c.name == FINEST_DEM_CASE)
-    sc = case.scene
+    sc = finest_dem_case().scene
     foot = sc.foot.with_(depth_m=sc.foot_top_depth_m + 0.5 * sc.foot.h_m, hinge_offset_m=sc.gap)
-    legs = sc.legs
+    legs = sc.legs[:LADDER_LEGS]
     total = sum(legs)
     n = int(round(total * 1e3 / 0.25)) + 1
     p = stage_path(foot, "reversal", total, n=n, reverse_at_m=legs[0], mobilisation_m=mobilisation_m,
@@ -86,7 +94,7 @@ def _rft_reversal_table(mobilisation_m: float) -> pd.DataFrame:
 def _work(spec: dict) -> dict:
     """One fresh point's computation (in the child): its result without the timing."""
     if spec["ladder"] == "reversal":
-        case = next(c for c in plan("reference") if c.name == FINEST_DEM_CASE)
+        case = finest_dem_case()
         table = _rft_reversal_table(spec["mobilisation_mm"] * 1e-3)
         facts = run_facts(table, case.scene)
         return {"table": table.to_dict(orient="list"), "facts": facts}
@@ -145,12 +153,13 @@ def run_fresh(spec: dict, timeout_s: float = 600.0) -> dict:
 
 def _finest(archive: Path):
     """The finest DEM's mean curve on the grid, its pours' curves, and the reversal's path position."""
-    case = next(c for c in plans.plan("reference") if c.name == FINEST_DEM_CASE)
+    case = finest_dem_case()
     curves = []
     for seed in case.seeds:
         folder = dem_archive.run_dir(archive, case, seed)
         if (folder / "table.csv.gz").exists():
-            curves.append(drag_curve(dem_archive.read_archived_table(folder), case.scene.first_dir))
+            curve = drag_curve(dem_archive.read_archived_table(folder), case.scene.first_dir)
+            curves.append(curve[curve["leg"] < LADDER_LEGS])
     if not curves:
         return None, [], case
     hi = min(c["s_mm"].max() for c in curves)
@@ -161,10 +170,11 @@ def _finest(archive: Path):
     return mean, gridded, case
 
 
-def _dem_points(summary: dict, archive: Path, finest: pd.DataFrame, pours: list, reversal_mm: float) -> list[dict]:
-    """Every archived DEM case of the reference drag (45-FJ reversal, buried) as a ladder point."""
-    planned = {c.name: c for c in plans.plan("all")}
-    fin = planned[FINEST_DEM_CASE]
+def _dem_points(summary: dict, archive: Path, finest: pd.DataFrame, pours: list, reversal_mm: float,
+                fin: plans.Case) -> list[dict]:
+    """Every archived DEM case of the reference drag (45-FJ reversal, buried) as a ladder point (``fin``: the
+    finest DEM's case)."""
+    planned = {c.name: c for c in plans.summary_cases()}
     # the seed scatter as the error bar: the sd over the finest case's pours of each pour's error against
     # their mean (for one pour of a coarser case the same spread is what a second pour would show)
     floor = [curve_errors(p, finest, reversal_mm) for p in pours]
@@ -174,7 +184,7 @@ def _dem_points(summary: dict, archive: Path, finest: pd.DataFrame, pours: list,
                 and c["study"] in REVERSAL["dem_studies"]):
             continue
         case = planned[c["name"]]
-        if c["name"] == FINEST_DEM_CASE:
+        if c["name"] == fin.name:
             err = {k: {w: float(np.mean([f[k][w] for f in floor])) for w in ("reversal", "steady", "all")}
                    for k in ("theta_rms_deg", "force_rms_N")}
             note = "reference set (the finest)"
@@ -200,7 +210,7 @@ def _dem_points(summary: dict, archive: Path, finest: pd.DataFrame, pours: list,
                           for k in ("theta_rms_deg", "force_rms_N")},
             "fresh": False, "stale": c["stale_runs"] > 0,
             "note": ("its error against the finest is the mean over its pours of each pour's RMS difference "
-                     "from their mean (the seed scatter)") if c["name"] == FINEST_DEM_CASE else
+                     "from their mean (the seed scatter)") if c["name"] == fin.name else
                     f"mean of {c['n_seeds']} pour(s)",
             "ran_utc": [p.get("started_utc") for p in prov],
         })
@@ -283,9 +293,9 @@ def reversal_ladder(archive: Path | None = None) -> dict:
                                "(Sec. 3.3.1): its angle facts meet the published points by construction"})
     floor_theta = None
     if finest is not None:
-        points += _dem_points(summary, archive, finest, pours, reversal_mm)
+        points += _dem_points(summary, archive, finest, pours, reversal_mm, case)
         floor_theta = float(np.mean([curve_errors(p, finest, reversal_mm)["theta_rms_deg"]["all"] for p in pours]))
-    return {"ladder": "reversal", "points": points, "finest_dem": FINEST_DEM_CASE,
+    return {"ladder": "reversal", "points": points, "finest_dem": case.name,
             "finest_dem_pours": len(pours), "reversal_mm": reversal_mm, "window_mm": REVERSAL_WINDOW_MM,
             "front": pareto_front(points, scalar_reversal),
             "front_vs_published": pareto_front(points, scalar_published),
@@ -379,7 +389,7 @@ def checks(metrics: dict) -> dict:
         e = (pts.get("paper law") or {}).get("error", {}).get("vs_finest_dem")
         if e:
             out["rft_paper_force_error_reversal_over_steady"] = e["force_rms_N"]["reversal"] / e["force_rms_N"]["steady"]
-        dem = [p for p in metrics["pareto"] if p["fidelity"] == "dem" and p.get("case") != FINEST_DEM_CASE
+        dem = [p for p in metrics["pareto"] if p["fidelity"] == "dem" and p.get("case") != metrics["finest_dem"]
                and p["error"]["vs_finest_dem"]]
         out["n_dem_settings_besides_finest"] = len(dem)
     else:
