@@ -23,12 +23,15 @@ from validation.records.dem_tables import (
     CAUSES_HEAD,
     DOMAIN_HEAD,
     FOLD_HEAD,
+    JOINT_HEAD,
     SENS_HEAD,
     causes_rows,
     domain_means_text,
     domain_rows,
     fold_rows,
     fold_summary_text,
+    joint_intro,
+    joint_rows,
     sensitivity_rows,
     sensitivity_slopes_text,
     sentence,
@@ -169,6 +172,10 @@ def section(summary: dict, theta: list[dict], views: list[dict] | None = None) -
                    f"<td>{_num(r.get('u_num'), 2)}{' (grid ' + _num(r['u_num_grid'], 2) + ')' if r.get('u_num_grid') else ''}</td><td>{d}</td>"
                    f"<td>{_num(r.get('E'))}</td><td>{html.escape(verdict)}</td></tr>")
     out.append("</table>")
+    joint = summary.get("joint_change") or {}
+    if joint.get("designs"):
+        out.append("<h3>What the closed joint changes</h3><p>" + html.escape(joint_intro(joint)) + "</p>"
+                   + _html_table(JOINT_HEAD, joint_rows(joint)))
     out.append("<h3>Every case</h3><table><tr><th>case</th><th>seeds</th><th>grain, mm</th><th>gap / grain</th>"
                "<th>opening distance, mm</th><th>closing distance, mm</th><th>theta_min, deg</th><th>O1</th>"
                "<th>packing</th><th>spheres (active)</th><th>wall s per run</th></tr>")

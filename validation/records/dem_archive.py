@@ -28,6 +28,7 @@ from validation.analysis.dem_facts import (
     run_facts,
 )
 from validation.analysis.dem_studies import closed_angle_causes, domain_study, fold_study, sensitivity_study
+from validation.analysis.joint_change import joint_change
 from validation.records.dem_tables import readme_tables
 from validation.paths import (
     CALIBRATION_FILE,
@@ -302,6 +303,9 @@ def summarise(archive: Path, cases: list[Case] | None = None, root: Path = REPO)
     summary["fold_study"] = fold_study(summary)
     summary["sensitivity_study"] = sensitivity_study(summary)
     summary["domain_study"] = domain_study(summary)
+    summary["joint_change"] = joint_change(summary, [
+        {"name": c.name, "design": c.scene.design_name, "fold": c.scene.fold, "seeds": list(c.seeds),
+         "legs": len(c.scene.legs), "reference": c.reference} for c in cases if c.study == "reference"])
     band = published("theta_min_FJ_deg")
     summary["closed_angle_causes"] = {"band_lo_deg": band.value - band.tolerance,
                                       "rows": closed_angle_causes(summary, band.value - band.tolerance)}

@@ -59,6 +59,7 @@ def readme_tables(summary: dict) -> str:
                      fmt_num(r.get("u_num"), 2) + (" (grid " + fmt_num(r["u_num_grid"], 2) + ")" if r.get("u_num_grid") else ""),
                      d, fmt_num(r.get("E")), verdict])
     out += _md_table(["check", "DEM S", "seed sd", "n", "u_num", "published D ± u_D", "E", "verdict"], rows)
+    out += joint_table(summary.get("joint_change") or {})
     cost = summary.get("cost_study", [])
     if cost:
         out += ["", "Cost of each trick against the full bed (45-FJ closing 80 mm, buried, one seed; errors against "
@@ -275,6 +276,102 @@ def domain_means_text(study: dict) -> str:
         return ""
     return ("Per setting run on several pours, the mean +- sd and its change from the baseline's mean in standard "
             "errors (the baseline's pour sd times sqrt(1/n + 1/N)): " + "; ".join(parts))
+
+
+JOINT_HEAD = ["design", "fact", "experiment", "open-slot reference: pours", "open-slot mean ± sd (n)",
+              "closed-fold reference: pours", "closed-fold mean ± sd (n)", "closed − open"]
+
+
+def _pour(p: dict, key: str) -> str:
+    v = p["value"]
+    if key == "opening_O1_sign":
+        text = "" if v is None else ("−" if v < 0 else "+" if v > 0 else "0")
+    else:
+        text = fmt_num(v)
+    return (text or "not reached") + ("" if p["status"] == "fresh" else f" ({p['status']})")
+
+
+def _joint_pours(col: dict, key: str) -> str:
+    """Each archived pour's value (and its status when not fresh); the pours not archived counted, "not
+    archived" when none is."""
+    if not col["in_drag"]:
+        return "not in this drag (no anchoring leg after the close)"
+    done = [p for p in col["pours"] if p["status"] in ("fresh", "stale")]
+    missing = [p for p in col["pours"] if p["status"] not in ("fresh", "stale")]
+    if not done:
+        return f"not archived (0 of {col['n_planned']} pours)"
+    text = ", ".join(_pour(p, key) for p in done)
+    if missing:
+        states = sorted({p["status"] for p in missing})
+        text += f"; {len(missing)} of {col['n_planned']} " + " or ".join(states)
+    return text
+
+
+def _joint_stats(col: dict, key: str) -> str:
+    st = col["stats"]
+    if not col["in_drag"] or not st["n"]:
+        return ""
+    if key == "opening_O1_sign":
+        neg = sum(v < 0 for v in st["values"] if v is not None)
+        text = f"{neg} of {st['n']} negative"
+    else:
+        text = fmt_mean_sd(st) + f" (n {st['n']})"
+    if col["meets_band"] is None:
+        return text
+    if key == "opening_O1_sign":
+        return text + (": the experiment's sign" if col["meets_band"] else ": not the experiment's sign")
+    return text + (" in band" if col["meets_band"] else " out of band")
+
+
+def _joint_band(band: dict | None) -> str:
+    if band is None:
+        return "none published"
+    if band["kind"] == "negative":
+        return band["text"]
+    return f"{fmt_num(band['D'])} ± {fmt_num(band['u_D'])} {band['unit']}"
+
+
+def _joint_diff(diff, unit: str, over_sd) -> str:
+    if diff is None:
+        return ""
+    return f"{diff:+.3g}{unit}" + ("" if over_sd is None else f" ({over_sd:+.1f} open-slot sd)")
+
+
+def joint_rows(block: dict) -> list[list[str]]:
+    """The closed joint's change as text (README and report): per design and fact, the experiment's band, each
+    fold's pours and mean ± sd (whether it meets the band), and the closed-minus-open difference of the means."""
+    rows = []
+    for d in block.get("designs", []):
+        for r in d["rows"]:
+            unit = f" {r['unit']}" if r["unit"] else ""
+            diff = r.get("closed_minus_open")
+            rows.append([d["design"], r["label"] + (f", {r['unit']}" if r["unit"] else ""), _joint_band(r["band"]),
+                         _joint_pours(r["open"], r["fact"]), _joint_stats(r["open"], r["fact"]),
+                         _joint_pours(r["closed"], r["fact"]), _joint_stats(r["closed"], r["fact"]),
+                         _joint_diff(diff, unit, r.get("closed_minus_open_sd"))])
+    return rows
+
+
+def joint_intro(block: dict) -> str:
+    """The sentence over the closed joint's table (README and report): which cases, which one the plans flag."""
+    parts = []
+    for d in block.get("designs", []):
+        flagged = next((r[c]["case"] for r in d["rows"][:1] for c in ("open", "closed") if r[c]["flagged"]), None)
+        parts.append(f"{d['design']}: {d['open_case']} beside {d['closed_case']}"
+                     + (f" ({flagged} is the flagged reference)" if flagged else ""))
+    return ("The reference drag (opening, then closing through the loading reversal, "
+            "buried at the single-foot experiments' depth) on the open-slot foot beside the same drag on the "
+            "closed-fold foot, each fact per pour with its mean ± sd over the pours and the experiment's band "
+            "(rft_model.references; 'in band' when the mean is within it, for O1 the sign on every pour), and "
+            "the difference of the means in the open-slot pours' sd; "
+            + "; ".join(parts) + ".")
+
+
+def joint_table(block: dict) -> list[str]:
+    """README.md's block of the closed joint's change (empty before the summary has it)."""
+    if not block.get("designs"):
+        return []
+    return ["", "What the closed joint changes. " + joint_intro(block), ""] + _md_table(JOINT_HEAD, joint_rows(block))
 
 
 CAUSES_HEAD = ["candidate cause", "study", "what it varies", "runs", "theta_min range, deg", "verdict"]
