@@ -4,6 +4,7 @@ front's track while R_T stays below the bound, and the burrower's recipe leaves 
 alone."""
 from __future__ import annotations
 
+import json
 from dataclasses import replace
 
 import pytest
@@ -101,3 +102,21 @@ def test_paper_plan_legs_stay_short():
     for c in cases:
         n_half = c.scene.exchanges_per_half(c.bed.dt_s)
         assert -(-n_half // c.scene.checkpoints_per_half_stroke) <= 4200, c.name
+
+
+@pytest.mark.parametrize("change, message", [
+    (lambda cs: cs.append(dict(cs[0])), "tiny.json names case '{name}' twice"),
+    (lambda cs: cs[0].update(name="a b"), r"tiny.json cases\[0\].name must be letters, digits, '.', '_' or '-' "
+                                           r"\(at most 80\), got 'a b'"),
+    (lambda cs: cs[0].pop("foot"), r"tiny.json cases\[0\] needs 'foot'"),
+])
+def test_a_burrower_case_gets_the_foot_plans_case_checks(tmp_path, change, message):
+    """The case checks the foot plans' loader makes (validation.spec.plan_fields.case_head, unique_names),
+    on a copy of the tiny burrower plan."""
+    data = json.loads(plan_path("tiny").read_text())
+    name = data["cases"][0]["name"]
+    change(data["cases"])
+    path = tmp_path / "tiny.json"
+    path.write_text(json.dumps(data))
+    with pytest.raises(ValueError, match="^" + message.format(name=name) + "$"):
+        load_plan(path)

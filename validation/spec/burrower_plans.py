@@ -23,16 +23,15 @@ from __future__ import annotations
 
 import json
 import math
-import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from validation.paths import PLAN_DIR
 from validation.spec.burrower import FOOTS, TINY_BURROWER, TINY_BURROWER_BED, BurrowerScene, burrower_bed
 from validation.spec.dem import BedSpec
-from validation.spec.plans import SEEDS, _int, _keys, _number, _text
+from validation.spec.plan_fields import _fail, _int, _keys, _number, _required, _text, case_head, unique_names
+from validation.spec.plans import SEEDS
 
-_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,79}$")
 _PLAN_KEYS = {"description", "cases"}
 _CASE_KEYS = {"name", "design", "stroke_mm", "cycles", "foot", "seeds", "bed", "grain_d_mm", "zone",
               "scene_overrides", "note"}
@@ -68,10 +67,6 @@ class BurrowerCase:
                 "scene": self.scene.as_dict(), "bed": {k: v for k, v in self.bed.as_dict().items() if k != "seed"}}
 
 
-def _fail(where: str, what: str):
-    raise ValueError(f"{where} {what}")
-
-
 def zoned_bed(scene: BurrowerScene, bed: BedSpec, zone_grain_d_m: float, margin_m: float) -> BedSpec:
     """bed with grains of zone_grain_d_m (in.zone) around both pairs' reach: x from the rear foot's tail less
     its back reach to the front hinge's forward reach, |y| to the open tips, from below the feet's bottom edges
@@ -87,14 +82,7 @@ def zoned_bed(scene: BurrowerScene, bed: BedSpec, zone_grain_d_m: float, margin_
 
 
 def _case(where: str, d: dict) -> BurrowerCase:
-    _keys(where, d, _CASE_KEYS)
-    for key in ("name", "stroke_mm", "cycles", "foot", "bed"):
-        if key not in d:
-            _fail(where, f"needs {key!r}")
-    name = _text(f"{where}.name", d["name"])
-    if not _NAME.match(name):
-        _fail(f"{where}.name", f"must be letters, digits, '.', '_' or '-' (at most 80), got {name!r}")
-    where = f"{where} ({name})"
+    name, where = case_head(where, d, _CASE_KEYS, ("name", "stroke_mm", "cycles", "foot", "bed"))
     changes = {}
     for key, v in _keys(f"{where}.scene_overrides", d.get("scene_overrides", {}), _OVERRIDES).items():
         fld, factor, lo, hi = _OVERRIDES[key]
@@ -125,9 +113,7 @@ def _case(where: str, d: dict) -> BurrowerCase:
         bed = burrower_bed(scene, grain)
         if "zone" in d:
             z = _keys(f"{where}.zone", d["zone"], _ZONE_KEYS)
-            for key in _ZONE_KEYS:
-                if key not in z:
-                    _fail(f"{where}.zone", f"needs {key!r}")
+            _required(f"{where}.zone", z, sorted(_ZONE_KEYS))
             zg = _number(f"{where}.zone.grain_d_mm", z["grain_d_mm"], 0.5, grain * 1e3, " mm") / 1000.0
             zm = _number(f"{where}.zone.margin_mm", z["margin_mm"], 0.0, 100.0, " mm") / 1000.0
             zone = {"grain_d_mm": zg * 1e3, "margin_mm": zm * 1e3}
@@ -159,10 +145,7 @@ def load_plan(path: Path) -> tuple[str, list[BurrowerCase]]:
     if not isinstance(cases, list) or not cases:
         _fail(where, "needs 'cases': a non-empty list")
     out = [_case(f"{where} cases[{i}]", c) for i, c in enumerate(cases)]
-    names = [c.name for c in out]
-    dup = sorted({n for n in names if names.count(n) > 1})
-    if dup:
-        _fail(where, f"has the case name {dup[0]!r} twice")
+    unique_names(where, [c.name for c in out])
     return d["description"], out
 
 

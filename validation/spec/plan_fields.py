@@ -1,8 +1,12 @@
-"""The checks of a plan's fields (validation.spec.plans, validation.spec.ladders): each refuses a bad value with one
-line naming where it is (file, case, field) and what is allowed."""
+"""The checks of a plan's fields (validation.spec.plans, validation.spec.burrower_plans, validation.spec.ladders):
+each refuses a bad value with one line naming where it is (file, case, field) and what is allowed."""
 from __future__ import annotations
 
 import math
+import re
+
+#: A case's name: its archive folder's name.
+CASE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,79}$")
 
 
 def _fail(where: str, what: str):
@@ -66,3 +70,30 @@ def _overrides(where: str, d, table: dict) -> dict:
         else:
             out[field] = _text(w, v, lo)
     return out
+
+
+def _required(where: str, d: dict, keys) -> None:
+    for key in keys:
+        if key not in d:
+            _fail(where, f"needs {key!r}")
+
+
+def case_head(where: str, d, allowed, required) -> tuple[str, str]:
+    """The checks every plan's case shares: a JSON object of ``allowed`` keys holding each ``required`` one,
+    and a name that can be its archive folder's; (the name, ``where`` with the name in it, for the messages
+    of the case's other fields)."""
+    _keys(where, d, allowed)
+    _required(where, d, required)
+    name = _text(f"{where}.name", d["name"])
+    if not CASE_NAME.match(name):
+        _fail(f"{where}.name", f"must be letters, digits, '.', '_' or '-' (at most 80), got {name!r}")
+    return name, f"{where} ({name})"
+
+
+def unique_names(where: str, names) -> None:
+    """Refuse a plan that names a case twice."""
+    seen = set()
+    for n in names:
+        if n in seen:
+            _fail(where, f"names case {n!r} twice")
+        seen.add(n)

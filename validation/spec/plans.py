@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import json
 import math
-import re
 from dataclasses import dataclass, replace
 
 from rft_model.dem_law import CalibrationMissing, law_sets, load_calibration
@@ -26,7 +25,19 @@ from validation.spec.dem import (
     FootScene,
     dem_specs,
 )
-from validation.spec.plan_fields import _bool, _fail, _int, _keys, _m, _number, _overrides, _text
+from validation.spec.plan_fields import (
+    _bool,
+    _fail,
+    _int,
+    _keys,
+    _m,
+    _number,
+    _overrides,
+    _required,
+    _text,
+    case_head,
+    unique_names,
+)
 from validation.spec.scenes import load_scene
 
 #: Primes for the pours (in.bed's insertion seed: a prime > 10000, none of the deck's own template seeds).
@@ -157,7 +168,6 @@ STUDIES = ("reference", "gap", "fold", "sensitivity", "domain", "cost", "grain",
            "tiny")
 #: The bed recipes of a case: buried_bed at its grain, the paper's box ("2 mm" read as the radius), the tiny bed.
 BEDS = ("buried", "paper-reading", "tiny")
-_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,79}$")
 _CASE_KEYS = {"name", "study", "reference", "design", "drive", "depth", "bed", "grain_d_mm", "gap_mm",
               "active_zone", "legs_mm", "seeds", "ranks", "scene_overrides", "bed_overrides", "scene_file",
               "overrides_why", "note", "zone"}
@@ -195,14 +205,8 @@ def shipped_dem_scene(name: str) -> tuple[FootScene, BedSpec]:
 
 def _case(where: str, d: dict, motion: dict | None, calibration: dict | None) -> Case:
     """One case of a plan file, checked whole, as the Case the runs are built from."""
-    _keys(where, d, _CASE_KEYS)
-    for key in ("name", "study", "depth") + (() if "scene_file" in d else ("design", "drive", "bed")):
-        if key not in d:
-            _fail(where, f"needs {key!r}")
-    name = _text(f"{where}.name", d["name"])
-    if not _NAME.match(name):
-        _fail(f"{where}.name", f"must be letters, digits, '.', '_' or '-' (at most 80), got {name!r}")
-    where = f"{where} ({name})"
+    name, where = case_head(where, d, _CASE_KEYS,
+                            ("name", "study", "depth") + (() if "scene_file" in d else ("design", "drive", "bed")))
     study = _text(f"{where}.study", d["study"], STUDIES)
     depth = _text(f"{where}.depth", d["depth"], DEPTHS)
     seeds = _int(f"{where}.seeds", d.get("seeds", 1), 1, len(SEEDS))
@@ -286,9 +290,7 @@ def _case(where: str, d: dict, motion: dict | None, calibration: dict | None) ->
                        **changes)
     if "zone" in d:
         z = _keys(f"{where}.zone", d["zone"], _ZONE_KEYS)
-        for key in ("grain_d_mm", "margin_mm"):
-            if key not in z:
-                _fail(f"{where}.zone", f"needs {key!r}")
+        _required(f"{where}.zone", z, ("grain_d_mm", "margin_mm"))
         v = {k: _number(f"{where}.zone.{k}", z[k], *_ZONE_KEYS[k]) for k in z}
         bed = graded_bed(bed, sc, _m(v["grain_d_mm"]), _m(v["margin_mm"]), v.get("open_deg"))
     try:
@@ -360,11 +362,7 @@ def load_plan(name: str, calibration: dict | None = None, _seen: tuple = ()) -> 
             _fail(f"{where}: cases", "must be a non-empty list")
         motion = _motion(where, data)
         cases = [_case(f"{where}: cases[{k}]", d, motion, calibration) for k, d in enumerate(data["cases"])]
-    seen = set()
-    for c in cases:
-        if c.name in seen:
-            _fail(f"{where}:", f"names case {c.name!r} twice")
-        seen.add(c.name)
+    unique_names(f"{where}:", [c.name for c in cases])
     return cases
 
 
