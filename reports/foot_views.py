@@ -1,4 +1,4 @@
-"""Top views of the DEM foot in its grains (issue 21, item 6), beside theta(x) in the DEM reference section: for
+"""Top views of the DEM foot in its grains, beside theta(x) in the DEM reference section: for
 every archived run that kept its views (validation.records.foot_views), the foot closed (at theta_min) and fully
 open, drawn from the run's geometry and its plate angles at that frame, with the grains within one diameter of
 the foot's mid-height; "no top view archived" for the runs without.

@@ -327,7 +327,7 @@ def claims_section(folder: Path) -> str:
     rows = ["<tr><td><s>" + html.escape(claim) + "</s></td><td>" + html.escape(text) + "</td></tr>"
             for claim, text in json.loads(path.read_text())["sentences"]]
     return ("<section id=\"claims\" class=\"scene\"><h3>Claims held to the archive</h3><p>Claims this project made "
-            "that its evidence does not support (issue 20), each with its correction; every figure is generated "
+            "that its evidence does not support, each with its correction; every figure is generated "
             "from the archive when the run reads it.</p>" + table(["the claim as it stood", "what the archive says"], rows)
             + "</section>")
 

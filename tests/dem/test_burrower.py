@@ -1,11 +1,11 @@
-"""The whole burrower in DEM (issue 22, items 2-5), real LIGGGHTS on the tiny burrower (spec.burrower
+"""The whole burrower in DEM, real LIGGGHTS on the tiny burrower (spec.burrower
 TINY_BURROWER_BED: some 3,100 spheres of 5 mm; one 2 mm cycle, about 4,600 DEM steps), one LIGGGHTS process
 at a time:
 
 * in.burrower's two pairs are in.foot's foot, vertex by vertex (the dumped meshes), each at its own hinge x;
 * the campaign (python -m validation dem burrower, studies.dem_burrower.build) runs the tiny folding case in
   one sitting through its scheduled checkpoint (the end of the extension: its LIGGGHTS child restarts
-  there), archives it and writes summary.json in issue 22's contract;
+  there), archives it and writes summary.json in the burrower archive's contract;
 * the pairs move as the master says: front minus rear displacement is the prescribed extension, to roundoff;
 * the quasi-static balance: while both pairs slide, the resistances the master balances agree on average;
 * the locked control's plates do not move;

@@ -1,4 +1,4 @@
-"""The DEM burrower's plans and recipe as data (no LIGGGHTS): the paper plan is issue 22's campaign at the
+"""The DEM burrower's plans and recipe as data (no LIGGGHTS): the paper plan is the burrower's campaign at the
 robot's depth, its bed keeps the walls out of the pairs' reach, the rear pair's reach stays clear of the
 front's track while R_T stays below the bound, and the burrower's recipe leaves the single-foot runs' hash
 alone."""
@@ -23,7 +23,7 @@ from validation.spec.burrower import (
 from validation.spec.burrower_plans import cost_scale, load_plan, plan_path
 
 
-def test_paper_plan_is_issue_22s_campaign():
+def test_paper_plan_is_the_burrowers_campaign():
     _, cases = load_plan(plan_path("paper"))
     by = {(c.scene.stroke_m * 1e3, c.scene.foot): c for c in cases}
     assert {k: len(c.seeds) for k, c in by.items()} == {(30.0, "folding"): 4, (30.0, "locked-open"): 2,

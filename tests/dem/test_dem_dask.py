@@ -1,4 +1,4 @@
-"""A DEM campaign on a dask.distributed scheduler (issue 22, item 8): studies.dem_reference.build with
+"""A DEM campaign on a dask.distributed scheduler: studies.dem_reference.build with
 dask=ADDRESS runs its (case, seed) runs as tasks and archives each on the client as it finishes.  Tested with
 a LocalCluster (one worker: one LIGGGHTS at a time) on the tiny plan, against the same run built locally (the
 session's tiny build, tests/conftest.py tiny_archive: its first run, --jobs 1): the same facts and the same

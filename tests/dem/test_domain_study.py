@@ -1,4 +1,4 @@
-"""The domain study of the closed fold (issue 21 item 2) and the baseline's pour scatter that the one-pour
+"""The domain study of the closed fold and the baseline's pour scatter that the one-pour
 studies are read against: each shipped domain case moves exactly one boundary of the baseline's bed (and adds
 only the views' dumps), the rows' changes and their sd units are computed as for every row, and the fold
 study pairs a closed fold with its open control on the same pour only.

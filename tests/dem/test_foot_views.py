@@ -1,4 +1,4 @@
-"""Top views of the DEM foot in its grains (issue 21, item 6), on one real LIGGGHTS run of the tiny reversal with
+"""Top views of the DEM foot in its grains, on one real LIGGGHTS run of the tiny reversal with
 in.foot's dumps on: the slab holds the grains it should, the frames are the table's closed and fully open ones,
 the foot drawn from the run's geometry and the table's angles lies where LIGGGHTS put its meshes, the figure hides
 no data and names its units, and the archive keeps the views beside the table."""

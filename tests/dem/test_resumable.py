@@ -1,4 +1,4 @@
-"""Resumable DEM runs (validation.run.resumable; issue 22, item 5), real LIGGGHTS on the tiny bed: a run stopped
+"""Resumable DEM runs (validation.run.resumable), real LIGGGHTS on the tiny bed: a run stopped
 after its first sitting, its checkpoint moved to a fresh folder (another machine: only the checkpoint
 travels), and resumed there gives the same table, byte for byte, as the run whose sittings followed one
 another at once; the checkpoint holds only compressed files and a state; in.resume specifies the scene as

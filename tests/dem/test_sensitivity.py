@@ -1,4 +1,4 @@
-"""The sensitivity study of the closed fold (issue 21 item 3): each shipped case changes exactly one setting
+"""The sensitivity study of the closed fold: each shipped case changes exactly one setting
 of its baseline (the hinge's damping or rate cap, or the grain-foot friction) and nothing else, its range was
 fixed in the plan; the summary's rows and slopes are computed from the archive the same way for every row.
 """
@@ -84,7 +84,7 @@ def test_the_archived_summary_holds_the_study_as_the_archive_gives_it():
     assert summary["sensitivity_study"] == json.loads(json.dumps(sensitivity_study(summary)))
 
 
-# ---- reopening_deg_20mm (issue 21 item 5): the angle 20 mm into the anchoring that follows a full close ----
+# ---- reopening_deg_20mm: the angle 20 mm into the anchoring that follows a full close ----
 
 def _two_legs(close_deg, reopen_deg_per_mm, settled=True):
     """A synthetic two-leg table (made up here, not DEM output): a 60 mm penetrating leg that closes from

@@ -143,7 +143,7 @@ def test_provenance_names_commit_machine_versions_and_the_fmu_token(report):
     assert prov["fmu_tokens"]["fmi2"] and rows["FMU instantiation token (fmi2)"] == prov["fmu_tokens"]["fmi2"]
 
 
-def test_the_prediction_table_of_issue_10_is_the_scenes_and_the_dem_check_section_is_there(report):
+def test_the_prediction_table_is_the_scenes_and_the_dem_check_section_is_there(report):
     """The report shows the prediction table cell for cell as the scene's metrics hold it (rft_model.prediction
     formats both), its calibrated columns a note until the calibration is fitted, and the DEM check's section."""
     from rft_model import prediction

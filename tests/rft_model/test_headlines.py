@@ -64,7 +64,7 @@ def test_only_the_deliberate_command_writes_the_golden_file():
     assert set(p.stdout.split()) == {"rft_model/headlines.py", "tests/rft_model/test_headlines.py"}
 
 
-def test_the_effects_of_issue_10_are_pinned_and_ordered(now):
+def test_the_paper_laws_effects_are_pinned_and_ordered(now):
     """The paper law's R_T over the paper's cycle window and with the stated compliance band (README; the
     golden comparison above holds them)."""
     e = now["effects"]

@@ -1,4 +1,4 @@
-"""Backslip per half-stroke (validation.analysis.backslip, issue 22 item 6): the one reading of a periodic R_T
+"""Backslip per half-stroke (validation.analysis.backslip): the one reading of a periodic R_T
 as the anchoring pair's slip back, held against the quasi-static master's own bookkeeping of each half-stroke,
 and the comparison's arithmetic on a synthetic table."""
 from __future__ import annotations

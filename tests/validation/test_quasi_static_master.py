@@ -1,5 +1,5 @@
 """The quasi-static master (validation.run.quasi_static) on RFT pairs: it reproduces rft_model's quasi-static
-R_T within 1 point (issue 22, item 1) with both laws at 30 and 100 mm, and at a documented step and
+R_T within 1 point with both laws at 30 and 100 mm, and at a documented step and
 regularisation past its defaults; the locked-foot controls (item 3 at the RFT level); the rail friction and
 the bad inputs.  Every reference number comes from rft_model, run here."""
 from __future__ import annotations
@@ -38,7 +38,7 @@ def test_master_reproduces_quasi_static_rt(law, stroke_mm, settings):
     assert len(r.translation_ratio_per_cycle) == N_CYCLES
     for got, want in zip(r.translation_ratio_per_cycle, ref):
         assert got == pytest.approx(want, abs=TOL)
-    # R_T is the anchoring pairs' backslip (issue 22): 1 - (s_ext + s_con) / stroke, per cycle
+    # R_T is the anchoring pairs' backslip: 1 - (s_ext + s_con) / stroke, per cycle
     for c, rt in enumerate(r.translation_ratio_per_cycle):
         slip = sum(h["backslip_m"] for h in r.half_strokes if h["cycle"] == c)
         assert rt == pytest.approx(1.0 - slip / (stroke_mm * 1e-3), abs=1e-9)

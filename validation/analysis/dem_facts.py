@@ -63,8 +63,8 @@ def run_facts(df: pd.DataFrame, scene: FootScene) -> dict:
     return out
 
 
-#: How far into the anchoring leg after a close the reopening is read, mm (issue 21: "the angle the foot
-#: reaches after 20 mm of anchoring that follows a full close"; the paper's opening takes 47 +- 5 mm, Sec. 4.1).
+#: How far into the anchoring leg after a close the reopening is read, mm (the angle the foot reaches after
+#: 20 mm of anchoring that follows a full close, choice of this project; the paper's opening takes 47 +- 5 mm, Sec. 4.1).
 REOPENING_AFTER_MM = 20.0
 
 

@@ -1,4 +1,4 @@
-"""The top view of a DEM foot in its grains (issue 21, item 6): which dumped frames show the foot closed and fully
+"""The top view of a DEM foot in its grains: which dumped frames show the foot closed and fully
 open, which grains lie in the slab about the foot's mid-height, and the foot's outline in the x-y plane at a
 frame (pure functions; validation.records.foot_views reads the dumps and writes what the archive keeps).
 

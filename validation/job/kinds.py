@@ -52,7 +52,7 @@ def dem_reference(scene: Scene, out_dir: Path, progress: bool, fresh: bool = Fal
     write_json(out_dir / "dem_reference_views.json", dem_reference_study.foot_views(summary))
     check, reused = dem_check.result_reused(refresh=fresh)
     write_json(out_dir / "dem_check.json", check)
-    # the claims the archive corrects (issue 20), figures and sentences, for the report's section
+    # the claims the archive corrects (studies.claims), figures and sentences, for the report's section
     facts = claims.facts()
     write_json(out_dir / "claims.json", {"facts": facts, "sentences": [list(c) for c in claims.sentences(facts)]})
     metrics = dem_facts.harness_metrics(summary)

@@ -1,7 +1,7 @@
 """The DEM burrower's archive (validation/reference-data/dem-burrower): each finished (case, seed) run as
 runs/<case>/<seed>/{run.json, table.csv.gz}, its provenance hash from the recipe "dem-burrower-run"
 (records.provenance: in.burrower, in.bed, in.zone, the master and its child, and what they import) and the
-run's scene and bed; its freshness; and summary.json in issue 22's contract:
+run's scene and bed; its freshness; and summary.json in this contract:
 
     {"schema_version": 1, "cases": [{"name", "design", "stroke_mm", "foot", "n_seeds", "seeds", "cycles",
       "backslip_mm": {"mean", "sd", "per_seed"}, "translation_ratio": {"mean", "sd", "per_seed", "paper_window"},

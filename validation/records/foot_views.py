@@ -1,4 +1,4 @@
-"""The archived top views of a DEM foot run (issue 21, item 6): read in.foot's dumps, keep the slab of grains
+"""The archived top views of a DEM foot run (the foot closed and fully open in its grains): read in.foot's dumps, keep the slab of grains
 about the foot's mid-height at the two frames analysis.foot_views picks, write them beside the run's table.
 
 in.foot (``-var vtk_every`` > 0, FootScene.vtk_every_m) writes every vtk_every of travel ``vtk/grains_<step>.vtk``

@@ -34,7 +34,7 @@ from validation.records.provenance import provenance
 PARTS = {"rft_model": "bench/rft.json", "fmu": "fmu/bench.json", "dem": "bench-dem/bench.json",
          "coupled": "bench/coupled.json", "quick": "bench/quick.json"}
 #: The quick suite's wall-time budgets on two cores, s: cold (a fresh clone) and warm (run again, nothing
-#: changed), issue 25's acceptance.
+#: changed), the budgets the quick suite is held to.
 QUICK_BUDGET_S = {"cold": 150.0, "warm": 60.0}
 #: The coupled burrower's benchmark scene (tiny bed, two cycles: about half a minute).
 COUPLED_SCENE = "hybrid-test"

@@ -1,4 +1,4 @@
-"""The claims issue 20 found the evidence does not support, each corrected and generated from the archive: the
+"""The claims this project made that its evidence does not support, each corrected and generated from the archive: the
 DEM-calibrated R_T per seed at both strokes, R_T with the calibrated steady curves lowered by the DEM check's own
 bias, the coupled runs' cycles and the front pair at 30 mm, the closed angle's scatter over the full-bed runs,
 the paper law's anisotropy at the same angle, the calibration fit's bounds and its mobilisation points.

@@ -1,4 +1,4 @@
-"""The whole burrower in DEM as a campaign (issue 22, items 2-5): a plan's (case, seed) runs, each resumable
+"""The whole burrower in DEM as a campaign (both foot pairs in one bed, resumable runs): a plan's (case, seed) runs, each resumable
 across sittings (its checkpoint committed under validation/reference-data/in-progress while it is in
 progress, removed once it is archived), archived with provenance under validation/reference-data/dem-burrower,
 the summary rewritten after every finished run.

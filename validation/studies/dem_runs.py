@@ -330,7 +330,7 @@ def main(argv=None) -> int:
     s.add_argument("--case", action="append", default=None, metavar="NAME",
                    help="only this case of the plan (repeatable; pour by pour, each pour's cases in the order given)")
     s.add_argument("--timeout", type=float, default=3 * 3600.0)
-    s = sub.add_parser("burrower", help="the whole burrower in DEM: both foot pairs in one bed (issue 22)")
+    s = sub.add_parser("burrower", help="the whole burrower in DEM: both foot pairs in one bed")
     s.add_argument("--plan", default="paper", help="a plan of validation/plans/burrower/ (paper, tiny) or a plan file")
     s.add_argument("--archive", default=None)
     s.add_argument("--max-runs", type=int, default=None)

@@ -42,7 +42,7 @@ DESIGN = "45-FJ"
 #: period only enters rft_model's sampling and the FMU's drive)
 STROKES_MM = (30.0, 100.0)
 N_CYCLES = 4
-#: The quasi-static check's tolerance: 1 point of R_T (issue 22, item 1)
+#: The quasi-static check's tolerance: 1 point of R_T (what this project holds the master to)
 TOL = 0.01
 STEPS_M = (3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3)
 WIDTHS_REL = (1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1)

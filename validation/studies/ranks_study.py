@@ -1,4 +1,4 @@
-"""Is a 2-rank DEM run the same physics as a 1-rank run? (issue 21, item 4)  Archived as data.
+"""Is a 2-rank DEM run the same physics as a 1-rank run?  Archived as data.
 
 One DEM case on one pour, run as several realisations that differ only at round-off: on 1 rank as it is
 and with the drag speed changed by +-1e-9 relative (nothing physical changes: the foot's path differs by
