@@ -3,6 +3,7 @@ closed-fold reference's, per pour, with the pours not archived named, and the sa
 the README and the report."""
 from __future__ import annotations
 
+import html
 import json
 
 import pytest
@@ -60,3 +61,13 @@ def test_the_summary_carries_the_table_of_both_reference_sets_and_the_readme_sho
     assert designs["45-FJ"]["closed_case"] == "refc-45-FJ-reversal-buried-closed-zone-d2.5"
     readme = (REPO / "README.md").read_text()
     assert "\n".join(joint_table(summary["joint_change"])).strip() in readme
+
+
+def test_the_report_shows_the_table_after_the_experiment_comparison():
+    from reports.dem_reference import section
+    summary = json.loads((DEM_ARCHIVE / "summary.json").read_text())
+    page = section(summary, [])
+    at = page.index("<h3>What the closed joint changes</h3>")
+    assert page.index("<h3>Reference configuration against the experiment</h3>") < at < page.index("<h3>Every case</h3>")
+    rows = joint_rows(summary["joint_change"])
+    assert rows and all(f"<td>{html.escape(c)}</td>" in page for r in rows for c in r)
