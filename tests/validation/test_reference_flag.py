@@ -74,3 +74,14 @@ def test_the_closed_angle_claim_reads_the_flagged_case_not_a_name():
          "runs": [{"facts": {"theta_min_deg": 7.0}}, {"facts": {"theta_min_deg": 9.0}}]}]}
     th = claims._theta_min(summary)
     assert th["reference"] == [7.0, 9.0] and th["reference_sd"] == pytest.approx(2 ** 0.5)
+
+
+def test_a_closed_fold_reference_run_leaves_the_grain_study_alone():
+    """The committed summary with a closed-fold reference case added (a synthetic copy of the open-slot one on a
+    graded bed, made here): the grain study, and so the experiment comparison's grid uncertainty, is the same."""
+    from validation.analysis.dem_facts import grain_study
+    summary = json.loads((DEM_ARCHIVE / "summary.json").read_text())
+    before = grain_study(summary)
+    ref = reference_case(summary, "45-FJ")
+    summary["cases"].append({**ref, "name": CLOSED_FJ, "reference": False, "fold": "closed", "d_min_mm": 2.5})
+    assert grain_study(summary) == before and before["sizes_mm"] == sorted(set(before["sizes_mm"]))

@@ -254,9 +254,12 @@ def gap_study(summary: dict) -> list[dict]:
 def grain_study(summary: dict) -> dict:
     """The reference 45-FJ drag at three or more grain sizes: the angle facts and the steady forces of both
     branches (the anchoring force before the reversal, the penetrating force at the end); observed order and
-    GCI where the trend is monotone (validation.analysis.convergence)."""
+    GCI where the trend is monotone (validation.analysis.convergence).  Its cases are the open-slot foot's on
+    one grain size each (the grain study and the open-slot reference): a closed-fold reference on a graded bed
+    is another foot and another bed, whichever the plans flag."""
     cases = [c for c in summary["cases"] if c["design"] == "45-FJ" and c["drag"] == "reversal"
-             and c["depth"] == "buried" and c["study"] in ("grain", "reference")]
+             and c["depth"] == "buried" and c["study"] in ("grain", "reference")
+             and c.get("fold", "open-slot") == "open-slot" and (c.get("d_min_mm") or c["grain_d_mm"]) == c["grain_d_mm"]]
     cases.sort(key=lambda c: c["grain_d_mm"])
     out = {"sizes_mm": [c["grain_d_mm"] for c in cases], "facts": {}}
     for key in ("opening_distance_mm", "closing_distance_mm", "theta_min_deg", "force_before_reversal_N",
