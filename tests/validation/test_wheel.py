@@ -41,9 +41,13 @@ def installed(tmp_path_factory):
     subprocess.run([sys.executable, "-m", "pip", "wheel", str(src), "--no-deps", "-w", str(dist), "-q"], check=True,
                    capture_output=True, timeout=600)
     wheel = next(dist.glob("*.whl"))
-    subprocess.run([sys.executable, "-m", "venv", str(base / "venv")], check=True, timeout=300)
-    subprocess.run([str(base / "venv" / "bin" / "python"), "-m", "pip", "install", "-q", str(wheel)], check=True,
-                   capture_output=True, timeout=900)
+    # the fresh venv without a pip of its own (ensurepip's install is CPU spent on nothing the tests use): this
+    # pip installs into it (--python); --no-compile: pip would byte-compile every module of every dependency
+    # (most of this fixture's CPU): the files installed are the same, and the modules the CLI imports are
+    # compiled when it first imports them
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(base / "venv")], check=True, timeout=300)
+    subprocess.run([sys.executable, "-m", "pip", "--python", str(base / "venv" / "bin" / "python"), "install", "-q",
+                    "--no-compile", str(wheel)], check=True, capture_output=True, timeout=900)
     build = base / "build"
     (build / "fmu").mkdir(parents=True)
     for p in FMU_PATHS.values():                # a build product: made in the checkout (make fmu), as the README says
