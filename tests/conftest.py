@@ -148,8 +148,9 @@ def pytest_collection_modifyitems(config, items):
 
 #: CPU seconds (LIGGGHTS and the commands a test starts included) of the costliest tests, set-up (the fixtures a
 #: test is the first to need) and call, measured with TEST_CPU_LOG (below) on 2026-12-20 with the bed cache warm;
-#: test_scenes without the tiny reversal it now shares (tiny_reversal).  A file's figure would be shared among its
-#: tests, a test id's is its own.  It only orders the work: xdist hands a worker the next group
+#: test_scenes without the tiny reversal it now shares (tiny_reversal); test_wheel's (no pip byte-compiling) and
+#: test_burrower's (the checkpoint schedule) measured again alone, nice 19 at load 6 to 9.  A file's figure would
+#: be shared among its tests, a test id's is its own.  It only orders the work: xdist hands a worker the next group
 #: (or lone test) in collection order whenever it runs short, so the costliest go first and neither worker is
 #: left with a long one at the end while the other idles.  A test not listed costs nothing here.
 CPU_S = {
@@ -157,20 +158,20 @@ CPU_S = {
     "tests/dem/test_scenes.py::test_table_has_units_and_rows_every_half_mm": 43,
     "tests/validation/test_ci_native.py::test_fresh_reruns_the_cached_dem_run_with_progress_every_10_s_and_the_report_says_where_reuse_came_from": 87,
     "tests/dem/test_foot_views.py::test_the_slab_holds_the_grains_within_one_diameter_of_mid_height": 63,
-    "tests/validation/test_wheel.py::test_the_wheel_carries_every_file_the_suite_reads": 57,
+    "tests/validation/test_wheel.py::test_the_wheel_carries_every_file_the_suite_reads": 20,
     "tests/reports/test_figures.py::test_no_figure_of_the_quick_report_hides_data_and_every_axis_has_its_unit": 46,
     "tests/dem/test_legs.py::test_legs_of_different_lengths_alternate_and_end_where_they_add_up": 42,
     "tests/validation/test_hybrid.py::test_hybrid_test_scene_runs_end_to_end": 29,
     "tests/validation/test_cost.py::test_the_cost_suite_carries_the_contracts_pareto": 23,
     "tests/dem/test_dem_fold.py::test_tiny_closed_fold_run_loses_no_sphere": 23,
-    "tests/dem/test_burrower.py::test_campaign_archives_in_the_contract": 20,
+    "tests/dem/test_burrower.py::test_campaign_archives_in_the_contract": 7,
     "tests/validation/test_harness.py::test_history_compares_a_figure_with_the_same_scene_hash_only": 20,
     "tests/dem/test_resumable.py::test_resumed_run_equals_unbroken": 19,
     "tests/validation/test_harness.py::test_exit_1_from_an_injected_regression": 19,
-    "tests/validation/test_wheel.py::test_burrower_validate_lists_and_runs_quick_scenes_outside_the_checkout": 18,
+    "tests/validation/test_wheel.py::test_burrower_validate_lists_and_runs_quick_scenes_outside_the_checkout": 28,
     "tests/validation/test_harness.py::test_a_warm_run_reuses_the_predictions_and_the_dem_check_and_says_so": 16,
     "tests/validation/test_harness.py::test_out_is_replaced_only_while_it_holds_only_the_harness_files": 15,
-    "tests/dem/test_burrower.py::test_dask_campaign_archives_on_the_client": 15,
+    "tests/dem/test_burrower.py::test_dask_campaign_archives_on_the_client": 16,
     "tests/validation/test_harness.py::test_exit_0_with_a_known_failure_and_1_when_it_passes_unexpectedly": 14,
     "tests/validation/test_harness.py::test_dask_local_cluster_gives_the_same_figures_as_a_local_run": 13,
     "tests/dem/test_reference.py::test_a_dense_pour_packs_tighter_and_every_bed_reports_its_packing": 13,
@@ -181,8 +182,8 @@ CPU_S = {
     "tests/validation/test_harness.py::test_exit_3_a_failed_dem_scene_beside_one_that_passes": 8,
     "tests/validation/test_ci_native.py::test_run_writes_junit_and_a_bad_target_is_exit_2": 8,
     "tests/validation/test_harness.py::test_a_cached_dem_run_says_so_and_costs_nothing_in_history": 8,
-    "tests/dem/test_burrower.py::test_locked_control_plates_do_not_move": 8,
-    "tests/dem/test_burrower.py::test_resumed_run_equals_unbroken": 7,
+    "tests/dem/test_burrower.py::test_locked_control_plates_do_not_move": 6,
+    "tests/dem/test_burrower.py::test_resumed_run_equals_unbroken": 8,
     "tests/validation/test_verdicts.py::test_a_known_failure_with_a_missing_figure_exits_3_end_to_end": 6,
     "tests/validation/test_ci_native.py::test_the_output_folder_is_readable_by_others": 6,
     "tests/validation/test_harness.py::test_a_schema_1_history_is_kept_aside_and_the_run_recorded": 6,
