@@ -33,6 +33,8 @@ from validation.spec.dem import TINY_BED, BedSpec, FootScene
     (dict(design_name="99-FJ"), "design"),
     (dict(out_every_m=1e-3), "out_every_m"),
     (dict(n_reversals=-1), "n_reversals"),
+    (dict(active_wall_strip_m=0.02), "active_wall_strip_m"),                        # no active zone to widen
+    (dict(active_margin_m=0.02, active_wall_strip_m=1e-4), "active_wall_strip_m"),  # under a grain
 ])
 def test_scene_out_of_range_names_parameter(change, name):
     with pytest.raises(ValueError, match=name):
@@ -179,3 +181,13 @@ def test_reference_case_filter_lists_only_the_named_cases_in_their_order():
     assert proc.returncode == 0, proc.stderr
     listed = [line.split()[1] for line in proc.stdout.splitlines()]
     assert listed == names * 2         # both have two pours
+
+
+def test_active_wall_strip_reaches_the_deck_only_where_it_is_set():
+    """A scene without the wall strip passes in.foot the -var values it passed before the strip existed (its
+    archived runs' inputs are unchanged); one with it passes active_wall_strip."""
+    plain = FootScene(stroke_m=0.02, active_margin_m=0.02).validate(TINY_BED)
+    assert "active_wall_strip" not in plain.deck_vars(TINY_BED, 0.03)
+    assert "active_wall_strip_m" not in plain.as_dict()
+    strip = replace(plain, active_wall_strip_m=0.015).validate(TINY_BED)
+    assert strip.deck_vars(TINY_BED, 0.03)["active_wall_strip"] == 0.015

@@ -5,10 +5,11 @@ from __future__ import annotations
 from dataclasses import fields
 
 
-#: Fields added after the snapshot was written (the closed fold and the graded bed): left out where they hold
-#: their default, so that an open-slot case on an ungraded bed is still stated field for field as it was.
+#: Fields added after the snapshot was written (the closed fold, the graded bed, the active zone's wall strip):
+#: left out where they hold their default, so that an open-slot case on an ungraded bed is still stated field
+#: for field as it was.
 ADDED_LATER = {"fold": "open-slot", "fold_clearance_m": 0.5e-3, "zone_grain_d_m": 0.0, "zone_x_lo_m": 0.0,
-               "zone_x_hi_m": 0.0, "zone_y_half_m": 0.0, "zone_z_lo_m": 0.0}
+               "zone_x_hi_m": 0.0, "zone_y_half_m": 0.0, "zone_z_lo_m": 0.0, "active_wall_strip_m": 0.0}
 
 
 def _fields(obj) -> dict:

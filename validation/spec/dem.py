@@ -269,6 +269,9 @@ class FootScene:
     hinge_locked: bool = False                 # True: the plates stay at theta_start (a locked foot, deck hinge)
     active_margin_m: float = 0.0               # > 0: only grains within this of the swept volume move (an
                                                # effect a scene may call for: "active-zone"); 0 = all move
+    active_wall_strip_m: float = 0.0           # active zone: a frozen strip at a side wall narrower than this is
+                                               # integrated too (in.foot active_wall_strip; liggghts_inputs/README.md
+                                               # "Sphere loss"); 0 = the zone as active_margin_m gives it
     fold: str = "open-slot"                    # FOLDS: "closed" = a fixed wall closes each slot at its fold end
     fold_clearance_m: float = 0.5e-3           # closed fold: room left between the wall and the plate's hinge
                                                # edge (no pinching), less than the finest grain (none passes)
@@ -388,6 +391,11 @@ class FootScene:
         if self.active_margin_m != 0:
             _check("active_margin_m", self.active_margin_m, 2 * d, 0.2, unit=" m (0 = every grain moves; else at "
                    "least two grain diameters)")
+        if self.active_wall_strip_m != 0:
+            if self.active_margin_m == 0:
+                raise ValueError(f"active_wall_strip_m must be 0 without an active zone (active_margin_m 0), "
+                                 f"got {self.active_wall_strip_m!r}")
+            _check("active_wall_strip_m", self.active_wall_strip_m, d, 0.2, unit=" m (0 = off; else at least a grain)")
         depth = bed.estimated_depth_m()
         _check("foot_top_depth_m", self.foot_top_depth_m, 0.0, max(0.0, depth - foot.h_m - d),
                unit=" m below the surface (the foot must stay a grain above the floor)")
@@ -423,6 +431,8 @@ class FootScene:
             "settle_time": self.settle_time_s, "out_every": self.out_every_m, "vtk_every": self.vtk_every_m,
             "active_margin": self.active_margin_m, "hinge_locked": int(self.hinge_locked),
             **{f"leg_{k}": leg for k, leg in enumerate(self.legs)},
+            # only where it is used: a scene without it passes the -var values it passed before it existed
+            **({"active_wall_strip": self.active_wall_strip_m} if self.active_wall_strip_m > 0 else {}),
         }
 
     def as_dict(self) -> dict:
@@ -430,6 +440,8 @@ class FootScene:
         if self.fold == "open-slot":  # an open-slot scene reads as it did before the fold existed
             out.pop("fold")
             out.pop("fold_clearance_m")
+        if self.active_wall_strip_m == 0:   # likewise a scene without the wall strip
+            out.pop("active_wall_strip_m")
         out.update(first_dir=self.first_dir, n_reversals=self.reversals, theta_start_deg=self.theta_start,
                    gap_m=self.gap, legs_m=list(self.legs))
         return out
