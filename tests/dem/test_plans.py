@@ -15,6 +15,12 @@ from validation.spec import ladders, plans
 
 REPO = Path(__file__).resolve().parents[2]
 SNAPSHOT = json.loads((REPO / "tests" / "fixtures" / "plan_cases.json").read_text())
+#: Cases changed on purpose since the snapshot (their archived runs are stale): the scene fields and whether the
+#: note changed; every other field must still be the snapshot's.
+CHANGED_SINCE_SNAPSHOT = {
+    # the sphere-loss fix: a frozen strip at a wall under 3 grains is integrated (liggghts_inputs/README.md)
+    "ladder-lib10-45-FJ-reversal-buried-d6": ({"active_wall_strip_m": 3 * 0.006}, True),
+}
 
 
 @pytest.mark.parametrize("which", ["all", "check", "tiny"])
@@ -30,6 +36,13 @@ def test_json_plans_build_the_python_plans_cases(which):
     built = [case_record(c) for c in plans.load_plan(which)]
     assert [c["name"] for c in built] == [c["name"] for c in SNAPSHOT["plans"][which]]
     for new, old in zip(built, SNAPSHOT["plans"][which]):
+        if new["name"] in CHANGED_SINCE_SNAPSHOT:
+            scene, note = CHANGED_SINCE_SNAPSHOT[new["name"]]
+            for field, value in scene.items():
+                assert new["scene"].pop(field) == ["float", repr(value)], (new["name"], field)
+            if note:
+                assert new.pop("note") != old["note"]
+                old = {k: v for k, v in old.items() if k != "note"}
         assert new == old, new["name"]
 
 
@@ -219,3 +232,19 @@ def test_the_plans_flag_one_reference_case_per_design_and_the_comparison_follows
     with pytest.raises(ValueError, match="two reference cases of 45-FJ: a, b"):
         reference_case(two, "45-FJ")
     assert reference_case({"cases": [{"name": "c", "design": "45-FJ", "reference": False}]}, "45-FJ") is None
+
+
+def test_the_wall_strip_is_in_grains_of_the_bed_and_needs_an_active_zone(plan_dir):
+    """active_wall_strip_grains (the sphere-loss fix) becomes FootScene.active_wall_strip_m in the bed's grain
+    diameters; out of its range, or on a case without an active zone, it is refused in one line."""
+    (lib10,) = [c for c in plans.load_plan("studies") if c.name.startswith("ladder-lib10-")]
+    assert lib10.scene.active_wall_strip_m == 3 * lib10.bed.grain_d_m > 0
+    assert all(c.scene.active_wall_strip_m == 0 for c in plans.plan("all") if c is not lib10 and c.name != lib10.name)
+    _edit(plan_dir, "tiny", lambda d: d["cases"][0]["scene_overrides"].update(active_wall_strip_grains=0.5))
+    with pytest.raises(ValueError, match=r"^validation/plans/tiny.json: cases\[0\] \(tiny-45-FJ-reversal\)\.scene_overrides"
+                                         r"\.active_wall_strip_grains must be a number in \[1, 10\], got 0.5$"):
+        plans.load_plan("tiny")
+    _edit(plan_dir, "tiny", lambda d: d["cases"][0]["scene_overrides"].update(active_wall_strip_grains=3))
+    with pytest.raises(ValueError, match=r"^validation/plans/tiny.json: cases\[0\] \(tiny-45-FJ-reversal\) does not "
+                                         r"make a DEM run: active_wall_strip_m must be 0 without an active zone"):
+        plans.load_plan("tiny")

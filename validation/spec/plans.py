@@ -171,7 +171,9 @@ _SCENE_OVERRIDES = {"stroke_mm": ("stroke_m", "mm", 1.0, 1000.0), "speed_mm_s": 
                     "fold": ("fold", "choice", FOLDS, None),
                     "hinge_damping_Nms": ("hinge_damping_Nms", "number", 1e-6, 1.0),
                     "omega_cap_rad_s": ("omega_cap_rad_s", "number", 0.01, 100.0),
-                    "vtk_every_mm": ("vtk_every_m", "mm", 0.25, 100.0)}
+                    "vtk_every_mm": ("vtk_every_m", "mm", 0.25, 100.0),
+                    # in grain diameters of the bed's (largest) grain: FootScene.active_wall_strip_m, set in _case
+                    "active_wall_strip_grains": ("active_wall_strip_grains", "number", 1.0, 10.0)}
 #: A bed override; a cut box keeps the bed's depth, so its sphere count follows the footprint.
 _BED_OVERRIDES = {"dt_fraction": ("dt_fraction", "number", 0.01, DEM_BED.max_time_step_fraction_of_rayleigh),
                   "friction_foot": ("friction_foot", "number", 0.0, 2.0),
@@ -210,6 +212,7 @@ def _case(where: str, d: dict, motion: dict | None, calibration: dict | None) ->
     reference = _bool(f"{where}.reference", d.get("reference", False))
     note = _text(f"{where}.note", d.get("note", ""))
     changes = _overrides(f"{where}.scene_overrides", d.get("scene_overrides", {}), _SCENE_OVERRIDES)
+    strip_grains = changes.pop("active_wall_strip_grains", None)
     bed_changes = _overrides(f"{where}.bed_overrides", d.get("bed_overrides", {}), _BED_OVERRIDES)
     if "scene_file" in d:
         for key in ("design", "drive", "bed", "grain_d_mm", "gap_mm", "active_zone", "legs_mm"):
@@ -223,8 +226,14 @@ def _case(where: str, d: dict, motion: dict | None, calibration: dict | None) ->
             sc, bed = shipped_dem_scene(_text(f"{where}.scene_file", d["scene_file"]))
         except ValueError as e:
             _fail(f"{where}.scene_file", str(e))
-        return Case(name, replace(sc, **changes), replace(bed, **bed_changes), depth, study, reference=reference,
-                    seeds=SEEDS[:seeds], ranks=ranks, note=note)
+        sc, bed = replace(sc, **changes), replace(bed, **bed_changes)
+        if strip_grains is not None:
+            sc = replace(sc, active_wall_strip_m=strip_grains * bed.grain_d_m)
+        try:
+            sc.validate(bed)
+        except ValueError as e:
+            _fail(where, f"does not make a DEM run: {e}")
+        return Case(name, sc, bed, depth, study, reference=reference, seeds=SEEDS[:seeds], ranks=ranks, note=note)
     if "overrides_why" in d:
         _fail(where, "has 'overrides_why' but no scene_file")
     base = _text(f"{where}.bed", d["bed"], BEDS)
@@ -238,6 +247,8 @@ def _case(where: str, d: dict, motion: dict | None, calibration: dict | None) ->
             _fail(f"{where}.grain_d_mm", f"is fixed by the {base} bed; only the buried bed takes one")
         bed = BedSpec.paper_reading() if base == "paper-reading" else TINY_BED
         grain_d_m = bed.grain_d_m
+    if strip_grains is not None:
+        changes["active_wall_strip_m"] = strip_grains * grain_d_m
     floor = bed_changes.pop("floor_m", None)
     if {"box_x_m", "box_y_m"} & set(bed_changes):
         x, y = bed_changes.get("box_x_m", bed.box_x_m), bed_changes.get("box_y_m", bed.box_y_m)
