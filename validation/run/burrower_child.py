@@ -26,7 +26,7 @@ import math
 import os
 import sys
 
-from validation.run.hinge import Liggghts, OverdampedHinge, set_omega
+from validation.run.hinge import OverdampedHinge, open_job, set_omega
 
 _ORDER = ("omega_LF", "omega_RF", "omega_LR", "omega_RR", "vxF", "vxR")
 
@@ -49,11 +49,7 @@ def main(job_path: str) -> int:
     v = {k: float(x) for k, x in job["variables"].items()}
     law = job["law"]
     n = int(v["steps_per_exchange"])
-    args = ["liggghts", "-log", job["log"], "-screen", job["screen"]]
-    for name, value in list(job["variables"].items()) + list(job["paths"].items()):
-        args += ["-var", name, value]
-    lmp = Liggghts(args)
-    lmp.file(job["deck"])
+    lmp = open_job(job)
     dt = lmp.equal("dt")
     th_max, th_closed = math.radians(law["theta_max_deg"]), math.radians(law["theta_closed_deg"])
     laws = None if law["locked"] else [OverdampedHinge(law["hinge_damping_Nms"], law["omega_cap_rad_s"], th_max,

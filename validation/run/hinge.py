@@ -105,6 +105,17 @@ class Liggghts:
         self.lib.lammps_close(self.handle)
 
 
+def open_job(job: dict) -> Liggghts:
+    """The LIGGGHTS instance of a coupled child's job (validation.run.hybrid_child, validation.run.burrower_child),
+    its deck read: the job's log and screen files, then every variable and every path as a -var, in that order."""
+    args = ["liggghts", "-log", job["log"], "-screen", job["screen"]]
+    for name, value in list(job["variables"].items()) + list(job["paths"].items()):
+        args += ["-var", name, value]
+    lmp = Liggghts(args)
+    lmp.file(job["deck"])
+    return lmp
+
+
 def set_omega(lmp: Liggghts, name: str, value: float):
     """Redefine an equal-style variable to a number (a float we computed, printed with all its digits)."""
     if not math.isfinite(value):

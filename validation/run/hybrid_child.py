@@ -12,7 +12,7 @@ import os
 import sys
 import time
 
-from validation.run.hinge import Liggghts, OverdampedHinge, set_omega
+from validation.run.hinge import OverdampedHinge, open_job, set_omega
 
 #: the protocol's channel: the process's original stdout; fd 1 itself goes to stderr, because LIGGGHTS
 #: writes a few lines to stdout whatever -screen says
@@ -39,11 +39,7 @@ def main(job_path: str) -> int:
     job = json.loads(open(job_path).read())
     v = {k: float(x) for k, x in job["variables"].items()}
     n = int(job["steps_per_exchange"])
-    args = ["liggghts", "-log", job["log"], "-screen", job["screen"]]
-    for name, value in list(job["variables"].items()) + list(job["paths"].items()):
-        args += ["-var", name, value]
-    lmp = Liggghts(args)
-    lmp.file(job["deck"])
+    lmp = open_job(job)
     dt = lmp.equal("dt")
     th_max, th_closed = math.radians(v["theta_max_deg"]), math.radians(v["theta_closed_deg"])
     laws = [OverdampedHinge(v["hinge_damping"], v["omega_cap"], th_max, th_closed) for _ in range(2)]
