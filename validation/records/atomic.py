@@ -6,6 +6,8 @@ import gzip
 import json
 import math
 import os
+import shutil
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -50,10 +52,36 @@ def dumps(obj, indent: int | None = 1) -> str:
     return json.dumps(json_safe(obj), indent=indent, allow_nan=False)
 
 
+def json_bytes(obj, indent: int | None = 1) -> bytes:
+    """The bytes write_json writes: strict JSON of obj and a newline."""
+    return (dumps(obj, indent) + "\n").encode()
+
+
 def write_json(path: Path, obj, indent: int | None = 1) -> Path:
-    return write_text(path, dumps(obj, indent) + "\n")
+    return write_bytes(path, json_bytes(obj, indent))
 
 
 def write_gzip(path: Path, data: bytes) -> Path:
     """gzip of data with no name and mtime 0 in its header, so the same data gives the same bytes."""
     return write_bytes(path, gzip.compress(data, mtime=0))
+
+
+def write_folder(dest: Path, files: dict[str, bytes]) -> Path:
+    """dest as a folder of these files (name: bytes), whole or not at all: written into a temporary folder beside
+    it, the old folder (if any) moved aside and removed, then one rename; on any error the temporary folder is
+    removed and the error raised."""
+    dest = Path(dest)
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{dest.name}-", dir=dest.parent))
+    try:
+        for name, data in files.items():
+            write_bytes(tmp / name, data)
+        if dest.exists():
+            old = Path(tempfile.mkdtemp(prefix=".old-", dir=dest.parent))
+            os.replace(dest, old / "entry")
+            shutil.rmtree(old, ignore_errors=True)
+        os.replace(tmp, dest)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return dest

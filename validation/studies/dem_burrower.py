@@ -20,7 +20,7 @@ from pathlib import Path
 
 from validation.paths import BUILD
 from validation.records import burrower_archive as archive_mod
-from validation.records.atomic import write_bytes, write_json
+from validation.records.atomic import json_bytes, write_folder
 from validation.records.dem_archive import liggghts_version
 from validation.records.provenance import provenance
 from validation.run.burrower import STOPPED, job_for, run_sitting
@@ -62,20 +62,9 @@ def run_one(case: BurrowerCase, seed: int, work: Path, ck: Path | None, sitting_
 
 
 def archive_one(result: dict, case: BurrowerCase, seed: int, archive: Path) -> dict:
-    dest = archive_mod.run_dir(archive, case, seed)
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{seed}-", dir=dest.parent))
-    try:
-        write_bytes(tmp / "table.csv.gz", result["table_gz"])
-        write_json(tmp / "run.json", result["record"])
-        if dest.exists():
-            old = Path(tempfile.mkdtemp(prefix=".old-", dir=dest.parent))
-            os.replace(dest, old / "entry")
-            shutil.rmtree(old, ignore_errors=True)
-        os.replace(tmp, dest)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    """Write a run_one result whole into the archive (records.atomic.write_folder)."""
+    write_folder(archive_mod.run_dir(archive, case, seed), {"table.csv.gz": result["table_gz"],
+                                                            "run.json": json_bytes(result["record"])})
     return result["record"]
 
 

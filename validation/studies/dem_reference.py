@@ -20,7 +20,7 @@ from pathlib import Path
 from validation.analysis.compare import mean_theta_deg
 from validation.analysis.dem_facts import FACT_KEYS, run_facts
 from validation.paths import BUILD
-from validation.records.atomic import write_bytes, write_json
+from validation.records.atomic import json_bytes, write_folder
 from validation.records.foot_views import VIEWS_FILE, build_views, read_views, views_bytes
 from validation.records.dem_archive import (
     ARCHIVE_DIR,
@@ -111,22 +111,9 @@ def archive_one(result: dict, case: Case, seed: int, archive: Path) -> dict:
             record_failure(archive, case, seed, f["error_line"], f["wall_s"], code_hash=f["code_hash"])
         raise LiggghtsError(f["error_line"], f["log_path"], reproducible=f["reproducible"])
     record = result["record"]
-    dest = run_dir(archive, case, seed)
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{seed}-", dir=dest.parent))
-    try:
-        write_bytes(tmp / "table.csv.gz", result["table_gz"])
-        if result.get("views_gz") is not None:
-            write_bytes(tmp / VIEWS_FILE, result["views_gz"])
-        write_json(tmp / "run.json", record)
-        if dest.exists():
-            old = Path(tempfile.mkdtemp(prefix=".old-", dir=dest.parent))
-            os.replace(dest, old / "entry")
-            shutil.rmtree(old, ignore_errors=True)
-        os.replace(tmp, dest)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    views = {VIEWS_FILE: result["views_gz"]} if result.get("views_gz") is not None else {}
+    write_folder(run_dir(archive, case, seed), {"table.csv.gz": result["table_gz"], **views,
+                                                "run.json": json_bytes(record)})
     return record
 
 
