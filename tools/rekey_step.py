@@ -2,7 +2,8 @@
 every archived DEM result had at commit FROM to today's, as one more step of
 validation/reference-data/rekey.json (validation.records.rekey follows the steps in order).
 
-    .venv/bin/python tools/rekey_step.py NAME FROM --tiny-check FILE [--cases PREFIX ...] [--about TEXT]
+    .venv/bin/python tools/rekey_step.py NAME FROM --tiny-check FILE [--cases PREFIX ...]
+        [--exclude-cases PREFIX ...] [--from-plans PLAN,...] [--about TEXT]
 
 FROM's own staleness check decides what is re-keyed: in a worktree of FROM (the flat layout of validation.dem
 or the layers), every run of today's archive whose case FROM plans is judged by FROM's code; a run fresh (or
@@ -69,6 +70,8 @@ def main(argv=None) -> int:
     p.add_argument("--tiny-check", type=Path, required=True)
     p.add_argument("--from-plans", default="all,check", help="FROM's plans to judge (comma-separated)")
     p.add_argument("--cases", nargs="*", default=None, help="re-key only cases whose name starts so")
+    p.add_argument("--exclude-cases", nargs="*", default=[], help="never re-key cases whose name starts so (their "
+                   "inputs changed on purpose: they are stale, or missing where FROM archived a failure)")
     p.add_argument("--about", default="")
     a = p.parse_args(argv)
     frm = git("rev-parse", a.from_commit)
@@ -79,6 +82,7 @@ def main(argv=None) -> int:
         pass
     runs = [(c, s) for c in today for s in c.seeds
             if (a.cases is None or c.name.startswith(tuple(a.cases)))
+            and not (a.exclude_cases and c.name.startswith(tuple(a.exclude_cases)))
             and any((dem_archive.run_dir(DEM_ARCHIVE, c, s) / f).exists() for f in ("run.json", dem_archive.FAILED_FILE))]
     with tempfile.TemporaryDirectory() as tmp:
         wt = Path(tmp) / "from"
@@ -115,7 +119,8 @@ def main(argv=None) -> int:
                         "old_status": old[key]["status"]}
     data = json.loads(rekey.REKEY_FILE.read_text())
     step = {"name": a.name, "about": a.about, "from_commit": frm, "to_commit_parent": git("rev-parse", "HEAD"),
-            "tiny_check": json.loads(a.tiny_check.read_text()), "results": results}
+            "tiny_check": json.loads(a.tiny_check.read_text()),
+            **({"excluded_cases": a.exclude_cases} if a.exclude_cases else {}), "results": results}
     data["steps"] = [s for s in data.get("steps", []) if s.get("name") != a.name] + [step]
     rekey.REKEY_FILE.write_text(json.dumps(data, indent=1, sort_keys=False) + "\n")
     for line in skipped:
