@@ -50,6 +50,21 @@ def tiny_bed(tmp_path_factory, pytestconfig):
         return ensure_bed(TINY_BED, timeout_s=300)
 
 
+@pytest.fixture
+def plan_dir(tmp_path, monkeypatch):
+    """A copy of the shipped plans (validation/plans/) that the plan and ladder loaders read instead, for a test
+    to edit."""
+    import shutil
+
+    from validation.paths import PLAN_DIR
+    from validation.spec import ladders, plans
+    d = tmp_path / "plans"
+    shutil.copytree(PLAN_DIR, d)
+    monkeypatch.setattr(plans, "PLAN_DIR", d)
+    monkeypatch.setattr(ladders, "PLAN_DIR", d)
+    return d
+
+
 @pytest.fixture(autouse=True)
 def _dem_tests_find_the_tiny_bed(request):
     """A test marked dem starts with the tiny bed in the cache (poured at most once per session)."""

@@ -8,13 +8,12 @@ from __future__ import annotations
 
 import json
 import math
-import shutil
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
-from validation.paths import DEM_ARCHIVE, PLAN_DIR
+from validation.paths import DEM_ARCHIVE
 from validation.records import dem_archive
 from validation.run.liggghts import _read_status, run_scene
 from validation.run.meshes import read_stl_solids, write_closed_intruder, write_foot_meshes
@@ -93,10 +92,8 @@ def test_the_fold_study_pairs_each_closed_fold_with_its_open_slot_control():
     assert {c.name for c in cases} <= names and not {c.name for c in cases} & {c.name for c in plans.plan("all")}
 
 
-def test_a_bad_zone_is_refused_in_one_line(tmp_path, monkeypatch):
-    d = tmp_path / "plans"
-    shutil.copytree(PLAN_DIR, d)
-    monkeypatch.setattr(plans, "PLAN_DIR", d)
+def test_a_bad_zone_is_refused_in_one_line(plan_dir):
+    d = plan_dir
     data = json.loads((d / "fold-study.json").read_text())
     data["cases"][2]["zone"]["grain_d_mm"] = 20
     (d / "fold-study.json").write_text(json.dumps(data))

@@ -3,14 +3,12 @@ field for field those the Python plans built, so that every archived run keeps i
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 
 import pytest
 
 from rft_model.dem_law import CALIBRATION_FILE, load_calibration
 from tests.support.plan_snapshot import case_record
-from validation.paths import PLAN_DIR
 from validation.spec import ladders, plans
 
 REPO = Path(__file__).resolve().parents[2]
@@ -62,16 +60,6 @@ def test_every_shipped_plan_loads():
         if name == "check" and not CALIBRATION_FILE.exists():
             continue
         assert plans.load_plan(name), name
-
-
-@pytest.fixture
-def plan_dir(tmp_path, monkeypatch):
-    """A copy of the shipped plans the loader reads instead of validation/plans/."""
-    d = tmp_path / "plans"
-    shutil.copytree(PLAN_DIR, d)
-    monkeypatch.setattr(plans, "PLAN_DIR", d)
-    monkeypatch.setattr(ladders, "PLAN_DIR", d)
-    return d
 
 
 def _edit(plan_dir: Path, name: str, change):

@@ -5,26 +5,15 @@ of the plans moves them all, so the closed-fold reference takes over by that one
 from __future__ import annotations
 
 import json
-import shutil
 
 import pytest
 
 from validation.analysis.dem_facts import reference_case
-from validation.paths import DEM_ARCHIVE, PLAN_DIR
-from validation.spec import ladders, plans
+from validation.paths import DEM_ARCHIVE
+from validation.spec import plans
 from validation.studies import claims, cost
 
 OPEN_FJ, CLOSED_FJ = "ref-45-FJ-reversal-buried-d4", "refc-45-FJ-reversal-buried-closed-zone-d2.5"
-
-
-@pytest.fixture
-def plan_dir(tmp_path, monkeypatch):
-    """A copy of the shipped plans the loaders read instead of validation/plans/."""
-    d = tmp_path / "plans"
-    shutil.copytree(PLAN_DIR, d)
-    monkeypatch.setattr(plans, "PLAN_DIR", d)
-    monkeypatch.setattr(ladders, "PLAN_DIR", d)
-    return d
 
 
 def _flag(plan_dir, name: str, value: bool):
