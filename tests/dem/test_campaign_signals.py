@@ -13,17 +13,10 @@ import sys
 import time
 from pathlib import Path
 
+from validation.run.lifecycle import _alive
 from validation.studies.stopping import children
 
 REPO = Path(__file__).resolve().parents[2]
-
-
-def _alive(pid: int) -> bool:
-    try:
-        stat = Path(f"/proc/{pid}/stat").read_text()
-    except OSError:
-        return False
-    return stat[stat.rindex(")") + 2] not in "ZX"
 
 
 def test_sigint_stops_the_campaigns_liggghts_and_archives_nothing(tmp_path):
